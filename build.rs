@@ -1,0 +1,366 @@
+//! Turns every `modeldescriptions/<modelIdentifier>.xml` into Rust: a variables struct with a
+//! field per variable, its start values, value-reference constants and the table the FMI export
+//! layer checks calls against. The XML stays the single source of truth; a description that is
+//! inconsistent fails the build with every problem named.
+
+use model_description::{BaseType, ModelDescription, ScalarVariable, Start};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Log categories the export layer writes in, so every description must declare them.
+const REQUIRED_CATEGORIES: [&str; 2] = ["logStatusError", "logCalls"];
+
+fn main() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modeldescriptions");
+    println!("cargo:rerun-if-changed={}", dir.display());
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
+        .collect();
+    files.sort();
+
+    let mut index = String::from("/// Every model description of the project: (modelIdentifier, modelDescription.xml, documentation fragment).\npub const MODELS: &[(&str, &str, &str)] = &[\n");
+    let mut failures = Vec::new();
+    let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
+    for file in &files {
+        println!("cargo:rerun-if-changed={}", file.display());
+        let xml = std::fs::read_to_string(file)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
+        let md = match ModelDescription::parse_checked(&xml)
+            .map_err(|e| e.problems)
+            .and_then(|md| {
+                let p = project_rules(&md, file);
+                if p.is_empty() {
+                    Ok(md)
+                } else {
+                    Err(p)
+                }
+            }) {
+            Ok(md) => md,
+            Err(problems) => {
+                failures.push(format!(
+                    "{}:\n  - {}",
+                    file.display(),
+                    problems.join("\n  - ")
+                ));
+                continue;
+            }
+        };
+        let id = md
+            .co_simulation
+            .as_ref()
+            .expect("checked")
+            .model_identifier
+            .clone();
+        let module = snake_case(&id);
+        std::fs::write(out.join(format!("{module}.rs")), generate(&md))
+            .expect("write generated code");
+        let doc = dir.join(format!("{id}.html"));
+        println!("cargo:rerun-if-changed={}", doc.display());
+        let doc_expr = if doc.exists() {
+            format!("include_str!({:?})", doc.display().to_string())
+        } else {
+            "\"\"".to_string()
+        };
+        writeln!(
+            index,
+            "    ({id:?}, include_str!({:?}), {doc_expr}),",
+            file.display().to_string()
+        )
+        .unwrap();
+        let mut m = String::new();
+        writeln!(
+            m,
+            "pub mod {module} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\")); }}"
+        )
+        .unwrap();
+        index.insert_str(0, &m);
+    }
+    if !failures.is_empty() {
+        panic!("inconsistent model descriptions:\n{}", failures.join("\n"));
+    }
+    index.push_str("];\n");
+    std::fs::write(out.join("models.rs"), index).expect("write models.rs");
+}
+
+/// Conventions of this project on top of the standard's rules.
+fn project_rules(md: &ModelDescription, file: &Path) -> Vec<String> {
+    let mut p = Vec::new();
+    let id = &md.co_simulation.as_ref().expect("checked").model_identifier;
+    if file.file_stem().and_then(|s| s.to_str()) != Some(id.as_str()) {
+        p.push(format!("file name must be the modelIdentifier: {id}.xml"));
+    }
+    for (i, v) in md.variables().iter().enumerate() {
+        if v.value_reference as usize != i {
+            p.push(format!(
+                "variable '{}' has value reference {} but is variable {i} (0-based); value references must run 0..N-1 in document order",
+                v.name, v.value_reference
+            ));
+        }
+        let ident = v
+            .name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_lowercase())
+            && v.name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if !ident {
+            p.push(format!(
+                "variable name '{}' must be a snake_case identifier",
+                v.name
+            ));
+        }
+        if v.description.as_deref().unwrap_or("").trim().is_empty() {
+            p.push(format!("variable '{}' has no description", v.name));
+        }
+        if v.real
+            .as_ref()
+            .is_some_and(|r| r.unit.is_none() && r.declared_type.is_none())
+        {
+            p.push(format!(
+                "Real variable '{}' has no unit (write unit=\"1\" for a ratio)",
+                v.name
+            ));
+        }
+    }
+    let categories: Vec<&str> = md
+        .log_categories
+        .iter()
+        .flat_map(|c| c.categories.iter().map(|c| c.name.as_str()))
+        .collect();
+    for c in REQUIRED_CATEGORIES {
+        if !categories.contains(&c) {
+            p.push(format!("LogCategories must declare '{c}'"));
+        }
+    }
+    if md.default_experiment.is_none() {
+        p.push("DefaultExperiment is missing".to_string());
+    }
+    p
+}
+
+fn snake_case(id: &str) -> String {
+    let mut s = String::new();
+    for (i, c) in id.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
+fn rust_type(t: BaseType) -> &'static str {
+    match t {
+        BaseType::Real => "f64",
+        BaseType::Integer | BaseType::Enumeration => "i32",
+        BaseType::Boolean => "bool",
+        BaseType::String => "String",
+    }
+}
+
+fn float(x: f64) -> String {
+    if x == f64::INFINITY {
+        "f64::INFINITY".into()
+    } else if x == f64::NEG_INFINITY {
+        "f64::NEG_INFINITY".into()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+fn start_literal(v: &ScalarVariable, t: BaseType) -> String {
+    match v.start() {
+        Some(Start::Real(x)) => float(x),
+        Some(Start::Integer(i)) => format!("{i}"),
+        Some(Start::Boolean(b)) => format!("{b}"),
+        Some(Start::String(s)) => format!("{s:?}.to_string()"),
+        None => match t {
+            BaseType::Real => "0.0".into(),
+            BaseType::Integer | BaseType::Enumeration => "0".into(),
+            BaseType::Boolean => "false".into(),
+            BaseType::String => "String::new()".into(),
+        },
+    }
+}
+
+fn generate(md: &ModelDescription) -> String {
+    let cs = md.co_simulation.as_ref().expect("checked");
+    let vars = md.variables();
+    let typed: Vec<(&ScalarVariable, BaseType)> = vars
+        .iter()
+        .map(|v| (v, v.base_type().expect("checked")))
+        .collect();
+    let mut s = String::new();
+    writeln!(
+        s,
+        "// Generated by build.rs from modeldescriptions/{}.xml. Do not edit.",
+        cs.model_identifier
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "/// The variables of {}: one field per ScalarVariable, initialised to its start value.",
+        cs.model_identifier
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "#[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]"
+    )
+    .unwrap();
+    writeln!(s, "pub struct Variables {{").unwrap();
+    for (v, t) in &typed {
+        let unit = v.unit().map(|u| format!(" [{u}]")).unwrap_or_default();
+        writeln!(
+            s,
+            "    /// {}{unit} (vr {}, {:?})",
+            v.description.as_deref().unwrap_or(""),
+            v.value_reference,
+            v.causality
+        )
+        .unwrap();
+        writeln!(s, "    pub {}: {},", v.name, rust_type(*t)).unwrap();
+    }
+    writeln!(s, "}}\n").unwrap();
+    writeln!(
+        s,
+        "impl Default for Variables {{\n    fn default() -> Self {{\n        Variables {{"
+    )
+    .unwrap();
+    for (v, t) in &typed {
+        writeln!(s, "            {}: {},", v.name, start_literal(v, *t)).unwrap();
+    }
+    writeln!(s, "        }}\n    }}\n}}\n").unwrap();
+
+    writeln!(
+        s,
+        "/// Value references, named after the variables.\npub mod vr {{"
+    )
+    .unwrap();
+    for v in vars {
+        writeln!(
+            s,
+            "    pub const {}: u32 = {};",
+            v.name.to_ascii_uppercase(),
+            v.value_reference
+        )
+        .unwrap();
+    }
+    writeln!(s, "}}\n").unwrap();
+
+    let categories: Vec<String> = md
+        .log_categories
+        .iter()
+        .flat_map(|c| c.categories.iter().map(|c| format!("{:?}", c.name)))
+        .collect();
+    writeln!(s, "impl ::fmi2_export::Variables for Variables {{").unwrap();
+    writeln!(
+        s,
+        "    const MODEL_IDENTIFIER: &'static str = {:?};",
+        cs.model_identifier
+    )
+    .unwrap();
+    writeln!(s, "    const GUID: &'static str = {:?};", md.guid).unwrap();
+    writeln!(
+        s,
+        "    const LOG_CATEGORIES: &'static [&'static str] = &[{}];",
+        categories.join(", ")
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "    const TABLE: &'static [::fmi2_export::VariableInfo] = &["
+    )
+    .unwrap();
+    for (v, t) in &typed {
+        let (min, max) = match t {
+            BaseType::Real => {
+                let r = v.real.as_ref().expect("real");
+                (
+                    r.min.unwrap_or(f64::NEG_INFINITY),
+                    r.max.unwrap_or(f64::INFINITY),
+                )
+            }
+            BaseType::Integer | BaseType::Enumeration => {
+                let i = v
+                    .integer
+                    .as_ref()
+                    .or(v.enumeration.as_ref())
+                    .expect("integer");
+                (
+                    i.min.unwrap_or(i32::MIN) as f64,
+                    i.max.unwrap_or(i32::MAX) as f64,
+                )
+            }
+            _ => (f64::NEG_INFINITY, f64::INFINITY),
+        };
+        writeln!(
+            s,
+            "        ::fmi2_export::VariableInfo {{ name: {:?}, value_reference: {}, base_type: ::fmi2_export::BaseType::{:?}, causality: ::fmi2_export::Causality::{:?}, variability: ::fmi2_export::Variability::{:?}, initial: {}, min: {}, max: {} }},",
+            v.name,
+            v.value_reference,
+            t,
+            v.causality,
+            v.variability,
+            match v.effective_initial() {
+                Some(i) => format!("Some(::fmi2_export::Initial::{i:?})"),
+                None => "None".into(),
+            },
+            float(min),
+            float(max)
+        )
+        .unwrap();
+    }
+    writeln!(s, "    ];").unwrap();
+    for (t, name, arg) in [
+        (BaseType::Real, "real", "f64"),
+        (BaseType::Integer, "integer", "i32"),
+        (BaseType::Boolean, "boolean", "bool"),
+        (BaseType::String, "string", "String"),
+    ] {
+        let of_type: Vec<&ScalarVariable> = typed
+            .iter()
+            .filter(|(_, vt)| *vt == t || (t == BaseType::Integer && *vt == BaseType::Enumeration))
+            .map(|(v, _)| *v)
+            .collect();
+        let ret = if t == BaseType::String { "&str" } else { arg };
+        let borrow = if t == BaseType::String { "&" } else { "" };
+        writeln!(
+            s,
+            "    fn get_{name}(&self, vr: u32) -> {ret} {{\n        match vr {{"
+        )
+        .unwrap();
+        for v in &of_type {
+            writeln!(
+                s,
+                "            {} => {borrow}self.{},",
+                v.value_reference, v.name
+            )
+            .unwrap();
+        }
+        writeln!(s, "            _ => unreachable!(\"vr {{vr}} is not a {t} variable\"),\n        }}\n    }}").unwrap();
+        writeln!(
+            s,
+            "    fn set_{name}(&mut self, vr: u32, value: {arg}) {{\n        match vr {{"
+        )
+        .unwrap();
+        for v in &of_type {
+            writeln!(
+                s,
+                "            {} => self.{} = value,",
+                v.value_reference, v.name
+            )
+            .unwrap();
+        }
+        writeln!(s, "            _ => {{ let _ = value; unreachable!(\"vr {{vr}} is not a {t} variable\") }}\n        }}\n    }}").unwrap();
+    }
+    writeln!(s, "}}").unwrap();
+    s
+}

@@ -1,0 +1,102 @@
+//! FarFieldLink FMU: one direction of one arm.
+//!
+//! The transmitter's beam leaves along `tx_point`; the receiver sits at `rx_dir` in the
+//! transmitter's frame, so the beam misses it by the emission offset
+//! `offset = |rx_dir - tx_point(t)|`. The acquisition sensor sees, one light time later,
+//!
+//!   sensor_power(t) = P_max F(|rx_dir - tx_point(t - L/c)|)
+//!
+//! with F the truncated-Gaussian far-field profile and P_max the on-axis sensor power of the
+//! power chain. The transmitter appears to the receiver at `spot = tx_dir - rx_point(t)`.
+
+use far_field::{DelayLine, FarField, Geometry, PowerChain};
+use fmi2_export::{Model, StepOutcome};
+use fmu_variables::far_field_link::Variables;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Serialize, Deserialize)]
+pub struct FarFieldLink {
+    geometry: Geometry,
+    /// The calculated parameters, fixed once the parameters are.
+    beam_radius: f64,
+    telescope_peak_power: f64,
+    sensor_peak_power: f64,
+    /// The transmitter's pointing (x, y) as it left the transmitter.
+    emitted: DelayLine<[f64; 2]>,
+    /// Rebuilt from `geometry` after deserialization, shared between instances.
+    #[serde(skip)]
+    far_field: std::sync::OnceLock<FarField>,
+}
+
+impl FarFieldLink {
+    fn far_field(&self) -> &FarField {
+        self.far_field.get_or_init(|| FarField::new(self.geometry))
+    }
+}
+
+pub fn geometry(v: &Variables) -> Geometry {
+    Geometry {
+        wavelength: v.wavelength,
+        aperture_radius: v.aperture_radius,
+        truncation_ratio: v.truncation_ratio,
+        distance: v.distance,
+        rx_aperture_radius: v.rx_aperture_radius,
+    }
+}
+
+pub fn power_chain(v: &Variables) -> PowerChain {
+    PowerChain {
+        laser_power: v.laser_power,
+        delivery_efficiency: v.delivery_efficiency,
+        wavefront_efficiency: v.wavefront_efficiency,
+        mode_efficiency: v.mode_efficiency,
+        rx_transmission: v.rx_transmission,
+        sensor_share: v.sensor_share,
+    }
+}
+
+impl Model for FarFieldLink {
+    type Variables = Variables;
+
+    fn initialize(v: &Variables, _start_time: f64) -> Result<Self, String> {
+        let geometry = geometry(v);
+        geometry.check()?;
+        let chain = power_chain(v);
+        chain.check()?;
+        let far_field = FarField::new(geometry);
+        Ok(FarFieldLink {
+            geometry,
+            beam_radius: far_field.beam_radius(),
+            telescope_peak_power: chain.telescope_peak_power(&geometry),
+            sensor_peak_power: chain.sensor_peak_power(&geometry),
+            emitted: DelayLine::new(geometry.light_time()),
+            far_field: far_field.into(),
+        })
+    }
+
+    fn calculate_values(&self, v: &mut Variables, time: f64) {
+        let ff = self.far_field();
+        let g = &self.geometry;
+        v.beam_radius = self.beam_radius;
+        v.clipped_fraction = g.clipped_fraction();
+        v.link_loss = g.link_loss();
+        v.light_time = self.emitted.delay();
+        v.telescope_peak_power = self.telescope_peak_power;
+        v.sensor_peak_power = self.sensor_peak_power;
+
+        let miss = |p: [f64; 2]| (v.rx_dir_x - p[0]).hypot(v.rx_dir_y - p[1]);
+        let now = [v.tx_point_x, v.tx_point_y];
+        v.offset = miss(now);
+        v.sensor_power =
+            self.sensor_peak_power * ff.intensity(miss(self.emitted.delayed(time, now)));
+        v.spot_x = v.tx_dir_x - v.rx_point_x;
+        v.spot_y = v.tx_dir_y - v.rx_point_y;
+    }
+
+    fn do_step(&mut self, v: &mut Variables, time: f64, _step: f64) -> Result<StepOutcome, String> {
+        self.emitted.record(time, [v.tx_point_x, v.tx_point_y]);
+        Ok(StepOutcome::Continue)
+    }
+}
+
+fmi2_export::export_fmi2!(FarFieldLink);

@@ -1,0 +1,719 @@
+//! The bodies of the FMI 2.0 functions, generic over the model; [`crate::export_fmi2!`] wraps
+//! each in a `#[no_mangle] extern "C"` symbol.
+//!
+//! Every function goes through [`guarded`], which rejects unknown component pointers, checks the
+//! call against the state machine, and turns a model error or a panic into a logged fmi2Error,
+//! so no panic ever unwinds into the importer.
+
+use crate::ffi::*;
+pub use crate::instance::Call;
+use crate::instance::{c_string, emit, Core, Instance, State};
+use crate::{
+    BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables,
+};
+use std::ffi::CStr;
+use std::os::raw::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pub fn types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+pub fn version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic payload".to_string())
+}
+
+/// Runs `body` on the instance behind `c` if `call` is legal in its state.
+unsafe fn guarded<M: Model>(
+    c: Fmi2Component,
+    call: Call,
+    body: impl FnOnce(&mut Instance<M>) -> Result<Fmi2Status, String>,
+) -> Fmi2Status {
+    // Without a valid instance there is no logger to report to.
+    let Some(inst) = Instance::<M>::from_ptr(c) else {
+        return status::ERROR;
+    };
+    let state = inst.core.state;
+    if !call.allowed_in(state) {
+        return inst.fail(call, &format!("not allowed in state {state:?}"));
+    }
+    inst.debug(|| call.name().to_string());
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+        Ok(Ok(s)) => s,
+        Ok(Err(message)) => inst.fail(call, &message),
+        Err(payload) => inst.fail(
+            call,
+            &format!("internal error (panic): {}", panic_message(&*payload)),
+        ),
+    }
+}
+
+/// A slice argument; NULL is accepted only for an empty array.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if ptr.is_null() {
+        Err(format!("{what} is NULL for {n} elements"))
+    } else {
+        Ok(std::slice::from_raw_parts(ptr, n))
+    }
+}
+
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if ptr.is_null() {
+        Err(format!("{what} is NULL for {n} elements"))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(ptr, n))
+    }
+}
+
+unsafe fn string_arg(s: Fmi2String) -> Option<String> {
+    (!s.is_null()).then(|| CStr::from_ptr(s).to_string_lossy().into_owned())
+}
+
+/// The table entry for `vr`, checked to be of base type `ty`.
+fn variable<V: Variables>(vr: u32, ty: BaseType) -> Result<&'static VariableInfo, String> {
+    let info = V::TABLE.get(vr as usize).ok_or_else(|| {
+        format!(
+            "value reference {vr} is not a variable of {} (0..{})",
+            V::MODEL_IDENTIFIER,
+            V::TABLE.len()
+        )
+    })?;
+    let same = info.base_type == ty
+        || (ty == BaseType::Integer && info.base_type == BaseType::Enumeration);
+    if !same {
+        return Err(format!(
+            "value reference {vr} is the {} variable '{}', not {ty}",
+            info.base_type, info.name
+        ));
+    }
+    Ok(info)
+}
+
+/// Whether a variable may be set in `state` (FMI 2.0 section 4.2.4, the table of fmi2SetXXX).
+fn settable(info: &VariableInfo, state: State) -> Result<(), String> {
+    let exact_or_approx = matches!(info.initial, Some(Initial::Exact | Initial::Approx));
+    let ok = info.variability != Variability::Constant
+        && match state {
+            State::Instantiated => exact_or_approx || info.causality == Causality::Input,
+            State::InitializationMode => {
+                info.initial == Some(Initial::Exact) || info.causality == Causality::Input
+            }
+            State::StepComplete => {
+                info.causality == Causality::Input
+                    || (info.causality == Causality::Parameter
+                        && info.variability == Variability::Tunable)
+            }
+            _ => false,
+        };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "variable '{}' ({:?}, {:?}) cannot be set in state {state:?}",
+            info.name, info.causality, info.variability
+        ))
+    }
+}
+
+unsafe fn get<M: Model, C>(
+    c: Fmi2Component,
+    ty: BaseType,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    out: *mut C,
+    read: impl Fn(&M::Variables, u32) -> C,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::Get(ty), |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        let out = slice_mut(out, n, "value")?;
+        for &r in vrs {
+            variable::<M::Variables>(r, ty)?;
+        }
+        inst.core.refresh()?;
+        for (o, &r) in out.iter_mut().zip(vrs) {
+            *o = read(&inst.core.vars, r);
+        }
+        Ok(status::OK)
+    })
+}
+
+unsafe fn set<M: Model, C: Copy, T>(
+    c: Fmi2Component,
+    ty: BaseType,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    values: *const C,
+    convert: impl Fn(&VariableInfo, C) -> Result<T, String>,
+    write: impl Fn(&mut M::Variables, u32, T),
+) -> Fmi2Status {
+    guarded::<M>(c, Call::Set(ty), |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        let values = slice(values, n, "value")?;
+        let state = inst.core.state;
+        // Check all before changing any, so a refused call leaves the variables as they were.
+        let mut converted = Vec::with_capacity(n);
+        for (&r, &x) in vrs.iter().zip(values) {
+            let info = variable::<M::Variables>(r, ty)?;
+            settable(info, state)?;
+            converted.push((info, convert(info, x)?));
+        }
+        for (info, x) in converted {
+            write(&mut inst.core.vars, info.value_reference, x);
+            if matches!(info.causality, Causality::Parameter) && state != State::StepComplete {
+                inst.core.needs_initialize = true;
+            }
+        }
+        inst.core.dirty = true;
+        Ok(status::OK)
+    })
+}
+
+fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
+    if x.is_nan() || x.is_infinite() {
+        return Err(format!(
+            "value {x} for '{}' is not a finite number",
+            info.name
+        ));
+    }
+    if x < info.min || x > info.max {
+        return Err(format!(
+            "value {x} for '{}' lies outside [{}, {}]",
+            info.name, info.min, info.max
+        ));
+    }
+    Ok(())
+}
+
+pub unsafe fn get_real<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *mut Fmi2Real,
+) -> Fmi2Status {
+    get::<M, _>(c, BaseType::Real, vr, n, v, |vars, r| vars.get_real(r))
+}
+
+pub unsafe fn get_integer<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *mut Fmi2Integer,
+) -> Fmi2Status {
+    get::<M, _>(c, BaseType::Integer, vr, n, v, |vars, r| {
+        vars.get_integer(r)
+    })
+}
+
+pub unsafe fn get_boolean<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    get::<M, _>(c, BaseType::Boolean, vr, n, v, |vars, r| {
+        vars.get_boolean(r) as Fmi2Boolean
+    })
+}
+
+pub unsafe fn get_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *mut Fmi2String,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::Get(BaseType::String), |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        let out = slice_mut(v, n, "value")?;
+        for &r in vrs {
+            variable::<M::Variables>(r, BaseType::String)?;
+        }
+        inst.core.refresh()?;
+        inst.returned_strings = vrs
+            .iter()
+            .map(|&r| c_string(inst.core.vars.get_string(r)))
+            .collect();
+        for (o, s) in out.iter_mut().zip(&inst.returned_strings) {
+            *o = s.as_ptr();
+        }
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn set_real<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *const Fmi2Real,
+) -> Fmi2Status {
+    set::<M, _, _>(
+        c,
+        BaseType::Real,
+        vr,
+        n,
+        v,
+        |info, x| in_range(info, x).map(|_| x),
+        |vars, r, x| vars.set_real(r, x),
+    )
+}
+
+pub unsafe fn set_integer<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *const Fmi2Integer,
+) -> Fmi2Status {
+    set::<M, _, _>(
+        c,
+        BaseType::Integer,
+        vr,
+        n,
+        v,
+        |info, x| in_range(info, x as f64).map(|_| x),
+        |vars, r, x| vars.set_integer(r, x),
+    )
+}
+
+pub unsafe fn set_boolean<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *const Fmi2Boolean,
+) -> Fmi2Status {
+    set::<M, _, _>(
+        c,
+        BaseType::Boolean,
+        vr,
+        n,
+        v,
+        |info, x| match x {
+            FMI2_TRUE => Ok(true),
+            FMI2_FALSE => Ok(false),
+            other => Err(format!(
+                "value {other} for '{}' is neither fmi2True (1) nor fmi2False (0)",
+                info.name
+            )),
+        },
+        |vars, r, x| vars.set_boolean(r, x),
+    )
+}
+
+pub unsafe fn set_string<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    v: *const Fmi2String,
+) -> Fmi2Status {
+    set::<M, _, _>(
+        c,
+        BaseType::String,
+        vr,
+        n,
+        v,
+        |info, x| string_arg(x).ok_or_else(|| format!("string value for '{}' is NULL", info.name)),
+        |vars, r, x| vars.set_string(r, x),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate<M: Model>(
+    name: Fmi2String,
+    fmu_type: Fmi2Type,
+    guid: Fmi2String,
+    _resources: Fmi2String,
+    functions: *const Fmi2CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Fmi2Component {
+    let result = catch_unwind(|| {
+        let functions = functions.as_ref()?;
+        let logger = functions.logger?;
+        let env = functions.component_environment;
+        let instance_name = string_arg(name);
+        let display = c_string(instance_name.as_deref().unwrap_or(""));
+        let refuse = |why: String| {
+            emit(
+                logger,
+                env,
+                &display,
+                status::ERROR,
+                crate::instance::CATEGORY_ERROR,
+                &format!("fmi2Instantiate: {why}"),
+            );
+            None
+        };
+        let Some(instance_name) = instance_name else {
+            return refuse("instanceName is NULL".into());
+        };
+        if fmu_type != FMI2_CO_SIMULATION {
+            return refuse(format!(
+                "{} supports only Co-Simulation (fmuType {FMI2_CO_SIMULATION}), not fmuType {fmu_type}",
+                M::Variables::MODEL_IDENTIFIER
+            ));
+        }
+        match string_arg(guid) {
+            Some(g) if g == M::Variables::GUID => {}
+            g => {
+                return refuse(format!(
+                    "GUID {g:?} does not match this binary's {} (modelDescription.xml and binary differ)",
+                    M::Variables::GUID
+                ))
+            }
+        }
+        let inst = Instance::<M>::new(
+            c_string(&instance_name),
+            logger,
+            env,
+            logging_on != FMI2_FALSE,
+        );
+        inst.debug(|| "fmi2Instantiate".to_string());
+        Some(Box::into_raw(Box::new(inst)) as Fmi2Component)
+    });
+    result.ok().flatten().unwrap_or(std::ptr::null_mut())
+}
+
+pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
+    let mut free = false;
+    guarded::<M>(c, Call::FreeInstance, |inst| {
+        inst.retire();
+        free = true;
+        Ok(status::OK)
+    });
+    if free {
+        // SAFETY: `c` came from Box::into_raw in instantiate and was just checked to be live.
+        let _ = catch_unwind(|| drop(Box::from_raw(c as *mut Instance<M>)));
+    }
+}
+
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Fmi2Component,
+    on: Fmi2Boolean,
+    n: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::SetDebugLogging, |inst| {
+        let names = slice(categories, n, "categories")?
+            .iter()
+            .map(|&s| string_arg(s).ok_or_else(|| "a category name is NULL".to_string()))
+            .collect::<Result<Vec<_>, _>>()?;
+        inst.set_debug_logging(on != FMI2_FALSE, &names)?;
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn setup_experiment<M: Model>(
+    c: Fmi2Component,
+    _tolerance_defined: Fmi2Boolean,
+    _tolerance: Fmi2Real,
+    start_time: Fmi2Real,
+    stop_time_defined: Fmi2Boolean,
+    stop_time: Fmi2Real,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::SetupExperiment, |inst| {
+        if !start_time.is_finite() {
+            return Err(format!("startTime {start_time} is not finite"));
+        }
+        let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
+        if let Some(s) = stop {
+            if !(s >= start_time) {
+                return Err(format!("stopTime {s} is before startTime {start_time}"));
+            }
+        }
+        let core = &mut inst.core;
+        core.start_time = start_time;
+        core.time = start_time;
+        core.stop_time = stop;
+        core.needs_initialize = true;
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    guarded::<M>(c, Call::EnterInitializationMode, |inst| {
+        inst.core.state = State::InitializationMode;
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    guarded::<M>(c, Call::ExitInitializationMode, |inst| {
+        inst.core.refresh()?;
+        inst.core.state = State::StepComplete;
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    guarded::<M>(c, Call::Terminate, |inst| {
+        inst.core.state = State::Terminated;
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
+    guarded::<M>(c, Call::Reset, |inst| {
+        inst.core = Core::new();
+        Ok(status::OK)
+    })
+}
+
+/// Relative tolerance for matching the master's communication point with the model time: masters
+/// that count time in integer ticks and convert differ from a running sum by a few ulps.
+const TIME_MATCH: f64 = 1e-9;
+
+pub unsafe fn do_step<M: Model>(
+    c: Fmi2Component,
+    current: Fmi2Real,
+    step: Fmi2Real,
+    _no_set_prior: Fmi2Boolean,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::DoStep, |inst| {
+        let core = &mut inst.core;
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(format!(
+                "communicationStepSize {step} is not a positive finite number"
+            ));
+        }
+        if !((current - core.time).abs() <= TIME_MATCH * core.time.abs().max(1.0)) {
+            return Err(format!(
+                "currentCommunicationPoint {current} does not match the model time {}",
+                core.time
+            ));
+        }
+        if let Some(stop) = core.stop_time {
+            if current + step > stop + TIME_MATCH * stop.abs().max(1.0) {
+                return Err(format!(
+                    "step to {} goes beyond stopTime {stop}",
+                    current + step
+                ));
+            }
+        }
+        let model = core.model.as_mut().ok_or("model not initialized")?;
+        let outcome = model.do_step(&mut core.vars, current, step)?;
+        core.time = current + step;
+        model.calculate_values(&mut core.vars, core.time);
+        core.dirty = false;
+        match outcome {
+            StepOutcome::Continue => {
+                core.last_step_status = status::OK;
+                Ok(status::OK)
+            }
+            StepOutcome::Terminate(why) => {
+                core.terminated = true;
+                core.state = State::StepFailed;
+                core.last_step_status = status::DISCARD;
+                inst.log(
+                    status::DISCARD,
+                    crate::instance::CATEGORY_ERROR,
+                    &format!("fmi2DoStep: simulation ends: {why}"),
+                );
+                Ok(status::DISCARD)
+            }
+        }
+    })
+}
+
+/// What fmi2GetFMUstate hands out: a copy of the instance's core.
+struct Snapshot<M: Model> {
+    core: Core<M>,
+}
+
+unsafe fn snapshot<'a, M: Model>(s: Fmi2FmuState) -> Result<&'a mut Snapshot<M>, String> {
+    (s as *mut Snapshot<M>)
+        .as_mut()
+        .ok_or_else(|| "FMUstate is NULL".to_string())
+}
+
+pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    guarded::<M>(c, Call::GetFmuState, |inst| {
+        let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
+        let core = inst.core.clone();
+        if slot.is_null() {
+            *slot = Box::into_raw(Box::new(Snapshot { core })) as Fmi2FmuState;
+        } else {
+            snapshot::<M>(*slot)?.core = core;
+        }
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+    guarded::<M>(c, Call::SetFmuState, |inst| {
+        inst.core = snapshot::<M>(state)?.core.clone();
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    guarded::<M>(c, Call::FreeFmuState, |_| {
+        let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
+        if !slot.is_null() {
+            drop(Box::from_raw(*slot as *mut Snapshot<M>));
+            *slot = std::ptr::null_mut();
+        }
+        Ok(status::OK)
+    })
+}
+
+/// Serialized form: the model identifier and GUID, then the core, so a state is never restored
+/// into a different model or version.
+fn encode<M: Model>(core: &Core<M>) -> Result<Vec<u8>, String> {
+    postcard::to_stdvec(&(M::Variables::MODEL_IDENTIFIER, M::Variables::GUID, core))
+        .map_err(|e| format!("cannot serialize the FMU state: {e}"))
+}
+
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::SerializedFmuStateSize, |_| {
+        let size = size.as_mut().ok_or("size is NULL")?;
+        *size = encode(&snapshot::<M>(state)?.core)?.len();
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::SerializeFmuState, |_| {
+        let encoded = encode(&snapshot::<M>(state)?.core)?;
+        if encoded.len() != size {
+            return Err(format!(
+                "buffer holds {size} bytes, the state needs {}",
+                encoded.len()
+            ));
+        }
+        slice_mut(bytes as *mut u8, size, "serializedState")?.copy_from_slice(&encoded);
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Fmi2Component,
+    bytes: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::DeSerializeFmuState, |_| {
+        let bytes = slice(bytes as *const u8, size, "serializedState")?;
+        let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
+        let (id, guid, core): (String, String, Core<M>) = postcard::from_bytes(bytes)
+            .map_err(|e| format!("not a serialized state of this FMU: {e}"))?;
+        if id != M::Variables::MODEL_IDENTIFIER || guid != M::Variables::GUID {
+            return Err(format!(
+                "state was serialized by {id} {guid}, not by this FMU"
+            ));
+        }
+        if slot.is_null() {
+            *slot = Box::into_raw(Box::new(Snapshot { core })) as Fmi2FmuState;
+        } else {
+            snapshot::<M>(*slot)?.core = core;
+        }
+        Ok(status::OK)
+    })
+}
+
+/// The functions whose capability flags are false in every lisa-acq model description.
+pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call) -> Fmi2Status {
+    guarded::<M>(c, call, |_| {
+        Err(match call {
+            Call::GetDirectionalDerivative => {
+                "not supported (providesDirectionalDerivative=\"false\")"
+            }
+            Call::SetRealInputDerivatives => "not supported (canInterpolateInputs=\"false\")",
+            Call::GetRealOutputDerivatives => "not supported (maxOutputDerivativeOrder=\"0\")",
+            _ => "not supported (canRunAsynchronuously=\"false\": no step is ever in progress)",
+        }
+        .to_string())
+    })
+}
+
+fn unknown_kind(kind: Fmi2StatusKind) -> String {
+    format!("status kind {kind} is not answered by this function")
+}
+
+pub unsafe fn get_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Status,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::GetDoStepStatus, |inst| {
+        let value = value.as_mut().ok_or("value is NULL")?;
+        match kind {
+            status_kind::DO_STEP_STATUS => *value = inst.core.last_step_status,
+            _ => return Err(unknown_kind(kind)),
+        }
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn get_real_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::GetStatus(BaseType::Real), |inst| {
+        let value = value.as_mut().ok_or("value is NULL")?;
+        match kind {
+            status_kind::LAST_SUCCESSFUL_TIME => *value = inst.core.time,
+            _ => return Err(unknown_kind(kind)),
+        }
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn get_integer_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    _value: *mut Fmi2Integer,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::GetStatus(BaseType::Integer), |_| {
+        Err(unknown_kind(kind))
+    })
+}
+
+pub unsafe fn get_boolean_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::GetStatus(BaseType::Boolean), |inst| {
+        let value = value.as_mut().ok_or("value is NULL")?;
+        match kind {
+            status_kind::TERMINATED => *value = inst.core.terminated as Fmi2Boolean,
+            _ => return Err(unknown_kind(kind)),
+        }
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn get_string_status<M: Model>(
+    c: Fmi2Component,
+    kind: Fmi2StatusKind,
+    _value: *mut Fmi2String,
+) -> Fmi2Status {
+    guarded::<M>(c, Call::GetStatus(BaseType::String), |_| {
+        Err(match kind {
+            status_kind::PENDING_STATUS => {
+                "no asynchronous step is pending (canRunAsynchronuously=\"false\")".to_string()
+            }
+            _ => unknown_kind(kind),
+        })
+    })
+}

@@ -1,0 +1,340 @@
+//! One FMU instance: the FMI 2.0 state machine, the logger, and the serializable core
+//! (everything an FMU state snapshot holds).
+
+use crate::ffi::*;
+use crate::{BaseType, Model, Variables};
+use serde::{Deserialize, Serialize};
+use std::ffi::{CStr, CString};
+
+/// States of the FMI 2.0 Co-Simulation state machine (standard, section 4.2.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl State {
+    const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+}
+
+const INSTANTIATED: u32 = State::Instantiated.bit();
+const INIT: u32 = State::InitializationMode.bit();
+const COMPLETE: u32 = State::StepComplete.bit();
+const IN_PROGRESS: u32 = State::StepInProgress.bit();
+const FAILED: u32 = State::StepFailed.bit();
+const CANCELED: u32 = State::StepCanceled.bit();
+const TERMINATED: u32 = State::Terminated.bit();
+const ERROR: u32 = State::Error.bit();
+const FATAL: u32 = State::Fatal.bit();
+
+/// An FMI function, with the states it may be called in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Call {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    Get(BaseType),
+    Set(BaseType),
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeSerializeFmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus(BaseType),
+    GetDoStepStatus,
+}
+
+impl Call {
+    pub fn name(self) -> &'static str {
+        use BaseType as T;
+        match self {
+            Call::SetDebugLogging => "fmi2SetDebugLogging",
+            Call::FreeInstance => "fmi2FreeInstance",
+            Call::SetupExperiment => "fmi2SetupExperiment",
+            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Call::Terminate => "fmi2Terminate",
+            Call::Reset => "fmi2Reset",
+            Call::Get(T::Real) => "fmi2GetReal",
+            Call::Get(T::Integer | T::Enumeration) => "fmi2GetInteger",
+            Call::Get(T::Boolean) => "fmi2GetBoolean",
+            Call::Get(T::String) => "fmi2GetString",
+            Call::Set(T::Real) => "fmi2SetReal",
+            Call::Set(T::Integer | T::Enumeration) => "fmi2SetInteger",
+            Call::Set(T::Boolean) => "fmi2SetBoolean",
+            Call::Set(T::String) => "fmi2SetString",
+            Call::GetFmuState => "fmi2GetFMUstate",
+            Call::SetFmuState => "fmi2SetFMUstate",
+            Call::FreeFmuState => "fmi2FreeFMUstate",
+            Call::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            Call::SerializeFmuState => "fmi2SerializeFMUstate",
+            Call::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Call::DoStep => "fmi2DoStep",
+            Call::CancelStep => "fmi2CancelStep",
+            Call::GetDoStepStatus => "fmi2GetStatus",
+            Call::GetStatus(T::Real) => "fmi2GetRealStatus",
+            Call::GetStatus(T::Integer | T::Enumeration) => "fmi2GetIntegerStatus",
+            Call::GetStatus(T::Boolean) => "fmi2GetBooleanStatus",
+            Call::GetStatus(T::String) => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The states in which the standard allows this call (FMI 2.0 section 4.2.4).
+    const fn allowed(self) -> u32 {
+        let everywhere_but_fatal =
+            INSTANTIATED | INIT | COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED | ERROR;
+        match self {
+            Call::SetDebugLogging => everywhere_but_fatal,
+            Call::FreeInstance => everywhere_but_fatal | FATAL,
+            Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
+            Call::ExitInitializationMode => INIT,
+            Call::Terminate => COMPLETE | FAILED,
+            Call::Reset => INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+            Call::Get(_) | Call::GetDirectionalDerivative => {
+                INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR
+            }
+            Call::Set(_) | Call::SetRealInputDerivatives => INSTANTIATED | INIT | COMPLETE,
+            Call::GetFmuState
+            | Call::SetFmuState
+            | Call::FreeFmuState
+            | Call::SerializedFmuStateSize
+            | Call::SerializeFmuState
+            | Call::DeSerializeFmuState => {
+                INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR
+            }
+            Call::GetRealOutputDerivatives => COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
+            Call::DoStep => COMPLETE,
+            Call::CancelStep => IN_PROGRESS,
+            Call::GetStatus(_) | Call::GetDoStepStatus => {
+                COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED
+            }
+        }
+    }
+
+    pub fn allowed_in(self, state: State) -> bool {
+        self.allowed() & state.bit() != 0
+    }
+}
+
+/// Everything that makes up the simulation state of an instance: what fmi2GetFMUstate saves and
+/// fmi2SerializeFMUstate writes out.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound(serialize = "", deserialize = ""))]
+pub struct Core<M: Model> {
+    pub state: State,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub vars: M::Variables,
+    pub model: Option<M>,
+    /// A parameter changed since `model` was built.
+    pub needs_initialize: bool,
+    /// An input or parameter changed since the outputs were calculated.
+    pub dirty: bool,
+    pub terminated: bool,
+    pub last_step_status: Fmi2Status,
+}
+
+impl<M: Model> Core<M> {
+    pub fn new() -> Self {
+        Core {
+            state: State::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            vars: M::Variables::default(),
+            model: None,
+            needs_initialize: true,
+            dirty: true,
+            terminated: false,
+            last_step_status: status::OK,
+        }
+    }
+
+    /// Builds the model from the current parameters if they changed since it was last built.
+    pub fn ensure_model(&mut self) -> Result<(), String> {
+        if self.model.is_none() || self.needs_initialize {
+            self.model = Some(M::initialize(&self.vars, self.start_time)?);
+            self.needs_initialize = false;
+            self.dirty = true;
+        }
+        Ok(())
+    }
+
+    /// Brings outputs and calculated parameters up to date before they are read.
+    pub fn refresh(&mut self) -> Result<(), String> {
+        match self.state {
+            State::InitializationMode => self.ensure_model()?,
+            State::StepComplete => {}
+            _ => return Ok(()),
+        }
+        if self.dirty {
+            if let Some(model) = &self.model {
+                model.calculate_values(&mut self.vars, self.time);
+            }
+            self.dirty = false;
+        }
+        Ok(())
+    }
+}
+
+const MAGIC: u64 = 0x4c49_5341_2d41_4351; // "LISA-ACQ"
+
+/// Categories the layer itself logs in; model descriptions must declare them.
+pub const CATEGORY_ERROR: &str = "logStatusError";
+pub const CATEGORY_CALLS: &str = "logCalls";
+
+pub struct Instance<M: Model> {
+    magic: u64,
+    pub name: CString,
+    logger: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    /// Debug logging switched on, per entry of `LOG_CATEGORIES`.
+    categories: Vec<bool>,
+    pub core: Core<M>,
+    /// Strings handed out by the last fmi2GetString, alive until the next call.
+    pub returned_strings: Vec<CString>,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(
+        name: CString,
+        logger: Fmi2CallbackLogger,
+        environment: Fmi2ComponentEnvironment,
+        logging_on: bool,
+    ) -> Self {
+        Instance {
+            magic: MAGIC,
+            name,
+            logger,
+            environment,
+            categories: vec![logging_on; M::Variables::LOG_CATEGORIES.len()],
+            core: Core::new(),
+            returned_strings: Vec::new(),
+        }
+    }
+
+    /// The instance behind a component pointer, or `None` for NULL or a pointer that is not a
+    /// live instance of this model.
+    ///
+    /// # Safety
+    /// `c` must be NULL or a pointer returned by this model's fmi2Instantiate.
+    pub unsafe fn from_ptr<'a>(c: Fmi2Component) -> Option<&'a mut Self> {
+        let inst = (c as *mut Self).as_mut()?;
+        (inst.magic == MAGIC).then_some(inst)
+    }
+
+    /// Marks the instance dead so a later call through a dangling pointer is more likely refused.
+    pub fn retire(&mut self) {
+        self.magic = 0;
+    }
+
+    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
+        emit(
+            self.logger,
+            self.environment,
+            &self.name,
+            status,
+            category,
+            message,
+        );
+    }
+
+    /// Debug messages go out only for categories the importer switched on.
+    pub fn debug(&self, message: impl FnOnce() -> String) {
+        let on = M::Variables::LOG_CATEGORIES
+            .iter()
+            .zip(&self.categories)
+            .any(|(c, on)| *on && *c == CATEGORY_CALLS);
+        if on {
+            self.log(status::OK, CATEGORY_CALLS, &message());
+        }
+    }
+
+    /// Logs an error of `call` and moves to the Error state, as fmi2Error demands.
+    pub fn fail(&mut self, call: Call, message: &str) -> Fmi2Status {
+        self.log(
+            status::ERROR,
+            CATEGORY_ERROR,
+            &format!("{}: {message}", call.name()),
+        );
+        if self.core.state != State::Fatal {
+            self.core.state = State::Error;
+        }
+        status::ERROR
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, names: &[String]) -> Result<(), String> {
+        let known = M::Variables::LOG_CATEGORIES;
+        if names.is_empty() {
+            self.categories.iter_mut().for_each(|c| *c = on);
+            return Ok(());
+        }
+        for n in names {
+            if !known.contains(&n.as_str()) {
+                return Err(format!(
+                    "unknown log category '{n}'; this FMU has {known:?}"
+                ));
+            }
+        }
+        for (flag, c) in self.categories.iter_mut().zip(known) {
+            if names.iter().any(|n| n == c) {
+                *flag = on;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Calls the importer's variadic logger with a `"%s"` format, so that a `%` in a message is
+/// never taken as a conversion.
+pub fn emit(
+    logger: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    name: &CStr,
+    status: Fmi2Status,
+    category: &str,
+    message: &str,
+) {
+    let category = c_string(category);
+    let message = c_string(message);
+    // SAFETY: the logger was supplied by the importer for exactly this use; every string passed
+    // is NUL-terminated and outlives the call.
+    unsafe {
+        logger(
+            environment,
+            name.as_ptr(),
+            status,
+            category.as_ptr(),
+            c"%s".as_ptr(),
+            message.as_ptr(),
+        )
+    };
+}
+
+/// A C string of `s`, with interior NULs (which C cannot carry) replaced.
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{FFFD}")).expect("NULs were replaced")
+}

@@ -1,0 +1,789 @@
+//! FMI 2.0 `modelDescription.xml` as typed Rust structs, and the consistency rules of the
+//! standard (section 2.2.7, the causality/variability/initial table) that a description must
+//! satisfy before any of its code is loaded.
+//!
+//! One parser serves both sides of the project: `build.rs` reads our own descriptions with it to
+//! generate the FMUs' variable tables, and the `lisa-acq` importer reads foreign FMUs with it.
+
+use serde::Deserialize;
+use std::collections::{HashMap, HashSet};
+use std::fmt;
+
+/// Why a description was rejected: every problem found, each naming the element at fault.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Invalid {
+    pub problems: Vec<String>,
+}
+
+impl fmt::Display for Invalid {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.problems.join("; "))
+    }
+}
+
+impl std::error::Error for Invalid {}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename = "fmiModelDescription")]
+pub struct ModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    pub fmi_version: String,
+    #[serde(rename = "@modelName")]
+    pub model_name: String,
+    #[serde(rename = "@guid")]
+    pub guid: String,
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+    #[serde(rename = "@author", default)]
+    pub author: Option<String>,
+    #[serde(rename = "@version", default)]
+    pub version: Option<String>,
+    #[serde(rename = "@generationTool", default)]
+    pub generation_tool: Option<String>,
+    #[serde(rename = "@variableNamingConvention", default)]
+    pub variable_naming_convention: Option<String>,
+    #[serde(rename = "@numberOfEventIndicators", default)]
+    pub number_of_event_indicators: Option<u32>,
+    #[serde(rename = "CoSimulation", default)]
+    pub co_simulation: Option<CoSimulation>,
+    #[serde(rename = "ModelExchange", default)]
+    pub model_exchange: Option<ModelExchange>,
+    #[serde(rename = "UnitDefinitions", default)]
+    pub unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", default)]
+    pub type_definitions: Option<TypeDefinitions>,
+    #[serde(rename = "LogCategories", default)]
+    pub log_categories: Option<LogCategories>,
+    #[serde(rename = "DefaultExperiment", default)]
+    pub default_experiment: Option<DefaultExperiment>,
+    #[serde(rename = "ModelVariables")]
+    pub model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    pub model_structure: ModelStructure,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    #[serde(rename = "@needsExecutionTool", default)]
+    pub needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", default)]
+    pub can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canInterpolateInputs", default)]
+    pub can_interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder", default)]
+    pub max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously", default)]
+    pub can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default)]
+    pub can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions", default)]
+    pub can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate", default)]
+    pub can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate", default)]
+    pub can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative", default)]
+    pub provides_directional_derivative: bool,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct UnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    pub units: Vec<Unit>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct Unit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "BaseUnit", default)]
+    pub base_unit: Option<BaseUnit>,
+    #[serde(rename = "DisplayUnit", default)]
+    pub display_units: Vec<DisplayUnit>,
+}
+
+/// displayValue = factor * value + offset.
+#[derive(Debug, Clone, Deserialize)]
+pub struct DisplayUnit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@factor", default = "one")]
+    pub factor: f64,
+    #[serde(rename = "@offset", default)]
+    pub offset: f64,
+}
+
+/// SI exponents of a unit (FMI 2.0 section 2.2.2).
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct BaseUnit {
+    #[serde(rename = "@kg", default)]
+    pub kg: i32,
+    #[serde(rename = "@m", default)]
+    pub m: i32,
+    #[serde(rename = "@s", default)]
+    pub s: i32,
+    #[serde(rename = "@A", default)]
+    pub a: i32,
+    #[serde(rename = "@K", default)]
+    pub k: i32,
+    #[serde(rename = "@mol", default)]
+    pub mol: i32,
+    #[serde(rename = "@cd", default)]
+    pub cd: i32,
+    #[serde(rename = "@rad", default)]
+    pub rad: i32,
+    #[serde(rename = "@factor", default = "one")]
+    pub factor: f64,
+    #[serde(rename = "@offset", default)]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct TypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    pub simple_types: Vec<SimpleType>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct SimpleType {
+    #[serde(rename = "@name")]
+    pub name: String,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct LogCategories {
+    #[serde(rename = "Category", default)]
+    pub categories: Vec<Category>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct Category {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct DefaultExperiment {
+    #[serde(rename = "@startTime", default)]
+    pub start_time: Option<f64>,
+    #[serde(rename = "@stopTime", default)]
+    pub stop_time: Option<f64>,
+    #[serde(rename = "@tolerance", default)]
+    pub tolerance: Option<f64>,
+    #[serde(rename = "@stepSize", default)]
+    pub step_size: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct ModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    pub variables: Vec<ScalarVariable>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration,
+}
+
+impl fmt::Display for BaseType {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self, f)
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct ScalarVariable {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@valueReference")]
+    pub value_reference: u32,
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+    #[serde(rename = "@causality", default = "default_causality")]
+    pub causality: Causality,
+    #[serde(rename = "@variability", default = "default_variability")]
+    pub variability: Variability,
+    #[serde(rename = "@initial", default)]
+    pub initial: Option<Initial>,
+    #[serde(rename = "Real", default)]
+    pub real: Option<RealType>,
+    #[serde(rename = "Integer", default)]
+    pub integer: Option<IntegerType>,
+    #[serde(rename = "Boolean", default)]
+    pub boolean: Option<BooleanType>,
+    #[serde(rename = "String", default)]
+    pub string: Option<StringType>,
+    #[serde(rename = "Enumeration", default)]
+    pub enumeration: Option<IntegerType>,
+}
+
+fn default_causality() -> Causality {
+    Causality::Local
+}
+
+fn default_variability() -> Variability {
+    Variability::Continuous
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct RealType {
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
+    #[serde(rename = "@unit", default)]
+    pub unit: Option<String>,
+    #[serde(rename = "@displayUnit", default)]
+    pub display_unit: Option<String>,
+    #[serde(rename = "@min", default)]
+    pub min: Option<f64>,
+    #[serde(rename = "@max", default)]
+    pub max: Option<f64>,
+    #[serde(rename = "@nominal", default)]
+    pub nominal: Option<f64>,
+    #[serde(rename = "@start", default)]
+    pub start: Option<f64>,
+    #[serde(rename = "@derivative", default)]
+    pub derivative: Option<u32>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct IntegerType {
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
+    #[serde(rename = "@min", default)]
+    pub min: Option<i32>,
+    #[serde(rename = "@max", default)]
+    pub max: Option<i32>,
+    #[serde(rename = "@start", default)]
+    pub start: Option<i32>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct BooleanType {
+    #[serde(rename = "@start", default)]
+    pub start: Option<bool>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct StringType {
+    #[serde(rename = "@start", default)]
+    pub start: Option<String>,
+}
+
+/// A start value of any base type.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl ScalarVariable {
+    /// The base type, or a problem when the variable declares none or several.
+    pub fn base_type(&self) -> Result<BaseType, String> {
+        let declared: Vec<BaseType> = [
+            (self.real.is_some(), BaseType::Real),
+            (self.integer.is_some(), BaseType::Integer),
+            (self.boolean.is_some(), BaseType::Boolean),
+            (self.string.is_some(), BaseType::String),
+            (self.enumeration.is_some(), BaseType::Enumeration),
+        ]
+        .into_iter()
+        .filter_map(|(present, t)| present.then_some(t))
+        .collect();
+        match declared.as_slice() {
+            [t] => Ok(*t),
+            [] => Err(format!("variable '{}' declares no type element", self.name)),
+            _ => Err(format!(
+                "variable '{}' declares more than one type element",
+                self.name
+            )),
+        }
+    }
+
+    pub fn start(&self) -> Option<Start> {
+        if let Some(r) = &self.real {
+            return r.start.map(Start::Real);
+        }
+        if let Some(i) = self.integer.as_ref().or(self.enumeration.as_ref()) {
+            return i.start.map(Start::Integer);
+        }
+        if let Some(b) = &self.boolean {
+            return b.start.map(Start::Boolean);
+        }
+        self.string
+            .as_ref()
+            .and_then(|s| s.start.clone().map(Start::String))
+    }
+
+    pub fn unit(&self) -> Option<&str> {
+        self.real.as_ref().and_then(|r| r.unit.as_deref())
+    }
+
+    /// The `initial` attribute, or the default the standard gives for this causality and
+    /// variability (FMI 2.0 table in section 2.2.7); `None` where `initial` is not allowed.
+    pub fn effective_initial(&self) -> Option<Initial> {
+        self.initial
+            .or_else(|| default_initial(self.causality, self.variability))
+    }
+}
+
+/// The default `initial` for a causality/variability pair, `None` where none applies.
+pub fn default_initial(c: Causality, v: Variability) -> Option<Initial> {
+    use Causality as C;
+    use Variability as V;
+    match (c, v) {
+        (C::Input, _) | (C::Independent, _) => None,
+        (_, V::Constant) => Some(Initial::Exact),
+        (C::Parameter, _) => Some(Initial::Exact),
+        _ => Some(Initial::Calculated),
+    }
+}
+
+/// Whether a causality/variability pair is one of the seven-by-five table's legal cells.
+pub fn combination_allowed(c: Causality, v: Variability) -> bool {
+    use Causality as C;
+    use Variability as V;
+    matches!(
+        (c, v),
+        (C::Parameter, V::Fixed | V::Tunable)
+            | (C::CalculatedParameter, V::Fixed | V::Tunable)
+            | (C::Input, V::Discrete | V::Continuous)
+            | (C::Output, V::Constant | V::Discrete | V::Continuous)
+            | (C::Local, _)
+            | (C::Independent, V::Continuous)
+    )
+}
+
+/// The `initial` values allowed for a causality/variability pair.
+pub fn initial_allowed(c: Causality, v: Variability, i: Initial) -> bool {
+    use Causality as C;
+    use Initial as I;
+    use Variability as V;
+    match (c, v) {
+        (C::Input, _) | (C::Independent, _) => false,
+        (_, V::Constant) => i == I::Exact,
+        (C::Parameter, _) => i == I::Exact,
+        (C::CalculatedParameter, _) | (C::Local, V::Fixed | V::Tunable) => {
+            matches!(i, I::Calculated | I::Approx)
+        }
+        _ => true,
+    }
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct ModelStructure {
+    #[serde(rename = "Outputs", default)]
+    pub outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives", default)]
+    pub derivatives: Option<Unknowns>,
+    #[serde(rename = "InitialUnknowns", default)]
+    pub initial_unknowns: Option<Unknowns>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct Unknowns {
+    #[serde(rename = "Unknown", default)]
+    pub unknowns: Vec<Unknown>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct Unknown {
+    /// One-based index into `ModelVariables`.
+    #[serde(rename = "@index")]
+    pub index: usize,
+    #[serde(rename = "@dependencies", default)]
+    pub dependencies: Option<String>,
+}
+
+impl Unknowns {
+    fn indices(&self) -> Vec<usize> {
+        self.unknowns.iter().map(|u| u.index).collect()
+    }
+}
+
+impl ModelDescription {
+    /// Parses a description; the error names what quick-xml could not read.
+    pub fn parse(xml: &str) -> Result<Self, Invalid> {
+        quick_xml::de::from_str(xml).map_err(|e| Invalid {
+            problems: vec![format!(
+                "modelDescription.xml is not a readable FMI 2.0 description: {e}"
+            )],
+        })
+    }
+
+    /// Parses and checks a description: the form of [`ModelDescription::parse`] an importer and
+    /// `build.rs` use, so nothing inconsistent is ever acted on.
+    pub fn parse_checked(xml: &str) -> Result<Self, Invalid> {
+        let md = Self::parse(xml)?;
+        md.check()?;
+        Ok(md)
+    }
+
+    pub fn variables(&self) -> &[ScalarVariable] {
+        &self.model_variables.variables
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.variables().iter().find(|v| v.name == name)
+    }
+
+    /// Checks everything FMI 2.0 demands of a Co-Simulation description that can be decided from
+    /// the XML alone, collecting every problem rather than stopping at the first.
+    pub fn check(&self) -> Result<(), Invalid> {
+        let mut p = Vec::new();
+        if self.fmi_version != "2.0" {
+            p.push(format!(
+                "fmiVersion is '{}', expected '2.0'",
+                self.fmi_version
+            ));
+        }
+        if self.guid.trim().is_empty() {
+            p.push("guid is empty".to_string());
+        }
+        match &self.co_simulation {
+            None => p.push("no CoSimulation element: not a co-simulation FMU".to_string()),
+            Some(cs) => {
+                let id = &cs.model_identifier;
+                if id.is_empty() || !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                    p.push(format!(
+                        "modelIdentifier '{id}' is not a valid C identifier"
+                    ));
+                }
+            }
+        }
+        let units: HashMap<&str, &Unit> = self
+            .unit_definitions
+            .iter()
+            .flat_map(|u| u.units.iter().map(|u| (u.name.as_str(), u)))
+            .collect();
+        let types: HashSet<&str> = self
+            .type_definitions
+            .iter()
+            .flat_map(|t| t.simple_types.iter().map(|t| t.name.as_str()))
+            .collect();
+
+        let mut names = HashSet::new();
+        let mut refs: HashMap<(BaseType, u32), &str> = HashMap::new();
+        for v in self.variables() {
+            let n = &v.name;
+            if !names.insert(n.as_str()) {
+                p.push(format!("variable name '{n}' is used twice"));
+            }
+            let ty = match v.base_type() {
+                Ok(t) => t,
+                Err(e) => {
+                    p.push(e);
+                    continue;
+                }
+            };
+            // Enumerations share the Integer accessors, so they share its reference space.
+            let space = if ty == BaseType::Enumeration {
+                BaseType::Integer
+            } else {
+                ty
+            };
+            if let Some(other) = refs.insert((space, v.value_reference), n) {
+                p.push(format!(
+                    "value reference {} of {ty} variable '{n}' is already used by '{other}'",
+                    v.value_reference
+                ));
+            }
+            if !combination_allowed(v.causality, v.variability) {
+                p.push(format!(
+                    "variable '{n}': causality {:?} with variability {:?} is not allowed",
+                    v.causality, v.variability
+                ));
+            }
+            if let Some(i) = v.initial {
+                if !initial_allowed(v.causality, v.variability, i) {
+                    p.push(format!(
+                        "variable '{n}': initial {i:?} is not allowed for causality {:?} and variability {:?}",
+                        v.causality, v.variability
+                    ));
+                }
+            }
+            let start_needed = v.causality == Causality::Input
+                || matches!(
+                    v.effective_initial(),
+                    Some(Initial::Exact | Initial::Approx)
+                );
+            let start_forbidden = v.causality == Causality::Independent
+                || v.effective_initial() == Some(Initial::Calculated);
+            match (v.start().is_some(), start_needed, start_forbidden) {
+                (false, true, _) => p.push(format!("variable '{n}' needs a start value")),
+                (true, _, true) => p.push(format!(
+                    "variable '{n}' has initial 'calculated' (or is independent) and must not have a start value"
+                )),
+                _ => {}
+            }
+            if ty != BaseType::Real && v.variability == Variability::Continuous {
+                p.push(format!("{ty} variable '{n}' cannot be continuous"));
+            }
+            if let Some(r) = &v.real {
+                let unit = r.unit.as_deref().and_then(|u| units.get(u));
+                if let (Some(u), None) = (&r.unit, unit) {
+                    p.push(format!(
+                        "variable '{n}' uses unit '{u}', which UnitDefinitions does not define"
+                    ));
+                }
+                if let Some(d) = &r.display_unit {
+                    if !unit.is_some_and(|u| u.display_units.iter().any(|x| &x.name == d)) {
+                        p.push(format!(
+                            "variable '{n}' uses displayUnit '{d}', which its unit does not define"
+                        ));
+                    }
+                }
+                if let (Some(lo), Some(hi)) = (r.min, r.max) {
+                    if lo > hi {
+                        p.push(format!("variable '{n}': min {lo} exceeds max {hi}"));
+                    }
+                }
+                if let Some(s) = r.start {
+                    if r.min.is_some_and(|lo| s < lo) || r.max.is_some_and(|hi| s > hi) {
+                        p.push(format!("variable '{n}': start {s} lies outside [min, max]"));
+                    }
+                }
+            }
+            let declared = v
+                .real
+                .as_ref()
+                .and_then(|r| r.declared_type.as_ref())
+                .or(v.integer.as_ref().and_then(|i| i.declared_type.as_ref()))
+                .or(v
+                    .enumeration
+                    .as_ref()
+                    .and_then(|i| i.declared_type.as_ref()));
+            if let Some(t) = declared {
+                if !types.contains(t.as_str()) {
+                    p.push(format!("variable '{n}' uses declaredType '{t}', which TypeDefinitions does not define"));
+                }
+            }
+        }
+        self.check_structure(&mut p);
+        if p.is_empty() {
+            Ok(())
+        } else {
+            Err(Invalid { problems: p })
+        }
+    }
+
+    /// ModelStructure must list exactly the outputs, and as initial unknowns exactly the outputs
+    /// with initial approx/calculated and the calculated parameters (FMI 2.0 section 2.2.8).
+    fn check_structure(&self, p: &mut Vec<String>) {
+        let vars = self.variables();
+        let listed = |u: &Option<Unknowns>| u.as_ref().map(Unknowns::indices).unwrap_or_default();
+        let ms = &self.model_structure;
+        for (what, list) in [
+            ("Outputs", listed(&ms.outputs)),
+            ("InitialUnknowns", listed(&ms.initial_unknowns)),
+            ("Derivatives", listed(&ms.derivatives)),
+        ] {
+            for &i in &list {
+                if i == 0 || i > vars.len() {
+                    p.push(format!(
+                        "ModelStructure/{what}: index {i} is not a variable (1..={})",
+                        vars.len()
+                    ));
+                }
+            }
+            let mut sorted = list.clone();
+            sorted.sort_unstable();
+            if sorted != list {
+                p.push(format!(
+                    "ModelStructure/{what}: indices are not in ascending order"
+                ));
+            }
+            sorted.dedup();
+            if sorted.len() != list.len() {
+                p.push(format!("ModelStructure/{what}: an index is listed twice"));
+            }
+        }
+        let expected_outputs: Vec<usize> = (1..=vars.len())
+            .filter(|&i| vars[i - 1].causality == Causality::Output)
+            .collect();
+        if listed(&ms.outputs) != expected_outputs {
+            p.push(format!(
+                "ModelStructure/Outputs lists {:?}, but the variables with causality 'output' are {:?}",
+                listed(&ms.outputs),
+                expected_outputs
+            ));
+        }
+        let expected_initial: Vec<usize> = (1..=vars.len())
+            .filter(|&i| {
+                let v = &vars[i - 1];
+                let init = v.effective_initial();
+                (v.causality == Causality::Output
+                    && matches!(init, Some(Initial::Approx | Initial::Calculated)))
+                    || (v.causality == Causality::CalculatedParameter)
+            })
+            .collect();
+        if listed(&ms.initial_unknowns) != expected_initial {
+            p.push(format!(
+                "ModelStructure/InitialUnknowns lists {:?}, expected {:?} (outputs with initial approx or calculated, and calculated parameters)",
+                listed(&ms.initial_unknowns),
+                expected_initial
+            ));
+        }
+        for (what, u) in [
+            ("Outputs", &ms.outputs),
+            ("InitialUnknowns", &ms.initial_unknowns),
+        ] {
+            for unknown in u.iter().flat_map(|u| u.unknowns.iter()) {
+                for dep in unknown
+                    .dependencies
+                    .iter()
+                    .flat_map(|d| d.split_whitespace())
+                {
+                    match dep.parse::<usize>() {
+                        Ok(i) if (1..=vars.len()).contains(&i) => {}
+                        _ => p.push(format!(
+                            "ModelStructure/{what}: dependency '{dep}' of index {} is not a variable index",
+                            unknown.index
+                        )),
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(vars: &str, outputs: &str, initial: &str) -> String {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="T" guid="{{1}}">
+  <CoSimulation modelIdentifier="T"/>
+  <UnitDefinitions><Unit name="rad"><BaseUnit rad="1"/></Unit></UnitDefinitions>
+  <ModelVariables>{vars}</ModelVariables>
+  <ModelStructure><Outputs>{outputs}</Outputs><InitialUnknowns>{initial}</InitialUnknowns></ModelStructure>
+</fmiModelDescription>"#
+        )
+    }
+
+    const GOOD: &str = r#"
+    <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0" unit="rad"/></ScalarVariable>
+    <ScalarVariable name="k" valueReference="1" causality="parameter" variability="fixed"><Integer start="3"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="2" causality="output"><Real/></ScalarVariable>"#;
+
+    #[test]
+    fn consistent_description_passes() {
+        let md = ModelDescription::parse_checked(&doc(
+            GOOD,
+            r#"<Unknown index="3"/>"#,
+            r#"<Unknown index="3"/>"#,
+        ))
+        .unwrap();
+        assert_eq!(md.variables().len(), 3);
+        assert_eq!(md.variable("k").unwrap().start(), Some(Start::Integer(3)));
+        assert_eq!(md.co_simulation.unwrap().model_identifier, "T");
+    }
+
+    fn problems(vars: &str, outputs: &str, initial: &str) -> String {
+        ModelDescription::parse_checked(&doc(vars, outputs, initial))
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn duplicate_value_reference_is_named() {
+        let vars = GOOD.replace(
+            r#"name="k" valueReference="1""#,
+            r#"name="k" valueReference="1""#,
+        ) + r#"<ScalarVariable name="z" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
+        let e = problems(&vars, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#);
+        assert!(
+            e.contains("value reference 0 of Real variable 'z' is already used by 'u'"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn illegal_combinations_are_named() {
+        let vars = r#"<ScalarVariable name="p" valueReference="0" causality="parameter" variability="continuous"><Real start="1"/></ScalarVariable>
+        <ScalarVariable name="q" valueReference="1" causality="parameter" variability="fixed" initial="calculated"><Real/></ScalarVariable>"#;
+        let e = problems(vars, "", "");
+        assert!(
+            e.contains(
+                "variable 'p': causality Parameter with variability Continuous is not allowed"
+            ),
+            "{e}"
+        );
+        assert!(
+            e.contains("variable 'q': initial Calculated is not allowed"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn missing_start_and_undefined_unit_are_named() {
+        let vars = r#"<ScalarVariable name="u" valueReference="0" causality="input"><Real unit="m"/></ScalarVariable>"#;
+        let e = problems(vars, "", "");
+        assert!(e.contains("variable 'u' needs a start value"), "{e}");
+        assert!(e.contains("unit 'm'"), "{e}");
+    }
+
+    #[test]
+    fn incomplete_model_structure_is_named() {
+        let e = problems(GOOD, "", r#"<Unknown index="3"/>"#);
+        assert!(e.contains("ModelStructure/Outputs lists [], but the variables with causality 'output' are [3]"), "{e}");
+    }
+
+    #[test]
+    fn unreadable_xml_is_rejected() {
+        let e = ModelDescription::parse("<fmiModelDescription")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a readable FMI 2.0 description"), "{e}");
+    }
+}
