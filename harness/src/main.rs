@@ -1,1 +1,59 @@
-fn main() {}
+//! `lisa-acq`: the command line of the project.
+
+mod link_report;
+mod package;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "lisa-acq",
+    version,
+    about = "Spatial acquisition of LISA's optical links with in-field pointing"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Pack the release cdylibs into FMI 2.0 .fmu archives
+    Package {
+        /// Directory to write the .fmu files to [default: target/fmu]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Directory holding the built lib*.so files [default: the directory of this executable]
+        #[arg(long)]
+        lib_dir: Option<PathBuf>,
+    },
+    /// Print the link budget and far-field figures of FarFieldLink beside the paper's
+    Link,
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Package { out, lib_dir } => {
+            let exe_dir = std::env::current_exe()
+                .context("cannot locate the lisa-acq executable")?
+                .parent()
+                .context("executable has no directory")?
+                .to_path_buf();
+            let lib_dir = lib_dir.unwrap_or_else(|| exe_dir.clone());
+            // target/release/lisa-acq -> target/fmu
+            let out = out.unwrap_or_else(|| {
+                exe_dir
+                    .parent()
+                    .map(|t| t.join("fmu"))
+                    .unwrap_or_else(|| "fmu".into())
+            });
+            for fmu in package::package_all(&lib_dir, &out)? {
+                println!("wrote {}", fmu.display());
+            }
+        }
+        Command::Link => link_report::print()?,
+    }
+    Ok(())
+}

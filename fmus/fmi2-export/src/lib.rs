@@ -12,7 +12,7 @@
 //! panics, and implements get/set/serialize of the FMU state for rollback-capable masters.
 
 pub mod abi;
-pub mod ffi;
+pub use fmi2_ffi as ffi;
 mod instance;
 
 pub use model_description::{BaseType, Causality, Initial, Variability};

@@ -1,0 +1,520 @@
+//! Loads an FMI 2.0 Co-Simulation binary with `dlopen` and calls it safely.
+//!
+//! [`Library`] resolves every common and Co-Simulation function (a missing one is an error
+//! naming it). [`Instance`] owns one fmi2Component with a real logger: the variadic callback is
+//! formatted in C (`logger.c`) and collected here, so that every status other than fmi2OK turns
+//! into a [`CallError`] naming the instance, the function and what the FMU logged.
+
+use fmi2_ffi::functions as f;
+use fmi2_ffi::*;
+use std::ffi::{CStr, CString};
+use std::fmt;
+use std::os::raw::{c_char, c_int, c_void};
+use std::path::Path;
+use std::sync::Mutex;
+
+extern "C" {
+    /// Defined in `logger.c`: formats the message and calls [`fmi2_import_log_sink`].
+    fn fmi2_import_logger(
+        environment: Fmi2ComponentEnvironment,
+        instance: Fmi2String,
+        status: Fmi2Status,
+        category: Fmi2String,
+        format: Fmi2String,
+        ...
+    );
+}
+
+/// One message an FMU logged.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogMessage {
+    pub instance: String,
+    pub status: Fmi2Status,
+    pub category: String,
+    pub message: String,
+}
+
+impl fmt::Display for LogMessage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "[{} {} {}] {}",
+            self.instance,
+            status_name(self.status),
+            self.category,
+            self.message
+        )
+    }
+}
+
+/// The component environment handed to the FMU: where its log messages are collected.
+#[derive(Default)]
+pub struct LogBook {
+    messages: Mutex<Vec<LogMessage>>,
+}
+
+impl LogBook {
+    /// Takes every message logged since the last call.
+    pub fn take(&self) -> Vec<LogMessage> {
+        std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()))
+    }
+}
+
+fn lossy(s: *const c_char) -> String {
+    if s.is_null() {
+        String::new()
+    } else {
+        // SAFETY: the FMU passes NUL-terminated strings valid for the call.
+        unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned()
+    }
+}
+
+/// Called by `logger.c` with the formatted message.
+#[no_mangle]
+extern "C" fn fmi2_import_log_sink(
+    environment: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let _ = std::panic::catch_unwind(|| {
+        // SAFETY: the environment is the LogBook this crate passed to fmi2Instantiate, alive as
+        // long as the instance.
+        let Some(book) = (unsafe { (environment as *const LogBook).as_ref() }) else {
+            return;
+        };
+        let m = LogMessage {
+            instance: lossy(instance),
+            status,
+            category: lossy(category),
+            message: lossy(message),
+        };
+        book.messages
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(m);
+    });
+}
+
+/// Callbacks that log into `book`, for importers that drive a component by hand.
+pub fn callbacks(book: &LogBook) -> Fmi2CallbackFunctions {
+    Fmi2CallbackFunctions {
+        logger: Some(fmi2_import_logger),
+        allocate_memory: Some(libc::calloc),
+        free_memory: Some(libc::free),
+        step_finished: None,
+        component_environment: book as *const LogBook as *mut c_void,
+    }
+}
+
+/// A failed FMI call.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CallError {
+    pub instance: String,
+    pub function: &'static str,
+    pub status: Fmi2Status,
+    pub log: Vec<LogMessage>,
+}
+
+impl fmt::Display for CallError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "instance '{}': {} returned {}",
+            self.instance,
+            self.function,
+            status_name(self.status)
+        )?;
+        let said: Vec<&str> = self.log.iter().map(|m| m.message.as_str()).collect();
+        if !said.is_empty() {
+            write!(f, ": {}", said.join("; "))?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for CallError {}
+
+macro_rules! functions {
+    ($($field:ident: $ty:ident = $name:literal,)*) => {
+        /// Every FMI 2.0 common and Co-Simulation function of one binary.
+        #[derive(Clone, Copy)]
+        pub struct Functions { $(pub $field: f::$ty,)* }
+
+        impl Functions {
+            unsafe fn resolve(handle: *mut c_void, path: &Path) -> Result<Functions, String> {
+                Ok(Functions { $($field: {
+                    let sym = libc::dlsym(handle, concat!($name, "\0").as_ptr() as *const c_char);
+                    if sym.is_null() {
+                        return Err(format!("{} does not export {}", path.display(), $name));
+                    }
+                    std::mem::transmute::<*mut c_void, f::$ty>(sym)
+                },)* })
+            }
+        }
+    };
+}
+
+functions! {
+    get_types_platform: GetTypesPlatform = "fmi2GetTypesPlatform",
+    get_version: GetVersion = "fmi2GetVersion",
+    set_debug_logging: SetDebugLogging = "fmi2SetDebugLogging",
+    instantiate: Instantiate = "fmi2Instantiate",
+    free_instance: FreeInstance = "fmi2FreeInstance",
+    setup_experiment: SetupExperiment = "fmi2SetupExperiment",
+    enter_initialization_mode: ComponentOnly = "fmi2EnterInitializationMode",
+    exit_initialization_mode: ComponentOnly = "fmi2ExitInitializationMode",
+    terminate: ComponentOnly = "fmi2Terminate",
+    reset: ComponentOnly = "fmi2Reset",
+    get_real: GetReal = "fmi2GetReal",
+    get_integer: GetInteger = "fmi2GetInteger",
+    get_boolean: GetBoolean = "fmi2GetBoolean",
+    get_string: GetString = "fmi2GetString",
+    set_real: SetReal = "fmi2SetReal",
+    set_integer: SetInteger = "fmi2SetInteger",
+    set_boolean: SetBoolean = "fmi2SetBoolean",
+    set_string: SetString = "fmi2SetString",
+    get_fmu_state: GetFmuState = "fmi2GetFMUstate",
+    set_fmu_state: SetFmuState = "fmi2SetFMUstate",
+    free_fmu_state: FreeFmuState = "fmi2FreeFMUstate",
+    serialized_fmu_state_size: SerializedFmuStateSize = "fmi2SerializedFMUstateSize",
+    serialize_fmu_state: SerializeFmuState = "fmi2SerializeFMUstate",
+    de_serialize_fmu_state: DeSerializeFmuState = "fmi2DeSerializeFMUstate",
+    get_directional_derivative: GetDirectionalDerivative = "fmi2GetDirectionalDerivative",
+    set_real_input_derivatives: SetRealInputDerivatives = "fmi2SetRealInputDerivatives",
+    get_real_output_derivatives: GetRealOutputDerivatives = "fmi2GetRealOutputDerivatives",
+    do_step: DoStep = "fmi2DoStep",
+    cancel_step: ComponentOnly = "fmi2CancelStep",
+    get_status: GetStatus = "fmi2GetStatus",
+    get_real_status: GetRealStatus = "fmi2GetRealStatus",
+    get_integer_status: GetIntegerStatus = "fmi2GetIntegerStatus",
+    get_boolean_status: GetBooleanStatus = "fmi2GetBooleanStatus",
+    get_string_status: GetStringStatus = "fmi2GetStringStatus",
+}
+
+/// A loaded FMU binary.
+pub struct Library {
+    handle: *mut c_void,
+    pub functions: Functions,
+}
+
+// SAFETY: the handle is only used to close the library; FMI functions of different instances may
+// be called from different threads when the FMU allows it, which the caller decides.
+unsafe impl Send for Library {}
+unsafe impl Sync for Library {}
+
+impl Library {
+    /// Loads a shared library and resolves every FMI 2.0 Co-Simulation function.
+    pub fn open(path: &Path) -> Result<Library, String> {
+        let c_path = CString::new(path.as_os_str().as_encoded_bytes())
+            .map_err(|_| format!("{} contains a NUL byte", path.display()))?;
+        // SAFETY: dlopen with a valid C string; RTLD_LOCAL keeps each FMU's symbols apart.
+        let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        if handle.is_null() {
+            // SAFETY: dlerror returns NULL or a C string owned by libc.
+            let why = lossy(unsafe { libc::dlerror() });
+            return Err(format!("cannot load {}: {why}", path.display()));
+        }
+        // SAFETY: symbols are resolved by name from the library just opened.
+        match unsafe { Functions::resolve(handle, path) } {
+            Ok(functions) => Ok(Library { handle, functions }),
+            Err(e) => {
+                // SAFETY: handle came from dlopen above.
+                unsafe { libc::dlclose(handle) };
+                Err(e)
+            }
+        }
+    }
+
+    pub fn types_platform(&self) -> String {
+        // SAFETY: returns a static C string per the standard.
+        lossy(unsafe { (self.functions.get_types_platform)() })
+    }
+
+    pub fn version(&self) -> String {
+        // SAFETY: as above.
+        lossy(unsafe { (self.functions.get_version)() })
+    }
+}
+
+impl Drop for Library {
+    fn drop(&mut self) {
+        // SAFETY: instances borrow the library, so none is alive here.
+        unsafe { libc::dlclose(self.handle) };
+    }
+}
+
+/// One instantiated FMU.
+pub struct Instance<'lib> {
+    lib: &'lib Library,
+    component: Fmi2Component,
+    pub name: String,
+    log: Box<LogBook>,
+    // The FMU may keep a pointer to the callbacks for its whole life.
+    _callbacks: Box<Fmi2CallbackFunctions>,
+}
+
+// SAFETY: an instance is used by one thread at a time (it is not Sync); FMUs that declare
+// canBeInstantiatedOnlyOncePerProcess="false" allow instances on different threads.
+unsafe impl Send for Instance<'_> {}
+
+fn c(s: &str) -> CString {
+    CString::new(s.replace('\0', "")).expect("NULs removed")
+}
+
+impl<'lib> Instance<'lib> {
+    /// fmi2Instantiate as Co-Simulation.
+    pub fn new(
+        lib: &'lib Library,
+        name: &str,
+        guid: &str,
+        resource_uri: &str,
+        logging_on: bool,
+    ) -> Result<Self, CallError> {
+        let log = Box::<LogBook>::default();
+        let callbacks = Box::new(callbacks(&log));
+        let (n, g, r) = (c(name), c(guid), c(resource_uri));
+        // SAFETY: every pointer is valid for the call; callbacks and log outlive the instance.
+        let component = unsafe {
+            (lib.functions.instantiate)(
+                n.as_ptr(),
+                FMI2_CO_SIMULATION,
+                g.as_ptr(),
+                r.as_ptr(),
+                &*callbacks,
+                FMI2_FALSE,
+                logging_on as Fmi2Boolean,
+            )
+        };
+        if component.is_null() {
+            return Err(CallError {
+                instance: name.into(),
+                function: "fmi2Instantiate",
+                status: status::ERROR,
+                log: log.take(),
+            });
+        }
+        Ok(Instance {
+            lib,
+            component,
+            name: name.into(),
+            log,
+            _callbacks: callbacks,
+        })
+    }
+
+    /// The raw component, for tests of illegal call sequences.
+    pub fn component(&self) -> Fmi2Component {
+        self.component
+    }
+
+    pub fn functions(&self) -> &Functions {
+        &self.lib.functions
+    }
+
+    /// Messages logged since the last call.
+    pub fn take_log(&self) -> Vec<LogMessage> {
+        self.log.take()
+    }
+
+    /// Turns a status into a result, attaching what the FMU logged.
+    pub fn check(&self, function: &'static str, s: Fmi2Status) -> Result<Fmi2Status, CallError> {
+        match s {
+            status::OK => Ok(s),
+            _ => Err(CallError {
+                instance: self.name.clone(),
+                function,
+                status: s,
+                log: self.log.take(),
+            }),
+        }
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
+        // SAFETY: valid component.
+        let s = unsafe {
+            (self.lib.functions.setup_experiment)(
+                self.component,
+                FMI2_FALSE,
+                0.0,
+                start,
+                stop.is_some() as Fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        };
+        self.check("fmi2SetupExperiment", s).map(drop)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
+        // SAFETY: valid component.
+        let s = unsafe { (self.lib.functions.enter_initialization_mode)(self.component) };
+        self.check("fmi2EnterInitializationMode", s).map(drop)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
+        // SAFETY: valid component.
+        let s = unsafe { (self.lib.functions.exit_initialization_mode)(self.component) };
+        self.check("fmi2ExitInitializationMode", s).map(drop)
+    }
+
+    pub fn terminate(&mut self) -> Result<(), CallError> {
+        // SAFETY: valid component.
+        let s = unsafe { (self.lib.functions.terminate)(self.component) };
+        self.check("fmi2Terminate", s).map(drop)
+    }
+
+    pub fn reset(&mut self) -> Result<(), CallError> {
+        // SAFETY: valid component.
+        let s = unsafe { (self.lib.functions.reset)(self.component) };
+        self.check("fmi2Reset", s).map(drop)
+    }
+
+    pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), out.len(), "one value per reference");
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.get_real)(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr())
+        };
+        self.check("fmi2GetReal", s).map(drop)
+    }
+
+    pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), values.len(), "one value per reference");
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.set_real)(self.component, vr.as_ptr(), vr.len(), values.as_ptr())
+        };
+        self.check("fmi2SetReal", s).map(drop)
+    }
+
+    pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), out.len(), "one value per reference");
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.get_integer)(
+                self.component,
+                vr.as_ptr(),
+                vr.len(),
+                out.as_mut_ptr(),
+            )
+        };
+        self.check("fmi2GetInteger", s).map(drop)
+    }
+
+    pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), values.len(), "one value per reference");
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.set_integer)(self.component, vr.as_ptr(), vr.len(), values.as_ptr())
+        };
+        self.check("fmi2SetInteger", s).map(drop)
+    }
+
+    pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), out.len(), "one value per reference");
+        let mut raw = vec![FMI2_FALSE; vr.len()];
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.get_boolean)(
+                self.component,
+                vr.as_ptr(),
+                vr.len(),
+                raw.as_mut_ptr(),
+            )
+        };
+        self.check("fmi2GetBoolean", s)?;
+        for (o, r) in out.iter_mut().zip(raw) {
+            *o = r != FMI2_FALSE;
+        }
+        Ok(())
+    }
+
+    pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), values.len(), "one value per reference");
+        let raw: Vec<Fmi2Boolean> = values.iter().map(|&b| b as Fmi2Boolean).collect();
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.set_boolean)(self.component, vr.as_ptr(), vr.len(), raw.as_ptr())
+        };
+        self.check("fmi2SetBoolean", s).map(drop)
+    }
+
+    pub fn do_step(&mut self, time: f64, step: f64) -> Result<Fmi2Status, CallError> {
+        // SAFETY: valid component.
+        let s = unsafe { (self.lib.functions.do_step)(self.component, time, step, FMI2_TRUE) };
+        match s {
+            status::DISCARD => Ok(s),
+            _ => self.check("fmi2DoStep", s),
+        }
+    }
+
+    /// fmi2GetFMUstate into a fresh state.
+    pub fn get_state(&mut self) -> Result<State, CallError> {
+        let mut ptr: Fmi2FmuState = std::ptr::null_mut();
+        // SAFETY: ptr is a valid out pointer.
+        let s = unsafe { (self.lib.functions.get_fmu_state)(self.component, &mut ptr) };
+        self.check("fmi2GetFMUstate", s)?;
+        Ok(State { ptr })
+    }
+
+    pub fn set_state(&mut self, state: &State) -> Result<(), CallError> {
+        // SAFETY: the state belongs to this instance.
+        let s = unsafe { (self.lib.functions.set_fmu_state)(self.component, state.ptr) };
+        self.check("fmi2SetFMUstate", s).map(drop)
+    }
+
+    pub fn serialize_state(&mut self, state: &State) -> Result<Vec<u8>, CallError> {
+        let mut size = 0usize;
+        // SAFETY: size is a valid out pointer.
+        let s = unsafe {
+            (self.lib.functions.serialized_fmu_state_size)(self.component, state.ptr, &mut size)
+        };
+        self.check("fmi2SerializedFMUstateSize", s)?;
+        let mut bytes = vec![0u8; size];
+        // SAFETY: the buffer holds `size` bytes.
+        let s = unsafe {
+            (self.lib.functions.serialize_fmu_state)(
+                self.component,
+                state.ptr,
+                bytes.as_mut_ptr() as *mut Fmi2Byte,
+                size,
+            )
+        };
+        self.check("fmi2SerializeFMUstate", s)?;
+        Ok(bytes)
+    }
+
+    pub fn free_state(&mut self, mut state: State) -> Result<(), CallError> {
+        // SAFETY: the state was created by this instance.
+        let s = unsafe { (self.lib.functions.free_fmu_state)(self.component, &mut state.ptr) };
+        self.check("fmi2FreeFMUstate", s).map(drop)
+    }
+
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<State, CallError> {
+        let mut ptr: Fmi2FmuState = std::ptr::null_mut();
+        // SAFETY: the buffer and the out pointer are valid.
+        let s = unsafe {
+            (self.lib.functions.de_serialize_fmu_state)(
+                self.component,
+                bytes.as_ptr() as *const Fmi2Byte,
+                bytes.len(),
+                &mut ptr,
+            )
+        };
+        self.check("fmi2DeSerializeFMUstate", s)?;
+        Ok(State { ptr })
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the component is live and freed exactly once.
+        unsafe { (self.lib.functions.free_instance)(self.component) };
+    }
+}
+
+/// An FMU state obtained from an instance; give it back with [`Instance::free_state`].
+pub struct State {
+    ptr: Fmi2FmuState,
+}

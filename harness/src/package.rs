@@ -1,0 +1,144 @@
+//! `lisa-acq package`: packs each model's release cdylib into a standard FMI 2.0 `.fmu`.
+//!
+//! An archive holds `modelDescription.xml` (the file in `modeldescriptions/`, verbatim),
+//! `binaries/linux64/<modelIdentifier>.so` and `documentation/index.html`, generated from the
+//! description and the model's documentation fragment.
+
+use anyhow::{bail, Context, Result};
+use model_description::{ModelDescription, ScalarVariable};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+
+/// The cdylib cargo builds for a model: `lib<snake_case(modelIdentifier)>.so`.
+pub fn library_file(model_identifier: &str) -> String {
+    let mut s = String::from("lib");
+    for (i, c) in model_identifier.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+        } else {
+            s.push(c);
+        }
+    }
+    s + ".so"
+}
+
+/// Packs every model of the project; returns the archives written.
+pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    fmu_variables::MODELS
+        .iter()
+        .map(|(id, xml, doc)| package_one(id, xml, doc, lib_dir, out))
+        .collect()
+}
+
+fn package_one(id: &str, xml: &str, doc: &str, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
+    let md = ModelDescription::parse_checked(xml)
+        .with_context(|| format!("modeldescriptions/{id}.xml"))?;
+    let lib = lib_dir.join(library_file(id));
+    if !lib.is_file() {
+        bail!(
+            "{} not found: build the FMU libraries first (cargo build --release)",
+            lib.display()
+        );
+    }
+    let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
+    let path = out.join(format!("{id}.fmu"));
+    let file = std::fs::File::create(&path)
+        .with_context(|| format!("cannot create {}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let executable = deflate.unix_permissions(0o755);
+    for (name, bytes, options) in [
+        ("modelDescription.xml", xml.as_bytes().to_vec(), deflate),
+        (
+            &format!("binaries/linux64/{id}.so") as &str,
+            binary,
+            executable,
+        ),
+        (
+            "documentation/index.html",
+            documentation(&md, doc).into_bytes(),
+            deflate,
+        ),
+    ] {
+        zip.start_file(name, options)?;
+        zip.write_all(&bytes)?;
+    }
+    zip.finish()?;
+    Ok(path)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn start_text(v: &ScalarVariable) -> String {
+    use model_description::Start;
+    match v.start() {
+        Some(Start::Real(x)) => format!("{x:e}"),
+        Some(Start::Integer(i)) => i.to_string(),
+        Some(Start::Boolean(b)) => b.to_string(),
+        Some(Start::String(s)) => format!("\"{}\"", escape(&s)),
+        None => String::new(),
+    }
+}
+
+/// `documentation/index.html`: the model's own text, then every variable with its unit,
+/// causality, start value and description (which names where the default comes from).
+pub fn documentation(md: &ModelDescription, fragment: &str) -> String {
+    let mut rows = String::new();
+    for v in md.variables() {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(&v.name),
+            v.value_reference,
+            v.causality,
+            v.variability,
+            v.unit().map(escape).unwrap_or_default(),
+            start_text(v),
+            escape(v.description.as_deref().unwrap_or(""))
+        ));
+    }
+    let name = escape(&md.model_name);
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style>\n\
+</head><body>\n<h1>{name}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, built by lisa-acq.</p>\n{fragment}\n\
+<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+        escape(md.description.as_deref().unwrap_or("")),
+        escape(&md.guid),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_names_follow_cargo() {
+        assert_eq!(library_file("FarFieldLink"), "libfar_field_link.so");
+        assert_eq!(library_file("IfpMirror"), "libifp_mirror.so");
+    }
+
+    #[test]
+    fn documentation_lists_every_variable() {
+        for (id, xml, doc) in fmu_variables::MODELS {
+            let md = ModelDescription::parse_checked(xml).unwrap();
+            let html = documentation(&md, doc);
+            for v in md.variables() {
+                assert!(
+                    html.contains(&format!("<code>{}</code>", v.name)),
+                    "{id}: {}",
+                    v.name
+                );
+            }
+        }
+    }
+}
