@@ -20,7 +20,7 @@ fn main() {
         .collect();
     files.sort();
 
-    let mut index = String::from("/// Every model description of the project: (modelIdentifier, modelDescription.xml, documentation fragment).\npub const MODELS: &[(&str, &str, &str)] = &[\n");
+    let mut index = String::from("/// Every model of the project, one entry per description.\npub const MODELS: &[ModelFiles] = &[\n");
     let mut failures = Vec::new();
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
     for file in &files {
@@ -65,7 +65,7 @@ fn main() {
         };
         writeln!(
             index,
-            "    ({id:?}, include_str!({:?}), {doc_expr}),",
+            "    ModelFiles {{ model_identifier: {id:?}, model_description: include_str!({:?}), documentation: {doc_expr}, library: \"lib{module}.so\" }},",
             file.display().to_string()
         )
         .unwrap();
@@ -334,7 +334,7 @@ fn generate(md: &ModelDescription) -> String {
         let borrow = if t == BaseType::String { "&" } else { "" };
         writeln!(
             s,
-            "    fn get_{name}(&self, vr: u32) -> {ret} {{\n        match vr {{"
+            "    #[allow(clippy::match_single_binding)]\n    fn get_{name}(&self, vr: u32) -> {ret} {{\n        match vr {{"
         )
         .unwrap();
         for v in &of_type {
@@ -348,7 +348,7 @@ fn generate(md: &ModelDescription) -> String {
         writeln!(s, "            _ => unreachable!(\"vr {{vr}} is not a {t} variable\"),\n        }}\n    }}").unwrap();
         writeln!(
             s,
-            "    fn set_{name}(&mut self, vr: u32, value: {arg}) {{\n        match vr {{"
+            "    #[allow(clippy::match_single_binding)]\n    fn set_{name}(&mut self, vr: u32, value: {arg}) {{\n        match vr {{"
         )
         .unwrap();
         for v in &of_type {

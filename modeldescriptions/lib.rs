@@ -2,3 +2,16 @@
 //! `modeldescriptions/<modelIdentifier>.xml`, and the descriptions themselves for packaging.
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+/// The files that make up one FMU.
+#[derive(Debug, Clone, Copy)]
+pub struct ModelFiles {
+    pub model_identifier: &'static str,
+    /// `modeldescriptions/<modelIdentifier>.xml`, verbatim.
+    pub model_description: &'static str,
+    /// `modeldescriptions/<modelIdentifier>.html`, the model's documentation fragment.
+    pub documentation: &'static str,
+    /// The cdylib cargo builds for the model crate, which is named after the identifier in
+    /// snake case: `lib<snake_case>.so`.
+    pub library: &'static str,
+}

@@ -5,40 +5,26 @@
 //! description and the model's documentation fragment.
 
 use anyhow::{bail, Context, Result};
+use fmu_variables::ModelFiles;
 use model_description::{ModelDescription, ScalarVariable};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
-
-/// The cdylib cargo builds for a model: `lib<snake_case(modelIdentifier)>.so`.
-pub fn library_file(model_identifier: &str) -> String {
-    let mut s = String::from("lib");
-    for (i, c) in model_identifier.chars().enumerate() {
-        if c.is_ascii_uppercase() {
-            if i > 0 {
-                s.push('_');
-            }
-            s.push(c.to_ascii_lowercase());
-        } else {
-            s.push(c);
-        }
-    }
-    s + ".so"
-}
 
 /// Packs every model of the project; returns the archives written.
 pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     fmu_variables::MODELS
         .iter()
-        .map(|(id, xml, doc)| package_one(id, xml, doc, lib_dir, out))
+        .map(|m| package_one(m, lib_dir, out))
         .collect()
 }
 
-fn package_one(id: &str, xml: &str, doc: &str, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
+fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
+    let (id, xml) = (m.model_identifier, m.model_description);
     let md = ModelDescription::parse_checked(xml)
         .with_context(|| format!("modeldescriptions/{id}.xml"))?;
-    let lib = lib_dir.join(library_file(id));
+    let lib = lib_dir.join(m.library);
     if !lib.is_file() {
         bail!(
             "{} not found: build the FMU libraries first (cargo build --release)",
@@ -61,7 +47,7 @@ fn package_one(id: &str, xml: &str, doc: &str, lib_dir: &Path, out: &Path) -> Re
         ),
         (
             "documentation/index.html",
-            documentation(&md, doc).into_bytes(),
+            documentation(&md, m.documentation).into_bytes(),
             deflate,
         ),
     ] {
@@ -123,19 +109,23 @@ mod tests {
 
     #[test]
     fn library_names_follow_cargo() {
-        assert_eq!(library_file("FarFieldLink"), "libfar_field_link.so");
-        assert_eq!(library_file("IfpMirror"), "libifp_mirror.so");
+        let ffl = fmu_variables::MODELS
+            .iter()
+            .find(|m| m.model_identifier == "FarFieldLink")
+            .unwrap();
+        assert_eq!(ffl.library, "libfar_field_link.so");
     }
 
     #[test]
     fn documentation_lists_every_variable() {
-        for (id, xml, doc) in fmu_variables::MODELS {
-            let md = ModelDescription::parse_checked(xml).unwrap();
-            let html = documentation(&md, doc);
+        for m in fmu_variables::MODELS {
+            let md = ModelDescription::parse_checked(m.model_description).unwrap();
+            let html = documentation(&md, m.documentation);
             for v in md.variables() {
                 assert!(
                     html.contains(&format!("<code>{}</code>", v.name)),
-                    "{id}: {}",
+                    "{}: {}",
+                    m.model_identifier,
                     v.name
                 );
             }

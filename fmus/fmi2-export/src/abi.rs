@@ -4,6 +4,15 @@
 //! Every function goes through [`guarded`], which rejects unknown component pointers, checks the
 //! call against the state machine, and turns a model error or a panic into a logged fmi2Error,
 //! so no panic ever unwinds into the importer.
+//!
+//! # Safety
+//! Every pointer argument must be what the FMI 2.0 standard says it is: a component returned by
+//! this model's `instantiate` (or NULL, which is refused), arrays of the stated length, and
+//! NUL-terminated strings. That is the importer's side of the contract; this layer checks all
+//! that can be checked (NULLs, the component's identity, references, types, states).
+#![allow(clippy::missing_safety_doc)]
+// `!(x > 0.0)` and the like are written so that NaN falls on the refusing side.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::ffi::*;
 pub use crate::instance::Call;

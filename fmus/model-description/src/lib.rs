@@ -737,10 +737,8 @@ mod tests {
 
     #[test]
     fn duplicate_value_reference_is_named() {
-        let vars = GOOD.replace(
-            r#"name="k" valueReference="1""#,
-            r#"name="k" valueReference="1""#,
-        ) + r#"<ScalarVariable name="z" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
+        let vars = GOOD.to_string()
+            + r#"<ScalarVariable name="z" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
         let e = problems(&vars, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#);
         assert!(
             e.contains("value reference 0 of Real variable 'z' is already used by 'u'"),

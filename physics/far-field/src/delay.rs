@@ -78,7 +78,7 @@ mod tests {
         let uniform = arrival(16.68, 2.0, std::iter::repeat(0.5));
         assert!((uniform - 19.0).abs() < 1e-9, "{uniform}");
         let variable = arrival(16.68, 2.0, [0.3, 1.7, 0.05, 2.0].into_iter().cycle());
-        assert!(variable >= 18.68 && variable < 18.68 + 2.0, "{variable}");
+        assert!((18.68..18.68 + 2.0).contains(&variable), "{variable}");
         let coarse = arrival(0.7, 2.0, std::iter::repeat(2.0));
         assert!((coarse - 4.0).abs() < 1e-12, "{coarse}");
     }
