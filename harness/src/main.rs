@@ -29,18 +29,27 @@ enum Command {
         #[arg(long)]
         lib_dir: Option<PathBuf>,
     },
-    /// Print the link budget and far-field figures of FarFieldLink beside the paper's
-    Link,
+    /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
+    Link {
+        /// Directory holding the built lib*.so files [default: the directory of this executable]
+        #[arg(long)]
+        lib_dir: Option<PathBuf>,
+    },
+}
+
+/// Where cargo put this executable, and with it the FMU libraries (target/release).
+fn exe_dir() -> Result<PathBuf> {
+    Ok(std::env::current_exe()
+        .context("cannot locate the lisa-acq executable")?
+        .parent()
+        .context("executable has no directory")?
+        .to_path_buf())
 }
 
 fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Package { out, lib_dir } => {
-            let exe_dir = std::env::current_exe()
-                .context("cannot locate the lisa-acq executable")?
-                .parent()
-                .context("executable has no directory")?
-                .to_path_buf();
+            let exe_dir = exe_dir()?;
             let lib_dir = lib_dir.unwrap_or_else(|| exe_dir.clone());
             // target/release/lisa-acq -> target/fmu
             let out = out.unwrap_or_else(|| {
@@ -53,7 +62,7 @@ fn main() -> Result<()> {
                 println!("wrote {}", fmu.display());
             }
         }
-        Command::Link => link_report::print()?,
+        Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }
     Ok(())
 }
