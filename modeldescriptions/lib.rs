@@ -3,6 +3,8 @@
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
+mod physics;
+
 /// The files that make up one FMU.
 #[derive(Debug, Clone, Copy)]
 pub struct ModelFiles {

@@ -3,10 +3,12 @@
 import pathlib
 
 import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
-MODELS = ["FarFieldLink"]
+MODELS = ["FarFieldLink", "AttitudeControl"]
 
 
 def fmu_path(model: str) -> pathlib.Path:
@@ -19,3 +21,81 @@ def fmu_path(model: str) -> pathlib.Path:
 @pytest.fixture(params=MODELS)
 def fmu(request) -> pathlib.Path:
     return fmu_path(request.param)
+
+
+class Slave:
+    """One FMU instance driven step by step through fmpy's FMI 2.0 wrapper, as a third-party
+    master would drive it."""
+
+    _extracted = {}
+
+    def __init__(self, model: str, start_time: float = 0.0, **start):
+        path = str(fmu_path(model))
+        self.md = read_model_description(path)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.type = {v.name: v.type for v in self.md.modelVariables}
+        if path not in Slave._extracted:
+            Slave._extracted[path] = extract(path)
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=Slave._extracted[path],
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=model,
+        )
+        self.fmu.instantiate()
+        self.start_time = start_time
+        self.initialize(**start)
+
+    def initialize(self, **start):
+        self.fmu.setupExperiment(startTime=self.start_time)
+        self.set(**start)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+        self.time = self.start_time
+
+    def set(self, **values):
+        for name, value in values.items():
+            kind = self.type[name]
+            if kind == "Real":
+                self.fmu.setReal([self.vr[name]], [value])
+            elif kind == "Integer":
+                self.fmu.setInteger([self.vr[name]], [value])
+            else:
+                self.fmu.setBoolean([self.vr[name]], [value])
+
+    def get(self, name):
+        kind = self.type[name]
+        if kind == "Real":
+            return self.fmu.getReal([self.vr[name]])[0]
+        if kind == "Integer":
+            return self.fmu.getInteger([self.vr[name]])[0]
+        return self.fmu.getBoolean([self.vr[name]])[0]
+
+    def get_reals(self, names):
+        return self.fmu.getReal([self.vr[n] for n in names])
+
+    def step(self, h):
+        self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
+        self.time += h
+
+    def reset(self, **start):
+        self.fmu.reset()
+        self.initialize(**start)
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+@pytest.fixture
+def slave():
+    """Factory of Slave instances, all freed after the test."""
+    made = []
+
+    def make(model, **start):
+        made.append(Slave(model, **start))
+        return made[-1]
+
+    yield make
+    for s in made:
+        s.close()

@@ -1,61 +1,13 @@
 """FarFieldLink physics through fmpy, against ../shared/notes/physics.md."""
 
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
-
-from conftest import fmu_path
 
 URAD = 1e-6
 
 
-class Link:
-    """FarFieldLink driven step by step through fmpy's FMI 2.0 wrapper."""
-
-    def __init__(self, **start):
-        path = str(fmu_path("FarFieldLink"))
-        self.md = read_model_description(path)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.fmu = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=extract(path),
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName="link",
-        )
-        self.fmu.instantiate()
-        self.fmu.setupExperiment(startTime=0.0)
-        self.set(**start)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-        self.time = 0.0
-
-    def set(self, **values):
-        if values:
-            self.fmu.setReal([self.vr[k] for k in values], list(values.values()))
-
-    def get(self, name):
-        return self.fmu.getReal([self.vr[name]])[0]
-
-    def step(self, h):
-        self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
-        self.time += h
-
-    def close(self):
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-
-
 @pytest.fixture
-def link():
-    made = []
-
-    def make(**start):
-        made.append(Link(**start))
-        return made[-1]
-
-    yield make
-    for m in made:
-        m.close()
+def link(slave):
+    return lambda **start: slave("FarFieldLink", **start)
 
 
 def test_beam_radius_and_clipping(link):

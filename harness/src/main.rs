@@ -1,5 +1,6 @@
 //! `lisa-acq`: the command line of the project.
 
+mod jitter_report;
 mod link_report;
 mod package;
 
@@ -29,6 +30,21 @@ enum Command {
         #[arg(long)]
         lib_dir: Option<PathBuf>,
     },
+    /// Platform jitter of the attitude controllers: RMS, PSD, auto-correlation widths, Fig. 2
+    Jitter {
+        /// Controller to analyse [default: both]
+        #[arg(long, value_enum)]
+        controller: Option<ControllerChoice>,
+        /// Length of the simulated series [s]
+        #[arg(long, default_value_t = 20000.0)]
+        duration: f64,
+        /// Seed of the noise realisation
+        #[arg(long, default_value_t = 1)]
+        seed: i32,
+        /// Directory for the plot [default: target/figures]
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
     Link {
         /// Directory holding the built lib*.so files [default: the directory of this executable]
@@ -46,6 +62,21 @@ fn exe_dir() -> Result<PathBuf> {
         .to_path_buf())
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ControllerChoice {
+    Low,
+    Mid,
+}
+
+/// Default directory for plots: target/figures beside target/release.
+fn figures_dir() -> Result<PathBuf> {
+    let exe = exe_dir()?;
+    Ok(exe
+        .parent()
+        .map(|t| t.join("figures"))
+        .unwrap_or_else(|| "figures".into()))
+}
+
 fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Package { out, lib_dir } => {
@@ -61,6 +92,24 @@ fn main() -> Result<()> {
             for fmu in package::package_all(&lib_dir, &out)? {
                 println!("wrote {}", fmu.display());
             }
+        }
+        Command::Jitter {
+            controller,
+            duration,
+            seed,
+            out,
+        } => {
+            let controllers: Vec<i32> = match controller {
+                None => vec![0, 1],
+                Some(ControllerChoice::Low) => vec![0],
+                Some(ControllerChoice::Mid) => vec![1],
+            };
+            jitter_report::run(
+                &controllers,
+                duration,
+                seed,
+                &out.map_or_else(figures_dir, Ok)?,
+            )?;
         }
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }

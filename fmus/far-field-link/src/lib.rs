@@ -9,7 +9,7 @@
 //! with F the truncated-Gaussian far-field profile and P_max the on-axis sensor power of the
 //! power chain. The transmitter appears to the receiver at `spot = tx_dir - rx_point(t)`.
 
-use far_field::{DelayLine, FarField, Geometry, PowerChain};
+use far_field::{DelayLine, FarField, Geometry};
 use fmi2_export::{Model, StepOutcome};
 use fmu_variables::far_field_link::Variables;
 use serde::{Deserialize, Serialize};
@@ -34,34 +34,13 @@ impl FarFieldLink {
     }
 }
 
-pub fn geometry(v: &Variables) -> Geometry {
-    Geometry {
-        wavelength: v.wavelength,
-        aperture_radius: v.aperture_radius,
-        truncation_ratio: v.truncation_ratio,
-        distance: v.distance,
-        rx_aperture_radius: v.rx_aperture_radius,
-    }
-}
-
-pub fn power_chain(v: &Variables) -> PowerChain {
-    PowerChain {
-        laser_power: v.laser_power,
-        delivery_efficiency: v.delivery_efficiency,
-        wavefront_efficiency: v.wavefront_efficiency,
-        mode_efficiency: v.mode_efficiency,
-        rx_transmission: v.rx_transmission,
-        sensor_share: v.sensor_share,
-    }
-}
-
 impl Model for FarFieldLink {
     type Variables = Variables;
 
     fn initialize(v: &Variables, _start_time: f64) -> Result<Self, String> {
-        let geometry = geometry(v);
+        let geometry = v.geometry();
         geometry.check()?;
-        let chain = power_chain(v);
+        let chain = v.power_chain();
         chain.check()?;
         let far_field = FarField::new(geometry);
         Ok(FarFieldLink {

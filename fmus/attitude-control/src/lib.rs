@@ -1,0 +1,56 @@
+//! AttitudeControl FMU: the platform's inertial attitude jitter about two independent axes,
+//! each a closed loop of the plant 1/(J s^2), the controller K(s) and a sampled star tracker
+//! (see `attitude::jitter` for the equations). External torques enter as torque / J.
+
+use attitude::{Controller, Jitter};
+use fmi2_export::{Model, StepOutcome};
+use fmu_variables::attitude_control::Variables;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Serialize, Deserialize)]
+pub struct AttitudeControl {
+    jitter: Jitter,
+    inertia: f64,
+    /// Loop figures of the controller: bandwidth [Hz], crossover [Hz], phase margin [rad].
+    bandwidth: f64,
+    crossover_frequency: f64,
+    phase_margin: f64,
+}
+
+impl Model for AttitudeControl {
+    type Variables = Variables;
+
+    fn initialize(v: &Variables, start_time: f64) -> Result<Self, String> {
+        let config = v.jitter_config()?;
+        let k: Controller = config.controller;
+        let figure = |x: Option<f64>, what: &str| {
+            x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"))
+        };
+        Ok(AttitudeControl {
+            jitter: Jitter::new(&config, start_time)?,
+            inertia: v.inertia,
+            bandwidth: figure(k.bandwidth(), "bandwidth")?,
+            crossover_frequency: figure(k.crossover_frequency(), "crossover")?,
+            phase_margin: figure(k.phase_margin(), "crossover")?,
+        })
+    }
+
+    fn calculate_values(&self, v: &mut Variables, time: f64) {
+        let [(att_x, rate_x), (att_y, rate_y)] = self.jitter.at(time);
+        (v.att_x, v.rate_x, v.att_y, v.rate_y) = (att_x, rate_x, att_y, rate_y);
+        v.bandwidth = self.bandwidth;
+        v.crossover_frequency = self.crossover_frequency;
+        v.phase_margin = self.phase_margin;
+    }
+
+    fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
+        self.jitter.set_external_acceleration(
+            time,
+            [v.torque_x / self.inertia, v.torque_y / self.inertia],
+        );
+        self.jitter.advance_to(time + step);
+        Ok(StepOutcome::Continue)
+    }
+}
+
+fmi2_export::export_fmi2!(AttitudeControl);

@@ -1,0 +1,260 @@
+//! `lisa-acq jitter`: the platform jitter of both controllers, with the statistics the paper
+//! gives for it (RMS, PSD and its cumulative integral, auto-correlation widths) and Fig. 2.
+//!
+//! The jitter comes from the same `attitude::Jitter` the AttitudeControl FMU wraps, configured
+//! from the FMU's own default parameters.
+
+use anyhow::{Context, Result};
+use attitude::Jitter;
+use fmu_variables::attitude_control::Variables;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// The paper's figures for one controller (section "Spacecraft control").
+pub struct PaperFigures {
+    pub rms: f64,
+    pub tau_0: f64,
+    pub tau_half: f64,
+}
+
+pub const PAPER: [(&str, PaperFigures); 2] = [
+    (
+        "low (50 mHz design)",
+        PaperFigures {
+            rms: 0.7e-6,
+            tau_0: 13.2,
+            tau_half: 5.5,
+        },
+    ),
+    (
+        "mid (250 mHz design)",
+        PaperFigures {
+            rms: 1.4e-6,
+            tau_0: 2.4,
+            tau_half: 0.9,
+        },
+    ),
+];
+
+/// Measured statistics of one controller's jitter.
+pub struct Statistics {
+    pub rms: [f64; 2],
+    pub tau_0: f64,
+    pub tau_half: f64,
+    pub axis_correlation: f64,
+    pub psd: spectral::Psd,
+    /// Lag [s] and normalised auto-correlation, averaged over the axes.
+    pub acf: Vec<(f64, f64)>,
+    pub crossover: f64,
+    pub bandwidth: f64,
+}
+
+/// Output sample rate of the analysed series [Hz]: resolves tau_1/2 of the mid controller.
+pub const SAMPLE_RATE: f64 = 20.0;
+
+/// Runs the jitter of `controller` (0 = low, 1 = mid) for `duration` seconds.
+pub fn measure(controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
+    let v = Variables {
+        controller,
+        seed,
+        ..Variables::default()
+    };
+    let config = v.jitter_config().map_err(anyhow::Error::msg)?;
+    let mut jitter = Jitter::new(&config, 0.0).map_err(anyhow::Error::msg)?;
+    let n = (duration * SAMPLE_RATE) as usize;
+    let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    for k in 1..=n {
+        let t = k as f64 / SAMPLE_RATE;
+        jitter.advance_to(t);
+        let [(ax, _), (ay, _)] = jitter.at(t);
+        x.push(ax);
+        y.push(ay);
+    }
+    let segment = (1 << 14).min(n);
+    let (px, py) = (
+        spectral::welch(&x, SAMPLE_RATE, segment),
+        spectral::welch(&y, SAMPLE_RATE, segment),
+    );
+    let psd = spectral::Psd {
+        frequency: px.frequency,
+        density: px
+            .density
+            .iter()
+            .zip(&py.density)
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect(),
+    };
+    let max_lag = (60.0 * SAMPLE_RATE) as usize;
+    let (ax, ay) = (
+        spectral::autocorrelation(&x, max_lag),
+        spectral::autocorrelation(&y, max_lag),
+    );
+    let acf: Vec<f64> = ax.iter().zip(&ay).map(|(a, b)| 0.5 * (a + b)).collect();
+    let width = |level| {
+        spectral::first_fall_to(&acf, SAMPLE_RATE, level)
+            .context("the auto-correlation never falls that far")
+    };
+    Ok(Statistics {
+        rms: [spectral::rms(&x), spectral::rms(&y)],
+        tau_0: width(0.0)?,
+        tau_half: width(0.5)?,
+        axis_correlation: spectral::correlation(&x, &y),
+        psd,
+        acf: acf
+            .iter()
+            .enumerate()
+            .map(|(i, &r)| (i as f64 / SAMPLE_RATE, r))
+            .collect(),
+        crossover: config.controller.crossover_frequency().unwrap_or(f64::NAN),
+        bandwidth: config.controller.bandwidth().unwrap_or(f64::NAN),
+    })
+}
+
+pub fn run(controllers: &[i32], duration: f64, seed: i32, out: &Path) -> Result<()> {
+    let mut all = Vec::new();
+    println!("Platform jitter per axis over {duration} s (seed {seed}); angles in urad");
+    println!(
+        "{:<22} {:>9} {:>9} {:>7} {:>9} {:>7} {:>9} {:>7} {:>9} {:>8} {:>8}",
+        "controller",
+        "rms x",
+        "rms y",
+        "paper",
+        "tau_0 s",
+        "paper",
+        "tau_1/2 s",
+        "paper",
+        "xy corr",
+        "fc mHz",
+        "BW mHz"
+    );
+    for &c in controllers {
+        let s = measure(c, duration, seed)?;
+        let (name, paper) = (&PAPER[c as usize].0, &PAPER[c as usize].1);
+        println!(
+            "{:<22} {:>9.3} {:>9.3} {:>7.2} {:>9.2} {:>7.1} {:>9.2} {:>7.1} {:>9.4} {:>8.1} {:>8.1}",
+            name,
+            s.rms[0] * 1e6,
+            s.rms[1] * 1e6,
+            paper.rms * 1e6,
+            s.tau_0,
+            paper.tau_0,
+            s.tau_half,
+            paper.tau_half,
+            s.axis_correlation,
+            s.crossover * 1e3,
+            s.bandwidth * 1e3
+        );
+        all.push((c, s));
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let path = out.join("fig2_jitter.svg");
+    plot(&all, &path)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+const COLOURS: [RGBColor; 2] = [RGBColor(200, 30, 30), RGBColor(30, 60, 200)];
+
+/// Fig. 2: PSD (ASD) with the cumulative RMS on top, the auto-correlation below.
+fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
+    let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (top, bottom) = root.split_vertically(470);
+    let draw = || -> Result<(), Box<dyn std::error::Error + '_>> {
+        let mut psd = ChartBuilder::on(&top)
+            .caption(
+                "Fig. 2 (top): jitter ASD (solid) and cumulative RMS (dashed)",
+                ("sans-serif", 18),
+            )
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .right_y_label_area_size(60)
+            .build_cartesian_2d(
+                (1e-3f64..10.0f64).log_scale(),
+                (1e-4f64..1e2f64).log_scale(),
+            )?
+            .set_secondary_coord((1e-3f64..10.0f64).log_scale(), 0.0f64..2.0f64);
+        psd.configure_mesh()
+            .x_desc("frequency [Hz]")
+            .y_desc("ASD [urad/sqrt(Hz)]")
+            .draw()?;
+        psd.configure_secondary_axes()
+            .y_desc("cumulative RMS [urad]")
+            .draw()?;
+        for (c, s) in all {
+            let colour = COLOURS[*c as usize];
+            let name = PAPER[*c as usize].0;
+            let points: Vec<(f64, f64)> = s
+                .psd
+                .frequency
+                .iter()
+                .zip(&s.psd.density)
+                .skip(1)
+                .map(|(&f, &d)| (f, d.sqrt() * 1e6))
+                .collect();
+            psd.draw_series(LineSeries::new(points, colour.stroke_width(2)))?
+                .label(format!("{name}"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            let cumulative: Vec<(f64, f64)> = s
+                .psd
+                .frequency
+                .iter()
+                .zip(s.psd.cumulative())
+                .skip(1)
+                .map(|(&f, v)| (f, v.sqrt() * 1e6))
+                .collect();
+            psd.draw_secondary_series(DashedLineSeries::new(
+                cumulative,
+                6,
+                4,
+                colour.stroke_width(2),
+            ))?;
+        }
+        psd.configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()?;
+
+        let mut acf = ChartBuilder::on(&bottom)
+            .caption(
+                "Fig. 2 (bottom): auto-correlation of the jitter",
+                ("sans-serif", 18),
+            )
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0f64..60.0f64, -0.6f64..1.0f64)?;
+        acf.configure_mesh()
+            .x_desc("lag [s]")
+            .y_desc("r_xx / r_xx(0)")
+            .draw()?;
+        for (c, s) in all {
+            let colour = COLOURS[*c as usize];
+            acf.draw_series(LineSeries::new(
+                s.acf.iter().copied(),
+                colour.stroke_width(2),
+            ))?
+            .label(format!(
+                "{}: tau_0 {:.1} s, tau_1/2 {:.1} s",
+                PAPER[*c as usize].0, s.tau_0, s.tau_half
+            ))
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        }
+        acf.draw_series(LineSeries::new(
+            [(0.0, 0.0), (60.0, 0.0)],
+            BLACK.stroke_width(1),
+        ))?;
+        acf.configure_series_labels()
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+}

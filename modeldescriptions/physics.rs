@@ -1,0 +1,60 @@
+//! How each FMU's parameters map onto the configuration of the physics crates, written once so
+//! that the FMU and the harness (which runs the physics directly) can never disagree.
+
+use crate::{attitude_control, far_field_link};
+use attitude::{Controller, JitterConfig};
+use far_field::{Geometry, PowerChain};
+
+impl far_field_link::Variables {
+    pub fn geometry(&self) -> Geometry {
+        Geometry {
+            wavelength: self.wavelength,
+            aperture_radius: self.aperture_radius,
+            truncation_ratio: self.truncation_ratio,
+            distance: self.distance,
+            rx_aperture_radius: self.rx_aperture_radius,
+        }
+    }
+
+    pub fn power_chain(&self) -> PowerChain {
+        PowerChain {
+            laser_power: self.laser_power,
+            delivery_efficiency: self.delivery_efficiency,
+            wavefront_efficiency: self.wavefront_efficiency,
+            mode_efficiency: self.mode_efficiency,
+            rx_transmission: self.rx_transmission,
+            sensor_share: self.sensor_share,
+        }
+    }
+}
+
+impl attitude_control::Variables {
+    /// The controller selected by `controller` (0 = K_low, 1 = K_mid, 2 = custom).
+    pub fn selected_controller(&self) -> Result<Controller, String> {
+        match self.controller {
+            0 => Ok(Controller::LOW),
+            1 => Ok(Controller::MID),
+            2 => Ok(Controller {
+                num: [self.k_num_3, self.k_num_2, self.k_num_1, self.k_num_0],
+                den: [self.k_den_3, self.k_den_2, self.k_den_1, self.k_den_0],
+            }),
+            other => Err(format!(
+                "controller must be 0 (low), 1 (mid) or 2 (custom), got {other}"
+            )),
+        }
+    }
+
+    pub fn jitter_config(&self) -> Result<JitterConfig, String> {
+        Ok(JitterConfig {
+            controller: self.selected_controller()?,
+            str_noise: self.str_noise,
+            str_rate: self.str_rate,
+            torque_noise_asd: self.torque_noise_asd,
+            inertia: self.inertia,
+            internal_rate: self.internal_rate,
+            settle_time: self.settle_time,
+            seed: u64::try_from(self.seed)
+                .map_err(|_| format!("seed must be non-negative, got {}", self.seed))?,
+        })
+    }
+}
