@@ -194,7 +194,7 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
                 .map(|(&f, &d)| (f, d.sqrt() * 1e6))
                 .collect();
             psd.draw_series(LineSeries::new(points, colour.stroke_width(2)))?
-                .label(format!("{name}"))
+                .label(name)
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
