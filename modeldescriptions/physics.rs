@@ -1,8 +1,9 @@
 //! How each FMU's parameters map onto the configuration of the physics crates, written once so
 //! that the FMU and the harness (which runs the physics directly) can never disagree.
 
-use crate::{attitude_control, far_field_link};
+use crate::{acquisition_camera, attitude_control, far_field_link};
 use attitude::{Controller, JitterConfig};
+use detector::Detector;
 use far_field::{Geometry, PowerChain};
 
 impl far_field_link::Variables {
@@ -55,6 +56,25 @@ impl attitude_control::Variables {
             settle_time: self.settle_time,
             seed: u64::try_from(self.seed)
                 .map_err(|_| format!("seed must be non-negative, got {}", self.seed))?,
+        })
+    }
+}
+
+impl acquisition_camera::Variables {
+    pub fn detector(&self) -> Result<Detector, String> {
+        Ok(Detector {
+            wavelength: self.wavelength,
+            quantum_efficiency: self.quantum_efficiency,
+            roi_size: u32::try_from(self.roi_size)
+                .map_err(|_| format!("roi_size must be positive, got {}", self.roi_size))?,
+            read_noise: self.read_noise,
+            frame_rate: self.frame_rate,
+            dark_current: self.dark_current,
+            stray_radiant_intensity: self.stray_radiant_intensity,
+            pixel_scale: self.pixel_scale,
+            magnification: self.magnification,
+            psf_fwhm: self.psf_fwhm,
+            field_of_view: self.field_of_view,
         })
     }
 }

@@ -3,6 +3,7 @@
 mod jitter_report;
 mod link_report;
 mod package;
+mod rd_report;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -41,6 +42,18 @@ enum Command {
         /// Seed of the noise realisation
         #[arg(long, default_value_t = 1)]
         seed: i32,
+        /// Directory for the plot [default: target/figures]
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Radius of detection and track widths against scan speed (Fig. 3)
+    Rd {
+        /// RMS jitter levels sigma_n for the track-width curves [urad]
+        #[arg(long, value_delimiter = ',', default_values_t = [0.7, 1.4])]
+        sigma: Vec<f64>,
+        /// Path of the beam during one window, gamma * t_int [urad]
+        #[arg(long, default_value_t = 1.0)]
+        window_path: f64,
         /// Directory for the plot [default: target/figures]
         #[arg(long)]
         out: Option<PathBuf>,
@@ -111,6 +124,15 @@ fn main() -> Result<()> {
                 &out.map_or_else(figures_dir, Ok)?,
             )?;
         }
+        Command::Rd {
+            sigma,
+            window_path,
+            out,
+        } => rd_report::run(
+            &sigma,
+            window_path * 1e-6,
+            &out.map_or_else(figures_dir, Ok)?,
+        )?,
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }
     Ok(())

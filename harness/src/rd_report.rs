@@ -1,0 +1,222 @@
+//! `lisa-acq rd`: radius of detection R_d(gamma) and the track widths D_t(gamma) that give an
+//! analytical P_fail of 4.55 % and 0.27 % (paper Fig. 3).
+//!
+//! R_d comes from the same `detector::Detector::snr` the AcquisitionCamera FMU evaluates, fed by
+//! the FarFieldLink far field and power chain, all on the FMUs' own default parameters.
+
+use acquisition::{radius_of_detection, track_width_for, Sweep};
+use anyhow::{Context, Result};
+use far_field::FarField;
+use fmu_variables::{acquisition_camera, far_field_link};
+use plotters::prelude::*;
+use std::path::Path;
+
+const URAD: f64 = 1e-6;
+
+/// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
+pub const TARGETS: [f64; 2] = [0.0455, 0.0027];
+/// Number of track pairs in Eq. P_tot, as in the paper.
+pub const PAIRS: i32 = 3;
+
+/// The paper's R_d at the scan speeds it quotes (gamma [urad/s], R_d [urad]).
+const PAPER_RD: [(f64, f64); 4] = [(1.0, 3.3), (6.0, 3.0), (30.0, 2.7), (500.0, 1.8)];
+
+/// Everything R_d depends on, from the FMUs' defaults.
+pub struct Setup {
+    pub far_field: FarField,
+    pub detector: detector::Detector,
+    pub peak_power: f64,
+    pub snr_threshold: f64,
+}
+
+impl Setup {
+    pub fn defaults() -> Result<Setup> {
+        let link = far_field_link::Variables::default();
+        let camera = acquisition_camera::Variables::default();
+        let geometry = link.geometry();
+        Ok(Setup {
+            far_field: FarField::new(geometry),
+            detector: camera.detector().map_err(anyhow::Error::msg)?,
+            peak_power: link.power_chain().sensor_peak_power(&geometry),
+            snr_threshold: camera.snr_threshold,
+        })
+    }
+
+    /// R_d [rad] at scan speed `speed` [rad/s] with the window path gamma t_int = `window_path`.
+    pub fn rd(&self, speed: f64, window_path: f64) -> Result<f64> {
+        let sweep = Sweep {
+            far_field: &self.far_field,
+            detector: &self.detector,
+            peak_power: self.peak_power,
+            speed,
+            integration_time: window_path / speed,
+        };
+        radius_of_detection(&sweep, self.snr_threshold)
+            .with_context(|| format!("no detection at all at {} urad/s", speed / URAD))
+    }
+}
+
+/// One row of the Fig. 3 table: gamma, R_d, then D_t for each (sigma_n, target).
+pub struct Row {
+    pub speed: f64,
+    pub rd: f64,
+    pub track_widths: Vec<Option<f64>>,
+}
+
+pub fn table(setup: &Setup, speeds: &[f64], sigmas: &[f64], window_path: f64) -> Result<Vec<Row>> {
+    speeds
+        .iter()
+        .map(|&speed| {
+            let rd = setup.rd(speed, window_path)?;
+            let track_widths = sigmas
+                .iter()
+                .flat_map(|&s| {
+                    TARGETS
+                        .iter()
+                        .map(move |&p| track_width_for(p, rd, s, PAIRS))
+                })
+                .collect();
+            Ok(Row {
+                speed,
+                rd,
+                track_widths,
+            })
+        })
+        .collect()
+}
+
+pub fn run(sigmas: &[f64], window_path: f64, out: &Path) -> Result<()> {
+    let setup = Setup::defaults()?;
+    println!(
+        "Radius of detection: P_max {:.2} pW, SNR > {}, gamma t_int = {} urad, window centred on closest approach",
+        setup.peak_power * 1e12,
+        setup.snr_threshold,
+        window_path / URAD
+    );
+    println!(
+        "{:>12} {:>10} {:>10} {:>8}",
+        "gamma urad/s", "R_d urad", "paper", "dev %"
+    );
+    for (g, paper) in PAPER_RD {
+        let rd = setup.rd(g * URAD, window_path)? / URAD;
+        println!(
+            "{g:>12.1} {rd:>10.3} {paper:>10.1} {:>8.1}",
+            100.0 * (rd / paper - 1.0)
+        );
+    }
+
+    println!("\nTrack width D_t [urad] for analytical P_fail (Eq. P_tot, N = {PAIRS}) at the Fig. 4 operating points");
+    println!(
+        "{:<46} {:>8} {:>10} {:>10} {:>8}",
+        "operating point", "R_d", "D_t 4.55%", "paper", "D_t 0.27%"
+    );
+    for (label, g, sigma, paper_dt, paper_rd) in [
+        ("250 mHz, 30 urad/s, sigma 1.4", 30.0, 1.4, 3.57, 2.7),
+        ("50 mHz, 6 urad/s, sigma 0.7", 6.0, 0.7, 5.69, 3.0),
+    ] {
+        let ours = setup.rd(g * URAD, window_path)?;
+        for (which, rd) in [("our R_d", ours), ("paper's R_d", paper_rd * URAD)] {
+            let dt = |p| track_width_for(p, rd, sigma * URAD, PAIRS).map_or(f64::NAN, |d| d / URAD);
+            println!(
+                "{:<46} {:>8.3} {:>10.3} {:>10.2} {:>8.3}",
+                format!("{label} ({which})"),
+                rd / URAD,
+                dt(0.0455),
+                paper_dt,
+                dt(0.0027)
+            );
+        }
+    }
+
+    let speeds: Vec<f64> = (0..=40)
+        .map(|i| 0.2 * URAD * (2500f64).powf(i as f64 / 40.0))
+        .collect();
+    let sigmas_rad: Vec<f64> = sigmas.iter().map(|s| s * URAD).collect();
+    let rows = table(&setup, &speeds, &sigmas_rad, window_path)?;
+    println!("\nFig. 3 curves [urad]");
+    print!("{:>12} {:>8}", "gamma urad/s", "R_d");
+    for s in sigmas {
+        for p in TARGETS {
+            print!(" {:>13}", format!("D_t s{s} {:.2}%", 100.0 * p));
+        }
+    }
+    println!();
+    for r in &rows {
+        print!("{:>12.3} {:>8.3}", r.speed / URAD, r.rd / URAD);
+        for d in &r.track_widths {
+            print!(" {:>13.3}", d.map_or(f64::NAN, |d| d / URAD));
+        }
+        println!();
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let path = out.join("fig3_rd_track_width.svg");
+    plot(&rows, sigmas, &path)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "Fig. 3: radius of detection and track widths",
+                ("sans-serif", 20),
+            )
+            .margin(10)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0.2f64..500.0f64).log_scale(), 0.0f64..7.0f64)?;
+        chart
+            .configure_mesh()
+            .x_desc("scan speed gamma [urad/s]")
+            .y_desc("[urad]")
+            .draw()?;
+        let rd: Vec<(f64, f64)> = rows.iter().map(|r| (r.speed / URAD, r.rd / URAD)).collect();
+        chart
+            .draw_series(LineSeries::new(rd, BLACK.stroke_width(3)))?
+            .label("R_d")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(3)));
+        let colours = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)];
+        for (i, s) in sigmas.iter().enumerate() {
+            for (j, p) in TARGETS.iter().enumerate() {
+                let colour = colours[i % 2];
+                let points: Vec<(f64, f64)> = rows
+                    .iter()
+                    .filter_map(|r| {
+                        r.track_widths[i * TARGETS.len() + j].map(|d| (r.speed / URAD, d / URAD))
+                    })
+                    .collect();
+                let label = format!("D_t, sigma_n {s} urad, P_fail {:.2} %", 100.0 * p);
+                if j == 0 {
+                    chart
+                        .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
+                        .label(label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                        });
+                } else {
+                    chart
+                        .draw_series(DashedLineSeries::new(points, 8, 5, colour.stroke_width(2)))?
+                        .label(label)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1))
+                        });
+                }
+            }
+        }
+        for (g, r) in PAPER_RD {
+            chart.draw_series(std::iter::once(Circle::new((g, r), 5, BLACK.filled())))?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+}

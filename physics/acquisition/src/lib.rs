@@ -1,0 +1,8 @@
+//! Acquisition performance: the radius of detection R_d (paper Eq. Signal inverted through
+//! Eq. SNR, Fig. 1d and Fig. 3) and the analytical failure models (Eqs. P_fail and P_tot).
+
+pub mod analytic;
+pub mod detection;
+
+pub use analytic::{p_fail_two_track, p_tot, track_width_for};
+pub use detection::{radius_of_detection, swept_signal, Sweep};

@@ -1,0 +1,330 @@
+//! The acquisition sensor of one transceiver (paper section "Detection performance for variable
+//! scan rates", Eq. SNR).
+//!
+//! For S photons of the beam integrated over t_int on a region of interest of N_pix pixels,
+//!
+//!   SNR = S Qe / sqrt(S Qe + N_pix t_int (N_r^2 f_s + S_sl Qe + D_dark)),
+//!
+//! with quantum efficiency Qe, read noise N_r per pixel and frame at frame rate f_s, dark current
+//! D_dark, and stray light S_sl = I_rad Omega / (h nu) photons per pixel and second from the
+//! radiant intensity I_rad through the pixel's solid angle Omega = (pixel scale * M)^2.
+
+use rand::Rng;
+use rand_distr::{Distribution, Normal, Poisson};
+use serde::{Deserialize, Serialize};
+
+/// Planck constant [J s] (exact, SI definition).
+pub const PLANCK: f64 = 6.626_070_15e-34;
+/// Speed of light [m/s] (exact).
+pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Detector {
+    /// Laser wavelength [m], for the photon energy.
+    pub wavelength: f64,
+    /// Quantum efficiency Qe [1].
+    pub quantum_efficiency: f64,
+    /// Side of the square region of interest [pixels]; N_pix = roi_size^2.
+    pub roi_size: u32,
+    /// Read noise N_r [e-/pixel/frame].
+    pub read_noise: f64,
+    /// Frame rate f_s [Hz].
+    pub frame_rate: f64,
+    /// Dark current D_dark [e-/pixel/s].
+    pub dark_current: f64,
+    /// Stray-light radiant intensity on the detector I_rad [W/sr].
+    pub stray_radiant_intensity: f64,
+    /// Pixel scale on sky [rad].
+    pub pixel_scale: f64,
+    /// Telescope magnification M [1].
+    pub magnification: f64,
+    /// Point-spread function, full width at half maximum on sky [rad].
+    pub psf_fwhm: f64,
+    /// Field of view, full diameter on sky [rad].
+    pub field_of_view: f64,
+}
+
+/// What one integration window measured.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    /// Signal electrons (expected, or background-subtracted counts of a sampled frame).
+    pub signal_e: f64,
+    pub snr: f64,
+    /// Measured spot direction relative to the line of sight [rad].
+    pub centroid: [f64; 2],
+}
+
+impl Detector {
+    pub fn check(&self) -> Result<(), String> {
+        let positive = [
+            ("wavelength", self.wavelength),
+            ("frame_rate", self.frame_rate),
+            ("pixel_scale", self.pixel_scale),
+            ("magnification", self.magnification),
+            ("psf_fwhm", self.psf_fwhm),
+            ("field_of_view", self.field_of_view),
+        ];
+        for (name, x) in positive {
+            if !(x > 0.0 && x.is_finite()) {
+                return Err(format!("{name} must be positive and finite, got {x}"));
+            }
+        }
+        for (name, x) in [
+            ("read_noise", self.read_noise),
+            ("dark_current", self.dark_current),
+            ("stray_radiant_intensity", self.stray_radiant_intensity),
+        ] {
+            if !(x >= 0.0 && x.is_finite()) {
+                return Err(format!("{name} must be non-negative and finite, got {x}"));
+            }
+        }
+        if !(self.quantum_efficiency > 0.0 && self.quantum_efficiency <= 1.0) {
+            return Err(format!(
+                "quantum_efficiency must lie in (0, 1], got {}",
+                self.quantum_efficiency
+            ));
+        }
+        if self.roi_size == 0 {
+            return Err("roi_size must be at least 1 pixel".into());
+        }
+        Ok(())
+    }
+
+    /// h nu [J].
+    pub fn photon_energy(&self) -> f64 {
+        PLANCK * SPEED_OF_LIGHT / self.wavelength
+    }
+
+    /// Omega: solid angle of one pixel at the detector, (pixel scale * M)^2 [sr].
+    pub fn pixel_solid_angle(&self) -> f64 {
+        (self.pixel_scale * self.magnification).powi(2)
+    }
+
+    /// I_rad Omega: stray-light power on one pixel [W].
+    pub fn stray_power_per_pixel(&self) -> f64 {
+        self.stray_radiant_intensity * self.pixel_solid_angle()
+    }
+
+    /// S_sl: stray-light photons per pixel and second.
+    pub fn stray_rate(&self) -> f64 {
+        self.stray_power_per_pixel() / self.photon_energy()
+    }
+
+    /// N_pix.
+    pub fn roi_pixels(&self) -> f64 {
+        (self.roi_size as f64).powi(2)
+    }
+
+    /// Mean background electrons per pixel and second: stray light and dark current.
+    pub fn background_rate(&self) -> f64 {
+        self.stray_rate() * self.quantum_efficiency + self.dark_current
+    }
+
+    /// Noise variance per pixel and second [e-^2/s]: N_r^2 f_s + S_sl Qe + D_dark.
+    pub fn noise_variance_rate(&self) -> f64 {
+        self.read_noise.powi(2) * self.frame_rate + self.background_rate()
+    }
+
+    /// The paper's Eq. SNR for `signal_photons` integrated over `t_int` seconds.
+    pub fn snr(&self, signal_photons: f64, t_int: f64) -> f64 {
+        let e = signal_photons * self.quantum_efficiency;
+        e / (e + self.roi_pixels() * t_int * self.noise_variance_rate()).sqrt()
+    }
+
+    /// Photons needed for a given SNR: the inverse of Eq. SNR,
+    /// S Qe = (k^2 + sqrt(k^4 + 4 k^2 B)) / 2 with B = N_pix t_int (...).
+    pub fn photons_for_snr(&self, snr: f64, t_int: f64) -> f64 {
+        let k2 = snr * snr;
+        let b = self.roi_pixels() * t_int * self.noise_variance_rate();
+        0.5 * (k2 + (k2 * k2 + 4.0 * k2 * b).sqrt()) / self.quantum_efficiency
+    }
+
+    /// Photons of `energy` joules.
+    pub fn photons(&self, energy: f64) -> f64 {
+        energy / self.photon_energy()
+    }
+
+    /// Whether a direction relative to the line of sight lies inside the field of view.
+    pub fn in_field(&self, spot: [f64; 2]) -> bool {
+        spot[0].hypot(spot[1]) <= 0.5 * self.field_of_view
+    }
+
+    /// Gaussian sigma of the PSF on sky [rad].
+    pub fn psf_sigma(&self) -> f64 {
+        self.psf_fwhm / (2.0 * (2.0 * std::f64::consts::LN_2).sqrt())
+    }
+
+    /// 1-sigma error per axis of a centre-of-gravity centroid over the ROI [rad]:
+    ///   sigma_c^2 = [S_e (sigma_psf^2 + p^2/12) + v N^2 (N^2 - 1) p^2 / 12] / S_e^2,
+    /// the signal's own shot noise spread over the PSF plus the background noise v per pixel
+    /// weighted by each pixel's distance from the spot (ROI of N x N pixels of size p, centred
+    /// on the spot, background subtracted).
+    pub fn centroid_sigma(&self, signal_e: f64, t_int: f64) -> f64 {
+        if signal_e <= 0.0 {
+            return f64::INFINITY;
+        }
+        let p = self.pixel_scale;
+        let n = self.roi_size as f64;
+        let v = t_int * self.noise_variance_rate();
+        let var = signal_e * (self.psf_sigma().powi(2) + p * p / 12.0)
+            + v * n * n * (n * n - 1.0) * p * p / 12.0;
+        var.sqrt() / signal_e
+    }
+
+    /// Expected-value detection (the paper's): the SNR of the expected counts, and a centroid with
+    /// the CoG error the SNR implies.
+    pub fn expected<R: Rng>(
+        &self,
+        rng: &mut R,
+        signal_photons: f64,
+        spot: [f64; 2],
+        t_int: f64,
+    ) -> Measurement {
+        let signal_e = signal_photons * self.quantum_efficiency;
+        let sigma = self.centroid_sigma(signal_e, t_int);
+        let centroid = if sigma.is_finite() {
+            let n = Normal::new(0.0, sigma).expect("finite sigma");
+            [spot[0] + n.sample(rng), spot[1] + n.sample(rng)]
+        } else {
+            [0.0, 0.0]
+        };
+        Measurement {
+            signal_e,
+            snr: self.snr(signal_photons, t_int),
+            centroid,
+        }
+    }
+
+    /// A real frame: the spot rendered with the Gaussian PSF onto the ROI's pixel grid (pixel k
+    /// covers [k p, (k + 1) p) on sky; the ROI is placed on the spot), Poisson shot noise of signal,
+    /// stray light and dark current, Gaussian read noise of f_s t_int frames; detection and
+    /// centroid from the measured counts with the known mean background subtracted.
+    pub fn sampled<R: Rng>(
+        &self,
+        rng: &mut R,
+        signal_photons: f64,
+        spot: [f64; 2],
+        t_int: f64,
+    ) -> Measurement {
+        let p = self.pixel_scale;
+        let n = self.roi_size as i64;
+        let sigma = self.psf_sigma();
+        let background = self.background_rate() * t_int;
+        let read = self.read_noise * (self.frame_rate * t_int).sqrt();
+        let signal_e = signal_photons * self.quantum_efficiency;
+        // Share of the PSF falling on each pixel column (row) of the ROI, per axis.
+        let shares = |x0: f64| -> (i64, Vec<f64>) {
+            let k0 = (x0 / p - n as f64 / 2.0).round() as i64;
+            let cdf = |x: f64| 0.5 * libm::erfc(-(x - x0) / (sigma * std::f64::consts::SQRT_2));
+            (
+                k0,
+                (k0..k0 + n)
+                    .map(|k| cdf((k + 1) as f64 * p) - cdf(k as f64 * p))
+                    .collect(),
+            )
+        };
+        let (kx, sx) = shares(spot[0]);
+        let (ky, sy) = shares(spot[1]);
+        let read_noise = Normal::new(0.0, read.max(f64::MIN_POSITIVE)).expect("finite read noise");
+        let (mut sum, mut mx, mut my) = (0.0, 0.0, 0.0);
+        for (j, &fy) in sy.iter().enumerate() {
+            for (i, &fx) in sx.iter().enumerate() {
+                let mean = signal_e * fx * fy + background;
+                let shot = if mean > 0.0 {
+                    Poisson::new(mean).expect("positive mean").sample(rng)
+                } else {
+                    0.0
+                };
+                let counts =
+                    shot + if read > 0.0 {
+                        read_noise.sample(rng)
+                    } else {
+                        0.0
+                    } - background;
+                let (x, y) = ((kx + i as i64) as f64 + 0.5, (ky + j as i64) as f64 + 0.5);
+                sum += counts;
+                mx += counts * x * p;
+                my += counts * y * p;
+            }
+        }
+        let noise = self.roi_pixels() * t_int * self.noise_variance_rate();
+        let snr = sum / (sum.max(0.0) + noise).sqrt();
+        let centroid = if sum > 0.0 {
+            [mx / sum, my / sum]
+        } else {
+            [0.0, 0.0]
+        };
+        Measurement {
+            signal_e: sum,
+            snr,
+            centroid,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    pub fn lisa() -> Detector {
+        Detector {
+            wavelength: 1.064e-6,
+            quantum_efficiency: 0.7,
+            roi_size: 9,
+            read_noise: 15.0,
+            frame_rate: 500.0,
+            dark_current: 1.2e5,
+            stray_radiant_intensity: 200e-6,
+            pixel_scale: 0.94e-6,
+            magnification: 134.0,
+            psf_fwhm: 3.75e-6,
+            field_of_view: 400e-6,
+        }
+    }
+
+    #[test]
+    fn stray_light_matches_the_paper() {
+        let d = lisa();
+        assert!((d.pixel_solid_angle() / 1.6e-8 - 1.0).abs() < 0.01);
+        assert!((d.stray_power_per_pixel() / 3.2e-12 - 1.0).abs() < 0.01);
+        assert!((d.stray_rate() / 1.71e7 - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn snr_inversion_round_trips() {
+        let d = lisa();
+        let s = d.photons_for_snr(40.0, 5e-3);
+        assert!((d.snr(s, 5e-3) - 40.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn sampled_frames_agree_with_expected_values() {
+        let d = lisa();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let t = 5e-3;
+        let photons = d.photons_for_snr(40.0, t);
+        // On a pixel centre the ROI is centred on the spot and encloses erf(N p / (2 sqrt2 sigma))^2
+        // of the PSF.
+        let p = d.pixel_scale;
+        let spot = [1.5 * p, -2.5 * p];
+        let enclosed = libm::erf(4.5 * p / (std::f64::consts::SQRT_2 * d.psf_sigma())).powi(2);
+        let runs = 2000;
+        let ms: Vec<Measurement> = (0..runs)
+            .map(|_| d.sampled(&mut rng, photons, spot, t))
+            .collect();
+        let mean = ms.iter().map(|m| m.signal_e).sum::<f64>() / runs as f64;
+        let expected = photons * d.quantum_efficiency * enclosed;
+        assert!((mean / expected - 1.0).abs() < 0.01, "{mean} vs {expected}");
+        let sigma = d.centroid_sigma(photons * d.quantum_efficiency, t);
+        let scatter = (ms
+            .iter()
+            .map(|m| (m.centroid[0] - spot[0]).powi(2))
+            .sum::<f64>()
+            / runs as f64)
+            .sqrt();
+        assert!((scatter / sigma - 1.0).abs() < 0.1, "{scatter} vs {sigma}");
+        // The paper's claim: at SNR 40 the CoG error stays below a third of a pixel.
+        assert!(sigma < d.pixel_scale / 3.0);
+    }
+}

@@ -1,0 +1,141 @@
+//! The search spiral of the scanning spacecraft (paper Fig. 1b): an Archimedean spiral
+//! r = D_t phi / (2 pi) of track width D_t, traced from the centre outwards at constant linear
+//! speed gamma along the curve, up to the scan radius R_uc.
+//!
+//! With b = D_t / (2 pi) the arc length from the centre to angle phi is
+//!
+//!   s(phi) = (b / 2) (phi sqrt(1 + phi^2) + asinh(phi)),
+//!
+//! so the position at time t is found exactly by solving s(phi) = gamma t for phi (Newton's
+//! method, which converges monotonically from above because s is convex), including near the
+//! centre where the small-angle forms r ~ sqrt(2 b gamma t) do not hold.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Spiral {
+    /// Track width D_t: radial distance between adjacent turns [rad].
+    pub track_width: f64,
+    /// Linear speed gamma along the curve [rad/s].
+    pub speed: f64,
+    /// Scan radius R_uc at which one scan ends [rad].
+    pub radius: f64,
+}
+
+impl Spiral {
+    pub fn check(&self) -> Result<(), String> {
+        for (name, x) in [
+            ("track_width", self.track_width),
+            ("scan_speed", self.speed),
+            ("scan radius", self.radius),
+        ] {
+            if !(x > 0.0 && x.is_finite()) {
+                return Err(format!("{name} must be positive and finite, got {x}"));
+            }
+        }
+        Ok(())
+    }
+
+    fn b(&self) -> f64 {
+        self.track_width / (2.0 * PI)
+    }
+
+    /// Arc length from the centre to angle phi [rad on sky].
+    pub fn arc_length(&self, phi: f64) -> f64 {
+        0.5 * self.b() * (phi * (1.0 + phi * phi).sqrt() + phi.asinh())
+    }
+
+    /// The angle phi at which the arc length is s.
+    pub fn angle_at_arc_length(&self, s: f64) -> f64 {
+        if s <= 0.0 {
+            return 0.0;
+        }
+        let b = self.b();
+        let mut phi = (2.0 * s / b).sqrt();
+        for _ in 0..100 {
+            let step = (self.arc_length(phi) - s) / (b * (1.0 + phi * phi).sqrt());
+            phi -= step;
+            if step.abs() <= 1e-15 * phi.max(1.0) {
+                break;
+            }
+        }
+        phi
+    }
+
+    /// Final angle of one scan: r(phi_end) = R_uc.
+    pub fn final_angle(&self) -> f64 {
+        self.radius / self.b()
+    }
+
+    /// Number of turns of one scan.
+    pub fn revolutions(&self) -> f64 {
+        self.final_angle() / (2.0 * PI)
+    }
+
+    /// Duration of one scan from the centre to R_uc [s]: the exact T_uc.
+    pub fn duration(&self) -> f64 {
+        self.arc_length(self.final_angle()) / self.speed
+    }
+
+    /// Deflection (x, y) [rad] and radius [rad] a time t after the scan started (t within one
+    /// scan).
+    pub fn position(&self, t: f64) -> ([f64; 2], f64) {
+        let phi = self.angle_at_arc_length(self.speed * t);
+        let r = self.b() * phi;
+        ([r * phi.cos(), r * phi.sin()], r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const URAD: f64 = 1e-6;
+
+    fn spiral() -> Spiral {
+        Spiral {
+            track_width: 5.7 * URAD,
+            speed: 6.0 * URAD,
+            radius: 3.44 * 14.5 * URAD,
+        }
+    }
+
+    #[test]
+    fn constant_speed_along_the_curve_even_at_the_centre() {
+        let s = spiral();
+        let dt = 1e-3;
+        for t in [1e-3, 0.05, 0.3, 2.0, 100.0, 1000.0] {
+            let (a, _) = s.position(t);
+            let (b, _) = s.position(t + dt);
+            let v = (b[0] - a[0]).hypot(b[1] - a[1]) / dt;
+            assert!((v / s.speed - 1.0).abs() < 1e-4, "t={t}: {v}");
+        }
+    }
+
+    #[test]
+    fn arc_length_inversion_is_exact() {
+        let s = spiral();
+        for phi in [1e-6, 0.01, 1.0, 10.0, 55.0] {
+            let back = s.angle_at_arc_length(s.arc_length(phi));
+            assert!((back - phi).abs() <= 1e-12 * phi.max(1e-3), "{phi} {back}");
+        }
+    }
+
+    #[test]
+    fn duration_approaches_the_area_formula() {
+        // T_uc = pi R_uc^2 / (D_t gamma) for many turns; the excess length is
+        // (b/2)(1/2 + ln 2 phi) to leading order.
+        let s = spiral();
+        let area = PI * s.radius.powi(2) / (s.track_width * s.speed);
+        let phi = s.final_angle();
+        let excess = 0.5 * s.b() * (0.5 + (2.0 * phi).ln()) / s.speed;
+        assert!(
+            ((s.duration() - area) / excess - 1.0).abs() < 1e-3,
+            "{} vs {area}",
+            s.duration()
+        );
+        let (_, r) = s.position(s.duration());
+        assert!((r / s.radius - 1.0).abs() < 1e-12);
+    }
+}
