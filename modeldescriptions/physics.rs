@@ -1,10 +1,11 @@
 //! How each FMU's parameters map onto the configuration of the physics crates, written once so
 //! that the FMU and the harness (which runs the physics directly) can never disagree.
 
-use crate::{acquisition_camera, attitude_control, far_field_link};
+use crate::{acquisition_camera, attitude_control, far_field_link, ifp_mirror};
 use attitude::{Controller, JitterConfig};
 use detector::Detector;
 use far_field::{Geometry, PowerChain};
+use scan::Spiral;
 
 impl far_field_link::Variables {
     pub fn geometry(&self) -> Geometry {
@@ -76,5 +77,24 @@ impl acquisition_camera::Variables {
             psf_fwhm: self.psf_fwhm,
             field_of_view: self.field_of_view,
         })
+    }
+}
+
+impl ifp_mirror::Variables {
+    /// R_uc: `scan_radius`, or `scan_confidence` * `sigma_uc` when it is 0.
+    pub fn scan_limit(&self) -> f64 {
+        if self.scan_radius > 0.0 {
+            self.scan_radius
+        } else {
+            self.scan_confidence * self.sigma_uc
+        }
+    }
+
+    pub fn spiral(&self) -> Spiral {
+        Spiral {
+            track_width: self.track_width,
+            speed: self.scan_speed,
+            radius: self.scan_limit(),
+        }
     }
 }

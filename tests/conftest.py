@@ -8,7 +8,7 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
-MODELS = ["FarFieldLink", "AttitudeControl"]
+MODELS = ["FarFieldLink", "AttitudeControl", "IfpMirror", "AcquisitionCamera"]
 
 
 def fmu_path(model: str) -> pathlib.Path:

@@ -54,6 +54,9 @@ enum Command {
         /// Path of the beam during one window, gamma * t_int [urad]
         #[arg(long, default_value_t = 1.0)]
         window_path: f64,
+        /// Tabulate only these scan speeds [urad/s] instead of the Fig. 3 range (no plot)
+        #[arg(long, value_delimiter = ',')]
+        at: Vec<f64>,
         /// Directory for the plot [default: target/figures]
         #[arg(long)]
         out: Option<PathBuf>,
@@ -127,10 +130,12 @@ fn main() -> Result<()> {
         Command::Rd {
             sigma,
             window_path,
+            at,
             out,
         } => rd_report::run(
             &sigma,
             window_path * 1e-6,
+            &at,
             &out.map_or_else(figures_dir, Ok)?,
         )?,
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,

@@ -85,7 +85,7 @@ pub fn table(setup: &Setup, speeds: &[f64], sigmas: &[f64], window_path: f64) ->
         .collect()
 }
 
-pub fn run(sigmas: &[f64], window_path: f64, out: &Path) -> Result<()> {
+pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<()> {
     let setup = Setup::defaults()?;
     println!(
         "Radius of detection: P_max {:.2} pW, SNR > {}, gamma t_int = {} urad, window centred on closest approach",
@@ -128,9 +128,13 @@ pub fn run(sigmas: &[f64], window_path: f64, out: &Path) -> Result<()> {
         }
     }
 
-    let speeds: Vec<f64> = (0..=40)
-        .map(|i| 0.2 * URAD * (2500f64).powf(i as f64 / 40.0))
-        .collect();
+    let speeds: Vec<f64> = if at.is_empty() {
+        (0..=40)
+            .map(|i| 0.2 * URAD * (2500f64).powf(i as f64 / 40.0))
+            .collect()
+    } else {
+        at.iter().map(|g| g * URAD).collect()
+    };
     let sigmas_rad: Vec<f64> = sigmas.iter().map(|s| s * URAD).collect();
     let rows = table(&setup, &speeds, &sigmas_rad, window_path)?;
     println!("\nFig. 3 curves [urad]");
@@ -147,6 +151,9 @@ pub fn run(sigmas: &[f64], window_path: f64, out: &Path) -> Result<()> {
             print!(" {:>13.3}", d.map_or(f64::NAN, |d| d / URAD));
         }
         println!();
+    }
+    if !at.is_empty() {
+        return Ok(());
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("fig3_rd_track_width.svg");

@@ -11,8 +11,6 @@
 //! NUL-terminated strings. That is the importer's side of the contract; this layer checks all
 //! that can be checked (NULLs, the component's identity, references, types, states).
 #![allow(clippy::missing_safety_doc)]
-// `!(x > 0.0)` and the like are written so that NaN falls on the refusing side.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::ffi::*;
 pub use crate::instance::Call;
