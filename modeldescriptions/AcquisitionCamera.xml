@@ -169,22 +169,27 @@
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="pixel_solid_angle" valueReference="25" causality="calculatedParameter" variability="fixed"
+    <ScalarVariable name="locked" valueReference="25" causality="output" variability="discrete"
+                    description="True while the last completed window is above snr_threshold (not latched): the beam is on the receiver now">
+      <Boolean />
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="pixel_solid_angle" valueReference="26" causality="calculatedParameter" variability="fixed"
                     description="Omega = (pixel_scale M)^2, solid angle of one pixel at the detector">
       <Real unit="sr"/>
     </ScalarVariable>
-    <!-- 27 -->
-    <ScalarVariable name="stray_power_per_pixel" valueReference="26" causality="calculatedParameter" variability="fixed"
+    <!-- 28 -->
+    <ScalarVariable name="stray_power_per_pixel" valueReference="27" causality="calculatedParameter" variability="fixed"
                     description="I_rad Omega, stray-light power per pixel">
       <Real unit="W" displayUnit="pW"/>
     </ScalarVariable>
-    <!-- 28 -->
-    <ScalarVariable name="stray_rate" valueReference="27" causality="calculatedParameter" variability="fixed"
+    <!-- 29 -->
+    <ScalarVariable name="stray_rate" valueReference="28" causality="calculatedParameter" variability="fixed"
                     description="S_sl, stray-light photons per pixel and second">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <!-- 29 -->
-    <ScalarVariable name="photons_for_detection" valueReference="28" causality="calculatedParameter" variability="fixed"
+    <!-- 30 -->
+    <ScalarVariable name="photons_for_detection" valueReference="29" causality="calculatedParameter" variability="fixed"
                     description="Signal photons per window that reach snr_threshold">
       <Real unit="1"/>
     </ScalarVariable>
@@ -199,6 +204,7 @@
       <Unknown index="23"/>
       <Unknown index="24"/>
       <Unknown index="25"/>
+      <Unknown index="26"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="19"/>
@@ -212,6 +218,7 @@
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="30"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -30,9 +30,11 @@ pub fn rows(lib_dir: &Path) -> Result<Vec<Row>> {
             .with_context(|| format!("FarFieldLink has no variable {name}"))?
             .value_reference)
     };
-    let lib = Library::open(&lib_dir.join(files.library)).map_err(anyhow::Error::msg)?;
+    let lib = std::sync::Arc::new(
+        Library::open(&lib_dir.join(files.library)).map_err(anyhow::Error::msg)?,
+    );
     let read = |start: &[(u32, f64)], names: &[&str]| -> Result<Vec<f64>> {
-        let mut i = Instance::new(&lib, "link_report", &md.guid, "", false)?;
+        let mut i = Instance::new(lib.clone(), "link_report", &md.guid, "", false)?;
         i.setup_experiment(0.0, None)?;
         let (refs, values): (Vec<u32>, Vec<f64>) = start.iter().copied().unzip();
         i.set_real(&refs, &values)?;

@@ -4,6 +4,7 @@ mod jitter_report;
 mod link_report;
 mod package;
 mod rd_report;
+mod run;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -46,6 +47,47 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run the complete two-way acquisition of every arm of a system and print its timeline
+    Run {
+        /// System (.ssp or .ssd) [default: target/fmu/constellation.ssp]
+        system: Option<PathBuf>,
+        /// Override a parameter: component.variable=value (SI units), repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+        sets: Vec<String>,
+        /// Seed of the receiver positions (drawn from the pointing uncertainty) and of all noise
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run the system as its file says: no drawn positions and seeds, no designed track width
+        #[arg(long)]
+        as_written: bool,
+        /// RMS jitter sigma_n the track width is designed for [urad]
+        #[arg(long, default_value_t = 0.7)]
+        sigma_n: f64,
+        /// Master algorithm
+        #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
+        algorithm: AlgorithmChoice,
+        /// Communication step [s] [default: the system file's]
+        #[arg(long)]
+        step: Option<f64>,
+        /// Stop time [s] [default: the system file's]
+        #[arg(long)]
+        stop: Option<f64>,
+        /// CSV trace of every output [default: target/run/trace.csv]
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Interval between trace rows [s]
+        #[arg(long, default_value_t = 0.01)]
+        trace_interval: f64,
+        /// Plot of the scans with the receivers and the detection points [default: target/figures/run.svg]
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Where to look for FMUs a system names under resources/ [default: target/fmu]
+        #[arg(long)]
+        fmu_dir: Option<PathBuf>,
+        /// JSON summary of the geometry and timeline of every arm
+        #[arg(long)]
+        summary: Option<PathBuf>,
+    },
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
         /// RMS jitter levels sigma_n for the track-width curves [urad]
@@ -79,18 +121,29 @@ fn exe_dir() -> Result<PathBuf> {
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
+enum AlgorithmChoice {
+    Jacobi,
+    GaussSeidel,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
 enum ControllerChoice {
     Low,
     Mid,
 }
 
-/// Default directory for plots: target/figures beside target/release.
-fn figures_dir() -> Result<PathBuf> {
+/// A directory beside target/release: target/<name>.
+fn target_dir(name: &str) -> Result<PathBuf> {
     let exe = exe_dir()?;
     Ok(exe
         .parent()
-        .map(|t| t.join("figures"))
-        .unwrap_or_else(|| "figures".into()))
+        .map(|t| t.join(name))
+        .unwrap_or_else(|| name.into()))
+}
+
+/// Default directory for plots: target/figures.
+fn figures_dir() -> Result<PathBuf> {
+    target_dir("figures")
 }
 
 fn main() -> Result<()> {
@@ -126,6 +179,49 @@ fn main() -> Result<()> {
                 seed,
                 &out.map_or_else(figures_dir, Ok)?,
             )?;
+        }
+        Command::Run {
+            system,
+            sets,
+            seed,
+            as_written,
+            sigma_n,
+            algorithm,
+            step,
+            stop,
+            trace,
+            trace_interval,
+            plot,
+            fmu_dir,
+            summary,
+        } => {
+            let fmu_dir = fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?;
+            let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
+            let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
+            for file in [&trace, &plot] {
+                if let Some(dir) = file.parent() {
+                    std::fs::create_dir_all(dir)
+                        .with_context(|| format!("cannot create {}", dir.display()))?;
+                }
+            }
+            run::run(&run::Options {
+                system: system.unwrap_or_else(|| fmu_dir.join("constellation.ssp")),
+                fmu_dirs: vec![fmu_dir],
+                sets,
+                seed,
+                as_written,
+                sigma_n: sigma_n * 1e-6,
+                algorithm: match algorithm {
+                    AlgorithmChoice::Jacobi => master::Algorithm::Jacobi,
+                    AlgorithmChoice::GaussSeidel => master::Algorithm::GaussSeidel,
+                },
+                step,
+                stop,
+                trace: Some(trace),
+                trace_interval,
+                plot: Some(plot),
+                summary,
+            })?;
         }
         Command::Rd {
             sigma,

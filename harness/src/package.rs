@@ -14,10 +14,48 @@ use zip::write::SimpleFileOptions;
 /// Packs every model of the project; returns the archives written.
 pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    fmu_variables::MODELS
+    let mut written: Vec<PathBuf> = fmu_variables::MODELS
         .iter()
         .map(|m| package_one(m, lib_dir, out))
-        .collect()
+        .collect::<Result<_>>()?;
+    for (name, ssd) in SYSTEMS {
+        written.push(package_system(name, ssd, out)?);
+    }
+    Ok(written)
+}
+
+/// The system descriptions of `systems/`, packed as `.ssp` next to the FMUs.
+pub const SYSTEMS: [(&str, &str); 2] = [
+    ("arm", include_str!("../../systems/arm.ssd")),
+    (
+        "constellation",
+        include_str!("../../systems/constellation.ssd"),
+    ),
+];
+
+/// `<name>.ssp`: `SystemStructure.ssd` and, under `resources/`, every FMU it names.
+fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
+    let path = out.join(format!("{name}.ssp"));
+    let file = std::fs::File::create(&path)
+        .with_context(|| format!("cannot create {}", path.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("SystemStructure.ssd", deflate)?;
+    zip.write_all(ssd.as_bytes())?;
+    for m in fmu_variables::MODELS {
+        let resource = format!("resources/{}.fmu", m.model_identifier);
+        if ssd.contains(&format!("source=\"{resource}\"")) {
+            let bytes = std::fs::read(out.join(format!("{}.fmu", m.model_identifier)))?;
+            // Stored, not deflated: an FMU is already compressed.
+            zip.start_file(
+                resource.as_str(),
+                SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored),
+            )?;
+            zip.write_all(&bytes)?;
+        }
+    }
+    zip.finish()?;
+    Ok(path)
 }
 
 fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {

@@ -135,6 +135,7 @@ impl Model for AcquisitionCamera {
         v.signal_e = last.signal_e;
         v.windows = i32::try_from(self.window).unwrap_or(i32::MAX);
         v.detected = self.detection.is_some();
+        v.locked = last.snr > self.snr_threshold;
         v.detection_time = self.detection.map_or(-1.0, |(t, _)| t);
         let centroid = self.detection.map_or(last.centroid, |(_, m)| m.centroid);
         (v.centroid_x, v.centroid_y) = (centroid[0], centroid[1]);

@@ -7,12 +7,12 @@ use fmi2_import::{callbacks, Instance, Library, LogBook};
 use fmu_variables::far_field_link::{vr, Variables};
 use std::ffi::CString;
 use std::path::PathBuf;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 const GUID: &str = Variables::GUID;
 
-fn library() -> &'static Library {
-    static LIB: OnceLock<Library> = OnceLock::new();
+fn library() -> &'static Arc<Library> {
+    static LIB: OnceLock<Arc<Library>> = OnceLock::new();
     LIB.get_or_init(|| {
         // tests run from target/<profile>/deps; cargo puts the cdylib one level up.
         let exe = std::env::current_exe().unwrap();
@@ -22,15 +22,15 @@ fn library() -> &'static Library {
             .parent()
             .unwrap()
             .join("libfar_field_link.so");
-        Library::open(&path).unwrap_or_else(|e| panic!("{e}"))
+        Arc::new(Library::open(&path).unwrap_or_else(|e| panic!("{e}")))
     })
 }
 
-fn instance(name: &str) -> Instance<'static> {
-    Instance::new(library(), name, GUID, "file:///nonexistent", false).unwrap()
+fn instance(name: &str) -> Instance {
+    Instance::new(library().clone(), name, GUID, "file:///nonexistent", false).unwrap()
 }
 
-fn initialized(name: &str, start: &[(u32, f64)]) -> Instance<'static> {
+fn initialized(name: &str, start: &[(u32, f64)]) -> Instance {
     let mut i = instance(name);
     i.setup_experiment(0.0, None).unwrap();
     let (refs, values): (Vec<u32>, Vec<f64>) = start.iter().copied().unzip();

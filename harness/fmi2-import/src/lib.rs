@@ -5,13 +5,14 @@
 //! formatted in C (`logger.c`) and collected here, so that every status other than fmi2OK turns
 //! into a [`CallError`] naming the instance, the function and what the FMU logged.
 
+pub use fmi2_ffi as ffi;
 use fmi2_ffi::functions as f;
 use fmi2_ffi::*;
 use std::ffi::{CStr, CString};
 use std::fmt;
 use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 extern "C" {
     /// Defined in `logger.c`: formats the message and calls [`fmi2_import_log_sink`].
@@ -245,9 +246,9 @@ impl Drop for Library {
     }
 }
 
-/// One instantiated FMU.
-pub struct Instance<'lib> {
-    lib: &'lib Library,
+/// One instantiated FMU; it keeps its library loaded.
+pub struct Instance {
+    lib: Arc<Library>,
     component: Fmi2Component,
     pub name: String,
     log: Box<LogBook>,
@@ -257,16 +258,16 @@ pub struct Instance<'lib> {
 
 // SAFETY: an instance is used by one thread at a time (it is not Sync); FMUs that declare
 // canBeInstantiatedOnlyOncePerProcess="false" allow instances on different threads.
-unsafe impl Send for Instance<'_> {}
+unsafe impl Send for Instance {}
 
 fn c(s: &str) -> CString {
     CString::new(s.replace('\0', "")).expect("NULs removed")
 }
 
-impl<'lib> Instance<'lib> {
+impl Instance {
     /// fmi2Instantiate as Co-Simulation.
     pub fn new(
-        lib: &'lib Library,
+        lib: Arc<Library>,
         name: &str,
         guid: &str,
         resource_uri: &str,
@@ -507,7 +508,7 @@ impl<'lib> Instance<'lib> {
     }
 }
 
-impl Drop for Instance<'_> {
+impl Drop for Instance {
     fn drop(&mut self) {
         // SAFETY: the component is live and freed exactly once.
         unsafe { (self.lib.functions.free_instance)(self.component) };
