@@ -20,49 +20,35 @@ fn main() {
         .collect();
     files.sort();
 
-    let mut index = String::from("/// Every model of the project, one entry per description.\npub const MODELS: &[ModelFiles] = &[\n");
+    let mut index = String::from(
+        "/// Every model of the project, one entry per description.\npub const MODELS: &[ModelFiles] = &[\n",
+    );
     let mut failures = Vec::new();
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
     for file in &files {
         println!("cargo:rerun-if-changed={}", file.display());
-        let xml = std::fs::read_to_string(file)
-            .unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
-        let md = match ModelDescription::parse_checked(&xml)
-            .map_err(|e| e.problems)
-            .and_then(|md| {
-                let p = project_rules(&md, file);
-                if p.is_empty() {
-                    Ok(md)
-                } else {
-                    Err(p)
-                }
-            }) {
+        let xml = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
+        let md = match ModelDescription::parse_checked(&xml).map_err(|e| e.problems).and_then(|md| {
+            let p = project_rules(&md, file);
+            if p.is_empty() {
+                Ok(md)
+            } else {
+                Err(p)
+            }
+        }) {
             Ok(md) => md,
             Err(problems) => {
-                failures.push(format!(
-                    "{}:\n  - {}",
-                    file.display(),
-                    problems.join("\n  - ")
-                ));
+                failures.push(format!("{}:\n  - {}", file.display(), problems.join("\n  - ")));
                 continue;
             }
         };
-        let id = md
-            .co_simulation
-            .as_ref()
-            .expect("checked")
-            .model_identifier
-            .clone();
+        let id = md.co_simulation.as_ref().expect("checked").model_identifier.clone();
         let module = snake_case(&id);
-        std::fs::write(out.join(format!("{module}.rs")), generate(&md))
-            .expect("write generated code");
+        std::fs::write(out.join(format!("{module}.rs")), generate(&md)).expect("write generated code");
         let doc = dir.join(format!("{id}.html"));
         println!("cargo:rerun-if-changed={}", doc.display());
-        let doc_expr = if doc.exists() {
-            format!("include_str!({:?})", doc.display().to_string())
-        } else {
-            "\"\"".to_string()
-        };
+        let doc_expr =
+            if doc.exists() { format!("include_str!({:?})", doc.display().to_string()) } else { "\"\"".to_string() };
         writeln!(
             index,
             "    ModelFiles {{ model_identifier: {id:?}, model_description: include_str!({:?}), documentation: {doc_expr}, library: \"lib{module}.so\" }},",
@@ -70,11 +56,7 @@ fn main() {
         )
         .unwrap();
         let mut m = String::new();
-        writeln!(
-            m,
-            "pub mod {module} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\")); }}"
-        )
-        .unwrap();
+        writeln!(m, "pub mod {module} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\")); }}").unwrap();
         index.insert_str(0, &m);
     }
     if !failures.is_empty() {
@@ -98,38 +80,20 @@ fn project_rules(md: &ModelDescription, file: &Path) -> Vec<String> {
                 v.name, v.value_reference
             ));
         }
-        let ident = v
-            .name
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_lowercase())
-            && v.name
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        let ident = v.name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
+            && v.name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
         if !ident {
-            p.push(format!(
-                "variable name '{}' must be a snake_case identifier",
-                v.name
-            ));
+            p.push(format!("variable name '{}' must be a snake_case identifier", v.name));
         }
         if v.description.as_deref().unwrap_or("").trim().is_empty() {
             p.push(format!("variable '{}' has no description", v.name));
         }
-        if v.real
-            .as_ref()
-            .is_some_and(|r| r.unit.is_none() && r.declared_type.is_none())
-        {
-            p.push(format!(
-                "Real variable '{}' has no unit (write unit=\"1\" for a ratio)",
-                v.name
-            ));
+        if v.real.as_ref().is_some_and(|r| r.unit.is_none() && r.declared_type.is_none()) {
+            p.push(format!("Real variable '{}' has no unit (write unit=\"1\" for a ratio)", v.name));
         }
     }
-    let categories: Vec<&str> = md
-        .log_categories
-        .iter()
-        .flat_map(|c| c.categories.iter().map(|c| c.name.as_str()))
-        .collect();
+    let categories: Vec<&str> =
+        md.log_categories.iter().flat_map(|c| c.categories.iter().map(|c| c.name.as_str())).collect();
     for c in REQUIRED_CATEGORIES {
         if !categories.contains(&c) {
             p.push(format!("LogCategories must declare '{c}'"));
@@ -193,28 +157,16 @@ fn start_literal(v: &ScalarVariable, t: BaseType) -> String {
 fn generate(md: &ModelDescription) -> String {
     let cs = md.co_simulation.as_ref().expect("checked");
     let vars = md.variables();
-    let typed: Vec<(&ScalarVariable, BaseType)> = vars
-        .iter()
-        .map(|v| (v, v.base_type().expect("checked")))
-        .collect();
+    let typed: Vec<(&ScalarVariable, BaseType)> = vars.iter().map(|v| (v, v.base_type().expect("checked"))).collect();
     let mut s = String::new();
-    writeln!(
-        s,
-        "// Generated by build.rs from modeldescriptions/{}.xml. Do not edit.",
-        cs.model_identifier
-    )
-    .unwrap();
+    writeln!(s, "// Generated by build.rs from modeldescriptions/{}.xml. Do not edit.", cs.model_identifier).unwrap();
     writeln!(
         s,
         "/// The variables of {}: one field per ScalarVariable, initialised to its start value.",
         cs.model_identifier
     )
     .unwrap();
-    writeln!(
-        s,
-        "#[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]"
-    )
-    .unwrap();
+    writeln!(s, "#[derive(Debug, Clone, PartialEq, ::serde::Serialize, ::serde::Deserialize)]").unwrap();
     writeln!(s, "pub struct Variables {{").unwrap();
     for (v, t) in &typed {
         let unit = v.unit().map(|u| format!(" [{u}]")).unwrap_or_default();
@@ -229,75 +181,34 @@ fn generate(md: &ModelDescription) -> String {
         writeln!(s, "    pub {}: {},", v.name, rust_type(*t)).unwrap();
     }
     writeln!(s, "}}\n").unwrap();
-    writeln!(
-        s,
-        "impl Default for Variables {{\n    fn default() -> Self {{\n        Variables {{"
-    )
-    .unwrap();
+    writeln!(s, "impl Default for Variables {{\n    fn default() -> Self {{\n        Variables {{").unwrap();
     for (v, t) in &typed {
         writeln!(s, "            {}: {},", v.name, start_literal(v, *t)).unwrap();
     }
     writeln!(s, "        }}\n    }}\n}}\n").unwrap();
 
-    writeln!(
-        s,
-        "/// Value references, named after the variables.\npub mod vr {{"
-    )
-    .unwrap();
+    writeln!(s, "/// Value references, named after the variables.\npub mod vr {{").unwrap();
     for v in vars {
-        writeln!(
-            s,
-            "    pub const {}: u32 = {};",
-            v.name.to_ascii_uppercase(),
-            v.value_reference
-        )
-        .unwrap();
+        writeln!(s, "    pub const {}: u32 = {};", v.name.to_ascii_uppercase(), v.value_reference).unwrap();
     }
     writeln!(s, "}}\n").unwrap();
 
-    let categories: Vec<String> = md
-        .log_categories
-        .iter()
-        .flat_map(|c| c.categories.iter().map(|c| format!("{:?}", c.name)))
-        .collect();
+    let categories: Vec<String> =
+        md.log_categories.iter().flat_map(|c| c.categories.iter().map(|c| format!("{:?}", c.name))).collect();
     writeln!(s, "impl ::fmi2_export::Variables for Variables {{").unwrap();
-    writeln!(
-        s,
-        "    const MODEL_IDENTIFIER: &'static str = {:?};",
-        cs.model_identifier
-    )
-    .unwrap();
+    writeln!(s, "    const MODEL_IDENTIFIER: &'static str = {:?};", cs.model_identifier).unwrap();
     writeln!(s, "    const GUID: &'static str = {:?};", md.guid).unwrap();
-    writeln!(
-        s,
-        "    const LOG_CATEGORIES: &'static [&'static str] = &[{}];",
-        categories.join(", ")
-    )
-    .unwrap();
-    writeln!(
-        s,
-        "    const TABLE: &'static [::fmi2_export::VariableInfo] = &["
-    )
-    .unwrap();
+    writeln!(s, "    const LOG_CATEGORIES: &'static [&'static str] = &[{}];", categories.join(", ")).unwrap();
+    writeln!(s, "    const TABLE: &'static [::fmi2_export::VariableInfo] = &[").unwrap();
     for (v, t) in &typed {
         let (min, max) = match t {
             BaseType::Real => {
                 let r = v.real.as_ref().expect("real");
-                (
-                    r.min.unwrap_or(f64::NEG_INFINITY),
-                    r.max.unwrap_or(f64::INFINITY),
-                )
+                (r.min.unwrap_or(f64::NEG_INFINITY), r.max.unwrap_or(f64::INFINITY))
             }
             BaseType::Integer | BaseType::Enumeration => {
-                let i = v
-                    .integer
-                    .as_ref()
-                    .or(v.enumeration.as_ref())
-                    .expect("integer");
-                (
-                    i.min.unwrap_or(i32::MIN) as f64,
-                    i.max.unwrap_or(i32::MAX) as f64,
-                )
+                let i = v.integer.as_ref().or(v.enumeration.as_ref()).expect("integer");
+                (i.min.unwrap_or(i32::MIN) as f64, i.max.unwrap_or(i32::MAX) as f64)
             }
             _ => (f64::NEG_INFINITY, f64::INFINITY),
         };
@@ -338,12 +249,7 @@ fn generate(md: &ModelDescription) -> String {
         )
         .unwrap();
         for v in &of_type {
-            writeln!(
-                s,
-                "            {} => {borrow}self.{},",
-                v.value_reference, v.name
-            )
-            .unwrap();
+            writeln!(s, "            {} => {borrow}self.{},", v.value_reference, v.name).unwrap();
         }
         writeln!(s, "            _ => unreachable!(\"vr {{vr}} is not a {t} variable\"),\n        }}\n    }}").unwrap();
         writeln!(
@@ -352,12 +258,7 @@ fn generate(md: &ModelDescription) -> String {
         )
         .unwrap();
         for v in &of_type {
-            writeln!(
-                s,
-                "            {} => self.{} = value,",
-                v.value_reference, v.name
-            )
-            .unwrap();
+            writeln!(s, "            {} => self.{} = value,", v.value_reference, v.name).unwrap();
         }
         writeln!(s, "            _ => {{ let _ = value; unreachable!(\"vr {{vr}} is not a {t} variable\") }}\n        }}\n    }}").unwrap();
     }

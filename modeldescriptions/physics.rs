@@ -40,9 +40,7 @@ impl attitude_control::Variables {
                 num: [self.k_num_3, self.k_num_2, self.k_num_1, self.k_num_0],
                 den: [self.k_den_3, self.k_den_2, self.k_den_1, self.k_den_0],
             }),
-            other => Err(format!(
-                "controller must be 0 (low), 1 (mid) or 2 (custom), got {other}"
-            )),
+            other => Err(format!("controller must be 0 (low), 1 (mid) or 2 (custom), got {other}")),
         }
     }
 
@@ -55,8 +53,7 @@ impl attitude_control::Variables {
             inertia: self.inertia,
             internal_rate: self.internal_rate,
             settle_time: self.settle_time,
-            seed: u64::try_from(self.seed)
-                .map_err(|_| format!("seed must be non-negative, got {}", self.seed))?,
+            seed: u64::try_from(self.seed).map_err(|_| format!("seed must be non-negative, got {}", self.seed))?,
         })
     }
 }
@@ -91,10 +88,6 @@ impl ifp_mirror::Variables {
     }
 
     pub fn spiral(&self) -> Spiral {
-        Spiral {
-            track_width: self.track_width,
-            speed: self.scan_speed,
-            radius: self.scan_limit(),
-        }
+        Spiral { track_width: self.track_width, speed: self.scan_speed, radius: self.scan_limit() }
     }
 }

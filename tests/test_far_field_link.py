@@ -21,12 +21,15 @@ def test_link_loss_and_power_budget(link):
     assert l.get("link_loss") == pytest.approx(4.545e-10, rel=0.01)
     assert l.get("telescope_peak_power") == pytest.approx(540e-12, rel=0.01)
     assert l.get("sensor_peak_power") == pytest.approx(22e-12, rel=0.01)
-    # On the beam axis the sensor sees exactly the peak power.
+    # On the beam axis the sensor sees exactly the peak power, once the light has arrived.
+    assert l.get("sensor_power") == 0.0
+    l.step(20.0)
     assert l.get("sensor_power") == pytest.approx(l.get("sensor_peak_power"), rel=1e-12)
 
 
 def test_intensity_at_3_3_urad_is_below_the_gaussian(link):
     l = link(rx_dir_x=3.3 * URAD)
+    l.step(20.0)
     relative = l.get("sensor_power") / l.get("sensor_peak_power")
     assert relative == pytest.approx(0.0163, rel=0.02)
     assert l.get("offset") == pytest.approx(3.3 * URAD, rel=1e-12)
@@ -45,14 +48,19 @@ def test_pointing_step_arrives_one_light_time_later(link, h):
     l = link()
     light_time = l.get("light_time")
     assert light_time == pytest.approx(16.678, abs=1e-3)
-    on_axis = l.get("sensor_power")
-    switched = None
-    while l.time < 40:
+    peak = l.get("sensor_peak_power")
+    first_light = switched = dropped = None
+    while l.time < 60 and dropped is None:
         if switched is None and l.time >= 2.0:
             switched = l.time
             l.set(tx_point_x=3 * URAD)
         l.step(h)
-        if l.get("sensor_power") < 0.5 * on_axis:
-            break
-    arrival = l.time - switched
-    assert light_time - 1e-9 <= arrival < light_time + h
+        power = l.get("sensor_power")
+        if first_light is None and power > 0.5 * peak:
+            first_light = l.time
+        elif first_light is not None and power < 0.5 * peak:
+            dropped = l.time
+    # The laser comes on at the start: its first light arrives one light time later, and so
+    # does the change of pointing.
+    assert light_time - 1e-9 <= first_light < light_time + h
+    assert light_time - 1e-9 <= dropped - switched < light_time + h

@@ -1,7 +1,4 @@
 fn main() {
     println!("cargo:rerun-if-changed=src/logger.c");
-    cc::Build::new()
-        .file("src/logger.c")
-        .warnings(true)
-        .compile("fmi2_import_logger");
+    cc::Build::new().file("src/logger.c").warnings(true).compile("fmi2_import_logger");
 }

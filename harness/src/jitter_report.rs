@@ -18,22 +18,8 @@ pub struct PaperFigures {
 }
 
 pub const PAPER: [(&str, PaperFigures); 2] = [
-    (
-        "low (50 mHz design)",
-        PaperFigures {
-            rms: 0.7e-6,
-            tau_0: 13.2,
-            tau_half: 5.5,
-        },
-    ),
-    (
-        "mid (250 mHz design)",
-        PaperFigures {
-            rms: 1.4e-6,
-            tau_0: 2.4,
-            tau_half: 0.9,
-        },
-    ),
+    ("low (50 mHz design)", PaperFigures { rms: 0.7e-6, tau_0: 13.2, tau_half: 5.5 }),
+    ("mid (250 mHz design)", PaperFigures { rms: 1.4e-6, tau_0: 2.4, tau_half: 0.9 }),
 ];
 
 /// Measured statistics of one controller's jitter.
@@ -54,11 +40,7 @@ pub const SAMPLE_RATE: f64 = 20.0;
 
 /// Runs the jitter of `controller` (0 = low, 1 = mid) for `duration` seconds.
 pub fn measure(controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
-    let v = Variables {
-        controller,
-        seed,
-        ..Variables::default()
-    };
+    let v = Variables { controller, seed, ..Variables::default() };
     let config = v.jitter_config().map_err(anyhow::Error::msg)?;
     let mut jitter = Jitter::new(&config, 0.0).map_err(anyhow::Error::msg)?;
     let n = (duration * SAMPLE_RATE) as usize;
@@ -71,40 +53,23 @@ pub fn measure(controller: i32, duration: f64, seed: i32) -> Result<Statistics> 
         y.push(ay);
     }
     let segment = (1 << 14).min(n);
-    let (px, py) = (
-        spectral::welch(&x, SAMPLE_RATE, segment),
-        spectral::welch(&y, SAMPLE_RATE, segment),
-    );
+    let (px, py) = (spectral::welch(&x, SAMPLE_RATE, segment), spectral::welch(&y, SAMPLE_RATE, segment));
     let psd = spectral::Psd {
         frequency: px.frequency,
-        density: px
-            .density
-            .iter()
-            .zip(&py.density)
-            .map(|(a, b)| 0.5 * (a + b))
-            .collect(),
+        density: px.density.iter().zip(&py.density).map(|(a, b)| 0.5 * (a + b)).collect(),
     };
     let max_lag = (60.0 * SAMPLE_RATE) as usize;
-    let (ax, ay) = (
-        spectral::autocorrelation(&x, max_lag),
-        spectral::autocorrelation(&y, max_lag),
-    );
+    let (ax, ay) = (spectral::autocorrelation(&x, max_lag), spectral::autocorrelation(&y, max_lag));
     let acf: Vec<f64> = ax.iter().zip(&ay).map(|(a, b)| 0.5 * (a + b)).collect();
-    let width = |level| {
-        spectral::first_fall_to(&acf, SAMPLE_RATE, level)
-            .context("the auto-correlation never falls that far")
-    };
+    let width =
+        |level| spectral::first_fall_to(&acf, SAMPLE_RATE, level).context("the auto-correlation never falls that far");
     Ok(Statistics {
         rms: [spectral::rms(&x), spectral::rms(&y)],
         tau_0: width(0.0)?,
         tau_half: width(0.5)?,
         axis_correlation: spectral::correlation(&x, &y),
         psd,
-        acf: acf
-            .iter()
-            .enumerate()
-            .map(|(i, &r)| (i as f64 / SAMPLE_RATE, r))
-            .collect(),
+        acf: acf.iter().enumerate().map(|(i, &r)| (i as f64 / SAMPLE_RATE, r)).collect(),
         crossover: config.controller.crossover_frequency().unwrap_or(f64::NAN),
         bandwidth: config.controller.bandwidth().unwrap_or(f64::NAN),
     })
@@ -162,97 +127,44 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
     let (top, bottom) = root.split_vertically(470);
     let draw = || -> Result<(), Box<dyn std::error::Error + '_>> {
         let mut psd = ChartBuilder::on(&top)
-            .caption(
-                "Fig. 2 (top): jitter ASD (solid) and cumulative RMS (dashed)",
-                ("sans-serif", 18),
-            )
+            .caption("Fig. 2 (top): jitter ASD (solid) and cumulative RMS (dashed)", ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(70)
             .right_y_label_area_size(60)
-            .build_cartesian_2d(
-                (1e-3f64..10.0f64).log_scale(),
-                (1e-4f64..1e2f64).log_scale(),
-            )?
+            .build_cartesian_2d((1e-3f64..10.0f64).log_scale(), (1e-4f64..1e2f64).log_scale())?
             .set_secondary_coord((1e-3f64..10.0f64).log_scale(), 0.0f64..2.0f64);
-        psd.configure_mesh()
-            .x_desc("frequency [Hz]")
-            .y_desc("ASD [urad/sqrt(Hz)]")
-            .draw()?;
-        psd.configure_secondary_axes()
-            .y_desc("cumulative RMS [urad]")
-            .draw()?;
+        psd.configure_mesh().x_desc("frequency [Hz]").y_desc("ASD [urad/sqrt(Hz)]").draw()?;
+        psd.configure_secondary_axes().y_desc("cumulative RMS [urad]").draw()?;
         for (c, s) in all {
             let colour = COLOURS[*c as usize];
             let name = PAPER[*c as usize].0;
-            let points: Vec<(f64, f64)> = s
-                .psd
-                .frequency
-                .iter()
-                .zip(&s.psd.density)
-                .skip(1)
-                .map(|(&f, &d)| (f, d.sqrt() * 1e6))
-                .collect();
+            let points: Vec<(f64, f64)> =
+                s.psd.frequency.iter().zip(&s.psd.density).skip(1).map(|(&f, &d)| (f, d.sqrt() * 1e6)).collect();
             psd.draw_series(LineSeries::new(points, colour.stroke_width(2)))?
                 .label(name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            let cumulative: Vec<(f64, f64)> = s
-                .psd
-                .frequency
-                .iter()
-                .zip(s.psd.cumulative())
-                .skip(1)
-                .map(|(&f, v)| (f, v.sqrt() * 1e6))
-                .collect();
-            psd.draw_secondary_series(DashedLineSeries::new(
-                cumulative,
-                6,
-                4,
-                colour.stroke_width(2),
-            ))?;
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            let cumulative: Vec<(f64, f64)> =
+                s.psd.frequency.iter().zip(s.psd.cumulative()).skip(1).map(|(&f, v)| (f, v.sqrt() * 1e6)).collect();
+            psd.draw_secondary_series(DashedLineSeries::new(cumulative, 6, 4, colour.stroke_width(2)))?;
         }
-        psd.configure_series_labels()
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .draw()?;
+        psd.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
 
         let mut acf = ChartBuilder::on(&bottom)
-            .caption(
-                "Fig. 2 (bottom): auto-correlation of the jitter",
-                ("sans-serif", 18),
-            )
+            .caption("Fig. 2 (bottom): auto-correlation of the jitter", ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0f64..60.0f64, -0.6f64..1.0f64)?;
-        acf.configure_mesh()
-            .x_desc("lag [s]")
-            .y_desc("r_xx / r_xx(0)")
-            .draw()?;
+        acf.configure_mesh().x_desc("lag [s]").y_desc("r_xx / r_xx(0)").draw()?;
         for (c, s) in all {
             let colour = COLOURS[*c as usize];
-            acf.draw_series(LineSeries::new(
-                s.acf.iter().copied(),
-                colour.stroke_width(2),
-            ))?
-            .label(format!(
-                "{}: tau_0 {:.1} s, tau_1/2 {:.1} s",
-                PAPER[*c as usize].0, s.tau_0, s.tau_half
-            ))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+            acf.draw_series(LineSeries::new(s.acf.iter().copied(), colour.stroke_width(2)))?
+                .label(format!("{}: tau_0 {:.1} s, tau_1/2 {:.1} s", PAPER[*c as usize].0, s.tau_0, s.tau_half))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
         }
-        acf.draw_series(LineSeries::new(
-            [(0.0, 0.0), (60.0, 0.0)],
-            BLACK.stroke_width(1),
-        ))?;
-        acf.configure_series_labels()
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .draw()?;
+        acf.draw_series(LineSeries::new([(0.0, 0.0), (60.0, 0.0)], BLACK.stroke_width(1)))?;
+        acf.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
         root.present()?;
         Ok(())
     };

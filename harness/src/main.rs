@@ -5,17 +5,14 @@ mod link_report;
 mod package;
 mod rd_report;
 mod run;
+mod simulate;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(
-    name = "lisa-acq",
-    version,
-    about = "Spatial acquisition of LISA's optical links with in-field pointing"
-)]
+#[command(name = "lisa-acq", version, about = "Spatial acquisition of LISA's optical links with in-field pointing")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -88,6 +85,31 @@ enum Command {
         #[arg(long)]
         summary: Option<PathBuf>,
     },
+    /// Simulate any FMI 2.0 CS FMU or SSP system with the fixed-step master and trace its outputs
+    Simulate {
+        /// An .fmu, .ssp or .ssd
+        path: PathBuf,
+        /// Set a parameter or input start value: component.variable=value, repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+        sets: Vec<String>,
+        #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
+        algorithm: AlgorithmChoice,
+        /// Communication step [s] [default: the file's]
+        #[arg(long)]
+        step: Option<f64>,
+        /// Stop time [s] [default: the file's]
+        #[arg(long)]
+        stop: Option<f64>,
+        /// CSV trace of every output
+        #[arg(long)]
+        trace: PathBuf,
+        /// Interval between trace rows [s] [default: every step]
+        #[arg(long)]
+        trace_interval: Option<f64>,
+        /// Where to look for FMUs a system names under resources/ [default: target/fmu]
+        #[arg(long)]
+        fmu_dir: Option<PathBuf>,
+    },
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
         /// RMS jitter levels sigma_n for the track-width curves [urad]
@@ -126,6 +148,15 @@ enum AlgorithmChoice {
     GaussSeidel,
 }
 
+impl From<AlgorithmChoice> for master::Algorithm {
+    fn from(a: AlgorithmChoice) -> Self {
+        match a {
+            AlgorithmChoice::Jacobi => master::Algorithm::Jacobi,
+            AlgorithmChoice::GaussSeidel => master::Algorithm::GaussSeidel,
+        }
+    }
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum ControllerChoice {
     Low,
@@ -135,10 +166,7 @@ enum ControllerChoice {
 /// A directory beside target/release: target/<name>.
 fn target_dir(name: &str) -> Result<PathBuf> {
     let exe = exe_dir()?;
-    Ok(exe
-        .parent()
-        .map(|t| t.join(name))
-        .unwrap_or_else(|| name.into()))
+    Ok(exe.parent().map(|t| t.join(name)).unwrap_or_else(|| name.into()))
 }
 
 /// Default directory for plots: target/figures.
@@ -152,33 +180,18 @@ fn main() -> Result<()> {
             let exe_dir = exe_dir()?;
             let lib_dir = lib_dir.unwrap_or_else(|| exe_dir.clone());
             // target/release/lisa-acq -> target/fmu
-            let out = out.unwrap_or_else(|| {
-                exe_dir
-                    .parent()
-                    .map(|t| t.join("fmu"))
-                    .unwrap_or_else(|| "fmu".into())
-            });
+            let out = out.unwrap_or_else(|| exe_dir.parent().map(|t| t.join("fmu")).unwrap_or_else(|| "fmu".into()));
             for fmu in package::package_all(&lib_dir, &out)? {
                 println!("wrote {}", fmu.display());
             }
         }
-        Command::Jitter {
-            controller,
-            duration,
-            seed,
-            out,
-        } => {
+        Command::Jitter { controller, duration, seed, out } => {
             let controllers: Vec<i32> = match controller {
                 None => vec![0, 1],
                 Some(ControllerChoice::Low) => vec![0],
                 Some(ControllerChoice::Mid) => vec![1],
             };
-            jitter_report::run(
-                &controllers,
-                duration,
-                seed,
-                &out.map_or_else(figures_dir, Ok)?,
-            )?;
+            jitter_report::run(&controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
         }
         Command::Run {
             system,
@@ -200,8 +213,7 @@ fn main() -> Result<()> {
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
             for file in [&trace, &plot] {
                 if let Some(dir) = file.parent() {
-                    std::fs::create_dir_all(dir)
-                        .with_context(|| format!("cannot create {}", dir.display()))?;
+                    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
                 }
             }
             run::run(&run::Options {
@@ -211,10 +223,7 @@ fn main() -> Result<()> {
                 seed,
                 as_written,
                 sigma_n: sigma_n * 1e-6,
-                algorithm: match algorithm {
-                    AlgorithmChoice::Jacobi => master::Algorithm::Jacobi,
-                    AlgorithmChoice::GaussSeidel => master::Algorithm::GaussSeidel,
-                },
+                algorithm: algorithm.into(),
                 step,
                 stop,
                 trace: Some(trace),
@@ -223,17 +232,21 @@ fn main() -> Result<()> {
                 summary,
             })?;
         }
-        Command::Rd {
-            sigma,
-            window_path,
-            at,
-            out,
-        } => rd_report::run(
-            &sigma,
-            window_path * 1e-6,
-            &at,
-            &out.map_or_else(figures_dir, Ok)?,
-        )?,
+        Command::Simulate { path, sets, algorithm, step, stop, trace, trace_interval, fmu_dir } => {
+            simulate::simulate(&simulate::Options {
+                path,
+                fmu_dirs: vec![fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?],
+                sets,
+                algorithm: algorithm.into(),
+                step,
+                stop,
+                trace,
+                trace_interval,
+            })?
+        }
+        Command::Rd { sigma, window_path, at, out } => {
+            rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?
+        }
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }
     Ok(())

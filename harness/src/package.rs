@@ -14,10 +14,8 @@ use zip::write::SimpleFileOptions;
 /// Packs every model of the project; returns the archives written.
 pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut written: Vec<PathBuf> = fmu_variables::MODELS
-        .iter()
-        .map(|m| package_one(m, lib_dir, out))
-        .collect::<Result<_>>()?;
+    let mut written: Vec<PathBuf> =
+        fmu_variables::MODELS.iter().map(|m| package_one(m, lib_dir, out)).collect::<Result<_>>()?;
     for (name, ssd) in SYSTEMS {
         written.push(package_system(name, ssd, out)?);
     }
@@ -27,17 +25,13 @@ pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
 /// The system descriptions of `systems/`, packed as `.ssp` next to the FMUs.
 pub const SYSTEMS: [(&str, &str); 2] = [
     ("arm", include_str!("../../systems/arm.ssd")),
-    (
-        "constellation",
-        include_str!("../../systems/constellation.ssd"),
-    ),
+    ("constellation", include_str!("../../systems/constellation.ssd")),
 ];
 
 /// `<name>.ssp`: `SystemStructure.ssd` and, under `resources/`, every FMU it names.
 fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
     let path = out.join(format!("{name}.ssp"));
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
+    let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     zip.start_file("SystemStructure.ssd", deflate)?;
@@ -60,34 +54,21 @@ fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
 
 fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
     let (id, xml) = (m.model_identifier, m.model_description);
-    let md = ModelDescription::parse_checked(xml)
-        .with_context(|| format!("modeldescriptions/{id}.xml"))?;
+    let md = ModelDescription::parse_checked(xml).with_context(|| format!("modeldescriptions/{id}.xml"))?;
     let lib = lib_dir.join(m.library);
     if !lib.is_file() {
-        bail!(
-            "{} not found: build the FMU libraries first (cargo build --release)",
-            lib.display()
-        );
+        bail!("{} not found: build the FMU libraries first (cargo build --release)", lib.display());
     }
     let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
     let path = out.join(format!("{id}.fmu"));
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
+    let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let executable = deflate.unix_permissions(0o755);
     for (name, bytes, options) in [
         ("modelDescription.xml", xml.as_bytes().to_vec(), deflate),
-        (
-            &format!("binaries/linux64/{id}.so") as &str,
-            binary,
-            executable,
-        ),
-        (
-            "documentation/index.html",
-            documentation(&md, m.documentation).into_bytes(),
-            deflate,
-        ),
+        (&format!("binaries/linux64/{id}.so") as &str, binary, executable),
+        ("documentation/index.html", documentation(&md, m.documentation).into_bytes(), deflate),
     ] {
         zip.start_file(name, options)?;
         zip.write_all(&bytes)?;
@@ -97,10 +78,7 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 fn start_text(v: &ScalarVariable) -> String {
@@ -147,10 +125,7 @@ mod tests {
 
     #[test]
     fn library_names_follow_cargo() {
-        let ffl = fmu_variables::MODELS
-            .iter()
-            .find(|m| m.model_identifier == "FarFieldLink")
-            .unwrap();
+        let ffl = fmu_variables::MODELS.iter().find(|m| m.model_identifier == "FarFieldLink").unwrap();
         assert_eq!(ffl.library, "libfar_field_link.so");
     }
 
@@ -160,12 +135,7 @@ mod tests {
             let md = ModelDescription::parse_checked(m.model_description).unwrap();
             let html = documentation(&md, m.documentation);
             for v in md.variables() {
-                assert!(
-                    html.contains(&format!("<code>{}</code>", v.name)),
-                    "{}: {}",
-                    m.model_identifier,
-                    v.name
-                );
+                assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}: {}", m.model_identifier, v.name);
             }
         }
     }

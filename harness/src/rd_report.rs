@@ -68,19 +68,9 @@ pub fn table(setup: &Setup, speeds: &[f64], sigmas: &[f64], window_path: f64) ->
         .iter()
         .map(|&speed| {
             let rd = setup.rd(speed, window_path)?;
-            let track_widths = sigmas
-                .iter()
-                .flat_map(|&s| {
-                    TARGETS
-                        .iter()
-                        .map(move |&p| track_width_for(p, rd, s, PAIRS))
-                })
-                .collect();
-            Ok(Row {
-                speed,
-                rd,
-                track_widths,
-            })
+            let track_widths =
+                sigmas.iter().flat_map(|&s| TARGETS.iter().map(move |&p| track_width_for(p, rd, s, PAIRS))).collect();
+            Ok(Row { speed, rd, track_widths })
         })
         .collect()
 }
@@ -93,27 +83,17 @@ pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<(
         setup.snr_threshold,
         window_path / URAD
     );
-    println!(
-        "{:>12} {:>10} {:>10} {:>8}",
-        "gamma urad/s", "R_d urad", "paper", "dev %"
-    );
+    println!("{:>12} {:>10} {:>10} {:>8}", "gamma urad/s", "R_d urad", "paper", "dev %");
     for (g, paper) in PAPER_RD {
         let rd = setup.rd(g * URAD, window_path)? / URAD;
-        println!(
-            "{g:>12.1} {rd:>10.3} {paper:>10.1} {:>8.1}",
-            100.0 * (rd / paper - 1.0)
-        );
+        println!("{g:>12.1} {rd:>10.3} {paper:>10.1} {:>8.1}", 100.0 * (rd / paper - 1.0));
     }
 
     println!("\nTrack width D_t [urad] for analytical P_fail (Eq. P_tot, N = {PAIRS}) at the Fig. 4 operating points");
-    println!(
-        "{:<46} {:>8} {:>10} {:>10} {:>8}",
-        "operating point", "R_d", "D_t 4.55%", "paper", "D_t 0.27%"
-    );
-    for (label, g, sigma, paper_dt, paper_rd) in [
-        ("250 mHz, 30 urad/s, sigma 1.4", 30.0, 1.4, 3.57, 2.7),
-        ("50 mHz, 6 urad/s, sigma 0.7", 6.0, 0.7, 5.69, 3.0),
-    ] {
+    println!("{:<46} {:>8} {:>10} {:>10} {:>8}", "operating point", "R_d", "D_t 4.55%", "paper", "D_t 0.27%");
+    for (label, g, sigma, paper_dt, paper_rd) in
+        [("250 mHz, 30 urad/s, sigma 1.4", 30.0, 1.4, 3.57, 2.7), ("50 mHz, 6 urad/s, sigma 0.7", 6.0, 0.7, 5.69, 3.0)]
+    {
         let ours = setup.rd(g * URAD, window_path)?;
         for (which, rd) in [("our R_d", ours), ("paper's R_d", paper_rd * URAD)] {
             let dt = |p| track_width_for(p, rd, sigma * URAD, PAIRS).map_or(f64::NAN, |d| d / URAD);
@@ -129,9 +109,7 @@ pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<(
     }
 
     let speeds: Vec<f64> = if at.is_empty() {
-        (0..=40)
-            .map(|i| 0.2 * URAD * (2500f64).powf(i as f64 / 40.0))
-            .collect()
+        (0..=40).map(|i| 0.2 * URAD * (2500f64).powf(i as f64 / 40.0)).collect()
     } else {
         at.iter().map(|g| g * URAD).collect()
     };
@@ -167,19 +145,12 @@ fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
         let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
         root.fill(&WHITE)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(
-                "Fig. 3: radius of detection and track widths",
-                ("sans-serif", 20),
-            )
+            .caption("Fig. 3: radius of detection and track widths", ("sans-serif", 20))
             .margin(10)
             .x_label_area_size(45)
             .y_label_area_size(60)
             .build_cartesian_2d((0.2f64..500.0f64).log_scale(), 0.0f64..7.0f64)?;
-        chart
-            .configure_mesh()
-            .x_desc("scan speed gamma [urad/s]")
-            .y_desc("[urad]")
-            .draw()?;
+        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("[urad]").draw()?;
         let rd: Vec<(f64, f64)> = rows.iter().map(|r| (r.speed / URAD, r.rd / URAD)).collect();
         chart
             .draw_series(LineSeries::new(rd, BLACK.stroke_width(3)))?
@@ -191,25 +162,19 @@ fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
                 let colour = colours[i % 2];
                 let points: Vec<(f64, f64)> = rows
                     .iter()
-                    .filter_map(|r| {
-                        r.track_widths[i * TARGETS.len() + j].map(|d| (r.speed / URAD, d / URAD))
-                    })
+                    .filter_map(|r| r.track_widths[i * TARGETS.len() + j].map(|d| (r.speed / URAD, d / URAD)))
                     .collect();
                 let label = format!("D_t, sigma_n {s} urad, P_fail {:.2} %", 100.0 * p);
                 if j == 0 {
                     chart
                         .draw_series(LineSeries::new(points, colour.stroke_width(2)))?
                         .label(label)
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                        });
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
                 } else {
                     chart
                         .draw_series(DashedLineSeries::new(points, 8, 5, colour.stroke_width(2)))?
                         .label(label)
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1))
-                        });
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1)));
                 }
             }
         }

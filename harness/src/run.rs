@@ -80,8 +80,7 @@ pub fn arms(system: &System) -> Result<Vec<Arm>> {
     for c in &system.components {
         let name = &c.name;
         let digits: Vec<char> = name.chars().skip(1).collect();
-        if !(name.starts_with('m') && digits.len() == 2 && digits.iter().all(char::is_ascii_digit))
-        {
+        if !(name.starts_with('m') && digits.len() == 2 && digits.iter().all(char::is_ascii_digit)) {
             continue;
         }
         if system.parameter(&format!("{name}.role"))? != Some(Value::Integer(0)) {
@@ -104,19 +103,13 @@ pub fn arms(system: &System) -> Result<Vec<Arm>> {
                 receiver_mirror_pointed_time: v(format!("m{j}{i}.pointed_time"))?,
                 scanner_camera_time: v(format!("c{i}{j}.detection_time"))?,
                 scanner_mirror_pointed_time: v(format!("m{i}{j}.pointed_time"))?,
-                scanner_deflect: [
-                    v(format!("m{i}{j}.deflect_x"))?,
-                    v(format!("m{i}{j}.deflect_y"))?,
-                ],
+                scanner_deflect: [v(format!("m{i}{j}.deflect_x"))?, v(format!("m{i}{j}.deflect_y"))?],
                 scanner_scanning: v(format!("m{i}{j}.scanning"))?,
             },
         });
     }
     if arms.is_empty() {
-        bail!(
-            "system '{}' has no scanning mirror m<i><j> with role 0",
-            system.name
-        );
+        bail!("system '{}' has no scanning mirror m<i><j> with role 0", system.name);
     }
     Ok(arms)
 }
@@ -138,10 +131,7 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
         let (i, j) = (arm.scanner, arm.waiter);
         let j_from_i = [normal.sample(&mut rng), normal.sample(&mut rng)];
         let i_from_j = [normal.sample(&mut rng), normal.sample(&mut rng)];
-        for (link, rx, tx) in [
-            (format!("l{i}{j}"), j_from_i, i_from_j),
-            (format!("l{j}{i}"), i_from_j, j_from_i),
-        ] {
+        for (link, rx, tx) in [(format!("l{i}{j}"), j_from_i, i_from_j), (format!("l{j}{i}"), i_from_j, j_from_i)] {
             system.set(&format!("{link}.rx_dir_x"), &rx[0].to_string())?;
             system.set(&format!("{link}.rx_dir_y"), &rx[1].to_string())?;
             system.set(&format!("{link}.tx_dir_x"), &tx[0].to_string())?;
@@ -163,12 +153,7 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
 /// The paper's design rule for each scanner: the track width that gives an analytical P_fail
 /// of 4.55 % (Eq. P_tot, N = 3) at the scan speed's R_d, and the window gamma t_int = 1 urad.
 /// Values already given with --set are kept.
-fn design(
-    system: &mut System,
-    arms: &[Arm],
-    sigma_n: f64,
-    sets: &[String],
-) -> Result<Vec<(String, f64)>> {
+fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> Result<Vec<(String, f64)>> {
     let setup = Setup::defaults()?;
     let given = |path: &str| sets.iter().any(|s| s.split('=').next() == Some(path));
     let mut chosen = Vec::new();
@@ -176,16 +161,12 @@ fn design(
         let m = &arm.names.scanner_mirror;
         let speed = real(system, &format!("{m}.scan_speed"))?;
         let rd = setup.rd(speed, 1.0 * URAD)?;
-        let width = track_width_for(DESIGN_P_FAIL, rd, sigma_n, 3)
-            .context("no track width gives 4.55 %")?;
+        let width = track_width_for(DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
         if !given(&format!("{m}.track_width")) {
             system.set(&format!("{m}.track_width"), &width.to_string())?;
             chosen.push((format!("{m}.track_width"), width));
         }
-        for camera in [
-            format!("c{}{}", arm.scanner, arm.waiter),
-            format!("c{}{}", arm.waiter, arm.scanner),
-        ] {
+        for camera in [format!("c{}{}", arm.scanner, arm.waiter), format!("c{}{}", arm.waiter, arm.scanner)] {
             let path = format!("{camera}.integration_time");
             if !given(&path) {
                 system.set(&path, &(1.0 * URAD / speed).to_string())?;
@@ -207,10 +188,7 @@ fn observe(m: &mut Master, arms: &[Arm], light_time: f64, rec: &mut Recording) -
     for (k, arm) in arms.iter().enumerate() {
         let v = &arm.vars;
         if m.boolean(&v.scanner_scanning)? {
-            let (x, y) = (
-                m.real(&v.scanner_deflect[0])?,
-                m.real(&v.scanner_deflect[1])?,
-            );
+            let (x, y) = (m.real(&v.scanner_deflect[0])?, m.real(&v.scanner_deflect[1])?);
             rec.spirals[k].push((t, x, y));
         }
         let tl = &mut rec.timelines[k];
@@ -218,13 +196,9 @@ fn observe(m: &mut Master, arms: &[Arm], light_time: f64, rec: &mut Recording) -
         if tl.receiver_hit.is_none() && m.boolean(&v.receiver_camera_detected)? {
             tl.receiver_hit = when(m.real(&v.receiver_camera_time)?);
         }
-        tl.receiver_pointed = tl
-            .receiver_pointed
-            .or(when(m.real(&v.receiver_mirror_pointed_time)?));
+        tl.receiver_pointed = tl.receiver_pointed.or(when(m.real(&v.receiver_mirror_pointed_time)?));
         tl.scanner_detects = tl.scanner_detects.or(when(m.real(&v.scanner_camera_time)?));
-        tl.scanner_pointed = tl
-            .scanner_pointed
-            .or(when(m.real(&v.scanner_mirror_pointed_time)?));
+        tl.scanner_pointed = tl.scanner_pointed.or(when(m.real(&v.scanner_mirror_pointed_time)?));
         let arrived = tl.scanner_pointed.is_some_and(|p| t >= p + light_time);
         if tl.established.is_none() && arrived && m.boolean(&v.receiver_camera_locked)? {
             tl.established = Some(t);
@@ -264,22 +238,15 @@ pub fn run(o: &Options) -> Result<Summary> {
         design(&mut system, &arms, o.sigma_n, &o.sets)?
     };
     for s in &o.sets {
-        let (path, value) = s
-            .split_once('=')
-            .with_context(|| format!("--set {s}: expected component.variable=value"))?;
+        let (path, value) =
+            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
         system.set(path, value)?;
     }
-    let step = o
-        .step
-        .or(system.step_size)
-        .context("no step size: give --step or an OSP FixedStepAlgorithm annotation")?;
+    let step =
+        o.step.or(system.step_size).context("no step size: give --step or an OSP FixedStepAlgorithm annotation")?;
     let stop = o.stop.or(system.stop_time).unwrap_or(300.0);
-    let light_time =
-        real(&system, &format!("{}.distance", arms[0].names.link_out))? / far_field::SPEED_OF_LIGHT;
-    let reorient_time = real(
-        &system,
-        &format!("{}.reorient_time", arms[0].names.waiter_mirror),
-    )?;
+    let light_time = real(&system, &format!("{}.distance", arms[0].names.link_out))? / far_field::SPEED_OF_LIGHT;
+    let reorient_time = real(&system, &format!("{}.reorient_time", arms[0].names.waiter_mirror))?;
 
     println!(
         "system '{}' ({} components), {:?} step {} ms, seed {}",
@@ -297,15 +264,10 @@ pub fn run(o: &Options) -> Result<Summary> {
         );
     }
     let seen_from = |link: &str| -> Result<[f64; 2]> {
-        Ok([
-            real(&system, &format!("{link}.rx_dir_x"))?,
-            real(&system, &format!("{link}.rx_dir_y"))?,
-        ])
+        Ok([real(&system, &format!("{link}.rx_dir_x"))?, real(&system, &format!("{link}.rx_dir_y"))?])
     };
-    let scanners_from_receivers: Vec<[f64; 2]> = arms
-        .iter()
-        .map(|a| seen_from(&format!("l{}{}", a.waiter, a.scanner)))
-        .collect::<Result<_>>()?;
+    let scanners_from_receivers: Vec<[f64; 2]> =
+        arms.iter().map(|a| seen_from(&format!("l{}{}", a.waiter, a.scanner))).collect::<Result<_>>()?;
     let receivers: Vec<[f64; 2]> = arms
         .iter()
         .map(|a| {
@@ -316,36 +278,16 @@ pub fn run(o: &Options) -> Result<Summary> {
         })
         .collect::<Result<_>>()?;
 
-    let trace_vars: Vec<Variable> = trace_variables(&system);
-    let mut trace = match &o.trace {
-        Some(path) => {
-            let mut w = csv::Writer::from_path(path)
-                .with_context(|| format!("cannot write {}", path.display()))?;
-            let mut header = vec!["time".to_string()];
-            header.extend(trace_vars.iter().map(|v| system.name_of(v)));
-            w.write_record(&header)?;
-            Some(w)
-        }
-        None => None,
-    };
-    let every = ((o.trace_interval / step).round() as u64).max(1);
-    let mut rec = Recording {
-        spirals: vec![Vec::new(); arms.len()],
-        timelines: vec![Timeline::default(); arms.len()],
-    };
+    let every = (o.trace_interval / step).round() as u64;
+    let mut trace = o.trace.as_ref().map(|p| master::Trace::create(p, &system, every)).transpose()?;
+    let mut rec = Recording { spirals: vec![Vec::new(); arms.len()], timelines: vec![Timeline::default(); arms.len()] };
     let mut master = Master::new(&mut system, o.algorithm, step)?;
     master.initialize()?;
     let last = ((stop - master.time()) / step).round() as u64;
     loop {
         observe(&mut master, &arms, light_time, &mut rec)?;
-        if let Some(w) = trace.as_mut() {
-            if master.steps() % every == 0 {
-                let mut row = vec![format!("{}", master.time())];
-                for v in &trace_vars {
-                    row.push(format!("{}", master.real(v)?));
-                }
-                w.write_record(&row)?;
-            }
+        if let Some(t) = trace.as_mut() {
+            t.record(&mut master)?;
         }
         if rec.timelines.iter().all(|t| t.established.is_some()) || master.steps() >= last {
             break;
@@ -354,29 +296,19 @@ pub fn run(o: &Options) -> Result<Summary> {
     }
     let end = master.time();
     drop(master);
-    if let Some(mut w) = trace {
-        w.flush()?;
+    if let Some(t) = trace {
+        t.finish()?;
     }
 
     for (k, arm) in arms.iter().enumerate() {
-        print_timeline(
-            arm,
-            &receivers[k],
-            &rec.timelines[k],
-            light_time,
-            reorient_time,
-        );
+        print_timeline(arm, &receivers[k], &rec.timelines[k], light_time, reorient_time);
     }
     let established: Vec<f64> = rec.timelines.iter().filter_map(|t| t.established).collect();
     if established.len() == arms.len() {
         let slowest = established.iter().copied().fold(0.0, f64::max);
         println!("all {} arms established after {:.3} s", arms.len(), slowest);
     } else {
-        println!(
-            "{} of {} arms established by t = {end:.3} s",
-            established.len(),
-            arms.len()
-        );
+        println!("{} of {} arms established by t = {end:.3} s", established.len(), arms.len());
     }
     if let Some(path) = &o.plot {
         plot(&arms, &receivers, &rec, light_time, path)?;
@@ -410,13 +342,7 @@ pub fn run(o: &Options) -> Result<Summary> {
     Ok(summary)
 }
 
-fn print_timeline(
-    arm: &Arm,
-    receiver: &[f64; 2],
-    t: &Timeline,
-    light_time: f64,
-    reorient_time: f64,
-) {
+fn print_timeline(arm: &Arm, receiver: &[f64; 2], t: &Timeline, light_time: f64, reorient_time: f64) {
     let show = |x: Option<f64>| x.map_or_else(|| "-".to_string(), |x| format!("{x:9.3} s"));
     println!(
         "\narm {}->{} (SC{} scans, SC{} waits): receiver at ({:.2}, {:.2}) urad, r = {:.2} urad",
@@ -429,18 +355,9 @@ fn print_timeline(
         receiver[0].hypot(receiver[1]) / URAD
     );
     println!("  receiver hit by the scan      {}", show(t.receiver_hit));
-    println!(
-        "  receiver re-pointed           {}",
-        show(t.receiver_pointed)
-    );
-    println!(
-        "  scanner detects return beam   {}",
-        show(t.scanner_detects)
-    );
-    println!(
-        "  scanner re-pointed            {}",
-        show(t.scanner_pointed)
-    );
+    println!("  receiver re-pointed           {}", show(t.receiver_pointed));
+    println!("  scanner detects return beam   {}", show(t.scanner_detects));
+    println!("  scanner re-pointed            {}", show(t.scanner_pointed));
     println!("  link established              {}", show(t.established));
     if let (Some(hit), Some(done)) = (t.receiver_hit, t.established) {
         let search = hit - light_time;
@@ -457,48 +374,26 @@ fn print_timeline(
     }
 }
 
-fn plot(
-    arms: &[Arm],
-    receivers: &[[f64; 2]],
-    rec: &Recording,
-    light_time: f64,
-    path: &Path,
-) -> Result<()> {
+fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, path: &Path) -> Result<()> {
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         let width = 520 * arms.len() as u32;
         let root = SVGBackend::new(path, (width, 560)).into_drawing_area();
         root.fill(&WHITE)?;
         let panels = root.split_evenly((1, arms.len()));
         for (k, (arm, panel)) in arms.iter().zip(panels.iter()).enumerate() {
-            let points: Vec<(f64, f64)> = rec.spirals[k]
-                .iter()
-                .map(|&(_, x, y)| (x / URAD, y / URAD))
-                .collect();
+            let points: Vec<(f64, f64)> = rec.spirals[k].iter().map(|&(_, x, y)| (x / URAD, y / URAD)).collect();
             let extent = points
                 .iter()
                 .map(|(x, y)| x.abs().max(y.abs()))
-                .chain([
-                    receivers[k][0].abs() / URAD + 3.0,
-                    receivers[k][1].abs() / URAD + 3.0,
-                ])
+                .chain([receivers[k][0].abs() / URAD + 3.0, receivers[k][1].abs() / URAD + 3.0])
                 .fold(5.0, f64::max);
             let mut chart = ChartBuilder::on(panel)
-                .caption(
-                    format!(
-                        "arm {}->{}: scan of SC{}",
-                        arm.scanner, arm.waiter, arm.scanner
-                    ),
-                    ("sans-serif", 18),
-                )
+                .caption(format!("arm {}->{}: scan of SC{}", arm.scanner, arm.waiter, arm.scanner), ("sans-serif", 18))
                 .margin(10)
                 .x_label_area_size(40)
                 .y_label_area_size(50)
                 .build_cartesian_2d(-extent..extent, -extent..extent)?;
-            chart
-                .configure_mesh()
-                .x_desc("deflection x [urad]")
-                .y_desc("deflection y [urad]")
-                .draw()?;
+            chart.configure_mesh().x_desc("deflection x [urad]").y_desc("deflection y [urad]").draw()?;
             // One line per scan: a new scan starts where the radius falls back to the centre.
             let mut scans: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
             for (i, &p) in points.iter().enumerate() {
@@ -512,26 +407,19 @@ fn plot(
             for (n, scan) in scans.into_iter().enumerate() {
                 let series = chart.draw_series(LineSeries::new(scan, grey.stroke_width(1)))?;
                 if n == 0 {
-                    series
-                        .label("scan path")
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+                    series.label("scan path").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
                 }
             }
             let r = (receivers[k][0] / URAD, receivers[k][1] / URAD);
             chart
-                .draw_series(std::iter::once(Circle::new(
-                    r,
-                    6,
-                    RGBColor(200, 30, 30).filled(),
-                )))?
+                .draw_series(std::iter::once(Circle::new(r, 6, RGBColor(200, 30, 30).filled())))?
                 .label("receiver (true)")
                 .legend(|(x, y)| Circle::new((x + 10, y), 5, RGBColor(200, 30, 30).filled()));
             // Where the scan was when it emitted the light that the receiver detected.
             if let Some(hit) = rec.timelines[k].receiver_hit {
                 let emitted = hit - light_time;
-                if let Some(&(_, x, y)) = rec.spirals[k]
-                    .iter()
-                    .min_by(|a, b| (a.0 - emitted).abs().total_cmp(&(b.0 - emitted).abs()))
+                if let Some(&(_, x, y)) =
+                    rec.spirals[k].iter().min_by(|a, b| (a.0 - emitted).abs().total_cmp(&(b.0 - emitted).abs()))
                 {
                     chart
                         .draw_series(std::iter::once(Cross::new(
@@ -540,39 +428,13 @@ fn plot(
                             RGBColor(30, 60, 200).stroke_width(3),
                         )))?
                         .label("scan position when the detected light left")
-                        .legend(|(x, y)| {
-                            Cross::new((x + 10, y), 5, RGBColor(30, 60, 200).stroke_width(2))
-                        });
+                        .legend(|(x, y)| Cross::new((x + 10, y), 5, RGBColor(30, 60, 200).stroke_width(2)));
                 }
             }
-            chart
-                .configure_series_labels()
-                .border_style(BLACK)
-                .background_style(WHITE.mix(0.85))
-                .draw()?;
+            chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
         }
         root.present()?;
         Ok(())
     };
     draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
-}
-
-fn trace_variables(system: &System) -> Vec<Variable> {
-    let mut out = Vec::new();
-    for (ci, c) in system.components.iter().enumerate() {
-        for v in c.fmu.description.variables() {
-            if v.causality == model_description::Causality::Output {
-                if let Ok(t) = v.base_type() {
-                    if t != model_description::BaseType::String {
-                        out.push(Variable {
-                            component: ci,
-                            value_reference: v.value_reference,
-                            base_type: t,
-                        });
-                    }
-                }
-            }
-        }
-    }
-    out
 }

@@ -46,11 +46,8 @@ pub struct AcquisitionCamera {
 impl AcquisitionCamera {
     fn finish_window(&mut self, end: f64) {
         let photons = self.detector.photons(self.energy);
-        let spot = if self.energy > 0.0 {
-            [self.moment[0] / self.energy, self.moment[1] / self.energy]
-        } else {
-            [0.0, 0.0]
-        };
+        let spot =
+            if self.energy > 0.0 { [self.moment[0] / self.energy, self.moment[1] / self.energy] } else { [0.0, 0.0] };
         let t = self.integration_time;
         let expected_snr = self.detector.snr(photons, t);
         let m = match self.noise_model {
@@ -83,28 +80,17 @@ impl Model for AcquisitionCamera {
         let detector = v.detector()?;
         detector.check()?;
         if !(v.integration_time > 0.0 && v.integration_time.is_finite()) {
-            return Err(format!(
-                "integration_time must be positive, got {}",
-                v.integration_time
-            ));
+            return Err(format!("integration_time must be positive, got {}", v.integration_time));
         }
         if !(v.snr_threshold > 0.0) {
-            return Err(format!(
-                "snr_threshold must be positive, got {}",
-                v.snr_threshold
-            ));
+            return Err(format!("snr_threshold must be positive, got {}", v.snr_threshold));
         }
         let noise_model = match v.noise_model {
             0 => NoiseModel::Expected,
             1 => NoiseModel::Sampled,
-            other => {
-                return Err(format!(
-                    "noise_model must be 0 (expected) or 1 (sampled), got {other}"
-                ))
-            }
+            other => return Err(format!("noise_model must be 0 (expected) or 1 (sampled), got {other}")),
         };
-        let seed = u64::try_from(v.seed)
-            .map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
+        let seed = u64::try_from(v.seed).map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
         Ok(AcquisitionCamera {
             detector,
             integration_time: v.integration_time,
@@ -126,11 +112,7 @@ impl Model for AcquisitionCamera {
         v.stray_power_per_pixel = d.stray_power_per_pixel();
         v.stray_rate = d.stray_rate();
         v.photons_for_detection = d.photons_for_snr(self.snr_threshold, self.integration_time);
-        let last = self.last.unwrap_or(Measurement {
-            signal_e: 0.0,
-            snr: 0.0,
-            centroid: [0.0; 2],
-        });
+        let last = self.last.unwrap_or(Measurement { signal_e: 0.0, snr: 0.0, centroid: [0.0; 2] });
         v.snr = last.snr;
         v.signal_e = last.signal_e;
         v.windows = i32::try_from(self.window).unwrap_or(i32::MAX);
@@ -143,11 +125,7 @@ impl Model for AcquisitionCamera {
 
     fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
         let spot = [v.spot_x, v.spot_y];
-        let power = if self.detector.in_field(spot) {
-            v.sensor_power
-        } else {
-            0.0
-        };
+        let power = if self.detector.in_field(spot) { v.sensor_power } else { 0.0 };
         let end = time + step;
         let mut at = time;
         loop {

@@ -23,9 +23,8 @@ impl Model for AttitudeControl {
     fn initialize(v: &Variables, start_time: f64) -> Result<Self, String> {
         let config = v.jitter_config()?;
         let k: Controller = config.controller;
-        let figure = |x: Option<f64>, what: &str| {
-            x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"))
-        };
+        let figure =
+            |x: Option<f64>, what: &str| x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"));
         Ok(AttitudeControl {
             jitter: Jitter::new(&config, start_time)?,
             inertia: v.inertia,
@@ -44,10 +43,7 @@ impl Model for AttitudeControl {
     }
 
     fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
-        self.jitter.set_external_acceleration(
-            time,
-            [v.torque_x / self.inertia, v.torque_y / self.inertia],
-        );
+        self.jitter.set_external_acceleration(time, [v.torque_x / self.inertia, v.torque_y / self.inertia]);
         self.jitter.advance_to(time + step);
         Ok(StepOutcome::Continue)
     }

@@ -7,7 +7,8 @@
 //!   sensor_power(t) = P_max F(|rx_dir - tx_point(t - L/c)|)
 //!
 //! with F the truncated-Gaussian far-field profile and P_max the on-axis sensor power of the
-//! power chain. The transmitter appears to the receiver at `spot = tx_dir - rx_point(t)`.
+//! power chain. The transmitter emits from the start time on, so nothing arrives during the first
+//! light time. The transmitter appears to the receiver at `spot = tx_dir - rx_point(t)`.
 
 use far_field::{DelayLine, FarField, Geometry};
 use fmi2_export::{Model, StepOutcome};
@@ -66,8 +67,9 @@ impl Model for FarFieldLink {
         let miss = |p: [f64; 2]| (v.rx_dir_x - p[0]).hypot(v.rx_dir_y - p[1]);
         let now = [v.tx_point_x, v.tx_point_y];
         v.offset = miss(now);
+        // The transmitter emits from the start time on: nothing arrives before one light time.
         v.sensor_power =
-            self.sensor_peak_power * ff.intensity(miss(self.emitted.delayed(time, now)));
+            self.emitted.delayed(time, now).map_or(0.0, |p| self.sensor_peak_power * ff.intensity(miss(p)));
         v.spot_x = v.tx_dir_x - v.rx_point_x;
         v.spot_y = v.tx_dir_y - v.rx_point_y;
     }

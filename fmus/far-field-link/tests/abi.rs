@@ -16,12 +16,7 @@ fn library() -> &'static Arc<Library> {
     LIB.get_or_init(|| {
         // tests run from target/<profile>/deps; cargo puts the cdylib one level up.
         let exe = std::env::current_exe().unwrap();
-        let path: PathBuf = exe
-            .parent()
-            .unwrap()
-            .parent()
-            .unwrap()
-            .join("libfar_field_link.so");
+        let path: PathBuf = exe.parent().unwrap().parent().unwrap().join("libfar_field_link.so");
         Arc::new(Library::open(&path).unwrap_or_else(|e| panic!("{e}")))
     })
 }
@@ -41,11 +36,7 @@ fn initialized(name: &str, start: &[(u32, f64)]) -> Instance {
 }
 
 fn logged(i: &Instance) -> String {
-    i.take_log()
-        .iter()
-        .map(|m| m.to_string())
-        .collect::<Vec<_>>()
-        .join("\n")
+    i.take_log().iter().map(|m| m.to_string()).collect::<Vec<_>>().join("\n")
 }
 
 fn real(i: &mut Instance, r: u32) -> f64 {
@@ -66,10 +57,7 @@ fn do_step_before_initialization_is_an_error_not_a_crash() {
     let e = i.do_step(0.0, 0.1).unwrap_err();
     assert_eq!(e.status, status::ERROR);
     let text = e.to_string();
-    assert!(
-        text.contains("fmi2DoStep: not allowed in state Instantiated"),
-        "{text}"
-    );
+    assert!(text.contains("fmi2DoStep: not allowed in state Instantiated"), "{text}");
     // After an error only reset (or free) brings the instance back.
     assert!(i.enter_initialization_mode().is_err());
     i.reset().unwrap();
@@ -86,15 +74,7 @@ fn instantiation_checks_guid_and_callbacks() {
     let guid = CString::new(GUID).unwrap();
     let f = lib.functions;
     unsafe {
-        let c = (f.instantiate)(
-            name.as_ptr(),
-            ffi::FMI2_CO_SIMULATION,
-            wrong.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        );
+        let c = (f.instantiate)(name.as_ptr(), ffi::FMI2_CO_SIMULATION, wrong.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert!(c.is_null());
         let log = book.take();
         assert!(log[0].message.contains("does not match"), "{:?}", log);
@@ -120,22 +100,11 @@ fn instantiation_checks_guid_and_callbacks() {
             0
         )
         .is_null());
-        let me = (f.instantiate)(
-            name.as_ptr(),
-            ffi::FMI2_MODEL_EXCHANGE,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        );
+        let me = (f.instantiate)(name.as_ptr(), ffi::FMI2_MODEL_EXCHANGE, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert!(me.is_null());
         assert!(book.take()[0].message.contains("only Co-Simulation"));
         // A NULL component is refused without touching anything.
-        assert_eq!(
-            (f.do_step)(std::ptr::null_mut(), 0.0, 1.0, 0),
-            status::ERROR
-        );
+        assert_eq!((f.do_step)(std::ptr::null_mut(), 0.0, 1.0, 0), status::ERROR);
         assert_eq!((f.terminate)(std::ptr::null_mut()), status::ERROR);
     }
 }
@@ -144,52 +113,25 @@ fn instantiation_checks_guid_and_callbacks() {
 fn unknown_references_and_wrong_types_are_named() {
     let mut i = initialized("refs", &[]);
     let e = i.get_real(&[999], &mut [0.0]).unwrap_err().to_string();
-    assert!(
-        e.contains("value reference 999 is not a variable of FarFieldLink"),
-        "{e}"
-    );
+    assert!(e.contains("value reference 999 is not a variable of FarFieldLink"), "{e}");
     let mut i = initialized("types", &[]);
-    let e = i
-        .get_integer(&[vr::SENSOR_POWER], &mut [0])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("is the Real variable 'sensor_power', not Integer"),
-        "{e}"
-    );
+    let e = i.get_integer(&[vr::SENSOR_POWER], &mut [0]).unwrap_err().to_string();
+    assert!(e.contains("is the Real variable 'sensor_power', not Integer"), "{e}");
 }
 
 #[test]
 fn bad_values_are_refused_before_anything_changes() {
     let mut i = initialized("nan", &[]);
-    let e = i
-        .set_real(&[vr::TX_POINT_Y, vr::TX_POINT_X], &[1e-6, f64::NAN])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("value NaN for 'tx_point_x' is not a finite number"),
-        "{e}"
-    );
+    let e = i.set_real(&[vr::TX_POINT_Y, vr::TX_POINT_X], &[1e-6, f64::NAN]).unwrap_err().to_string();
+    assert!(e.contains("value NaN for 'tx_point_x' is not a finite number"), "{e}");
     // The valid value before it in the same call was not applied either.
     assert_eq!(real(&mut i, vr::TX_POINT_Y), 0.0);
     let mut i = instance("range");
-    let e = i
-        .set_real(&[vr::DELIVERY_EFFICIENCY], &[1.5])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("'delivery_efficiency' lies outside [0, 1]"),
-        "{e}"
-    );
+    let e = i.set_real(&[vr::DELIVERY_EFFICIENCY], &[1.5]).unwrap_err().to_string();
+    assert!(e.contains("'delivery_efficiency' lies outside [0, 1]"), "{e}");
     let mut i = initialized("output", &[]);
-    let e = i
-        .set_real(&[vr::SENSOR_POWER], &[1.0])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("'sensor_power' (Output, Continuous) cannot be set in state StepComplete"),
-        "{e}"
-    );
+    let e = i.set_real(&[vr::SENSOR_POWER], &[1.0]).unwrap_err().to_string();
+    assert!(e.contains("'sensor_power' (Output, Continuous) cannot be set in state StepComplete"), "{e}");
     let mut i = initialized("fixed", &[]);
     let e = i.set_real(&[vr::DISTANCE], &[1e9]).unwrap_err().to_string();
     assert!(e.contains("cannot be set in state StepComplete"), "{e}");
@@ -209,16 +151,10 @@ fn unphysical_parameters_fail_initialization_naming_them() {
 fn step_checks_time_and_size() {
     let mut i = initialized("time", &[]);
     let e = i.do_step(1.0, 0.1).unwrap_err().to_string();
-    assert!(
-        e.contains("currentCommunicationPoint 1 does not match the model time 0"),
-        "{e}"
-    );
+    assert!(e.contains("currentCommunicationPoint 1 does not match the model time 0"), "{e}");
     let mut i = initialized("size", &[]);
     let e = i.do_step(0.0, 0.0).unwrap_err().to_string();
-    assert!(
-        e.contains("communicationStepSize 0 is not a positive finite number"),
-        "{e}"
-    );
+    assert!(e.contains("communicationStepSize 0 is not a positive finite number"), "{e}");
     let mut i = instance("stop");
     i.setup_experiment(0.0, Some(1.0)).unwrap();
     i.enter_initialization_mode().unwrap();
@@ -235,17 +171,8 @@ fn unsupported_functions_say_why() {
     let f = i.functions();
     let c: Fmi2Component = i.component();
     let mut x = [0.0];
-    let s = unsafe {
-        (f.get_directional_derivative)(
-            c,
-            [0].as_ptr(),
-            1,
-            [15].as_ptr(),
-            1,
-            [1.0].as_ptr(),
-            x.as_mut_ptr(),
-        )
-    };
+    let s =
+        unsafe { (f.get_directional_derivative)(c, [0].as_ptr(), 1, [15].as_ptr(), 1, [1.0].as_ptr(), x.as_mut_ptr()) };
     assert_eq!(s, status::ERROR);
     assert!(logged(&i).contains("providesDirectionalDerivative=\"false\""));
 }
@@ -265,9 +192,7 @@ fn log_messages_pass_through_percent_signs_and_honour_categories() {
     assert!(quiet.take_log().is_empty());
     let mut chatty = initialized("chatty", &[]);
     let calls = CString::new("logCalls").unwrap();
-    let s = unsafe {
-        (chatty.functions().set_debug_logging)(chatty.component(), 1, 1, [calls.as_ptr()].as_ptr())
-    };
+    let s = unsafe { (chatty.functions().set_debug_logging)(chatty.component(), 1, 1, [calls.as_ptr()].as_ptr()) };
     assert_eq!(s, status::OK);
     real(&mut chatty, vr::OFFSET);
     let log = chatty.take_log();
@@ -311,11 +236,7 @@ fn state_save_and_restore_continue_bit_identically() {
     );
     b.free_state(restored).unwrap();
 
-    let e = b
-        .deserialize_state(&bytes[..bytes.len() / 2])
-        .err()
-        .unwrap()
-        .to_string();
+    let e = b.deserialize_state(&bytes[..bytes.len() / 2]).err().unwrap().to_string();
     assert!(e.contains("not a serialized state of this FMU"), "{e}");
 }
 
@@ -324,16 +245,7 @@ fn two_instances_step_on_two_threads() {
     let start = [(vr::RX_DIR_X, 1e-6), (vr::DISTANCE, 3e8)];
     let sequential = run(&mut initialized("seq", &start), 0, 2000, 0.01);
     let handles: Vec<_> = (0..2)
-        .map(|k| {
-            std::thread::spawn(move || {
-                run(
-                    &mut initialized(&format!("thread{k}"), &start),
-                    0,
-                    2000,
-                    0.01,
-                )
-            })
-        })
+        .map(|k| std::thread::spawn(move || run(&mut initialized(&format!("thread{k}"), &start), 0, 2000, 0.01)))
         .collect();
     for h in handles {
         assert_eq!(h.join().unwrap(), sequential);
@@ -341,27 +253,31 @@ fn two_instances_step_on_two_threads() {
 }
 
 #[test]
-fn pointing_step_arrives_one_light_time_later() {
+fn light_arrives_one_light_time_after_it_left() {
     for h in [0.1, 0.37] {
         let mut i = initialized("delay", &[(vr::RX_DIR_X, 0.0)]);
         let light_time = real(&mut i, vr::LIGHT_TIME);
-        let on_axis = real(&mut i, vr::SENSOR_POWER);
-        let mut t = 0.0;
+        let peak = real(&mut i, vr::SENSOR_PEAK_POWER);
+        assert_eq!(real(&mut i, vr::SENSOR_POWER), 0.0, "nothing arrives before the first light time");
         let switch = 2.0;
-        let arrival = loop {
+        let (mut t, mut first_light, mut switch_seen) = (0.0, None, None);
+        while t < 60.0 && switch_seen.is_none() {
             let p = if t >= switch { 3e-6 } else { 0.0 };
             i.set_real(&[vr::TX_POINT_X], &[p]).unwrap();
             i.do_step(t, h).unwrap();
             t += h;
-            if real(&mut i, vr::SENSOR_POWER) < 0.5 * on_axis {
-                break t;
+            let power = real(&mut i, vr::SENSOR_POWER);
+            if first_light.is_none() && power > 0.5 * peak {
+                first_light = Some(t);
+            } else if first_light.is_some() && power < 0.5 * peak {
+                switch_seen = Some(t);
             }
-        };
+        }
+        let within =
+            |x: Option<f64>, sent: f64| x.is_some_and(|x| x >= sent + light_time - 1e-9 && x < sent + light_time + h);
+        assert!(within(first_light, 0.0), "h={h}: {first_light:?}");
         // The switch happens at the first communication point at or after 2 s.
         let switched = (switch / h).ceil() * h;
-        assert!(
-            arrival >= switched + light_time - 1e-9 && arrival < switched + light_time + h,
-            "h={h}: {arrival}"
-        );
+        assert!(within(switch_seen, switched), "h={h}: {switch_seen:?}");
     }
 }

@@ -15,9 +15,7 @@
 use crate::ffi::*;
 pub use crate::instance::Call;
 use crate::instance::{c_string, emit, Core, Instance, State};
-use crate::{
-    BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables,
-};
+use crate::{BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables};
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -56,10 +54,7 @@ unsafe fn guarded<M: Model>(
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
         Ok(Ok(s)) => s,
         Ok(Err(message)) => inst.fail(call, &message),
-        Err(payload) => inst.fail(
-            call,
-            &format!("internal error (panic): {}", panic_message(&*payload)),
-        ),
+        Err(payload) => inst.fail(call, &format!("internal error (panic): {}", panic_message(&*payload))),
     }
 }
 
@@ -91,19 +86,11 @@ unsafe fn string_arg(s: Fmi2String) -> Option<String> {
 /// The table entry for `vr`, checked to be of base type `ty`.
 fn variable<V: Variables>(vr: u32, ty: BaseType) -> Result<&'static VariableInfo, String> {
     let info = V::TABLE.get(vr as usize).ok_or_else(|| {
-        format!(
-            "value reference {vr} is not a variable of {} (0..{})",
-            V::MODEL_IDENTIFIER,
-            V::TABLE.len()
-        )
+        format!("value reference {vr} is not a variable of {} (0..{})", V::MODEL_IDENTIFIER, V::TABLE.len())
     })?;
-    let same = info.base_type == ty
-        || (ty == BaseType::Integer && info.base_type == BaseType::Enumeration);
+    let same = info.base_type == ty || (ty == BaseType::Integer && info.base_type == BaseType::Enumeration);
     if !same {
-        return Err(format!(
-            "value reference {vr} is the {} variable '{}', not {ty}",
-            info.base_type, info.name
-        ));
+        return Err(format!("value reference {vr} is the {} variable '{}', not {ty}", info.base_type, info.name));
     }
     Ok(info)
 }
@@ -114,13 +101,10 @@ fn settable(info: &VariableInfo, state: State) -> Result<(), String> {
     let ok = info.variability != Variability::Constant
         && match state {
             State::Instantiated => exact_or_approx || info.causality == Causality::Input,
-            State::InitializationMode => {
-                info.initial == Some(Initial::Exact) || info.causality == Causality::Input
-            }
+            State::InitializationMode => info.initial == Some(Initial::Exact) || info.causality == Causality::Input,
             State::StepComplete => {
                 info.causality == Causality::Input
-                    || (info.causality == Causality::Parameter
-                        && info.variability == Variability::Tunable)
+                    || (info.causality == Causality::Parameter && info.variability == Variability::Tunable)
             }
             _ => false,
         };
@@ -189,16 +173,10 @@ unsafe fn set<M: Model, C: Copy, T>(
 
 fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
     if x.is_nan() || x.is_infinite() {
-        return Err(format!(
-            "value {x} for '{}' is not a finite number",
-            info.name
-        ));
+        return Err(format!("value {x} for '{}' is not a finite number", info.name));
     }
     if x < info.min || x > info.max {
-        return Err(format!(
-            "value {x} for '{}' lies outside [{}, {}]",
-            info.name, info.min, info.max
-        ));
+        return Err(format!("value {x} for '{}' lies outside [{}, {}]", info.name, info.min, info.max));
     }
     Ok(())
 }
@@ -218,9 +196,7 @@ pub unsafe fn get_integer<M: Model>(
     n: usize,
     v: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    get::<M, _>(c, BaseType::Integer, vr, n, v, |vars, r| {
-        vars.get_integer(r)
-    })
+    get::<M, _>(c, BaseType::Integer, vr, n, v, |vars, r| vars.get_integer(r))
 }
 
 pub unsafe fn get_boolean<M: Model>(
@@ -229,9 +205,7 @@ pub unsafe fn get_boolean<M: Model>(
     n: usize,
     v: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    get::<M, _>(c, BaseType::Boolean, vr, n, v, |vars, r| {
-        vars.get_boolean(r) as Fmi2Boolean
-    })
+    get::<M, _>(c, BaseType::Boolean, vr, n, v, |vars, r| vars.get_boolean(r) as Fmi2Boolean)
 }
 
 pub unsafe fn get_string<M: Model>(
@@ -247,10 +221,7 @@ pub unsafe fn get_string<M: Model>(
             variable::<M::Variables>(r, BaseType::String)?;
         }
         inst.core.refresh()?;
-        inst.returned_strings = vrs
-            .iter()
-            .map(|&r| c_string(inst.core.vars.get_string(r)))
-            .collect();
+        inst.returned_strings = vrs.iter().map(|&r| c_string(inst.core.vars.get_string(r))).collect();
         for (o, s) in out.iter_mut().zip(&inst.returned_strings) {
             *o = s.as_ptr();
         }
@@ -307,10 +278,7 @@ pub unsafe fn set_boolean<M: Model>(
         |info, x| match x {
             FMI2_TRUE => Ok(true),
             FMI2_FALSE => Ok(false),
-            other => Err(format!(
-                "value {other} for '{}' is neither fmi2True (1) nor fmi2False (0)",
-                info.name
-            )),
+            other => Err(format!("value {other} for '{}' is neither fmi2True (1) nor fmi2False (0)", info.name)),
         },
         |vars, r, x| vars.set_boolean(r, x),
     )
@@ -378,12 +346,7 @@ pub unsafe fn instantiate<M: Model>(
                 ))
             }
         }
-        let inst = Instance::<M>::new(
-            c_string(&instance_name),
-            logger,
-            env,
-            logging_on != FMI2_FALSE,
-        );
+        let inst = Instance::<M>::new(c_string(&instance_name), logger, env, logging_on != FMI2_FALSE);
         inst.debug(|| "fmi2Instantiate".to_string());
         Some(Box::into_raw(Box::new(inst)) as Fmi2Component)
     });
@@ -488,22 +451,14 @@ pub unsafe fn do_step<M: Model>(
     guarded::<M>(c, Call::DoStep, |inst| {
         let core = &mut inst.core;
         if !(step > 0.0 && step.is_finite()) {
-            return Err(format!(
-                "communicationStepSize {step} is not a positive finite number"
-            ));
+            return Err(format!("communicationStepSize {step} is not a positive finite number"));
         }
         if !((current - core.time).abs() <= TIME_MATCH * core.time.abs().max(1.0)) {
-            return Err(format!(
-                "currentCommunicationPoint {current} does not match the model time {}",
-                core.time
-            ));
+            return Err(format!("currentCommunicationPoint {current} does not match the model time {}", core.time));
         }
         if let Some(stop) = core.stop_time {
             if current + step > stop + TIME_MATCH * stop.abs().max(1.0) {
-                return Err(format!(
-                    "step to {} goes beyond stopTime {stop}",
-                    current + step
-                ));
+                return Err(format!("step to {} goes beyond stopTime {stop}", current + step));
             }
         }
         let model = core.model.as_mut().ok_or("model not initialized")?;
@@ -537,9 +492,7 @@ struct Snapshot<M: Model> {
 }
 
 unsafe fn snapshot<'a, M: Model>(s: Fmi2FmuState) -> Result<&'a mut Snapshot<M>, String> {
-    (s as *mut Snapshot<M>)
-        .as_mut()
-        .ok_or_else(|| "FMUstate is NULL".to_string())
+    (s as *mut Snapshot<M>).as_mut().ok_or_else(|| "FMUstate is NULL".to_string())
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
@@ -601,10 +554,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     guarded::<M>(c, Call::SerializeFmuState, |_| {
         let encoded = encode(&snapshot::<M>(state)?.core)?;
         if encoded.len() != size {
-            return Err(format!(
-                "buffer holds {size} bytes, the state needs {}",
-                encoded.len()
-            ));
+            return Err(format!("buffer holds {size} bytes, the state needs {}", encoded.len()));
         }
         slice_mut(bytes as *mut u8, size, "serializedState")?.copy_from_slice(&encoded);
         Ok(status::OK)
@@ -620,12 +570,10 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     guarded::<M>(c, Call::DeSerializeFmuState, |_| {
         let bytes = slice(bytes as *const u8, size, "serializedState")?;
         let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
-        let (id, guid, core): (String, String, Core<M>) = postcard::from_bytes(bytes)
-            .map_err(|e| format!("not a serialized state of this FMU: {e}"))?;
+        let (id, guid, core): (String, String, Core<M>) =
+            postcard::from_bytes(bytes).map_err(|e| format!("not a serialized state of this FMU: {e}"))?;
         if id != M::Variables::MODEL_IDENTIFIER || guid != M::Variables::GUID {
-            return Err(format!(
-                "state was serialized by {id} {guid}, not by this FMU"
-            ));
+            return Err(format!("state was serialized by {id} {guid}, not by this FMU"));
         }
         if slot.is_null() {
             *slot = Box::into_raw(Box::new(Snapshot { core })) as Fmi2FmuState;
@@ -640,9 +588,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
 pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call) -> Fmi2Status {
     guarded::<M>(c, call, |_| {
         Err(match call {
-            Call::GetDirectionalDerivative => {
-                "not supported (providesDirectionalDerivative=\"false\")"
-            }
+            Call::GetDirectionalDerivative => "not supported (providesDirectionalDerivative=\"false\")",
             Call::SetRealInputDerivatives => "not supported (canInterpolateInputs=\"false\")",
             Call::GetRealOutputDerivatives => "not supported (maxOutputDerivativeOrder=\"0\")",
             _ => "not supported (canRunAsynchronuously=\"false\": no step is ever in progress)",
@@ -655,11 +601,7 @@ fn unknown_kind(kind: Fmi2StatusKind) -> String {
     format!("status kind {kind} is not answered by this function")
 }
 
-pub unsafe fn get_status<M: Model>(
-    c: Fmi2Component,
-    kind: Fmi2StatusKind,
-    value: *mut Fmi2Status,
-) -> Fmi2Status {
+pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Status) -> Fmi2Status {
     guarded::<M>(c, Call::GetDoStepStatus, |inst| {
         let value = value.as_mut().ok_or("value is NULL")?;
         match kind {
@@ -670,11 +612,7 @@ pub unsafe fn get_status<M: Model>(
     })
 }
 
-pub unsafe fn get_real_status<M: Model>(
-    c: Fmi2Component,
-    kind: Fmi2StatusKind,
-    value: *mut Fmi2Real,
-) -> Fmi2Status {
+pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
     guarded::<M>(c, Call::GetStatus(BaseType::Real), |inst| {
         let value = value.as_mut().ok_or("value is NULL")?;
         match kind {
@@ -690,9 +628,7 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: Fmi2StatusKind,
     _value: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::GetStatus(BaseType::Integer), |_| {
-        Err(unknown_kind(kind))
-    })
+    guarded::<M>(c, Call::GetStatus(BaseType::Integer), |_| Err(unknown_kind(kind)))
 }
 
 pub unsafe fn get_boolean_status<M: Model>(

@@ -112,24 +112,18 @@ impl Call {
             Call::ExitInitializationMode => INIT,
             Call::Terminate => COMPLETE | FAILED,
             Call::Reset => INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
-            Call::Get(_) | Call::GetDirectionalDerivative => {
-                INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR
-            }
+            Call::Get(_) | Call::GetDirectionalDerivative => INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
             Call::Set(_) | Call::SetRealInputDerivatives => INSTANTIATED | INIT | COMPLETE,
             Call::GetFmuState
             | Call::SetFmuState
             | Call::FreeFmuState
             | Call::SerializedFmuStateSize
             | Call::SerializeFmuState
-            | Call::DeSerializeFmuState => {
-                INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR
-            }
+            | Call::DeSerializeFmuState => INSTANTIATED | INIT | COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
             Call::GetRealOutputDerivatives => COMPLETE | FAILED | CANCELED | TERMINATED | ERROR,
             Call::DoStep => COMPLETE,
             Call::CancelStep => IN_PROGRESS,
-            Call::GetStatus(_) | Call::GetDoStepStatus => {
-                COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED
-            }
+            Call::GetStatus(_) | Call::GetDoStepStatus => COMPLETE | IN_PROGRESS | FAILED | CANCELED | TERMINATED,
         }
     }
 
@@ -252,22 +246,12 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
-        emit(
-            self.logger,
-            self.environment,
-            &self.name,
-            status,
-            category,
-            message,
-        );
+        emit(self.logger, self.environment, &self.name, status, category, message);
     }
 
     /// Debug messages go out only for categories the importer switched on.
     pub fn debug(&self, message: impl FnOnce() -> String) {
-        let on = M::Variables::LOG_CATEGORIES
-            .iter()
-            .zip(&self.categories)
-            .any(|(c, on)| *on && *c == CATEGORY_CALLS);
+        let on = M::Variables::LOG_CATEGORIES.iter().zip(&self.categories).any(|(c, on)| *on && *c == CATEGORY_CALLS);
         if on {
             self.log(status::OK, CATEGORY_CALLS, &message());
         }
@@ -275,11 +259,7 @@ impl<M: Model> Instance<M> {
 
     /// Logs an error of `call` and moves to the Error state, as fmi2Error demands.
     pub fn fail(&mut self, call: Call, message: &str) -> Fmi2Status {
-        self.log(
-            status::ERROR,
-            CATEGORY_ERROR,
-            &format!("{}: {message}", call.name()),
-        );
+        self.log(status::ERROR, CATEGORY_ERROR, &format!("{}: {message}", call.name()));
         if self.core.state != State::Fatal {
             self.core.state = State::Error;
         }
@@ -294,9 +274,7 @@ impl<M: Model> Instance<M> {
         }
         for n in names {
             if !known.contains(&n.as_str()) {
-                return Err(format!(
-                    "unknown log category '{n}'; this FMU has {known:?}"
-                ));
+                return Err(format!("unknown log category '{n}'; this FMU has {known:?}"));
             }
         }
         for (flag, c) in self.categories.iter_mut().zip(known) {
@@ -322,16 +300,7 @@ pub fn emit(
     let message = c_string(message);
     // SAFETY: the logger was supplied by the importer for exactly this use; every string passed
     // is NUL-terminated and outlives the call.
-    unsafe {
-        logger(
-            environment,
-            name.as_ptr(),
-            status,
-            category.as_ptr(),
-            c"%s".as_ptr(),
-            message.as_ptr(),
-        )
-    };
+    unsafe { logger(environment, name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr()) };
 }
 
 /// A C string of `s`, with interior NULs (which C cannot carry) replaced.

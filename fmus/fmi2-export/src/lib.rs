@@ -82,12 +82,7 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn calculate_values(&self, v: &mut Self::Variables, time: f64);
 
     /// Advances the model from `time` to `time + step` with the inputs held constant.
-    fn do_step(
-        &mut self,
-        v: &mut Self::Variables,
-        time: f64,
-        step: f64,
-    ) -> Result<StepOutcome, String>;
+    fn do_step(&mut self, v: &mut Self::Variables, time: f64, step: f64) -> Result<StepOutcome, String>;
 }
 
 /// Emits the FMI 2.0 common and Co-Simulation C functions for one [`Model`] type; use it once in
@@ -129,9 +124,7 @@ macro_rules! export_fmi2 {
                 visible: Fmi2Boolean,
                 logging_on: Fmi2Boolean,
             ) -> Fmi2Component {
-                abi::instantiate::<M>(
-                    name, fmu_type, guid, resources, functions, visible, logging_on,
-                )
+                abi::instantiate::<M>(name, fmu_type, guid, resources, functions, visible, logging_on)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
@@ -146,14 +139,7 @@ macro_rules! export_fmi2 {
                 stop_time_defined: Fmi2Boolean,
                 stop_time: Fmi2Real,
             ) -> Fmi2Status {
-                abi::setup_experiment::<M>(
-                    c,
-                    tolerance_defined,
-                    tolerance,
-                    start_time,
-                    stop_time_defined,
-                    stop_time,
-                )
+                abi::setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
@@ -244,24 +230,15 @@ macro_rules! export_fmi2 {
                 abi::set_string::<M>(c, vr, n, value)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(
-                c: Fmi2Component,
-                state: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
                 abi::get_fmu_state::<M>(c, state)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: Fmi2Component,
-                state: Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
                 abi::set_fmu_state::<M>(c, state)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(
-                c: Fmi2Component,
-                state: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
                 abi::free_fmu_state::<M>(c, state)
             }
             #[no_mangle]

@@ -2,9 +2,7 @@
 //! panic message reaches the logger, and the instance can still be reset and freed.
 
 use fmi2_export::ffi::{status, FMI2_CO_SIMULATION};
-use fmi2_export::{
-    abi, BaseType, Causality, Model, StepOutcome, Variability, VariableInfo, Variables,
-};
+use fmi2_export::{abi, BaseType, Causality, Model, StepOutcome, Variability, VariableInfo, Variables};
 use fmi2_import::{callbacks, LogBook};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
@@ -74,15 +72,8 @@ fn a_panic_in_the_model_becomes_a_logged_error() {
     let name = CString::new("p").unwrap();
     let guid = CString::new(Vars::GUID).unwrap();
     unsafe {
-        let c = abi::instantiate::<Panicky>(
-            name.as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &cb,
-            0,
-            0,
-        );
+        let c =
+            abi::instantiate::<Panicky>(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert!(!c.is_null());
         assert_eq!(abi::enter_initialization_mode::<Panicky>(c), status::OK);
         assert_eq!(abi::exit_initialization_mode::<Panicky>(c), status::OK);
@@ -90,15 +81,9 @@ fn a_panic_in_the_model_becomes_a_logged_error() {
         assert_eq!(abi::do_step::<Panicky>(c, 1.0, 1.0, 0), status::ERROR);
         let log = book.take();
         let m = &log.last().unwrap().message;
-        assert!(
-            m.contains("fmi2DoStep: internal error (panic): model bug at t = 1"),
-            "{m}"
-        );
+        assert!(m.contains("fmi2DoStep: internal error (panic): model bug at t = 1"), "{m}");
         let mut y = [f64::NAN];
-        assert_eq!(
-            abi::get_real::<Panicky>(c, [0].as_ptr(), 1, y.as_mut_ptr()),
-            status::OK
-        );
+        assert_eq!(abi::get_real::<Panicky>(c, [0].as_ptr(), 1, y.as_mut_ptr()), status::OK);
         assert_eq!(y[0], 1.0);
         assert_eq!(abi::reset::<Panicky>(c), status::OK);
         abi::free_instance::<Panicky>(c);

@@ -43,14 +43,8 @@ pub mod status_kind {
 }
 
 /// `fmi2CallbackLogger`: variadic, so the message is always passed through a `"%s"` format.
-pub type Fmi2CallbackLogger = unsafe extern "C" fn(
-    Fmi2ComponentEnvironment,
-    Fmi2String,
-    Fmi2Status,
-    Fmi2String,
-    Fmi2String,
-    ...
-);
+pub type Fmi2CallbackLogger =
+    unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...);
 
 #[repr(C)]
 #[derive(Clone, Copy)]
@@ -68,8 +62,7 @@ pub mod functions {
     use super::*;
     pub type GetTypesPlatform = unsafe extern "C" fn() -> *const c_char;
     pub type GetVersion = unsafe extern "C" fn() -> *const c_char;
-    pub type SetDebugLogging =
-        unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status;
+    pub type SetDebugLogging = unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, usize, *const Fmi2String) -> Fmi2Status;
     pub type Instantiate = unsafe extern "C" fn(
         Fmi2String,
         Fmi2Type,
@@ -80,76 +73,32 @@ pub mod functions {
         Fmi2Boolean,
     ) -> Fmi2Component;
     pub type FreeInstance = unsafe extern "C" fn(Fmi2Component);
-    pub type SetupExperiment = unsafe extern "C" fn(
-        Fmi2Component,
-        Fmi2Boolean,
-        Fmi2Real,
-        Fmi2Real,
-        Fmi2Boolean,
-        Fmi2Real,
-    ) -> Fmi2Status;
+    pub type SetupExperiment =
+        unsafe extern "C" fn(Fmi2Component, Fmi2Boolean, Fmi2Real, Fmi2Real, Fmi2Boolean, Fmi2Real) -> Fmi2Status;
     pub type ComponentOnly = unsafe extern "C" fn(Fmi2Component) -> Fmi2Status;
-    pub type GetReal = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *mut Fmi2Real,
-    ) -> Fmi2Status;
-    pub type GetInteger = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *mut Fmi2Integer,
-    ) -> Fmi2Status;
-    pub type GetBoolean = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *mut Fmi2Boolean,
-    ) -> Fmi2Status;
-    pub type GetString = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *mut Fmi2String,
-    ) -> Fmi2Status;
-    pub type SetReal = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *const Fmi2Real,
-    ) -> Fmi2Status;
-    pub type SetInteger = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *const Fmi2Integer,
-    ) -> Fmi2Status;
-    pub type SetBoolean = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *const Fmi2Boolean,
-    ) -> Fmi2Status;
-    pub type SetString = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2ValueReference,
-        usize,
-        *const Fmi2String,
-    ) -> Fmi2Status;
+    pub type GetReal =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *mut Fmi2Real) -> Fmi2Status;
+    pub type GetInteger =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *mut Fmi2Integer) -> Fmi2Status;
+    pub type GetBoolean =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *mut Fmi2Boolean) -> Fmi2Status;
+    pub type GetString =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *mut Fmi2String) -> Fmi2Status;
+    pub type SetReal =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const Fmi2Real) -> Fmi2Status;
+    pub type SetInteger =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const Fmi2Integer) -> Fmi2Status;
+    pub type SetBoolean =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const Fmi2Boolean) -> Fmi2Status;
+    pub type SetString =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2ValueReference, usize, *const Fmi2String) -> Fmi2Status;
     pub type GetFmuState = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status;
     pub type SetFmuState = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState) -> Fmi2Status;
     pub type FreeFmuState = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status;
-    pub type SerializedFmuStateSize =
-        unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status;
-    pub type SerializeFmuState =
-        unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status;
-    pub type DeSerializeFmuState = unsafe extern "C" fn(
-        Fmi2Component,
-        *const Fmi2Byte,
-        usize,
-        *mut Fmi2FmuState,
-    ) -> Fmi2Status;
+    pub type SerializedFmuStateSize = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut usize) -> Fmi2Status;
+    pub type SerializeFmuState = unsafe extern "C" fn(Fmi2Component, Fmi2FmuState, *mut Fmi2Byte, usize) -> Fmi2Status;
+    pub type DeSerializeFmuState =
+        unsafe extern "C" fn(Fmi2Component, *const Fmi2Byte, usize, *mut Fmi2FmuState) -> Fmi2Status;
     pub type GetDirectionalDerivative = unsafe extern "C" fn(
         Fmi2Component,
         *const Fmi2ValueReference,
@@ -173,18 +122,12 @@ pub mod functions {
         *const Fmi2Integer,
         *mut Fmi2Real,
     ) -> Fmi2Status;
-    pub type DoStep =
-        unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> Fmi2Status;
-    pub type GetStatus =
-        unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Status) -> Fmi2Status;
-    pub type GetRealStatus =
-        unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Real) -> Fmi2Status;
-    pub type GetIntegerStatus =
-        unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Fmi2Status;
-    pub type GetBooleanStatus =
-        unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Fmi2Status;
-    pub type GetStringStatus =
-        unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Fmi2Status;
+    pub type DoStep = unsafe extern "C" fn(Fmi2Component, Fmi2Real, Fmi2Real, Fmi2Boolean) -> Fmi2Status;
+    pub type GetStatus = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Status) -> Fmi2Status;
+    pub type GetRealStatus = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Real) -> Fmi2Status;
+    pub type GetIntegerStatus = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Integer) -> Fmi2Status;
+    pub type GetBooleanStatus = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2Boolean) -> Fmi2Status;
+    pub type GetStringStatus = unsafe extern "C" fn(Fmi2Component, Fmi2StatusKind, *mut Fmi2String) -> Fmi2Status;
 }
 
 /// The name of an fmi2Status value.

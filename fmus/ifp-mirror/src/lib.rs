@@ -58,10 +58,7 @@ impl MirrorJitter {
 
     fn draw(&mut self) {
         if self.rms > 0.0 {
-            let (x, y): (f64, f64) = (
-                self.rng.sample(StandardNormal),
-                self.rng.sample(StandardNormal),
-            );
+            let (x, y): (f64, f64) = (self.rng.sample(StandardNormal), self.rng.sample(StandardNormal));
             self.value = [self.rms * x, self.rms * y];
         }
     }
@@ -114,30 +111,19 @@ impl Model for IfpMirror {
         let phase = match v.role {
             0 => Phase::Scanning { since: start_time },
             1 => Phase::Waiting,
-            other => {
-                return Err(format!(
-                    "role must be 0 (scanner) or 1 (waiter), got {other}"
-                ))
-            }
+            other => return Err(format!("role must be 0 (scanner) or 1 (waiter), got {other}")),
         };
         let max_scans = u32::try_from(v.max_scans)
             .ok()
             .filter(|&n| n >= 1)
             .ok_or_else(|| format!("max_scans must be at least 1, got {}", v.max_scans))?;
         if !(v.reorient_time >= 0.0 && v.reorient_time.is_finite()) {
-            return Err(format!(
-                "reorient_time must be non-negative, got {}",
-                v.reorient_time
-            ));
+            return Err(format!("reorient_time must be non-negative, got {}", v.reorient_time));
         }
         if !(v.mirror_jitter_rate > 0.0) {
-            return Err(format!(
-                "mirror_jitter_rate must be positive, got {}",
-                v.mirror_jitter_rate
-            ));
+            return Err(format!("mirror_jitter_rate must be positive, got {}", v.mirror_jitter_rate));
         }
-        let seed = u64::try_from(v.seed)
-            .map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
+        let seed = u64::try_from(v.seed).map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
         let mut jitter = MirrorJitter {
             rms: v.mirror_jitter_rms,
             period: 1.0 / v.mirror_jitter_rate,
@@ -186,19 +172,10 @@ impl Model for IfpMirror {
         let end = time + step;
         let rising = v.detected && !self.last_detected;
         self.last_detected = v.detected;
-        if rising
-            && matches!(
-                self.phase,
-                Phase::Waiting | Phase::Scanning { .. } | Phase::GaveUp
-            )
-        {
+        if rising && matches!(self.phase, Phase::Waiting | Phase::Scanning { .. } | Phase::GaveUp) {
             let from = self.deflection(time);
             let to = [from[0] + v.target_x, from[1] + v.target_y];
-            self.phase = Phase::Reorienting {
-                since: time,
-                from,
-                to,
-            };
+            self.phase = Phase::Reorienting { since: time, from, to };
         }
         while let Phase::Scanning { since } = self.phase {
             let finished = since + self.scan_duration;
@@ -207,11 +184,7 @@ impl Model for IfpMirror {
             }
             self.scans += 1;
             self.scan_complete = true;
-            self.phase = if self.scans >= self.max_scans {
-                Phase::GaveUp
-            } else {
-                Phase::Scanning { since: finished }
-            };
+            self.phase = if self.scans >= self.max_scans { Phase::GaveUp } else { Phase::Scanning { since: finished } };
         }
         if let Phase::Reorienting { since, to, .. } = self.phase {
             let at = since + self.reorient_time;

@@ -341,10 +341,7 @@ impl ScalarVariable {
         match declared.as_slice() {
             [t] => Ok(*t),
             [] => Err(format!("variable '{}' declares no type element", self.name)),
-            _ => Err(format!(
-                "variable '{}' declares more than one type element",
-                self.name
-            )),
+            _ => Err(format!("variable '{}' declares more than one type element", self.name)),
         }
     }
 
@@ -358,9 +355,7 @@ impl ScalarVariable {
         if let Some(b) = &self.boolean {
             return b.start.map(Start::Boolean);
         }
-        self.string
-            .as_ref()
-            .and_then(|s| s.start.clone().map(Start::String))
+        self.string.as_ref().and_then(|s| s.start.clone().map(Start::String))
     }
 
     pub fn unit(&self) -> Option<&str> {
@@ -370,8 +365,7 @@ impl ScalarVariable {
     /// The `initial` attribute, or the default the standard gives for this causality and
     /// variability (FMI 2.0 table in section 2.2.7); `None` where `initial` is not allowed.
     pub fn effective_initial(&self) -> Option<Initial> {
-        self.initial
-            .or_else(|| default_initial(self.causality, self.variability))
+        self.initial.or_else(|| default_initial(self.causality, self.variability))
     }
 }
 
@@ -453,9 +447,7 @@ impl ModelDescription {
     /// Parses a description; the error names what quick-xml could not read.
     pub fn parse(xml: &str) -> Result<Self, Invalid> {
         quick_xml::de::from_str(xml).map_err(|e| Invalid {
-            problems: vec![format!(
-                "modelDescription.xml is not a readable FMI 2.0 description: {e}"
-            )],
+            problems: vec![format!("modelDescription.xml is not a readable FMI 2.0 description: {e}")],
         })
     }
 
@@ -480,10 +472,7 @@ impl ModelDescription {
     pub fn check(&self) -> Result<(), Invalid> {
         let mut p = Vec::new();
         if self.fmi_version != "2.0" {
-            p.push(format!(
-                "fmiVersion is '{}', expected '2.0'",
-                self.fmi_version
-            ));
+            p.push(format!("fmiVersion is '{}', expected '2.0'", self.fmi_version));
         }
         if self.guid.trim().is_empty() {
             p.push("guid is empty".to_string());
@@ -493,22 +482,14 @@ impl ModelDescription {
             Some(cs) => {
                 let id = &cs.model_identifier;
                 if id.is_empty() || !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-                    p.push(format!(
-                        "modelIdentifier '{id}' is not a valid C identifier"
-                    ));
+                    p.push(format!("modelIdentifier '{id}' is not a valid C identifier"));
                 }
             }
         }
-        let units: HashMap<&str, &Unit> = self
-            .unit_definitions
-            .iter()
-            .flat_map(|u| u.units.iter().map(|u| (u.name.as_str(), u)))
-            .collect();
-        let types: HashSet<&str> = self
-            .type_definitions
-            .iter()
-            .flat_map(|t| t.simple_types.iter().map(|t| t.name.as_str()))
-            .collect();
+        let units: HashMap<&str, &Unit> =
+            self.unit_definitions.iter().flat_map(|u| u.units.iter().map(|u| (u.name.as_str(), u))).collect();
+        let types: HashSet<&str> =
+            self.type_definitions.iter().flat_map(|t| t.simple_types.iter().map(|t| t.name.as_str())).collect();
 
         let mut names = HashSet::new();
         let mut refs: HashMap<(BaseType, u32), &str> = HashMap::new();
@@ -525,11 +506,7 @@ impl ModelDescription {
                 }
             };
             // Enumerations share the Integer accessors, so they share its reference space.
-            let space = if ty == BaseType::Enumeration {
-                BaseType::Integer
-            } else {
-                ty
-            };
+            let space = if ty == BaseType::Enumeration { BaseType::Integer } else { ty };
             if let Some(other) = refs.insert((space, v.value_reference), n) {
                 p.push(format!(
                     "value reference {} of {ty} variable '{n}' is already used by '{other}'",
@@ -551,12 +528,9 @@ impl ModelDescription {
                 }
             }
             let start_needed = v.causality == Causality::Input
-                || matches!(
-                    v.effective_initial(),
-                    Some(Initial::Exact | Initial::Approx)
-                );
-            let start_forbidden = v.causality == Causality::Independent
-                || v.effective_initial() == Some(Initial::Calculated);
+                || matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx));
+            let start_forbidden =
+                v.causality == Causality::Independent || v.effective_initial() == Some(Initial::Calculated);
             match (v.start().is_some(), start_needed, start_forbidden) {
                 (false, true, _) => p.push(format!("variable '{n}' needs a start value")),
                 (true, _, true) => p.push(format!(
@@ -570,15 +544,11 @@ impl ModelDescription {
             if let Some(r) = &v.real {
                 let unit = r.unit.as_deref().and_then(|u| units.get(u));
                 if let (Some(u), None) = (&r.unit, unit) {
-                    p.push(format!(
-                        "variable '{n}' uses unit '{u}', which UnitDefinitions does not define"
-                    ));
+                    p.push(format!("variable '{n}' uses unit '{u}', which UnitDefinitions does not define"));
                 }
                 if let Some(d) = &r.display_unit {
                     if !unit.is_some_and(|u| u.display_units.iter().any(|x| &x.name == d)) {
-                        p.push(format!(
-                            "variable '{n}' uses displayUnit '{d}', which its unit does not define"
-                        ));
+                        p.push(format!("variable '{n}' uses displayUnit '{d}', which its unit does not define"));
                     }
                 }
                 if let (Some(lo), Some(hi)) = (r.min, r.max) {
@@ -597,10 +567,7 @@ impl ModelDescription {
                 .as_ref()
                 .and_then(|r| r.declared_type.as_ref())
                 .or(v.integer.as_ref().and_then(|i| i.declared_type.as_ref()))
-                .or(v
-                    .enumeration
-                    .as_ref()
-                    .and_then(|i| i.declared_type.as_ref()));
+                .or(v.enumeration.as_ref().and_then(|i| i.declared_type.as_ref()));
             if let Some(t) = declared {
                 if !types.contains(t.as_str()) {
                     p.push(format!("variable '{n}' uses declaredType '{t}', which TypeDefinitions does not define"));
@@ -628,27 +595,21 @@ impl ModelDescription {
         ] {
             for &i in &list {
                 if i == 0 || i > vars.len() {
-                    p.push(format!(
-                        "ModelStructure/{what}: index {i} is not a variable (1..={})",
-                        vars.len()
-                    ));
+                    p.push(format!("ModelStructure/{what}: index {i} is not a variable (1..={})", vars.len()));
                 }
             }
             let mut sorted = list.clone();
             sorted.sort_unstable();
             if sorted != list {
-                p.push(format!(
-                    "ModelStructure/{what}: indices are not in ascending order"
-                ));
+                p.push(format!("ModelStructure/{what}: indices are not in ascending order"));
             }
             sorted.dedup();
             if sorted.len() != list.len() {
                 p.push(format!("ModelStructure/{what}: an index is listed twice"));
             }
         }
-        let expected_outputs: Vec<usize> = (1..=vars.len())
-            .filter(|&i| vars[i - 1].causality == Causality::Output)
-            .collect();
+        let expected_outputs: Vec<usize> =
+            (1..=vars.len()).filter(|&i| vars[i - 1].causality == Causality::Output).collect();
         if listed(&ms.outputs) != expected_outputs {
             p.push(format!(
                 "ModelStructure/Outputs lists {:?}, but the variables with causality 'output' are {:?}",
@@ -660,8 +621,7 @@ impl ModelDescription {
             .filter(|&i| {
                 let v = &vars[i - 1];
                 let init = v.effective_initial();
-                (v.causality == Causality::Output
-                    && matches!(init, Some(Initial::Approx | Initial::Calculated)))
+                (v.causality == Causality::Output && matches!(init, Some(Initial::Approx | Initial::Calculated)))
                     || (v.causality == Causality::CalculatedParameter)
             })
             .collect();
@@ -672,16 +632,9 @@ impl ModelDescription {
                 expected_initial
             ));
         }
-        for (what, u) in [
-            ("Outputs", &ms.outputs),
-            ("InitialUnknowns", &ms.initial_unknowns),
-        ] {
+        for (what, u) in [("Outputs", &ms.outputs), ("InitialUnknowns", &ms.initial_unknowns)] {
             for unknown in u.iter().flat_map(|u| u.unknowns.iter()) {
-                for dep in unknown
-                    .dependencies
-                    .iter()
-                    .flat_map(|d| d.split_whitespace())
-                {
+                for dep in unknown.dependencies.iter().flat_map(|d| d.split_whitespace()) {
                     match dep.parse::<usize>() {
                         Ok(i) if (1..=vars.len()).contains(&i) => {}
                         _ => p.push(format!(
@@ -718,21 +671,15 @@ mod tests {
 
     #[test]
     fn consistent_description_passes() {
-        let md = ModelDescription::parse_checked(&doc(
-            GOOD,
-            r#"<Unknown index="3"/>"#,
-            r#"<Unknown index="3"/>"#,
-        ))
-        .unwrap();
+        let md =
+            ModelDescription::parse_checked(&doc(GOOD, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#)).unwrap();
         assert_eq!(md.variables().len(), 3);
         assert_eq!(md.variable("k").unwrap().start(), Some(Start::Integer(3)));
         assert_eq!(md.co_simulation.unwrap().model_identifier, "T");
     }
 
     fn problems(vars: &str, outputs: &str, initial: &str) -> String {
-        ModelDescription::parse_checked(&doc(vars, outputs, initial))
-            .unwrap_err()
-            .to_string()
+        ModelDescription::parse_checked(&doc(vars, outputs, initial)).unwrap_err().to_string()
     }
 
     #[test]
@@ -740,10 +687,7 @@ mod tests {
         let vars = GOOD.to_string()
             + r#"<ScalarVariable name="z" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
         let e = problems(&vars, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#);
-        assert!(
-            e.contains("value reference 0 of Real variable 'z' is already used by 'u'"),
-            "{e}"
-        );
+        assert!(e.contains("value reference 0 of Real variable 'z' is already used by 'u'"), "{e}");
     }
 
     #[test]
@@ -751,16 +695,8 @@ mod tests {
         let vars = r#"<ScalarVariable name="p" valueReference="0" causality="parameter" variability="continuous"><Real start="1"/></ScalarVariable>
         <ScalarVariable name="q" valueReference="1" causality="parameter" variability="fixed" initial="calculated"><Real/></ScalarVariable>"#;
         let e = problems(vars, "", "");
-        assert!(
-            e.contains(
-                "variable 'p': causality Parameter with variability Continuous is not allowed"
-            ),
-            "{e}"
-        );
-        assert!(
-            e.contains("variable 'q': initial Calculated is not allowed"),
-            "{e}"
-        );
+        assert!(e.contains("variable 'p': causality Parameter with variability Continuous is not allowed"), "{e}");
+        assert!(e.contains("variable 'q': initial Calculated is not allowed"), "{e}");
     }
 
     #[test]
@@ -774,14 +710,15 @@ mod tests {
     #[test]
     fn incomplete_model_structure_is_named() {
         let e = problems(GOOD, "", r#"<Unknown index="3"/>"#);
-        assert!(e.contains("ModelStructure/Outputs lists [], but the variables with causality 'output' are [3]"), "{e}");
+        assert!(
+            e.contains("ModelStructure/Outputs lists [], but the variables with causality 'output' are [3]"),
+            "{e}"
+        );
     }
 
     #[test]
     fn unreadable_xml_is_rejected() {
-        let e = ModelDescription::parse("<fmiModelDescription")
-            .unwrap_err()
-            .to_string();
+        let e = ModelDescription::parse("<fmiModelDescription").unwrap_err().to_string();
         assert!(e.contains("not a readable FMI 2.0 description"), "{e}");
     }
 }

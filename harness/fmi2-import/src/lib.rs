@@ -37,14 +37,7 @@ pub struct LogMessage {
 
 impl fmt::Display for LogMessage {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "[{} {} {}] {}",
-            self.instance,
-            status_name(self.status),
-            self.category,
-            self.message
-        )
+        write!(f, "[{} {} {}] {}", self.instance, status_name(self.status), self.category, self.message)
     }
 }
 
@@ -85,16 +78,8 @@ extern "C" fn fmi2_import_log_sink(
         let Some(book) = (unsafe { (environment as *const LogBook).as_ref() }) else {
             return;
         };
-        let m = LogMessage {
-            instance: lossy(instance),
-            status,
-            category: lossy(category),
-            message: lossy(message),
-        };
-        book.messages
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .push(m);
+        let m = LogMessage { instance: lossy(instance), status, category: lossy(category), message: lossy(message) };
+        book.messages.lock().unwrap_or_else(|e| e.into_inner()).push(m);
     });
 }
 
@@ -120,13 +105,7 @@ pub struct CallError {
 
 impl fmt::Display for CallError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "instance '{}': {} returned {}",
-            self.instance,
-            self.function,
-            status_name(self.status)
-        )?;
+        write!(f, "instance '{}': {} returned {}", self.instance, self.function, status_name(self.status))?;
         let said: Vec<&str> = self.log.iter().map(|m| m.message.as_str()).collect();
         if !said.is_empty() {
             write!(f, ": {}", said.join("; "))?;
@@ -296,13 +275,7 @@ impl Instance {
                 log: log.take(),
             });
         }
-        Ok(Instance {
-            lib,
-            component,
-            name: name.into(),
-            log,
-            _callbacks: callbacks,
-        })
+        Ok(Instance { lib, component, name: name.into(), log, _callbacks: callbacks })
     }
 
     /// The raw component, for tests of illegal call sequences.
@@ -323,12 +296,7 @@ impl Instance {
     pub fn check(&self, function: &'static str, s: Fmi2Status) -> Result<Fmi2Status, CallError> {
         match s {
             status::OK => Ok(s),
-            _ => Err(CallError {
-                instance: self.name.clone(),
-                function,
-                status: s,
-                log: self.log.take(),
-            }),
+            _ => Err(CallError { instance: self.name.clone(), function, status: s, log: self.log.take() }),
         }
     }
 
@@ -374,41 +342,28 @@ impl Instance {
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
-        let s = unsafe {
-            (self.lib.functions.get_real)(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr())
-        };
+        let s = unsafe { (self.lib.functions.get_real)(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", s).map(drop)
     }
 
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
-        let s = unsafe {
-            (self.lib.functions.set_real)(self.component, vr.as_ptr(), vr.len(), values.as_ptr())
-        };
+        let s = unsafe { (self.lib.functions.set_real)(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) };
         self.check("fmi2SetReal", s).map(drop)
     }
 
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
-        let s = unsafe {
-            (self.lib.functions.get_integer)(
-                self.component,
-                vr.as_ptr(),
-                vr.len(),
-                out.as_mut_ptr(),
-            )
-        };
+        let s = unsafe { (self.lib.functions.get_integer)(self.component, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetInteger", s).map(drop)
     }
 
     pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
-        let s = unsafe {
-            (self.lib.functions.set_integer)(self.component, vr.as_ptr(), vr.len(), values.as_ptr())
-        };
+        let s = unsafe { (self.lib.functions.set_integer)(self.component, vr.as_ptr(), vr.len(), values.as_ptr()) };
         self.check("fmi2SetInteger", s).map(drop)
     }
 
@@ -416,14 +371,7 @@ impl Instance {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         let mut raw = vec![FMI2_FALSE; vr.len()];
         // SAFETY: both arrays hold vr.len() elements.
-        let s = unsafe {
-            (self.lib.functions.get_boolean)(
-                self.component,
-                vr.as_ptr(),
-                vr.len(),
-                raw.as_mut_ptr(),
-            )
-        };
+        let s = unsafe { (self.lib.functions.get_boolean)(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) };
         self.check("fmi2GetBoolean", s)?;
         for (o, r) in out.iter_mut().zip(raw) {
             *o = r != FMI2_FALSE;
@@ -435,9 +383,7 @@ impl Instance {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         let raw: Vec<Fmi2Boolean> = values.iter().map(|&b| b as Fmi2Boolean).collect();
         // SAFETY: both arrays hold vr.len() elements.
-        let s = unsafe {
-            (self.lib.functions.set_boolean)(self.component, vr.as_ptr(), vr.len(), raw.as_ptr())
-        };
+        let s = unsafe { (self.lib.functions.set_boolean)(self.component, vr.as_ptr(), vr.len(), raw.as_ptr()) };
         self.check("fmi2SetBoolean", s).map(drop)
     }
 
@@ -468,9 +414,7 @@ impl Instance {
     pub fn serialize_state(&mut self, state: &State) -> Result<Vec<u8>, CallError> {
         let mut size = 0usize;
         // SAFETY: size is a valid out pointer.
-        let s = unsafe {
-            (self.lib.functions.serialized_fmu_state_size)(self.component, state.ptr, &mut size)
-        };
+        let s = unsafe { (self.lib.functions.serialized_fmu_state_size)(self.component, state.ptr, &mut size) };
         self.check("fmi2SerializedFMUstateSize", s)?;
         let mut bytes = vec![0u8; size];
         // SAFETY: the buffer holds `size` bytes.

@@ -27,40 +27,24 @@ impl Fmu {
             .with_context(|| format!("{} has no readable modelDescription.xml", path.display()))?;
         let description = ModelDescription::parse_checked(&xml)
             .with_context(|| format!("{}: modelDescription.xml", path.display()))?;
-        let cs = description
-            .co_simulation
-            .as_ref()
-            .context("checked: CoSimulation present")?;
+        let cs = description.co_simulation.as_ref().context("checked: CoSimulation present")?;
         if cs.needs_execution_tool {
-            bail!(
-                "{}: needs an execution tool, which this master cannot provide",
-                path.display()
-            );
+            bail!("{}: needs an execution tool, which this master cannot provide", path.display());
         }
         let model_identifier = cs.model_identifier.clone();
-        let binary = dir
-            .path()
-            .join("binaries")
-            .join("linux64")
-            .join(format!("{model_identifier}.so"));
+        let binary = dir.path().join("binaries").join("linux64").join(format!("{model_identifier}.so"));
         if !binary.is_file() {
-            bail!(
-                "{}: no binaries/linux64/{model_identifier}.so",
-                path.display()
-            );
+            bail!("{}: no binaries/linux64/{model_identifier}.so", path.display());
         }
         let library = Library::open(&binary).map_err(anyhow::Error::msg)?;
         let (version, platform) = (library.version(), library.types_platform());
         if version != "2.0" || platform != "default" {
-            bail!("{}: binary reports FMI version '{version}' and platform '{platform}', expected 2.0 and default", path.display());
+            bail!(
+                "{}: binary reports FMI version '{version}' and platform '{platform}', expected 2.0 and default",
+                path.display()
+            );
         }
-        Ok(Fmu {
-            path: path.to_path_buf(),
-            description,
-            model_identifier,
-            library: Arc::new(library),
-            dir,
-        })
+        Ok(Fmu { path: path.to_path_buf(), description, model_identifier, library: Arc::new(library), dir })
     }
 
     /// `file://` URI of the unpacked `resources/` folder, as fmi2Instantiate expects.
@@ -69,25 +53,14 @@ impl Fmu {
     }
 
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance> {
-        Ok(Instance::new(
-            self.library.clone(),
-            name,
-            &self.description.guid,
-            &self.resource_uri(),
-            logging_on,
-        )?)
+        Ok(Instance::new(self.library.clone(), name, &self.description.guid, &self.resource_uri(), logging_on)?)
     }
 
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
-        self.description
-            .variable(name)
-            .with_context(|| format!("{} has no variable '{name}'", self.model_identifier))
+        self.description.variable(name).with_context(|| format!("{} has no variable '{name}'", self.model_identifier))
     }
 
     pub fn default_step(&self) -> Option<f64> {
-        self.description
-            .default_experiment
-            .as_ref()
-            .and_then(|e| e.step_size)
+        self.description.default_experiment.as_ref().and_then(|e| e.step_size)
     }
 }

@@ -6,8 +6,10 @@ pub mod fmu;
 pub mod master;
 pub mod ssp;
 pub mod system;
+pub mod trace;
 
 pub use fmu::Fmu;
 pub use master::{Algorithm, Master};
 pub use ssp::Value;
 pub use system::{System, Variable};
+pub use trace::Trace;

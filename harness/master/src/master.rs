@@ -1,7 +1,8 @@
 //! Fixed-step master algorithms over a [`System`].
 //!
-//! Time is kept as an integer step count, t_k = t_0 + k h, so that long scans accumulate no
-//! floating-point drift. Before the first step, initial values are propagated through the
+//! Time is kept in integer nanoseconds, t_k = (t_0 + k h) with t_0 and h whole nanoseconds, as
+//! libcosim keeps it, so that long scans accumulate no floating-point drift and both masters hand
+//! the FMUs the very same communication points. Before the first step, initial values are propagated through the
 //! connections in initialization mode, one pass per component as libcosim does.
 //!
 //! - Jacobi (the convention of libcosim and fmpy): all outputs at t_k are passed to the inputs,
@@ -24,7 +25,8 @@ pub struct Master<'s> {
     pub system: &'s mut System,
     algorithm: Algorithm,
     step: f64,
-    start: f64,
+    start_ns: i64,
+    step_ns: i64,
     tick: u64,
     order: Vec<usize>,
 }
@@ -38,19 +40,24 @@ impl<'s> Master<'s> {
             Algorithm::Jacobi => (0..system.components.len()).collect(),
             Algorithm::GaussSeidel => gauss_seidel_order(system),
         };
-        let start = system.start_time;
-        Ok(Master {
-            system,
-            algorithm,
-            step,
-            start,
-            tick: 0,
-            order,
-        })
+        let whole_ns = |x: f64, what: &str| -> Result<i64> {
+            let ns = (x * 1e9).round();
+            if (ns * 1e-9 - x).abs() > 1e-15 * x.abs().max(1.0) || ns.abs() > 9e18 {
+                bail!("{what} {x} s is not a whole number of nanoseconds");
+            }
+            Ok(ns as i64)
+        };
+        let start_ns = whole_ns(system.start_time, "start time")?;
+        let step_ns = whole_ns(step, "step size")?;
+        Ok(Master { system, algorithm, step, start_ns, step_ns, tick: 0, order })
     }
 
     pub fn time(&self) -> f64 {
-        self.start + self.tick as f64 * self.step
+        self.time_at(self.tick)
+    }
+
+    fn time_at(&self, tick: u64) -> f64 {
+        (self.start_ns + tick as i64 * self.step_ns) as f64 / 1e9
     }
 
     pub fn steps(&self) -> u64 {
@@ -65,9 +72,7 @@ impl<'s> Master<'s> {
     /// instances.
     pub fn reset(&mut self) -> Result<()> {
         for c in &mut self.system.components {
-            c.instance
-                .reset()
-                .with_context(|| format!("component '{}'", c.name))?;
+            c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
         }
         self.tick = 0;
         Ok(())
@@ -79,76 +84,74 @@ impl<'s> Master<'s> {
         let stop = self.system.stop_time;
         for c in &mut self.system.components {
             c.instance
-                .setup_experiment(self.start, stop)
+                .setup_experiment(self.system.start_time, stop)
                 .with_context(|| format!("component '{}'", c.name))?;
             for (v, value) in c.parameters.clone() {
-                write(&mut c.instance, v.value_reference, &value)
-                    .with_context(|| format!("component '{}'", c.name))?;
+                write(&mut c.instance, v.value_reference, &value).with_context(|| format!("component '{}'", c.name))?;
             }
-            c.instance
-                .enter_initialization_mode()
-                .with_context(|| format!("component '{}'", c.name))?;
+            c.instance.enter_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
         }
+        let all: Vec<usize> = (0..self.system.connections.len()).collect();
         for _ in 0..self.system.components.len() {
-            self.transfer_all()?;
+            self.transfer(&all)?;
         }
         for c in &mut self.system.components {
-            c.instance
-                .exit_initialization_mode()
-                .with_context(|| format!("component '{}'", c.name))?;
-        }
-        self.transfer_all()
-    }
-
-    fn transfer(&mut self, connection: usize) -> Result<()> {
-        let c = self.system.connections[connection];
-        let value = self.read(&c.from)?;
-        let target = &mut self.system.components[c.to.component];
-        write(&mut target.instance, c.to.value_reference, &value)
-            .with_context(|| format!("component '{}'", target.name))
-    }
-
-    fn transfer_all(&mut self) -> Result<()> {
-        for i in 0..self.system.connections.len() {
-            self.transfer(i)?;
+            c.instance.exit_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
         }
         Ok(())
     }
 
-    fn step_component(&mut self, i: usize, t: f64) -> Result<()> {
+    /// Passes the values of the given connections: every source is read before any target is
+    /// set, so that an output with direct feedthrough is never read with half-updated inputs.
+    fn transfer(&mut self, connections: &[usize]) -> Result<()> {
+        let values = connections
+            .iter()
+            .map(|&i| {
+                let from = self.system.connections[i].from;
+                self.read(&from)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for (&i, value) in connections.iter().zip(values) {
+            let to = self.system.connections[i].to;
+            let target = &mut self.system.components[to.component];
+            write(&mut target.instance, to.value_reference, &value)
+                .with_context(|| format!("component '{}'", target.name))?;
+        }
+        Ok(())
+    }
+
+    /// Steps one component from t to t + h, h = t_{k+1} - t_k in floating point so that
+    /// t + h lands exactly on the next communication point (libcosim does the same).
+    fn step_component(&mut self, i: usize, t: f64, h: f64) -> Result<()> {
         let c = &mut self.system.components[i];
-        let s = c
-            .instance
-            .do_step(t, self.step)
-            .with_context(|| format!("component '{}' at t = {t}", c.name))?;
+        let s = c.instance.do_step(t, h).with_context(|| format!("component '{}' at t = {t}", c.name))?;
         if s != fmi2_import::ffi::status::OK {
-            bail!(
-                "component '{}' ended the simulation at t = {t} (fmi2DoStep returned fmi2Discard)",
-                c.name
-            );
+            bail!("component '{}' ended the simulation at t = {t} (fmi2DoStep returned fmi2Discard)", c.name);
         }
         Ok(())
     }
 
-    /// Advances the whole system by one step.
+    /// Advances the whole system by one step. Outputs read afterwards are those the step
+    /// produced; the inputs for the next step are passed at its beginning.
     pub fn step(&mut self) -> Result<()> {
         let t = self.time();
+        let h = self.time_at(self.tick + 1) - t;
         match self.algorithm {
             Algorithm::Jacobi => {
+                let all: Vec<usize> = (0..self.system.connections.len()).collect();
+                self.transfer(&all)?;
                 for i in 0..self.system.components.len() {
-                    self.step_component(i, t)?;
+                    self.step_component(i, t, h)?;
                 }
-                self.transfer_all()?;
             }
             Algorithm::GaussSeidel => {
                 for k in 0..self.order.len() {
                     let i = self.order[k];
-                    self.step_component(i, t)?;
-                    for j in 0..self.system.connections.len() {
-                        if self.system.connections[j].from.component == i {
-                            self.transfer(j)?;
-                        }
-                    }
+                    let inputs: Vec<usize> = (0..self.system.connections.len())
+                        .filter(|&j| self.system.connections[j].to.component == i)
+                        .collect();
+                    self.transfer(&inputs)?;
+                    self.step_component(i, t, h)?;
                 }
             }
         }
@@ -166,15 +169,11 @@ impl<'s> Master<'s> {
             }
             BaseType::Integer | BaseType::Enumeration => {
                 let mut x = [0];
-                c.instance
-                    .get_integer(&r, &mut x)
-                    .map(|_| Value::Integer(x[0]))
+                c.instance.get_integer(&r, &mut x).map(|_| Value::Integer(x[0]))
             }
             BaseType::Boolean => {
                 let mut x = [false];
-                c.instance
-                    .get_boolean(&r, &mut x)
-                    .map(|_| Value::Boolean(x[0]))
+                c.instance.get_boolean(&r, &mut x).map(|_| Value::Boolean(x[0]))
             }
             BaseType::String => bail!("String variables are not transferred by this master"),
         };
@@ -221,10 +220,8 @@ fn gauss_seidel_order(system: &System) -> Vec<usize> {
     let mut done = vec![false; n];
     let mut order = Vec::with_capacity(n);
     while order.len() < n {
-        let next = (0..n)
-            .find(|&i| !done[i] && pending[i] == 0)
-            .or_else(|| (0..n).find(|&i| !done[i]))
-            .expect("one left");
+        let next =
+            (0..n).find(|&i| !done[i] && pending[i] == 0).or_else(|| (0..n).find(|&i| !done[i])).expect("one left");
         done[next] = true;
         order.push(next);
         for c in &system.connections {

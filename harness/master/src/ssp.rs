@@ -165,10 +165,7 @@ impl Parameter {
         .collect();
         match <[Value; 1]>::try_from(found) {
             Ok([v]) => Ok(v),
-            Err(_) => bail!(
-                "parameter '{}' must have exactly one Real, Integer, Boolean or String value",
-                self.name
-            ),
+            Err(_) => bail!("parameter '{}' must have exactly one Real, Integer, Boolean or String value", self.name),
         }
     }
 }
@@ -234,12 +231,7 @@ impl DefaultExperiment {
             .iter()
             .flat_map(|a| &a.annotations)
             .filter(|a| a.kind == "com.opensimulationplatform")
-            .find_map(|a| {
-                a.algorithm
-                    .as_ref()
-                    .and_then(|al| al.fixed_step.as_ref())
-                    .map(|f| f.base_step_size)
-            })
+            .find_map(|a| a.algorithm.as_ref().and_then(|al| al.fixed_step.as_ref()).map(|f| f.base_step_size))
     }
 }
 
@@ -253,8 +245,7 @@ pub struct SystemFile {
 }
 
 fn parse<'a, T: Deserialize<'a>>(xml: &'a str, what: &Path) -> Result<T> {
-    quick_xml::de::from_str(xml)
-        .with_context(|| format!("{} is not a readable SSP 1.0 file", what.display()))
+    quick_xml::de::from_str(xml).with_context(|| format!("{} is not a readable SSP 1.0 file", what.display()))
 }
 
 impl SystemFile {
@@ -267,25 +258,16 @@ impl SystemFile {
         } else {
             (path.to_path_buf(), None)
         };
-        let xml = std::fs::read_to_string(&ssd_path)
-            .with_context(|| format!("cannot read {}", ssd_path.display()))?;
+        let xml = std::fs::read_to_string(&ssd_path).with_context(|| format!("cannot read {}", ssd_path.display()))?;
         let description: SystemStructureDescription = parse(&xml, path)?;
         if description.version != "1.0" {
-            bail!(
-                "{}: SSP version '{}' is not supported (1.0 is)",
-                path.display(),
-                description.version
-            );
+            bail!("{}: SSP version '{}' is not supported (1.0 is)", path.display(), description.version);
         }
         if !description.system.elements.subsystems.is_empty() {
             bail!("{}: nested systems are not supported", path.display());
         }
         let base = ssd_path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Ok(SystemFile {
-            description,
-            base,
-            unpacked,
-        })
+        Ok(SystemFile { description, base, unpacked })
     }
 
     /// The parameter values bound to a component, inline or from `.ssv` files, in document order.
@@ -307,11 +289,7 @@ impl SystemFile {
                 ),
             };
             for p in &set.parameters.parameters {
-                out.push((
-                    p.name.clone(),
-                    p.value()
-                        .with_context(|| format!("component '{}'", component.name))?,
-                ));
+                out.push((p.name.clone(), p.value().with_context(|| format!("component '{}'", component.name))?));
             }
         }
         Ok(out)
@@ -360,17 +338,8 @@ mod tests {
         assert_eq!(c.source, "resources/A.fmu");
         assert_eq!(c.connectors.connectors[0].declared_type(), Some("Real"));
         let p = f.parameters(c).unwrap();
-        assert_eq!(
-            p,
-            vec![
-                ("k".into(), Value::Real(2.5)),
-                ("n".into(), Value::Integer(3))
-            ]
-        );
-        assert_eq!(
-            f.description.system.connections.connections[0].end_connector,
-            "u"
-        );
+        assert_eq!(p, vec![("k".into(), Value::Real(2.5)), ("n".into(), Value::Integer(3))]);
+        assert_eq!(f.description.system.connections.connections[0].end_connector, "u");
         let e = f.description.default_experiment.as_ref().unwrap();
         assert_eq!((e.stop_time, e.step_size()), (Some(10.0), Some(0.01)));
     }
@@ -379,11 +348,7 @@ mod tests {
     fn malformed_files_are_named() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("bad.ssd");
-        std::fs::write(
-            &path,
-            "<ssd:SystemStructureDescription name=\"x\" version=\"1.0\">",
-        )
-        .unwrap();
+        std::fs::write(&path, "<ssd:SystemStructureDescription name=\"x\" version=\"1.0\">").unwrap();
         let e = format!("{:#}", SystemFile::open(&path).unwrap_err());
         assert!(e.contains("bad.ssd is not a readable SSP 1.0 file"), "{e}");
     }

@@ -62,14 +62,10 @@ fn value_type(v: &Value) -> &'static str {
 /// Parses a value given on the command line as the variable's type.
 pub fn parse_value(text: &str, t: BaseType) -> Result<Value> {
     Ok(match t {
-        BaseType::Real => Value::Real(
-            text.parse()
-                .with_context(|| format!("'{text}' is not a Real"))?,
-        ),
-        BaseType::Integer | BaseType::Enumeration => Value::Integer(
-            text.parse()
-                .with_context(|| format!("'{text}' is not an Integer"))?,
-        ),
+        BaseType::Real => Value::Real(text.parse().with_context(|| format!("'{text}' is not a Real"))?),
+        BaseType::Integer | BaseType::Enumeration => {
+            Value::Integer(text.parse().with_context(|| format!("'{text}' is not an Integer"))?)
+        }
         BaseType::Boolean => Value::Boolean(match text {
             "true" | "1" => true,
             "false" | "0" => false,
@@ -90,53 +86,29 @@ impl System {
         let mut index = HashMap::new();
         for c in &d.system.elements.components {
             if index.insert(c.name.clone(), components.len()).is_some() {
-                bail!(
-                    "{}: component name '{}' is used twice",
-                    path.display(),
-                    c.name
-                );
+                bail!("{}: component name '{}' is used twice", path.display(), c.name);
             }
-            if c.kind
-                .as_deref()
-                .is_some_and(|k| k != "application/x-fmu-sharedlibrary")
-            {
-                bail!(
-                    "component '{}': type '{}' is not an FMU",
-                    c.name,
-                    c.kind.as_deref().unwrap_or("")
-                );
+            if c.kind.as_deref().is_some_and(|k| k != "application/x-fmu-sharedlibrary") {
+                bail!("component '{}': type '{}' is not an FMU", c.name, c.kind.as_deref().unwrap_or(""));
             }
             let source = resolve(&file.base, &c.source, fmu_dirs)
                 .with_context(|| format!("component '{}': FMU '{}' not found", c.name, c.source))?;
             let fmu = match fmus.get(&source) {
                 Some(f) => f.clone(),
                 None => {
-                    let f = Arc::new(
-                        Fmu::open(&source).with_context(|| format!("component '{}'", c.name))?,
-                    );
+                    let f = Arc::new(Fmu::open(&source).with_context(|| format!("component '{}'", c.name))?);
                     fmus.insert(source.clone(), f.clone());
                     f
                 }
             };
-            let instance = fmu
-                .instantiate(&c.name, false)
-                .with_context(|| format!("component '{}'", c.name))?;
-            components.push(Component {
-                name: c.name.clone(),
-                fmu,
-                instance,
-                parameters: Vec::new(),
-            });
+            let instance = fmu.instantiate(&c.name, false).with_context(|| format!("component '{}'", c.name))?;
+            components.push(Component { name: c.name.clone(), fmu, instance, parameters: Vec::new() });
         }
         let mut system = System {
             name: d.system.name.clone(),
             components,
             connections: Vec::new(),
-            start_time: d
-                .default_experiment
-                .as_ref()
-                .and_then(|e| e.start_time)
-                .unwrap_or(0.0),
+            start_time: d.default_experiment.as_ref().and_then(|e| e.start_time).unwrap_or(0.0),
             stop_time: d.default_experiment.as_ref().and_then(|e| e.stop_time),
             step_size: d.default_experiment.as_ref().and_then(|e| e.step_size()),
         };
@@ -154,11 +126,7 @@ impl System {
                     "output" => Causality::Output,
                     "parameter" => Causality::Parameter,
                     "calculatedParameter" => Causality::CalculatedParameter,
-                    other => bail!(
-                        "connector {}.{}: kind '{other}' is not supported",
-                        c.name,
-                        k.name
-                    ),
+                    other => bail!("connector {}.{}: kind '{other}' is not supported", c.name, k.name),
                 };
                 if v.causality != causality {
                     bail!(
@@ -191,14 +159,9 @@ impl System {
                 conn.start_element, conn.start_connector, conn.end_element, conn.end_connector
             );
             let endpoint = |element: &str, connector: &str| -> Result<(usize, &ScalarVariable)> {
-                let ci = *index
-                    .get(element)
-                    .with_context(|| format!("{what}: no component '{element}'"))?;
-                let declared = d.system.elements.components[ci]
-                    .connectors
-                    .connectors
-                    .iter()
-                    .any(|k| k.name == connector);
+                let ci = *index.get(element).with_context(|| format!("{what}: no component '{element}'"))?;
+                let declared =
+                    d.system.elements.components[ci].connectors.connectors.iter().any(|k| k.name == connector);
                 if !declared {
                     bail!("{what}: {element} declares no connector '{connector}'");
                 }
@@ -206,56 +169,24 @@ impl System {
             };
             let (fi, fv) = endpoint(&conn.start_element, &conn.start_connector)?;
             let (ti, tv) = endpoint(&conn.end_element, &conn.end_connector)?;
-            if !matches!(
-                fv.causality,
-                Causality::Output | Causality::CalculatedParameter
-            ) {
-                bail!(
-                    "{what}: the start must be an output, {} is {:?}",
-                    conn.start_connector,
-                    fv.causality
-                );
+            if !matches!(fv.causality, Causality::Output | Causality::CalculatedParameter) {
+                bail!("{what}: the start must be an output, {} is {:?}", conn.start_connector, fv.causality);
             }
             if tv.causality != Causality::Input {
-                bail!(
-                    "{what}: the end must be an input, {} is {:?}",
-                    conn.end_connector,
-                    tv.causality
-                );
+                bail!("{what}: the end must be an input, {} is {:?}", conn.end_connector, tv.causality);
             }
-            let (ft, tt) = (
-                fv.base_type().map_err(anyhow::Error::msg)?,
-                tv.base_type().map_err(anyhow::Error::msg)?,
-            );
+            let (ft, tt) = (fv.base_type().map_err(anyhow::Error::msg)?, tv.base_type().map_err(anyhow::Error::msg)?);
             if base_type_name(ft) != base_type_name(tt) {
-                bail!(
-                    "{what}: type mismatch, {} to {}",
-                    base_type_name(ft),
-                    base_type_name(tt)
-                );
+                bail!("{what}: type mismatch, {} to {}", base_type_name(ft), base_type_name(tt));
             }
-            let count = inputs
-                .get_mut(&(ti, conn.end_connector.clone()))
-                .context("input connector is declared")?;
+            let count = inputs.get_mut(&(ti, conn.end_connector.clone())).context("input connector is declared")?;
             *count += 1;
             if *count > 1 {
-                bail!(
-                    "{what}: input {}.{} is connected twice",
-                    conn.end_element,
-                    conn.end_connector
-                );
+                bail!("{what}: input {}.{} is connected twice", conn.end_element, conn.end_connector);
             }
             system.connections.push(Connection {
-                from: Variable {
-                    component: fi,
-                    value_reference: fv.value_reference,
-                    base_type: ft,
-                },
-                to: Variable {
-                    component: ti,
-                    value_reference: tv.value_reference,
-                    base_type: tt,
-                },
+                from: Variable { component: fi, value_reference: fv.value_reference, base_type: ft },
+                to: Variable { component: ti, value_reference: tv.value_reference, base_type: tt },
             });
         }
         let mut unconnected: Vec<String> = inputs
@@ -265,11 +196,7 @@ impl System {
             .collect();
         if !unconnected.is_empty() {
             unconnected.sort();
-            bail!(
-                "{}: input connectors without a connection: {}",
-                path.display(),
-                unconnected.join(", ")
-            );
+            bail!("{}: input connectors without a connection: {}", path.display(), unconnected.join(", "));
         }
 
         for (ci, c) in d.system.elements.components.iter().enumerate() {
@@ -280,33 +207,33 @@ impl System {
         Ok(system)
     }
 
+    /// A system of one FMU, named after its model identifier, with the FMU's default experiment.
+    pub fn single(path: &Path) -> Result<System> {
+        let fmu = Arc::new(Fmu::open(path)?);
+        let name = fmu.model_identifier.clone();
+        let instance = fmu.instantiate(&name, false)?;
+        let experiment = fmu.description.default_experiment.clone().unwrap_or_default();
+        Ok(System {
+            name: name.clone(),
+            components: vec![Component { name, fmu, instance, parameters: Vec::new() }],
+            connections: Vec::new(),
+            start_time: experiment.start_time.unwrap_or(0.0),
+            stop_time: experiment.stop_time,
+            step_size: experiment.step_size,
+        })
+    }
+
     fn bind(&mut self, component: usize, name: &str, value: Value) -> Result<()> {
         let c = &self.components[component];
-        let v = c
-            .fmu
-            .variable(name)
-            .with_context(|| format!("parameter {}.{name}", c.name))?;
+        let v = c.fmu.variable(name).with_context(|| format!("parameter {}.{name}", c.name))?;
         let t = v.base_type().map_err(anyhow::Error::msg)?;
         if base_type_name(t) != value_type(&value) {
-            bail!(
-                "parameter {}.{name}: a {} value for a {} variable",
-                c.name,
-                value_type(&value),
-                base_type_name(t)
-            );
+            bail!("parameter {}.{name}: a {} value for a {} variable", c.name, value_type(&value), base_type_name(t));
         }
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            bail!(
-                "parameter {}.{name}: a {:?} variable cannot be given a value",
-                c.name,
-                v.causality
-            );
+            bail!("parameter {}.{name}: a {:?} variable cannot be given a value", c.name, v.causality);
         }
-        let var = Variable {
-            component,
-            value_reference: v.value_reference,
-            base_type: t,
-        };
+        let var = Variable { component, value_reference: v.value_reference, base_type: t };
         let c = &mut self.components[component];
         c.parameters.retain(|(p, _)| *p != var);
         c.parameters.push((var, value));
@@ -322,9 +249,7 @@ impl System {
 
     /// `component.variable`.
     pub fn variable(&self, path: &str) -> Result<Variable> {
-        let (c, v) = path
-            .split_once('.')
-            .with_context(|| format!("'{path}' is not component.variable"))?;
+        let (c, v) = path.split_once('.').with_context(|| format!("'{path}' is not component.variable"))?;
         let ci = self.component_index(c)?;
         let sv = self.components[ci].fmu.variable(v)?;
         Ok(Variable {
@@ -338,22 +263,14 @@ impl System {
     pub fn set(&mut self, path: &str, text: &str) -> Result<()> {
         let v = self.variable(path)?;
         let value = parse_value(text, v.base_type).with_context(|| format!("--set {path}"))?;
-        let name = path
-            .split_once('.')
-            .map(|(_, n)| n)
-            .unwrap_or(path)
-            .to_string();
+        let name = path.split_once('.').map(|(_, n)| n).unwrap_or(path).to_string();
         self.bind(v.component, &name, value)
     }
 
     /// The value bound to a parameter, or its start value in the model description.
     pub fn parameter(&self, path: &str) -> Result<Option<Value>> {
         let v = self.variable(path)?;
-        if let Some((_, value)) = self.components[v.component]
-            .parameters
-            .iter()
-            .find(|(p, _)| *p == v)
-        {
+        if let Some((_, value)) = self.components[v.component].parameters.iter().find(|(p, _)| *p == v) {
             return Ok(Some(value.clone()));
         }
         let name = path.split_once('.').map(|(_, n)| n).unwrap_or(path);

@@ -11,9 +11,7 @@ fn erfc(x: f64) -> f64 {
 /// Simpson's rule with `n` (even) panels.
 fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
     let h = (b - a) / n as f64;
-    let inner: f64 = (1..n)
-        .map(|i| if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h))
-        .sum();
+    let inner: f64 = (1..n).map(|i| if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h)).sum();
     (f(a) + inner + f(b)) * h / 3.0
 }
 
@@ -69,18 +67,11 @@ mod tests {
 
     #[test]
     fn track_widths_match_the_physics_notes() {
-        let cases = [
-            (0.0455, 2.7, 1.4, 3.57),
-            (0.0455, 3.0, 0.7, 5.69),
-            (0.0027, 2.7, 1.4, 1.88),
-            (0.0027, 3.0, 0.7, 4.13),
-        ];
+        let cases =
+            [(0.0455, 2.7, 1.4, 3.57), (0.0455, 3.0, 0.7, 5.69), (0.0027, 2.7, 1.4, 1.88), (0.0027, 3.0, 0.7, 4.13)];
         for (p, rd, sigma, dt) in cases {
             let got = track_width_for(p, rd * URAD, sigma * URAD, 3).unwrap() / URAD;
-            assert!(
-                (got - dt).abs() < 0.01,
-                "P {p}, R_d {rd}, sigma {sigma}: {got} vs {dt}"
-            );
+            assert!((got - dt).abs() < 0.01, "P {p}, R_d {rd}, sigma {sigma}: {got} vs {dt}");
         }
     }
 
@@ -94,18 +85,12 @@ mod tests {
     fn two_track_and_n_pair_models_agree_for_wide_tracks() {
         let (rd, sigma) = (3.0 * URAD, 0.7 * URAD);
         for dt in [4.5, 5.7, 6.5] {
-            let (a, b) = (
-                p_fail_two_track(dt * URAD, rd, sigma),
-                p_tot(dt * URAD, rd, sigma, 3),
-            );
+            let (a, b) = (p_fail_two_track(dt * URAD, rd, sigma), p_tot(dt * URAD, rd, sigma, 3));
             assert!((a / b - 1.0).abs() < 0.01, "{dt}: {a} vs {b}");
         }
         // and depart for narrow tracks with strong jitter, as the paper's Fig. 4 shows.
         let (rd, sigma) = (2.7 * URAD, 1.4 * URAD);
-        let (a, b) = (
-            p_fail_two_track(2.0 * URAD, rd, sigma),
-            p_tot(2.0 * URAD, rd, sigma, 3),
-        );
+        let (a, b) = (p_fail_two_track(2.0 * URAD, rd, sigma), p_tot(2.0 * URAD, rd, sigma, 3));
         assert!(a > 1.5 * b, "{a} vs {b}");
     }
 }

@@ -28,9 +28,7 @@ pub fn swept_signal(sweep: &Sweep, r: f64) -> f64 {
     let n = 128;
     let h = 2.0 * half / n as f64;
     let f = |y: f64| sweep.far_field.intensity(r.hypot(y));
-    let inner: f64 = (1..n)
-        .map(|i| if i % 2 == 1 { 4.0 } else { 2.0 } * f(-half + i as f64 * h))
-        .sum();
+    let inner: f64 = (1..n).map(|i| if i % 2 == 1 { 4.0 } else { 2.0 } * f(-half + i as f64 * h)).sum();
     let path_integral = (f(-half) + inner + f(half)) * h / 3.0;
     sweep.peak_power / sweep.detector.photon_energy() / sweep.speed * path_integral
 }

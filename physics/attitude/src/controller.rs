@@ -29,15 +29,9 @@ pub struct StateSpace {
 
 impl Controller {
     /// K_low, the 50 mHz design, as printed in the paper.
-    pub const LOW: Controller = Controller {
-        num: [0.0, 309.0, 508.4, 87.1],
-        den: [1.0, 39.9, 786.4, 2750.0],
-    };
+    pub const LOW: Controller = Controller { num: [0.0, 309.0, 508.4, 87.1], den: [1.0, 39.9, 786.4, 2750.0] };
     /// K_mid, the 250 mHz design, as printed in the paper.
-    pub const MID: Controller = Controller {
-        num: [0.0, 1202.0, 2651.0, 1317.0],
-        den: [1.0, 39.9, 786.4, 2750.0],
-    };
+    pub const MID: Controller = Controller { num: [0.0, 1202.0, 2651.0, 1317.0], den: [1.0, 39.9, 786.4, 2750.0] };
 
     /// K(s) at a complex frequency.
     pub fn response(&self, s: Complex<f64>) -> Complex<f64> {
@@ -133,38 +127,23 @@ mod tests {
 
     #[test]
     fn state_space_reproduces_the_transfer_function() {
-        for k in [
-            Controller::LOW,
-            Controller::MID,
-            Controller {
-                num: [2.0, 1.0, 3.0, 4.0],
-                den: [2.0, 5.0, 7.0, 1.0],
-            },
-        ] {
+        for k in [Controller::LOW, Controller::MID, Controller { num: [2.0, 1.0, 3.0, 4.0], den: [2.0, 5.0, 7.0, 1.0] }]
+        {
             let ss = k.state_space().unwrap();
             for f in [0.001, 0.1, 3.0] {
                 let s = Complex::new(0.0, 2.0 * PI * f);
-                let inv = (nalgebra::Matrix3::<Complex<f64>>::identity() * s
-                    - ss.a.map(Complex::from))
-                .try_inverse()
-                .unwrap();
-                let h = (ss.c.map(Complex::from).transpose() * inv * ss.b.map(Complex::from))
-                    [(0, 0)]
-                    + ss.d;
-                assert!(
-                    (h - k.response(s)).norm() < 1e-9 * k.response(s).norm(),
-                    "{f}"
-                );
+                let inv = (nalgebra::Matrix3::<Complex<f64>>::identity() * s - ss.a.map(Complex::from))
+                    .try_inverse()
+                    .unwrap();
+                let h = (ss.c.map(Complex::from).transpose() * inv * ss.b.map(Complex::from))[(0, 0)] + ss.d;
+                assert!((h - k.response(s)).norm() < 1e-9 * k.response(s).norm(), "{f}");
             }
         }
     }
 
     #[test]
     fn a_zero_leading_denominator_is_refused() {
-        let k = Controller {
-            num: [0.0, 1.0, 1.0, 1.0],
-            den: [0.0, 1.0, 1.0, 1.0],
-        };
+        let k = Controller { num: [0.0, 1.0, 1.0, 1.0], den: [0.0, 1.0, 1.0, 1.0] };
         assert!(k.state_space().unwrap_err().contains("third order"));
     }
 }

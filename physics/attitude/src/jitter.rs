@@ -116,10 +116,7 @@ impl AxisDynamics {
         m.fixed_view_mut::<5, 5>(0, 0).copy_from(&(self.a * dt));
         m.fixed_view_mut::<5, 2>(0, 5).copy_from(&(self.b * dt));
         let e = m.exp();
-        (
-            e.fixed_view::<5, 5>(0, 0).into_owned(),
-            e.fixed_view::<5, 2>(0, 5).into_owned(),
-        )
+        (e.fixed_view::<5, 5>(0, 0).into_owned(), e.fixed_view::<5, 2>(0, 5).into_owned())
     }
 
     /// Largest modulus of the eigenvalues of the loop closed at the star-tracker samples; below 1
@@ -130,10 +127,7 @@ impl AxisDynamics {
         for i in 0..5 {
             m[(i, 0)] -= gamma[(i, 0)];
         }
-        m.complex_eigenvalues()
-            .iter()
-            .map(|z| z.norm())
-            .fold(0.0, f64::max)
+        m.complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max)
     }
 }
 
@@ -193,13 +187,7 @@ impl Jitter {
             str_rng.set_stream(2 * k);
             let mut torque_rng = ChaCha8Rng::seed_from_u64(config.seed);
             torque_rng.set_stream(2 * k + 1);
-            Axis {
-                x: State::zeros(),
-                measured_error: 0.0,
-                noise_acceleration: 0.0,
-                str_rng,
-                torque_rng,
-            }
+            Axis { x: State::zeros(), measured_error: 0.0, noise_acceleration: 0.0, str_rng, torque_rng }
         };
         let mut j = Jitter {
             dynamics,
@@ -256,10 +244,7 @@ impl Jitter {
 
     fn inputs(&self, k: usize) -> SVector<f64, 2> {
         let axis = &self.axes[k];
-        SVector::<f64, 2>::new(
-            axis.measured_error,
-            axis.noise_acceleration + self.external_for(self.n)[k],
-        )
+        SVector::<f64, 2>::new(axis.measured_error, axis.noise_acceleration + self.external_for(self.n)[k])
     }
 
     fn advance(&mut self) {
@@ -349,9 +334,7 @@ mod tests {
     fn an_unstable_controller_is_refused() {
         let mut c = config(Controller::LOW);
         c.controller.num = [0.0, -309.0, -508.4, -87.1];
-        assert!(Jitter::new(&c, 0.0)
-            .unwrap_err()
-            .contains("does not stabilise"));
+        assert!(Jitter::new(&c, 0.0).unwrap_err().contains("does not stabilise"));
     }
 
     #[test]
@@ -385,10 +368,7 @@ mod tests {
             if (t - i as f64 * 0.05).abs() < 1e-9 && i >= 1 {
                 for axis in 0..2 {
                     let (x, y) = (here[axis].0, a[i - 1][axis].0);
-                    assert!(
-                        (x - y).abs() <= 1e-12 * y.abs().max(1e-9),
-                        "t={t}: {x} vs {y}"
-                    );
+                    assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-9), "t={t}: {x} vs {y}");
                 }
             }
         }

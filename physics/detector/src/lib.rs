@@ -79,10 +79,7 @@ impl Detector {
             }
         }
         if !(self.quantum_efficiency > 0.0 && self.quantum_efficiency <= 1.0) {
-            return Err(format!(
-                "quantum_efficiency must lie in (0, 1], got {}",
-                self.quantum_efficiency
-            ));
+            return Err(format!("quantum_efficiency must lie in (0, 1], got {}", self.quantum_efficiency));
         }
         if self.roi_size == 0 {
             return Err("roi_size must be at least 1 pixel".into());
@@ -166,20 +163,13 @@ impl Detector {
         let p = self.pixel_scale;
         let n = self.roi_size as f64;
         let v = t_int * self.noise_variance_rate();
-        let var = signal_e * (self.psf_sigma().powi(2) + p * p / 12.0)
-            + v * n * n * (n * n - 1.0) * p * p / 12.0;
+        let var = signal_e * (self.psf_sigma().powi(2) + p * p / 12.0) + v * n * n * (n * n - 1.0) * p * p / 12.0;
         var.sqrt() / signal_e
     }
 
     /// Expected-value detection (the paper's): the SNR of the expected counts, and a centroid with
     /// the CoG error the SNR implies.
-    pub fn expected<R: Rng>(
-        &self,
-        rng: &mut R,
-        signal_photons: f64,
-        spot: [f64; 2],
-        t_int: f64,
-    ) -> Measurement {
+    pub fn expected<R: Rng>(&self, rng: &mut R, signal_photons: f64, spot: [f64; 2], t_int: f64) -> Measurement {
         let signal_e = signal_photons * self.quantum_efficiency;
         let sigma = self.centroid_sigma(signal_e, t_int);
         let centroid = if sigma.is_finite() {
@@ -188,24 +178,14 @@ impl Detector {
         } else {
             [0.0, 0.0]
         };
-        Measurement {
-            signal_e,
-            snr: self.snr(signal_photons, t_int),
-            centroid,
-        }
+        Measurement { signal_e, snr: self.snr(signal_photons, t_int), centroid }
     }
 
     /// A real frame: the spot rendered with the Gaussian PSF onto the ROI's pixel grid (pixel k
     /// covers [k p, (k + 1) p) on sky; the ROI is placed on the spot), Poisson shot noise of signal,
     /// stray light and dark current, Gaussian read noise of f_s t_int frames; detection and
     /// centroid from the measured counts with the known mean background subtracted.
-    pub fn sampled<R: Rng>(
-        &self,
-        rng: &mut R,
-        signal_photons: f64,
-        spot: [f64; 2],
-        t_int: f64,
-    ) -> Measurement {
+    pub fn sampled<R: Rng>(&self, rng: &mut R, signal_photons: f64, spot: [f64; 2], t_int: f64) -> Measurement {
         let p = self.pixel_scale;
         let n = self.roi_size as i64;
         let sigma = self.psf_sigma();
@@ -216,12 +196,7 @@ impl Detector {
         let shares = |x0: f64| -> (i64, Vec<f64>) {
             let k0 = (x0 / p - n as f64 / 2.0).round() as i64;
             let cdf = |x: f64| 0.5 * libm::erfc(-(x - x0) / (sigma * std::f64::consts::SQRT_2));
-            (
-                k0,
-                (k0..k0 + n)
-                    .map(|k| cdf((k + 1) as f64 * p) - cdf(k as f64 * p))
-                    .collect(),
-            )
+            (k0, (k0..k0 + n).map(|k| cdf((k + 1) as f64 * p) - cdf(k as f64 * p)).collect())
         };
         let (kx, sx) = shares(spot[0]);
         let (ky, sy) = shares(spot[1]);
@@ -230,17 +205,8 @@ impl Detector {
         for (j, &fy) in sy.iter().enumerate() {
             for (i, &fx) in sx.iter().enumerate() {
                 let mean = signal_e * fx * fy + background;
-                let shot = if mean > 0.0 {
-                    Poisson::new(mean).expect("positive mean").sample(rng)
-                } else {
-                    0.0
-                };
-                let counts =
-                    shot + if read > 0.0 {
-                        read_noise.sample(rng)
-                    } else {
-                        0.0
-                    } - background;
+                let shot = if mean > 0.0 { Poisson::new(mean).expect("positive mean").sample(rng) } else { 0.0 };
+                let counts = shot + if read > 0.0 { read_noise.sample(rng) } else { 0.0 } - background;
                 let (x, y) = ((kx + i as i64) as f64 + 0.5, (ky + j as i64) as f64 + 0.5);
                 sum += counts;
                 mx += counts * x * p;
@@ -249,16 +215,8 @@ impl Detector {
         }
         let noise = self.roi_pixels() * t_int * self.noise_variance_rate();
         let snr = sum / (sum.max(0.0) + noise).sqrt();
-        let centroid = if sum > 0.0 {
-            [mx / sum, my / sum]
-        } else {
-            [0.0, 0.0]
-        };
-        Measurement {
-            signal_e: sum,
-            snr,
-            centroid,
-        }
+        let centroid = if sum > 0.0 { [mx / sum, my / sum] } else { [0.0, 0.0] };
+        Measurement { signal_e: sum, snr, centroid }
     }
 }
 
@@ -310,19 +268,12 @@ mod tests {
         let spot = [1.5 * p, -2.5 * p];
         let enclosed = libm::erf(4.5 * p / (std::f64::consts::SQRT_2 * d.psf_sigma())).powi(2);
         let runs = 2000;
-        let ms: Vec<Measurement> = (0..runs)
-            .map(|_| d.sampled(&mut rng, photons, spot, t))
-            .collect();
+        let ms: Vec<Measurement> = (0..runs).map(|_| d.sampled(&mut rng, photons, spot, t)).collect();
         let mean = ms.iter().map(|m| m.signal_e).sum::<f64>() / runs as f64;
         let expected = photons * d.quantum_efficiency * enclosed;
         assert!((mean / expected - 1.0).abs() < 0.01, "{mean} vs {expected}");
         let sigma = d.centroid_sigma(photons * d.quantum_efficiency, t);
-        let scatter = (ms
-            .iter()
-            .map(|m| (m.centroid[0] - spot[0]).powi(2))
-            .sum::<f64>()
-            / runs as f64)
-            .sqrt();
+        let scatter = (ms.iter().map(|m| (m.centroid[0] - spot[0]).powi(2)).sum::<f64>() / runs as f64).sqrt();
         assert!((scatter / sigma - 1.0).abs() < 0.1, "{scatter} vs {sigma}");
         // The paper's claim: at SNR 40 the CoG error stays below a third of a pixel.
         assert!(sigma < d.pixel_scale / 3.0);

@@ -60,27 +60,15 @@ impl Profile {
     fn compute(alpha: f64) -> Profile {
         let g0 = aperture_integral_on_axis(alpha);
         let n = (TABLE_END / TABLE_STEP).round() as usize;
-        let intensity = (0..=n)
-            .map(|i| (aperture_integral(alpha, i as f64 * TABLE_STEP) / g0).powi(2))
-            .collect();
-        Profile {
-            alpha,
-            g0,
-            step: TABLE_STEP,
-            intensity,
-        }
+        let intensity = (0..=n).map(|i| (aperture_integral(alpha, i as f64 * TABLE_STEP) / g0).powi(2)).collect();
+        Profile { alpha, g0, step: TABLE_STEP, intensity }
     }
 
     /// The profile for `alpha`, computed once per process and shared by every instance.
     pub fn shared(alpha: f64) -> Arc<Profile> {
         static CACHE: OnceLock<Mutex<Vec<Arc<Profile>>>> = OnceLock::new();
         let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
-        if let Some(p) = cache
-            .lock()
-            .expect("profile cache")
-            .iter()
-            .find(|p| p.alpha == alpha)
-        {
+        if let Some(p) = cache.lock().expect("profile cache").iter().find(|p| p.alpha == alpha) {
             return p.clone();
         }
         // Computed outside the lock so that other truncation ratios are not held up.
@@ -118,12 +106,7 @@ impl Profile {
     /// The v at which F has dropped to `level` (0 < level < 1) inside the central lobe.
     pub fn width_at(&self, level: f64) -> f64 {
         let null = self.first_null();
-        bisect(
-            |v| (aperture_integral(self.alpha, v) / self.g0).powi(2),
-            0.0,
-            null,
-            level,
-        )
+        bisect(|v| (aperture_integral(self.alpha, v) / self.g0).powi(2), 0.0, null, level)
     }
 }
 
@@ -231,10 +214,7 @@ pub struct FarField {
 
 impl FarField {
     pub fn new(geometry: Geometry) -> FarField {
-        FarField {
-            geometry,
-            profile: Profile::shared(geometry.truncation_ratio),
-        }
+        FarField { geometry, profile: Profile::shared(geometry.truncation_ratio) }
     }
 
     /// F(theta) = I(theta)/I(0) at an angle theta [rad] off the beam axis.
@@ -278,17 +258,9 @@ mod tests {
     #[test]
     fn beam_widths_match_the_physics_notes() {
         let ff = lisa();
-        assert!(
-            (ff.beam_radius() / URAD - 2.505).abs() < 0.005,
-            "{}",
-            ff.beam_radius()
-        );
+        assert!((ff.beam_radius() / URAD - 2.505).abs() < 0.005, "{}", ff.beam_radius());
         assert!((ff.hwhm() / URAD - 1.544).abs() < 0.005, "{}", ff.hwhm());
-        assert!(
-            (ff.first_null() / URAD - 3.97).abs() < 0.01,
-            "{}",
-            ff.first_null()
-        );
+        assert!((ff.first_null() / URAD - 3.97).abs() < 0.01, "{}", ff.first_null());
     }
 
     #[test]
@@ -297,17 +269,11 @@ mod tests {
         assert!((g.clipped_fraction() - 0.0814).abs() < 5e-5);
         let a: f64 = g.truncation_ratio;
         let closed = 2.0
-            * (std::f64::consts::PI * g.aperture_radius * g.rx_aperture_radius
-                / (g.wavelength * g.distance))
-                .powi(2)
+            * (std::f64::consts::PI * g.aperture_radius * g.rx_aperture_radius / (g.wavelength * g.distance)).powi(2)
             * (1.0 - (-a * a).exp()).powi(2)
             / (a * a);
         assert!((g.link_loss() / closed - 1.0).abs() < 1e-12);
-        assert!(
-            (g.link_loss() / 4.545e-10 - 1.0).abs() < 0.01,
-            "{}",
-            g.link_loss()
-        );
+        assert!((g.link_loss() / 4.545e-10 - 1.0).abs() < 0.01, "{}", g.link_loss());
     }
 
     #[test]

@@ -24,10 +24,7 @@ pub struct PowerChain {
 impl PowerChain {
     /// Power transmitted into the far field as a Gaussian of that total power [W].
     pub fn transmitted_power(&self) -> f64 {
-        self.laser_power
-            * self.delivery_efficiency
-            * self.wavefront_efficiency
-            * self.mode_efficiency
+        self.laser_power * self.delivery_efficiency * self.wavefront_efficiency * self.mode_efficiency
     }
 
     /// Power collected by the receive telescope on the beam axis [W]:
@@ -44,10 +41,7 @@ impl PowerChain {
     /// Checks that every factor is physical, naming the first that is not.
     pub fn check(&self) -> Result<(), String> {
         if !(self.laser_power >= 0.0 && self.laser_power.is_finite()) {
-            return Err(format!(
-                "laser_power must be non-negative and finite, got {}",
-                self.laser_power
-            ));
+            return Err(format!("laser_power must be non-negative and finite, got {}", self.laser_power));
         }
         for (name, x) in [
             ("delivery_efficiency", self.delivery_efficiency),

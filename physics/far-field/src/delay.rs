@@ -2,7 +2,8 @@
 //!
 //! Co-simulation inputs are held constant over each communication step, so the transmitter's
 //! pointing is a step function of time. Keeping its breakpoints makes the delayed value exact for
-//! any sequence of step sizes and for delays shorter or longer than a step.
+//! any sequence of step sizes and for delays shorter or longer than a step. The signal begins
+//! with its first record: nothing was sent before it.
 
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -12,14 +13,13 @@ pub struct DelayLine<T> {
     delay: f64,
     /// (t_i, u_i): u_i holds from t_i until the next breakpoint; times strictly increase.
     history: VecDeque<(f64, T)>,
+    /// Time of the first record.
+    begins: Option<f64>,
 }
 
 impl<T: Copy + PartialEq> DelayLine<T> {
     pub fn new(delay: f64) -> Self {
-        DelayLine {
-            delay,
-            history: VecDeque::new(),
-        }
+        DelayLine { delay, history: VecDeque::new(), begins: None }
     }
 
     pub fn delay(&self) -> f64 {
@@ -28,6 +28,7 @@ impl<T: Copy + PartialEq> DelayLine<T> {
 
     /// Records that `value` holds from `time` on, forgetting what no later query can reach.
     pub fn record(&mut self, time: f64, value: T) {
+        self.begins.get_or_insert(time);
         while self.history.back().is_some_and(|&(t, _)| t >= time) {
             self.history.pop_back();
         }
@@ -40,15 +41,18 @@ impl<T: Copy + PartialEq> DelayLine<T> {
         }
     }
 
-    /// The value at `now - delay`, where `current` holds from `now` on. Before the first record
-    /// the signal is taken to have had its first value for ever.
-    pub fn delayed(&self, now: f64, current: T) -> T {
+    /// The value at `now - delay`, where `current` holds from `now` on; `None` while that time
+    /// lies before the signal began.
+    pub fn delayed(&self, now: f64, current: T) -> Option<T> {
         let s = now - self.delay;
-        if s >= now || self.history.is_empty() {
-            return current;
+        if s >= now {
+            return Some(current);
+        }
+        if self.begins.is_none_or(|b| s < b) {
+            return None;
         }
         let i = self.history.partition_point(|&(t, _)| t <= s);
-        self.history[i.saturating_sub(1)].1
+        Some(self.history[i.saturating_sub(1)].1)
     }
 }
 
@@ -66,7 +70,7 @@ mod tests {
             line.record(t, u);
             t += h;
             let next_u = [if t >= t_switch { 1.0 } else { 0.0 }];
-            if line.delayed(t, next_u)[0] == 1.0 {
+            if line.delayed(t, next_u) == Some([1.0]) {
                 return t;
             }
         }
@@ -90,13 +94,16 @@ mod tests {
             line.record(k as f64 * 0.1, [k as f64]);
         }
         assert!(line.history.len() <= 12, "{}", line.history.len());
-        assert_eq!(line.delayed(1000.0, [0.0]), [9990.0]);
+        assert_eq!(line.delayed(1000.0, [0.0]), Some([9990.0]));
     }
 
     #[test]
-    fn before_the_first_record_the_first_value_holds() {
+    fn nothing_arrives_from_before_the_signal_began() {
         let mut line = DelayLine::<[f64; 2]>::new(5.0);
+        assert_eq!(line.delayed(0.0, [9.0, 9.0]), None);
         line.record(0.0, [1.0, 2.0]);
-        assert_eq!(line.delayed(1.0, [9.0, 9.0]), [1.0, 2.0]);
+        assert_eq!(line.delayed(4.9, [9.0, 9.0]), None);
+        assert_eq!(line.delayed(5.0, [9.0, 9.0]), Some([1.0, 2.0]));
+        assert_eq!(DelayLine::<[f64; 1]>::new(0.0).delayed(3.0, [7.0]), Some([7.0]));
     }
 }

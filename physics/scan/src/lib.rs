@@ -25,11 +25,7 @@ pub struct Spiral {
 
 impl Spiral {
     pub fn check(&self) -> Result<(), String> {
-        for (name, x) in [
-            ("track_width", self.track_width),
-            ("scan_speed", self.speed),
-            ("scan radius", self.radius),
-        ] {
+        for (name, x) in [("track_width", self.track_width), ("scan_speed", self.speed), ("scan radius", self.radius)] {
             if !(x > 0.0 && x.is_finite()) {
                 return Err(format!("{name} must be positive and finite, got {x}"));
             }
@@ -94,11 +90,7 @@ mod tests {
     const URAD: f64 = 1e-6;
 
     fn spiral() -> Spiral {
-        Spiral {
-            track_width: 5.7 * URAD,
-            speed: 6.0 * URAD,
-            radius: 3.44 * 14.5 * URAD,
-        }
+        Spiral { track_width: 5.7 * URAD, speed: 6.0 * URAD, radius: 3.44 * 14.5 * URAD }
     }
 
     #[test]
@@ -130,11 +122,7 @@ mod tests {
         let area = PI * s.radius.powi(2) / (s.track_width * s.speed);
         let phi = s.final_angle();
         let excess = 0.5 * s.b() * (0.5 + (2.0 * phi).ln()) / s.speed;
-        assert!(
-            ((s.duration() - area) / excess - 1.0).abs() < 1e-3,
-            "{} vs {area}",
-            s.duration()
-        );
+        assert!(((s.duration() - area) / excess - 1.0).abs() < 1e-3, "{} vs {area}", s.duration());
         let (_, r) = s.position(s.duration());
         assert!((r / s.radius - 1.0).abs() < 1e-12);
     }

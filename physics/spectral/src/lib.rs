@@ -20,9 +20,7 @@ impl Psd {
         let mut out = Vec::with_capacity(self.density.len());
         out.push(0.0);
         for i in 1..self.density.len() {
-            acc += 0.5
-                * (self.density[i] + self.density[i - 1])
-                * (self.frequency[i] - self.frequency[i - 1]);
+            acc += 0.5 * (self.density[i] + self.density[i - 1]) * (self.frequency[i] - self.frequency[i - 1]);
             out.push(acc);
         }
         out
@@ -32,13 +30,9 @@ impl Psd {
 /// Welch's estimate with Hann-windowed segments of `segment` samples, half overlapping, mean
 /// removed per segment, scaled so that the integral over frequency is the variance.
 pub fn welch(x: &[f64], sample_rate: f64, segment: usize) -> Psd {
-    assert!(
-        segment >= 2 && x.len() >= segment,
-        "need at least one segment of {segment} samples"
-    );
-    let window: Vec<f64> = (0..segment)
-        .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / segment as f64).cos())
-        .collect();
+    assert!(segment >= 2 && x.len() >= segment, "need at least one segment of {segment} samples");
+    let window: Vec<f64> =
+        (0..segment).map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / segment as f64).cos()).collect();
     let power: f64 = window.iter().map(|w| w * w).sum();
     let fft = FftPlanner::new().plan_fft_forward(segment);
     let bins = segment / 2 + 1;
@@ -61,16 +55,10 @@ pub fn welch(x: &[f64], sample_rate: f64, segment: usize) -> Psd {
     }
     let scale = 1.0 / (sample_rate * power * count as f64);
     for (k, d) in density.iter_mut().enumerate() {
-        let one_sided = if k == 0 || (segment.is_multiple_of(2) && k == bins - 1) {
-            1.0
-        } else {
-            2.0
-        };
+        let one_sided = if k == 0 || (segment.is_multiple_of(2) && k == bins - 1) { 1.0 } else { 2.0 };
         *d *= scale * one_sided;
     }
-    let frequency = (0..bins)
-        .map(|k| k as f64 * sample_rate / segment as f64)
-        .collect();
+    let frequency = (0..bins).map(|k| k as f64 * sample_rate / segment as f64).collect();
     Psd { frequency, density }
 }
 
@@ -93,10 +81,7 @@ pub fn autocorrelation(x: &[f64], max_lag: usize) -> Vec<f64> {
     }
     planner.plan_fft_inverse(size).process(&mut buf);
     let r0 = buf[0].re;
-    buf.iter()
-        .take(max_lag.min(n - 1) + 1)
-        .map(|c| c.re / r0)
-        .collect()
+    buf.iter().take(max_lag.min(n - 1) + 1).map(|c| c.re / r0).collect()
 }
 
 /// The first lag [s] at which the normalised auto-correlation falls to `level`, linearly
@@ -130,9 +115,7 @@ mod tests {
     fn ar1(rho: f64, n: usize) -> Vec<f64> {
         let mut state: u64 = 12345;
         let mut uniform = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let mut x = 0.0;
@@ -158,11 +141,7 @@ mod tests {
         let rho: f64 = 0.9;
         let acf = autocorrelation(&ar1(rho, 1 << 17), 50);
         for k in [1usize, 5, 10] {
-            assert!(
-                (acf[k] - rho.powi(k as i32)).abs() < 0.02,
-                "lag {k}: {}",
-                acf[k]
-            );
+            assert!((acf[k] - rho.powi(k as i32)).abs() < 0.02, "lag {k}: {}", acf[k]);
         }
         let half = first_fall_to(&acf, 1.0, 0.5).unwrap();
         let expected = 0.5f64.ln() / rho.ln();

@@ -1,0 +1,60 @@
+//! CSV traces of a running system: the time and every non-string output of every component,
+//! written with full round-trip precision so traces of two masters can be compared exactly.
+
+use crate::master::Master;
+use crate::system::{System, Variable};
+use anyhow::{Context, Result};
+use model_description::{BaseType, Causality};
+use std::path::Path;
+
+pub struct Trace {
+    writer: csv::Writer<std::fs::File>,
+    variables: Vec<Variable>,
+    every: u64,
+}
+
+/// Every output of every component except strings, in component and description order.
+pub fn outputs(system: &System) -> Vec<Variable> {
+    let mut out = Vec::new();
+    for (ci, c) in system.components.iter().enumerate() {
+        for v in c.fmu.description.variables() {
+            match (v.causality, v.base_type()) {
+                (Causality::Output, Ok(t)) if t != BaseType::String => {
+                    out.push(Variable { component: ci, value_reference: v.value_reference, base_type: t })
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+impl Trace {
+    /// A trace that records one row every `every` steps.
+    pub fn create(path: &Path, system: &System, every: u64) -> Result<Trace> {
+        let mut writer = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+        let variables = outputs(system);
+        let mut header = vec!["time".to_string()];
+        header.extend(variables.iter().map(|v| system.name_of(v)));
+        writer.write_record(&header)?;
+        Ok(Trace { writer, variables, every: every.max(1) })
+    }
+
+    /// Writes a row if this step is one to record.
+    pub fn record(&mut self, master: &mut Master) -> Result<()> {
+        if master.steps() % self.every != 0 {
+            return Ok(());
+        }
+        let mut row = Vec::with_capacity(self.variables.len() + 1);
+        row.push(master.time().to_string());
+        for v in &self.variables {
+            row.push(master.real(v)?.to_string());
+        }
+        self.writer.write_record(&row)?;
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Result<()> {
+        Ok(self.writer.flush()?)
+    }
+}

@@ -1,0 +1,51 @@
+//! `lisa-acq simulate`: runs any FMI 2.0 Co-Simulation FMU or SSP system with the fixed-step
+//! master and writes the trace of every output; no acquisition logic.
+
+use anyhow::{Context, Result};
+use master::{Algorithm, Master, System, Trace};
+use std::path::{Path, PathBuf};
+
+pub struct Options {
+    pub path: PathBuf,
+    pub fmu_dirs: Vec<PathBuf>,
+    pub sets: Vec<String>,
+    pub algorithm: Algorithm,
+    pub step: Option<f64>,
+    pub stop: Option<f64>,
+    pub trace: PathBuf,
+    pub trace_interval: Option<f64>,
+}
+
+/// Loads a `.fmu` as a one-component system, anything else as an SSP system.
+pub fn load(path: &Path, fmu_dirs: &[PathBuf]) -> Result<System> {
+    if path.extension().is_some_and(|e| e == "fmu") {
+        System::single(path)
+    } else {
+        System::load(path, fmu_dirs)
+    }
+}
+
+pub fn simulate(o: &Options) -> Result<()> {
+    let mut system = load(&o.path, &o.fmu_dirs)?;
+    for s in &o.sets {
+        let (path, value) =
+            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
+        system.set(path, value)?;
+    }
+    let step = o.step.or(system.step_size).context("no step size: give --step")?;
+    let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
+    let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
+    let mut trace = Trace::create(&o.trace, &system, every)?;
+    let mut m = Master::new(&mut system, o.algorithm, step)?;
+    m.initialize()?;
+    let steps = ((stop - m.time()) / step).round() as u64;
+    trace.record(&mut m)?;
+    for _ in 0..steps {
+        m.step()?;
+        trace.record(&mut m)?;
+    }
+    let end = m.time();
+    trace.finish()?;
+    println!("simulated '{}' to t = {end} s in {steps} steps of {step} s; wrote {}", m.system.name, o.trace.display());
+    Ok(())
+}

@@ -1,0 +1,114 @@
+"""The lisa-acq master against other masters: the same .ssp in libcosim, fmpy's simulate_fmu
+replaying one FMU's recorded inputs, and complete arm acquisitions for many seeds."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+from conftest import FMU_DIR, ROOT, fmu_path
+
+sys.path.insert(0, str(ROOT / "systems"))
+import make_systems  # noqa: E402
+
+LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
+
+
+def lisa_acq(*args):
+    return subprocess.run([LISA_ACQ, *args], capture_output=True, text=True, check=True).stdout
+
+
+def read_trace(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+
+
+@pytest.fixture(scope="module")
+def arm_trace(tmp_path_factory):
+    path = tmp_path_factory.mktemp("arm") / "lisa.csv"
+    lisa_acq("simulate", str(FMU_DIR / "arm.ssp"), "--stop", "40", "--trace", str(path))
+    return read_trace(path)
+
+
+def test_libcosim_gives_the_same_trace(arm_trace, tmp_path):
+    header, ours = arm_trace
+    steps = len(ours) - 1
+    theirs_path = tmp_path / "libcosim.csv"
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "tests" / "cosim_trace.py"), str(FMU_DIR / "arm.ssp"), str(steps), str(theirs_path)],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert run.returncode == 0 and "LIBCOSIM" in run.stdout, run.stdout + run.stderr
+    assert run.stderr.strip() == "", run.stderr
+    their_header, theirs = read_trace(theirs_path)
+    assert np.allclose(theirs[:, 0], ours[1:, 0], rtol=0, atol=1e-9)
+    columns = {name: i for i, name in enumerate(header)}
+    assert set(their_header[1:]) == set(header[1:])
+    worst = 0.0
+    for j, name in enumerate(their_header[1:], start=1):
+        a, b = ours[1:, columns[name]], theirs[:, j]
+        scale = max(np.max(np.abs(a)), np.max(np.abs(b))) or 1.0
+        difference = float(np.max(np.abs(a - b))) / scale
+        worst = max(worst, difference)
+        assert difference <= 1e-12, (name, difference)
+    # Something happened in these 40 s: the receiver was found and re-pointed.
+    assert ours[-1, columns["m21.pointed"]] == 1.0
+    print(f"largest relative difference lisa-acq vs libcosim: {worst:.3g}")
+
+
+def test_fmpy_replaying_recorded_inputs_gives_the_same_outputs(arm_trace):
+    """FarFieldLink l12 alone in fmpy, fed the pointing the master recorded for it."""
+    header, ours = arm_trace
+    col = {name: i for i, name in enumerate(header)}
+    h = ours[1, 0] - ours[0, 0]
+    n = 4000
+    inputs = np.zeros(n + 1, dtype=[("time", float), ("tx_point_x", float), ("tx_point_y", float),
+                                   ("rx_point_x", float), ("rx_point_y", float)])
+    inputs["time"] = ours[: n + 1, 0]
+    for field, source in [("tx_point_x", "m12.point_x"), ("tx_point_y", "m12.point_y"),
+                          ("rx_point_x", "m21.point_x"), ("rx_point_y", "m21.point_y")]:
+        inputs[field] = ours[: n + 1, col[source]]
+    # The link's parameters as the system file gives them.
+    (rx_x, rx_y), (tx_x, tx_y) = make_systems.DIRECTIONS[(1, 2)], make_systems.DIRECTIONS[(2, 1)]
+    u = make_systems.URAD
+    start = {"rx_dir_x": rx_x * u, "rx_dir_y": rx_y * u, "tx_dir_x": tx_x * u, "tx_dir_y": tx_y * u}
+    result = simulate_fmu(str(fmu_path("FarFieldLink")), start_values=start, input=inputs,
+                          step_size=h, output_interval=h, stop_time=ours[n, 0],
+                          output=["sensor_power", "spot_x", "spot_y"])
+    assert len(result) == n + 1
+    for name in ["sensor_power", "spot_x", "spot_y"]:
+        assert np.allclose(result[name][1:], ours[1 : n + 1, col[f"l12.{name}"]], rtol=1e-12, atol=0), name
+
+
+SEEDS = range(1, 13)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_arm_acquisition_completes_in_order(tmp_path, seed):
+    summary = tmp_path / "s.json"
+    lisa_acq("run", str(FMU_DIR / "arm.ssp"), "--seed", str(seed), "--summary", str(summary),
+             "--trace", str(tmp_path / "t.csv"), "--trace-interval", "1", "--plot", str(tmp_path / "p.svg"))
+    s = json.loads(summary.read_text())
+    light, t_rd = s["light_time"], s["reorient_time"]
+    (arm,) = s["arms"]
+    t = arm["timeline"]
+    assert all(t[k] is not None for k in t), t
+    h = 0.0025
+    assert t["receiver_pointed"] - t["receiver_hit"] == pytest.approx(t_rd, abs=h)
+    assert t["scanner_pointed"] - t["scanner_detects"] == pytest.approx(t_rd, abs=h)
+    if np.hypot(*arm["scanner_from_receiver"]) > 4e-6:
+        # The usual order: only the re-pointed receiver's beam reaches the scanner.
+        assert t["receiver_hit"] > light
+        assert light <= t["scanner_detects"] - t["receiver_pointed"] < light + 0.02
+    # The scanner's re-pointed beam reaches the receiver one light time later.
+    assert light <= t["established"] - t["scanner_pointed"] < light + 0.02
+
+
+def test_committed_systems_are_what_the_generator_writes():
+    for name, text in make_systems.FILES.items():
+        assert (ROOT / "systems" / name).read_text() == text, f"systems/{name} is stale: run python3 systems/make_systems.py"
