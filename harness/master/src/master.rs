@@ -199,12 +199,13 @@ impl<'s> Master<'s> {
 
 fn write(instance: &mut fmi2_import::Instance, vr: u32, value: &Value) -> Result<()> {
     let r = [vr];
-    Ok(match value {
+    match value {
         Value::Real(x) => instance.set_real(&r, &[*x])?,
         Value::Integer(i) => instance.set_integer(&r, &[*i])?,
         Value::Boolean(b) => instance.set_boolean(&r, &[*b])?,
         Value::String(_) => bail!("String variables are not transferred by this master"),
-    })
+    }
+    Ok(())
 }
 
 /// Components in connection order: Kahn's algorithm, taking the first remaining component in

@@ -42,7 +42,7 @@ impl Trace {
 
     /// Writes a row if this step is one to record.
     pub fn record(&mut self, master: &mut Master) -> Result<()> {
-        if master.steps() % self.every != 0 {
+        if !master.steps().is_multiple_of(self.every) {
             return Ok(());
         }
         let mut row = Vec::with_capacity(self.variables.len() + 1);
