@@ -150,3 +150,31 @@ def test_hostile_or_broken_fmus_are_refused_before_loading(integrator, tmp_path,
     assert run.returncode != 0
     assert message in run.stderr, run.stderr
     assert not (tmp_path.parent / "escaped.txt").exists()
+
+
+def test_gauss_seidel_passes_fresh_outputs_downstream(integrator, tmp_path):
+    trace = tmp_path / "t.csv"
+    run = lisa_acq("simulate", str(system(tmp_path, integrator)), "--step", "0.1", "--algorithm", "gauss-seidel",
+                   "--trace", str(trace))
+    assert run.returncode == 0, run.stderr
+    # b steps after a and sees a's x at the end of each step: no lag.
+    assert float(last_row(trace)["b.x"]) == pytest.approx(2 * sum(2 * 0.1 * k for k in range(1, 11)) * 0.1)
+
+
+def test_parameters_from_an_ssv_file(integrator, tmp_path):
+    (tmp_path / "a.ssv").write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="a">'
+        '<ssv:Parameters><ssv:Parameter name="k"><ssv:Real value="5"/></ssv:Parameter></ssv:Parameters></ssv:ParameterSet>'
+    )
+    path = system(tmp_path, integrator)
+    text = path.read_text().replace(
+        "</ssd:Connectors>",
+        '</ssd:Connectors><ssd:ParameterBindings><ssd:ParameterBinding source="a.ssv"/></ssd:ParameterBindings>',
+        1,
+    )
+    path.write_text(text)
+    trace = tmp_path / "t.csv"
+    run = lisa_acq("simulate", str(path), "--step", "0.1", "--trace", str(trace))
+    assert run.returncode == 0, run.stderr
+    assert float(last_row(trace)["a.x"]) == pytest.approx(5.0)

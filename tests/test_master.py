@@ -112,3 +112,12 @@ def test_arm_acquisition_completes_in_order(tmp_path, seed):
 def test_committed_systems_are_what_the_generator_writes():
     for name, text in make_systems.FILES.items():
         assert (ROOT / "systems" / name).read_text() == text, f"systems/{name} is stale: run python3 systems/make_systems.py"
+
+
+def test_simulation_stops_when_a_boolean_output_turns_true(tmp_path):
+    trace = tmp_path / "t.csv"
+    out = lisa_acq("simulate", str(FMU_DIR / "arm.ssp"), "--stop-when", "m21.pointed", "--trace", str(trace))
+    assert "stop condition m21.pointed met" in out
+    header, rows = read_trace(trace)
+    pointed = rows[:, header.index("m21.pointed")]
+    assert pointed[-1] == 1.0 and pointed[-2] == 0.0

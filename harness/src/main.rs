@@ -106,6 +106,9 @@ enum Command {
         /// Interval between trace rows [s] [default: every step]
         #[arg(long)]
         trace_interval: Option<f64>,
+        /// Stop once this Boolean output is true (repeat: once all are)
+        #[arg(long, value_name = "COMPONENT.VARIABLE")]
+        stop_when: Vec<String>,
         /// Where to look for FMUs a system names under resources/ [default: target/fmu]
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
@@ -232,7 +235,7 @@ fn main() -> Result<()> {
                 summary,
             })?;
         }
-        Command::Simulate { path, sets, algorithm, step, stop, trace, trace_interval, fmu_dir } => {
+        Command::Simulate { path, sets, algorithm, step, stop, trace, trace_interval, stop_when, fmu_dir } => {
             simulate::simulate(&simulate::Options {
                 path,
                 fmu_dirs: vec![fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?],
@@ -242,6 +245,7 @@ fn main() -> Result<()> {
                 stop,
                 trace,
                 trace_interval,
+                stop_when,
             })?
         }
         Command::Rd { sigma, window_path, at, out } => {

@@ -14,6 +14,8 @@ pub struct Options {
     pub stop: Option<f64>,
     pub trace: PathBuf,
     pub trace_interval: Option<f64>,
+    /// Boolean outputs `component.variable`: the run ends at the first step after which all are true.
+    pub stop_when: Vec<String>,
 }
 
 /// Loads a `.fmu` as a one-component system, anything else as an SSP system.
@@ -36,16 +38,25 @@ pub fn simulate(o: &Options) -> Result<()> {
     let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
     let mut trace = Trace::create(&o.trace, &system, every)?;
+    let conditions = o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?;
     let mut m = Master::new(&mut system, o.algorithm, step)?;
     m.initialize()?;
     let steps = ((stop - m.time()) / step).round() as u64;
     trace.record(&mut m)?;
-    for _ in 0..steps {
+    let mut met = false;
+    while m.steps() < steps && !met {
         m.step()?;
         trace.record(&mut m)?;
+        met = !conditions.is_empty()
+            && conditions.iter().map(|c| m.boolean(c)).collect::<Result<Vec<_>>>()?.iter().all(|&b| b);
     }
-    let end = m.time();
+    let (end, done) = (m.time(), m.steps());
     trace.finish()?;
-    println!("simulated '{}' to t = {end} s in {steps} steps of {step} s; wrote {}", m.system.name, o.trace.display());
+    let why = if met { format!("stop condition {} met", o.stop_when.join(" & ")) } else { "stop time reached".into() };
+    println!(
+        "simulated '{}' to t = {end} s in {done} steps of {step} s ({why}); wrote {}",
+        m.system.name,
+        o.trace.display()
+    );
     Ok(())
 }
