@@ -1,5 +1,6 @@
 //! `lisa-acq`: the command line of the project.
 
+mod analytic_report;
 mod jitter_report;
 mod link_report;
 mod package;
@@ -112,6 +113,33 @@ enum Command {
         /// Where to look for FMUs a system names under resources/ [default: target/fmu]
         #[arg(long)]
         fmu_dir: Option<PathBuf>,
+    },
+    /// Analytical acquisition models: P_fail, T_1s, T_uc, T_ms and its optimum, gamma_-/gamma_+, arm times
+    Analytic {
+        /// Attitude controller, for sigma_n and the jitter's correlation widths
+        #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
+        controller: ControllerChoice,
+        /// Scan speed gamma [urad/s]
+        #[arg(long, default_value_t = 6.0)]
+        speed: f64,
+        /// RMS jitter sigma_n [urad] [default: the paper's 0.7 or 1.4 for the controller]
+        #[arg(long)]
+        sigma_n: Option<f64>,
+        /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
+        #[arg(long)]
+        track_width: Option<f64>,
+        /// Radius of detection R_d [urad] [default: from the camera and link defaults at this speed]
+        #[arg(long)]
+        rd: Option<f64>,
+        /// Pointing uncertainty sigma_uc [urad]
+        #[arg(long, default_value_t = 14.5)]
+        sigma_uc: f64,
+        /// Scan region R_uc = F sigma_uc
+        #[arg(long, default_value_t = 3.44)]
+        confidence: f64,
+        /// Arms acquired in parallel
+        #[arg(long, default_value_t = 3)]
+        arms: u32,
     },
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
@@ -246,6 +274,22 @@ fn main() -> Result<()> {
                 trace,
                 trace_interval,
                 stop_when,
+            })?
+        }
+        Command::Analytic { controller, speed, sigma_n, track_width, rd, sigma_uc, confidence, arms } => {
+            let urad = |x: f64| x * 1e-6;
+            analytic_report::run(&analytic_report::Options {
+                controller: match controller {
+                    ControllerChoice::Low => 0,
+                    ControllerChoice::Mid => 1,
+                },
+                speed: urad(speed),
+                sigma_n: sigma_n.map(urad),
+                track_width: track_width.map(urad),
+                rd: rd.map(urad),
+                sigma_uc: urad(sigma_uc),
+                confidence,
+                arms,
             })?
         }
         Command::Rd { sigma, window_path, at, out } => {

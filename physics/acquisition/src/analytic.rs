@@ -2,7 +2,7 @@
 //! two spiral tracks, with radial beam jitter of RMS sigma_n, radius of detection R_d and track
 //! width D_t (paper section "Acquisition failure dependency on track-width").
 
-use std::f64::consts::SQRT_2;
+use std::f64::consts::{PI, SQRT_2};
 
 fn erfc(x: f64) -> f64 {
     libm::erfc(x)
@@ -59,6 +59,97 @@ pub fn track_width_for(target: f64, rd: f64, sigma: f64, pairs: i32) -> Option<f
     Some(0.5 * (lo + hi))
 }
 
+/// T_1s = 2 pi sigma_uc^2 / (D_t gamma): mean search time of a single scan for a receiver drawn
+/// from the Rayleigh distribution (paper section "The mean acquisition search time") [s].
+pub fn single_scan_time(sigma_uc: f64, track_width: f64, speed: f64) -> f64 {
+    2.0 * PI * sigma_uc * sigma_uc / (track_width * speed)
+}
+
+/// T_uc = pi R_uc^2 / (D_t gamma): duration of one full scan out to R_uc [s].
+pub fn scan_region_time(scan_radius: f64, track_width: f64, speed: f64) -> f64 {
+    PI * scan_radius * scan_radius / (track_width * speed)
+}
+
+/// Eq. multi_scan: T_ms = T_1s (1 + F^2/2 P_fail/(1 - P_fail)), the mean search time when failed
+/// scans are repeated over R_uc = F sigma_uc [s].
+pub fn multi_scan_time(single_scan_time: f64, confidence: f64, p_fail: f64) -> f64 {
+    single_scan_time * (1.0 + 0.5 * confidence * confidence * p_fail / (1.0 - p_fail))
+}
+
+/// The acquisition problem of one configuration, everything Eq. P_tot and Eq. multi_scan need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Configuration {
+    pub rd: f64,
+    pub sigma_n: f64,
+    pub sigma_uc: f64,
+    pub speed: f64,
+    pub confidence: f64,
+    pub pairs: i32,
+}
+
+impl Configuration {
+    /// (P_fail, T_ms) at a track width.
+    pub fn at(&self, track_width: f64) -> (f64, f64) {
+        let p = p_tot(track_width, self.rd, self.sigma_n, self.pairs);
+        let t1s = single_scan_time(self.sigma_uc, track_width, self.speed);
+        (p, multi_scan_time(t1s, self.confidence, p))
+    }
+
+    /// The track width that minimises T_ms, by golden-section search over (0.5 R_d, 2 R_d + 6 sigma_n);
+    /// returns (D_t, P_fail, T_ms).
+    pub fn optimum(&self) -> (f64, f64, f64) {
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut a, mut b) = (0.5 * self.rd, 2.0 * self.rd + 6.0 * self.sigma_n);
+        let t = |d: f64| self.at(d).1;
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        for _ in 0..200 {
+            if t(c) < t(d) {
+                b = d;
+            } else {
+                a = c;
+            }
+            c = b - g * (b - a);
+            d = a + g * (b - a);
+        }
+        let best = 0.5 * (a + b);
+        let (p, tms) = self.at(best);
+        (best, p, tms)
+    }
+}
+
+/// gamma_- = 2 R_d / tau_1/2 (Eq. gamma_low): below it, integration windows decorrelate [rad/s].
+pub fn gamma_minus(rd: f64, tau_half: f64) -> f64 {
+    2.0 * rd / tau_half
+}
+
+/// gamma_+ = 2 pi sqrt(pi/2) sigma_uc / tau_0 (Eq. gamma_high): above it, jitter stays correlated
+/// from one revolution to the next [rad/s].
+pub fn gamma_plus(sigma_uc: f64, tau_0: f64) -> f64 {
+    2.0 * PI * (PI / 2.0).sqrt() * sigma_uc / tau_0
+}
+
+/// The regime of the paper's Table 1 a scan speed falls in: 1 below gamma_-, 2 between, 3 above.
+pub fn regime(speed: f64, gamma_minus: f64, gamma_plus: f64) -> u8 {
+    if speed < gamma_minus {
+        1
+    } else if speed <= gamma_plus {
+        2
+    } else {
+        3
+    }
+}
+
+/// H(n) = 1 + 1/2 + ... + 1/n.
+pub fn harmonic(n: u32) -> f64 {
+    (1..=n).map(|k| 1.0 / k as f64).sum()
+}
+
+/// T_nps = H(n) T_1s: mean time until all of n arms scanned in parallel have found their
+/// receivers, each search time exponential with mean T_1s (Eq. 3parallel) [s].
+pub fn parallel_search_time(arms: u32, single_scan_time: f64) -> f64 {
+    harmonic(arms) * single_scan_time
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,6 +170,40 @@ mod tests {
     fn the_paper_s_3_5_urad_gives_4_27_percent() {
         let p = p_tot(3.5 * URAD, 2.7 * URAD, 1.4 * URAD, 3);
         assert!((p - 0.0427).abs() < 0.0005, "{p}");
+    }
+
+    fn fig7_point() -> Configuration {
+        Configuration {
+            rd: 3.0 * URAD,
+            sigma_n: 0.7 * URAD,
+            sigma_uc: 14.5 * URAD,
+            speed: 6.0 * URAD,
+            confidence: 3.44,
+            pairs: 3,
+        }
+    }
+
+    #[test]
+    fn optimum_multi_scan_time_matches_the_physics_notes() {
+        let (d, p, t) = fig7_point().optimum();
+        assert!((d / URAD - 5.19).abs() < 0.01, "{}", d / URAD);
+        assert!((p - 0.0220).abs() < 0.0005, "{p}");
+        assert!((t - 48.1).abs() < 0.1, "{t}");
+        let (_, at_5_7) = fig7_point().at(5.7 * URAD);
+        assert!((49.5..=49.7).contains(&at_5_7), "{at_5_7}");
+    }
+
+    #[test]
+    fn critical_speeds_and_parallel_arms() {
+        assert!((gamma_plus(14.5 * URAD, 13.2) / URAD - 8.65).abs() < 0.01);
+        assert!((gamma_plus(14.5 * URAD, 2.4) / URAD - 47.6).abs() < 0.05);
+        assert!((gamma_minus(3.0 * URAD, 5.5) / URAD - 1.09).abs() < 0.01);
+        assert_eq!(regime(6.0, 1.1, 8.7), 2);
+        assert!((harmonic(3) - 11.0 / 6.0).abs() < 1e-15);
+        assert!((parallel_search_time(3, 2.0) - 11.0 / 3.0).abs() < 1e-12);
+        let t_uc = scan_region_time(3.44 * 14.5 * URAD, 5.7 * URAD, 6.0 * URAD);
+        let t_1s = single_scan_time(14.5 * URAD, 5.7 * URAD, 6.0 * URAD);
+        assert!((t_uc / t_1s - 3.44f64.powi(2) / 2.0).abs() < 1e-12);
     }
 
     #[test]

@@ -4,5 +4,5 @@
 pub mod analytic;
 pub mod detection;
 
-pub use analytic::{p_fail_two_track, p_tot, track_width_for};
+pub use analytic::{p_fail_two_track, p_tot, track_width_for, Configuration};
 pub use detection::{radius_of_detection, swept_signal, Sweep};
