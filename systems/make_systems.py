@@ -100,6 +100,10 @@ def system(name, description, spacecraft, arms):
         connect(f"l{i}{j}", "sensor_power", f"c{j}{i}", "sensor_power")
         connect(f"c{i}{j}", "detected", f"m{i}{j}", "detected")
 
+    return finish(name, description, parts, connections)
+
+
+def finish(name, description, parts, connections):
     text = HEADER.format(name=name, description=description)
     text += "\n".join(parts) + "\n    </ssd:Elements>\n    <ssd:Connections>\n"
     text += "\n".join(connections) + "\n    </ssd:Connections>\n  </ssd:System>\n"
@@ -115,12 +119,39 @@ def system(name, description, spacecraft, arms):
     return text
 
 
+def single_scan():
+    """One scan of SC1 toward SC2's camera, for failure-probability campaigns: no return leg."""
+    parts = [
+        component("a1", "AttitudeControl", [("att_x", "output", "Real"), ("att_y", "output", "Real")], [("seed", "Integer", 101)]),
+        component("m12", "IfpMirror",
+                  [("att_x", "input", "Real"), ("att_y", "input", "Real"), ("point_x", "output", "Real"), ("point_y", "output", "Real")],
+                  [("role", "Integer", 0), ("max_scans", "Integer", 1)]),
+        component("l12", "FarFieldLink",
+                  [("tx_point_x", "input", "Real"), ("tx_point_y", "input", "Real"), ("sensor_power", "output", "Real"),
+                   ("spot_x", "output", "Real"), ("spot_y", "output", "Real")],
+                  [("rx_dir_x", "Real", DIRECTIONS[(1, 2)][0] * URAD), ("rx_dir_y", "Real", DIRECTIONS[(1, 2)][1] * URAD)]),
+        component("c21", "AcquisitionCamera",
+                  [("sensor_power", "input", "Real"), ("spot_x", "input", "Real"), ("spot_y", "input", "Real"),
+                   ("detected", "output", "Boolean")],
+                  [("seed", "Integer", 221)]),
+    ]
+    links = []
+    for axis in "xy":
+        links += [("a1", f"att_{axis}", "m12", f"att_{axis}"), ("m12", f"point_{axis}", "l12", f"tx_point_{axis}"),
+                  ("l12", f"spot_{axis}", "c21", f"spot_{axis}")]
+    links.append(("l12", "sensor_power", "c21", "sensor_power"))
+    connections = [f'      <ssd:Connection startElement="{a}" startConnector="{x}" endElement="{b}" endConnector="{y}"/>'
+                   for a, x, b, y in links]
+    return finish("single_scan", "One scan of SC1 toward SC2's camera, for failure-probability campaigns.", parts, connections)
+
+
 FILES = {
     "arm.ssd": system("arm", "One arm: SC1 scans, SC2 waits.", [1, 2], [(1, 2)]),
     "constellation.ssd": system(
         "constellation",
         "Three arms acquired in parallel: each spacecraft scans on one transceiver and waits on the other.",
         [1, 2, 3], [(1, 2), (2, 3), (3, 1)]),
+    "single_scan.ssd": single_scan(),
 }
 
 if __name__ == "__main__":

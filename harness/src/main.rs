@@ -3,6 +3,7 @@
 mod analytic_report;
 mod jitter_report;
 mod link_report;
+mod mc;
 mod package;
 mod rd_report;
 mod run;
@@ -140,6 +141,42 @@ enum Command {
         /// Arms acquired in parallel
         #[arg(long, default_value_t = 3)]
         arms: u32,
+    },
+    /// Single-scan Monte Carlo campaign of the failure probability (Hard Sphere Model or exact, through the FMUs)
+    Mc {
+        /// hsm or exact
+        #[arg(value_parser = ["hsm", "exact"])]
+        model: String,
+        #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
+        controller: ControllerChoice,
+        /// Scan speed gamma [urad/s]
+        #[arg(long, default_value_t = 6.0)]
+        speed: f64,
+        /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
+        #[arg(long)]
+        track_width: Option<f64>,
+        /// Pointing uncertainty sigma_uc [urad]
+        #[arg(long, default_value_t = 14.5)]
+        sigma_uc: f64,
+        /// Scan region R_uc = F sigma_uc
+        #[arg(long, default_value_t = 3.44)]
+        confidence: f64,
+        /// platform (AttitudeControl jitter), frozen (constant per pass, HSM only) or none
+        #[arg(long, default_value = "platform", value_parser = ["platform", "frozen", "none"])]
+        jitter: String,
+        #[arg(long, default_value_t = 1000)]
+        runs: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Results file (JSON lines; an interrupted campaign resumes from it) [default: target/mc/<model>-<settings>.jsonl]
+        #[arg(long)]
+        results: Option<PathBuf>,
+        /// System for the exact model [default: target/fmu/single_scan.ssp]
+        #[arg(long)]
+        system: Option<PathBuf>,
     },
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
@@ -291,6 +328,48 @@ fn main() -> Result<()> {
                 confidence,
                 arms,
             })?
+        }
+        Command::Mc {
+            model,
+            controller,
+            speed,
+            track_width,
+            sigma_uc,
+            confidence,
+            jitter,
+            runs,
+            seed,
+            threads,
+            results,
+            system,
+        } => {
+            let fmu_dir = target_dir("fmu")?;
+            let controller = match controller {
+                ControllerChoice::Low => 0,
+                ControllerChoice::Mid => 1,
+            };
+            let results = match results {
+                Some(r) => r,
+                None => target_dir("mc")?.join(format!(
+                    "{model}-c{controller}-g{speed}-d{}-j{jitter}-n{runs}-s{seed}.jsonl",
+                    track_width.map_or("auto".into(), |d| d.to_string())
+                )),
+            };
+            mc::run(&mc::Options {
+                model,
+                controller,
+                speed: speed * 1e-6,
+                track_width: track_width.map(|d| d * 1e-6),
+                sigma_uc: sigma_uc * 1e-6,
+                confidence,
+                jitter,
+                runs,
+                seed,
+                threads: threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+                results,
+                system: system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp")),
+                fmu_dirs: vec![fmu_dir],
+            })?;
         }
         Command::Rd { sigma, window_path, at, out } => {
             rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?

@@ -23,9 +23,10 @@ pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// The system descriptions of `systems/`, packed as `.ssp` next to the FMUs.
-pub const SYSTEMS: [(&str, &str); 2] = [
+pub const SYSTEMS: [(&str, &str); 3] = [
     ("arm", include_str!("../../systems/arm.ssd")),
     ("constellation", include_str!("../../systems/constellation.ssd")),
+    ("single_scan", include_str!("../../systems/single_scan.ssd")),
 ];
 
 /// `<name>.ssp`: `SystemStructure.ssd` and, under `resources/`, every FMU it names.

@@ -295,10 +295,10 @@ pub fn run(o: &Options) -> Result<Summary> {
         master.step()?;
     }
     let end = master.time();
-    drop(master);
     if let Some(t) = trace {
-        t.finish()?;
+        t.finish_at(&mut master)?;
     }
+    drop(master);
 
     for (k, arm) in arms.iter().enumerate() {
         print_timeline(arm, &receivers[k], &rec.timelines[k], light_time, reorient_time);

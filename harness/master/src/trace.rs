@@ -45,6 +45,18 @@ impl Trace {
         if !master.steps().is_multiple_of(self.every) {
             return Ok(());
         }
+        self.write_row(master)
+    }
+
+    /// Writes the row of the last step unless it was recorded already, and closes the trace.
+    pub fn finish_at(mut self, master: &mut Master) -> Result<()> {
+        if !master.steps().is_multiple_of(self.every) {
+            self.write_row(master)?;
+        }
+        Ok(self.writer.flush()?)
+    }
+
+    fn write_row(&mut self, master: &mut Master) -> Result<()> {
         let mut row = Vec::with_capacity(self.variables.len() + 1);
         row.push(master.time().to_string());
         for v in &self.variables {
@@ -52,9 +64,5 @@ impl Trace {
         }
         self.writer.write_record(&row)?;
         Ok(())
-    }
-
-    pub fn finish(mut self) -> Result<()> {
-        Ok(self.writer.flush()?)
     }
 }

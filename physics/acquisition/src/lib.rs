@@ -3,6 +3,7 @@
 
 pub mod analytic;
 pub mod detection;
+pub mod hsm;
 
 pub use analytic::{p_fail_two_track, p_tot, track_width_for, Configuration};
 pub use detection::{radius_of_detection, swept_signal, Sweep};

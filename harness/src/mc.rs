@@ -1,0 +1,333 @@
+//! `lisa-acq mc`: single-scan Monte Carlo campaigns of the acquisition failure probability,
+//! either with the Hard Sphere Model or exactly, through the FMUs stepped by the master.
+//!
+//! Every run draws the receiver from the pointing uncertainty (N(0, sigma_uc^2) per axis) and
+//! scans once. P_fail counts misses among receivers inside R_uc; the share outside is reported
+//! separately.
+
+use crate::rd_report::Setup;
+use acquisition::hsm::{scan_once, RadialJitter};
+use acquisition::{p_tot, track_width_for};
+use anyhow::{bail, Context, Result};
+use attitude::JitterConfig;
+use campaign::{clopper_pearson, Experiment, Proportion};
+use fmu_variables::attitude_control;
+use master::{Algorithm, Master, System, Variable};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+const URAD: f64 = 1e-6;
+
+/// What one run found.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ScanRecord {
+    pub receiver: [f64; 2],
+    pub inside: bool,
+    pub detected: bool,
+    /// Time into the scan when the light that found the receiver left the scanner [s].
+    pub time: Option<f64>,
+}
+
+/// The configuration of a single-scan campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ScanSetup {
+    pub controller: i32,
+    pub speed: f64,
+    pub track_width: f64,
+    pub sigma_uc: f64,
+    pub confidence: f64,
+    pub rd: f64,
+    /// "platform", "frozen" or "none".
+    pub jitter: &'static str,
+    pub sigma_n: f64,
+}
+
+impl ScanSetup {
+    pub fn scan_radius(&self) -> f64 {
+        self.confidence * self.sigma_uc
+    }
+
+    fn receiver(&self, seed: u64) -> Result<[f64; 2]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(7);
+        let n = Normal::new(0.0, self.sigma_uc)?;
+        Ok([n.sample(&mut rng), n.sample(&mut rng)])
+    }
+
+    fn spiral(&self) -> scan::Spiral {
+        scan::Spiral { track_width: self.track_width, speed: self.speed, radius: self.scan_radius() }
+    }
+
+    fn jitter_config(&self) -> Result<JitterConfig> {
+        let v = attitude_control::Variables { controller: self.controller, ..Default::default() };
+        v.jitter_config().map_err(anyhow::Error::msg)
+    }
+}
+
+/// The Hard Sphere Model with the AttitudeControl jitter generator (or frozen / no jitter).
+pub struct Hsm(pub ScanSetup);
+
+impl Experiment for Hsm {
+    type Worker = ();
+    type Record = ScanRecord;
+
+    fn describe(&self) -> serde_json::Value {
+        serde_json::json!({"model": "hsm", "setup": self.0})
+    }
+
+    fn worker(&self) -> Result<()> {
+        Ok(())
+    }
+
+    fn run(&self, _: &mut (), seed: u64) -> Result<ScanRecord> {
+        let s = &self.0;
+        let receiver = s.receiver(seed)?;
+        let jitter = match s.jitter {
+            "platform" => RadialJitter::Platform(s.jitter_config()?),
+            "frozen" => RadialJitter::FrozenPerPass { sigma: s.sigma_n },
+            _ => RadialJitter::None,
+        };
+        // Ten samples while the beam crosses the detection radius.
+        let dt = s.rd / s.speed / 10.0;
+        let pass = scan_once(&s.spiral(), s.rd, receiver, &jitter, seed, dt).map_err(anyhow::Error::msg)?;
+        let inside = receiver[0].hypot(receiver[1]) <= s.scan_radius();
+        Ok(ScanRecord { receiver, inside, detected: pass.detected, time: pass.time })
+    }
+}
+
+/// The exact model: AttitudeControl, IfpMirror (one scan), FarFieldLink and the receiver's
+/// AcquisitionCamera from `systems/single_scan.ssd`, stepped by the master.
+pub struct Exact {
+    pub setup: ScanSetup,
+    pub system: PathBuf,
+    pub fmu_dirs: Vec<PathBuf>,
+}
+
+pub struct ExactWorker {
+    system: System,
+    fresh: bool,
+    detected: Variable,
+    detection_time: Variable,
+}
+
+impl Exact {
+    /// Camera window gamma t_int = 1 urad, stepped twice per window on whole nanoseconds.
+    fn step(&self) -> f64 {
+        (0.5e-6 / self.setup.speed * 1e9).round() / 1e9
+    }
+}
+
+impl Experiment for Exact {
+    type Worker = ExactWorker;
+    type Record = ScanRecord;
+
+    fn describe(&self) -> serde_json::Value {
+        serde_json::json!({"model": "exact", "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())})
+    }
+
+    fn worker(&self) -> Result<ExactWorker> {
+        let system = System::load(&self.system, &self.fmu_dirs)?;
+        let detected = system.variable("c21.detected")?;
+        let detection_time = system.variable("c21.detection_time")?;
+        Ok(ExactWorker { system, fresh: true, detected, detection_time })
+    }
+
+    fn run(&self, w: &mut ExactWorker, seed: u64) -> Result<ScanRecord> {
+        let s = &self.setup;
+        let receiver = s.receiver(seed)?;
+        if !w.fresh {
+            for c in &mut w.system.components {
+                c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
+            }
+        }
+        w.fresh = false;
+        let step = self.step();
+        let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
+        let quiet = s.jitter == "none";
+        let sets = [
+            ("a1.controller", s.controller.to_string()),
+            ("a1.seed", seeds[0].to_string()),
+            (
+                "a1.str_noise",
+                if quiet { "0".into() } else { attitude_control::Variables::default().str_noise.to_string() },
+            ),
+            (
+                "a1.torque_noise_asd",
+                if quiet { "0".into() } else { attitude_control::Variables::default().torque_noise_asd.to_string() },
+            ),
+            ("m12.scan_speed", s.speed.to_string()),
+            ("m12.track_width", s.track_width.to_string()),
+            ("m12.sigma_uc", s.sigma_uc.to_string()),
+            ("m12.scan_confidence", s.confidence.to_string()),
+            ("c21.integration_time", (2.0 * step).to_string()),
+            ("c21.seed", seeds[1].to_string()),
+            ("l12.rx_dir_x", receiver[0].to_string()),
+            ("l12.rx_dir_y", receiver[1].to_string()),
+        ];
+        for (path, value) in &sets {
+            w.system.set(path, value)?;
+        }
+        let light_time = far_field_light_time();
+        let duration = s.spiral().duration();
+        let until = duration + light_time + 4.0 * step;
+        let mut m = Master::new(&mut w.system, Algorithm::Jacobi, step)?;
+        m.initialize()?;
+        while m.time() < until && !m.boolean(&w.detected)? {
+            m.step()?;
+        }
+        let detected = m.boolean(&w.detected)?;
+        let time = if detected { Some(m.real(&w.detection_time)? - light_time) } else { None };
+        let inside = receiver[0].hypot(receiver[1]) <= s.scan_radius();
+        Ok(ScanRecord { receiver, inside, detected, time })
+    }
+}
+
+fn far_field_light_time() -> f64 {
+    fmu_variables::far_field_link::Variables::default().geometry().light_time()
+}
+
+/// The statistics of a finished campaign.
+pub struct Summary {
+    pub p_fail: Proportion,
+    pub outside: Proportion,
+    pub mean_time: f64,
+}
+
+pub fn summarise(records: &[ScanRecord]) -> Summary {
+    let inside: Vec<&ScanRecord> = records.iter().filter(|r| r.inside).collect();
+    let misses = inside.iter().filter(|r| !r.detected).count() as u64;
+    let found: Vec<f64> = records.iter().filter_map(|r| r.time).collect();
+    Summary {
+        p_fail: clopper_pearson(misses, inside.len() as u64),
+        outside: clopper_pearson((records.len() - inside.len()) as u64, records.len() as u64),
+        mean_time: found.iter().sum::<f64>() / found.len().max(1) as f64,
+    }
+}
+
+pub struct Options {
+    pub model: String,
+    pub controller: i32,
+    pub speed: f64,
+    pub track_width: Option<f64>,
+    pub sigma_uc: f64,
+    pub confidence: f64,
+    pub jitter: String,
+    pub runs: u64,
+    pub seed: u64,
+    pub threads: usize,
+    pub results: PathBuf,
+    pub system: PathBuf,
+    pub fmu_dirs: Vec<PathBuf>,
+}
+
+pub fn run(o: &Options) -> Result<Summary> {
+    let rd = Setup::defaults()?.rd(o.speed, 1.0 * URAD)?;
+    let sigma_n = crate::jitter_report::PAPER[o.controller as usize].1.rms;
+    let track_width = match o.track_width {
+        Some(d) => d,
+        None => track_width_for(0.0455, rd, sigma_n, 3).context("no track width gives 4.55 %")?,
+    };
+    let jitter: &'static str = match o.jitter.as_str() {
+        "platform" => "platform",
+        "frozen" => "frozen",
+        "none" => "none",
+        other => bail!("--jitter must be platform, frozen or none, got {other}"),
+    };
+    let setup = ScanSetup {
+        controller: o.controller,
+        speed: o.speed,
+        track_width,
+        sigma_uc: o.sigma_uc,
+        confidence: o.confidence,
+        rd,
+        jitter,
+        sigma_n,
+    };
+    let records = match o.model.as_str() {
+        "hsm" => campaign::execute(&Hsm(setup), o.runs, o.seed, &o.results, o.threads)?,
+        "exact" => {
+            if jitter == "frozen" {
+                bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
+            }
+            let e = Exact { setup, system: o.system.clone(), fmu_dirs: o.fmu_dirs.clone() };
+            campaign::execute(&e, o.runs, o.seed, &o.results, o.threads)?
+        }
+        other => bail!("model must be hsm or exact, got {other}"),
+    };
+    let s = summarise(&records);
+    let analytic = p_tot(track_width, rd, sigma_n, 3);
+    println!(
+        "{} model, controller {}, jitter {jitter}: gamma {} urad/s, D_t {:.3} urad, R_d {:.3} urad, sigma_uc {} urad, F {}",
+        o.model,
+        crate::jitter_report::PAPER[o.controller as usize].0,
+        o.speed / URAD,
+        track_width / URAD,
+        rd / URAD,
+        o.sigma_uc / URAD,
+        o.confidence
+    );
+    println!(
+        "  P_fail {:.4} % [{:.4}, {:.4}] (95 % Clopper-Pearson), {} misses of {} receivers inside R_uc",
+        100.0 * s.p_fail.value,
+        100.0 * s.p_fail.low,
+        100.0 * s.p_fail.high,
+        s.p_fail.successes,
+        s.p_fail.trials
+    );
+    println!("  analytical (Eq. P_tot, N = 3, sigma_n {} urad): {:.4} %", sigma_n / URAD, 100.0 * analytic);
+    println!(
+        "  receivers outside R_uc: {:.3} % ({} of {})",
+        100.0 * s.outside.value,
+        s.outside.successes,
+        s.outside.trials
+    );
+    println!("  mean time to find the receiver: {:.3} s; results in {}", s.mean_time, o.results.display());
+    Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup(jitter: &'static str) -> ScanSetup {
+        let rd = 2.7 * URAD;
+        ScanSetup {
+            controller: 1,
+            speed: 30.0 * URAD,
+            track_width: track_width_for(0.0455, rd, 1.4 * URAD, 3).unwrap(),
+            sigma_uc: 14.5 * URAD,
+            confidence: 3.44,
+            rd,
+            jitter,
+            sigma_n: 1.4 * URAD,
+        }
+    }
+
+    #[test]
+    fn hsm_with_frozen_jitter_reproduces_the_analytical_model() {
+        let dir = tempfile::tempdir().unwrap();
+        let s = setup("frozen");
+        let records = campaign::execute(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap();
+        let summary = summarise(&records);
+        let analytic = p_tot(s.track_width, s.rd, s.sigma_n, 3);
+        let n = summary.p_fail.trials as f64;
+        let sigma = (analytic * (1.0 - analytic) / n).sqrt();
+        assert!(
+            (summary.p_fail.value - analytic).abs() < 3.0 * sigma,
+            "{} vs {analytic} (sigma {sigma})",
+            summary.p_fail.value
+        );
+    }
+
+    #[test]
+    fn hsm_without_jitter_finds_every_receiver_inside_when_tracks_overlap() {
+        let dir = tempfile::tempdir().unwrap();
+        let records = campaign::execute(&Hsm(setup("none")), 300, 5, &dir.path().join("r.jsonl"), 2).unwrap();
+        let s = summarise(&records);
+        assert_eq!(s.p_fail.successes, 0);
+        assert!(s.p_fail.trials > 290);
+    }
+}
