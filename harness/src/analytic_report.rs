@@ -24,6 +24,8 @@ pub struct Options {
     pub sigma_uc: f64,
     pub confidence: f64,
     pub arms: u32,
+    /// The AttitudeControl FMU whose jitter gives the correlation widths.
+    pub attitude_fmu: std::path::PathBuf,
 }
 
 pub fn run(o: &Options) -> Result<()> {
@@ -42,7 +44,7 @@ pub fn run(o: &Options) -> Result<()> {
     let t_1s = single_scan_time(o.sigma_uc, width, o.speed);
     let t_uc = scan_region_time(o.confidence * o.sigma_uc, width, o.speed);
     let (d_opt, p_opt, t_opt) = c.optimum();
-    let jitter = jitter_report::measure(o.controller, 20_000.0, 1)?;
+    let jitter = jitter_report::measure(&o.attitude_fmu, o.controller, 20_000.0, 1)?;
     let (g_minus, g_plus) = (gamma_minus(rd, jitter.tau_half), gamma_plus(o.sigma_uc, jitter.tau_0));
     let light_time = far_field_link::Variables::default().geometry().light_time();
     let t_const = 3.0 * light_time + 2.0 * ifp_mirror::Variables::default().reorient_time;

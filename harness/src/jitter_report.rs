@@ -1,12 +1,12 @@
 //! `lisa-acq jitter`: the platform jitter of both controllers, with the statistics the paper
 //! gives for it (RMS, PSD and its cumulative integral, auto-correlation widths) and Fig. 2.
 //!
-//! The jitter comes from the same `attitude::Jitter` the AttitudeControl FMU wraps, configured
-//! from the FMU's own default parameters.
+//! The jitter comes from the AttitudeControl FMU itself, imported and stepped by the master on
+//! its default parameters.
 
 use anyhow::{Context, Result};
-use attitude::Jitter;
 use fmu_variables::attitude_control::Variables;
+use master::{Algorithm, Master, System};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -39,18 +39,21 @@ pub struct Statistics {
 pub const SAMPLE_RATE: f64 = 20.0;
 
 /// Runs the jitter of `controller` (0 = low, 1 = mid) for `duration` seconds.
-pub fn measure(controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
-    let v = Variables { controller, seed, ..Variables::default() };
-    let config = v.jitter_config().map_err(anyhow::Error::msg)?;
-    let mut jitter = Jitter::new(&config, 0.0).map_err(anyhow::Error::msg)?;
+pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
+    let mut system = System::single(fmu)?;
+    system.set("AttitudeControl.controller", &controller.to_string())?;
+    system.set("AttitudeControl.seed", &seed.to_string())?;
+    let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
+    let config = Variables { controller, ..Variables::default() }.jitter_config().map_err(anyhow::Error::msg)?;
+    let mut m = Master::new(&mut system, Algorithm::Jacobi, 1.0 / SAMPLE_RATE)?;
+    m.system.stop_time = Some(duration);
+    m.initialize()?;
     let n = (duration * SAMPLE_RATE) as usize;
     let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for k in 1..=n {
-        let t = k as f64 / SAMPLE_RATE;
-        jitter.advance_to(t);
-        let [(ax, _), (ay, _)] = jitter.at(t);
-        x.push(ax);
-        y.push(ay);
+    for _ in 0..n {
+        m.step()?;
+        x.push(m.real(&vx)?);
+        y.push(m.real(&vy)?);
     }
     let segment = (1 << 14).min(n);
     let (px, py) = (spectral::welch(&x, SAMPLE_RATE, segment), spectral::welch(&y, SAMPLE_RATE, segment));
@@ -75,9 +78,12 @@ pub fn measure(controller: i32, duration: f64, seed: i32) -> Result<Statistics> 
     })
 }
 
-pub fn run(controllers: &[i32], duration: f64, seed: i32, out: &Path) -> Result<()> {
+pub fn run(fmu: &Path, controllers: &[i32], duration: f64, seed: i32, out: &Path) -> Result<()> {
     let mut all = Vec::new();
-    println!("Platform jitter per axis over {duration} s (seed {seed}); angles in urad");
+    println!(
+        "Platform jitter per axis over {duration} s (seed {seed}), AttitudeControl FMU {}; angles in urad",
+        fmu.display()
+    );
     println!(
         "{:<22} {:>9} {:>9} {:>7} {:>9} {:>7} {:>9} {:>7} {:>9} {:>8} {:>8}",
         "controller",
@@ -93,7 +99,7 @@ pub fn run(controllers: &[i32], duration: f64, seed: i32, out: &Path) -> Result<
         "BW mHz"
     );
     for &c in controllers {
-        let s = measure(c, duration, seed)?;
+        let s = measure(fmu, c, duration, seed)?;
         let (name, paper) = (&PAPER[c as usize].0, &PAPER[c as usize].1);
         println!(
             "{:<22} {:>9.3} {:>9.3} {:>7.2} {:>9.2} {:>7.1} {:>9.2} {:>7.1} {:>9.4} {:>8.1} {:>8.1}",

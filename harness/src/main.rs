@@ -259,7 +259,8 @@ fn main() -> Result<()> {
                 Some(ControllerChoice::Low) => vec![0],
                 Some(ControllerChoice::Mid) => vec![1],
             };
-            jitter_report::run(&controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
+            let fmu = target_dir("fmu")?.join("AttitudeControl.fmu");
+            jitter_report::run(&fmu, &controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
         }
         Command::Run {
             system,
@@ -327,6 +328,7 @@ fn main() -> Result<()> {
                 sigma_uc: urad(sigma_uc),
                 confidence,
                 arms,
+                attitude_fmu: target_dir("fmu")?.join("AttitudeControl.fmu"),
             })?
         }
         Command::Mc {
