@@ -243,6 +243,9 @@ fn figures_dir() -> Result<PathBuf> {
 }
 
 fn main() -> Result<()> {
+    // Like any Unix tool, end quietly when the reader of our output (`| head`) goes away.
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     match Cli::parse().command {
         Command::Package { out, lib_dir } => {
             let exe_dir = exe_dir()?;
