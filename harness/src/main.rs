@@ -6,6 +6,7 @@ mod link_report;
 mod mc;
 mod package;
 mod rd_report;
+mod reproduce;
 mod run;
 mod simulate;
 
@@ -177,6 +178,26 @@ enum Command {
         /// System for the exact model [default: target/fmu/single_scan.ssp]
         #[arg(long)]
         system: Option<PathBuf>,
+    },
+    /// Regenerate the paper's Figs. 2-7 and a report with the paper's numbers beside ours
+    Reproduce {
+        /// Only these figures (repeatable) [default: all]
+        #[arg(long = "figure")]
+        figures: Vec<u32>,
+        /// Monte Carlo runs per point [default: the paper's sample sizes, or CI-sized with --quick]
+        #[arg(long)]
+        runs: Option<u64>,
+        /// Small grids and sample sizes, for CI
+        #[arg(long)]
+        quick: bool,
+        /// Directory for the plots, the report and the campaign results [default: target/reproduce]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
@@ -376,6 +397,15 @@ fn main() -> Result<()> {
                 fmu_dirs: vec![fmu_dir],
             })?;
         }
+        Command::Reproduce { figures, runs, quick, out, seed, threads } => reproduce::run(&reproduce::Options {
+            out: out.map_or_else(|| target_dir("reproduce"), Ok)?,
+            quick,
+            runs,
+            figures,
+            threads: threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            seed,
+            fmu_dir: target_dir("fmu")?,
+        })?,
         Command::Rd { sigma, window_path, at, out } => {
             rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?
         }

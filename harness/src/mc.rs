@@ -50,14 +50,14 @@ impl ScanSetup {
         self.confidence * self.sigma_uc
     }
 
-    fn receiver(&self, seed: u64) -> Result<[f64; 2]> {
+    pub fn receiver(&self, seed: u64) -> Result<[f64; 2]> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(7);
         let n = Normal::new(0.0, self.sigma_uc)?;
         Ok([n.sample(&mut rng), n.sample(&mut rng)])
     }
 
-    fn spiral(&self) -> scan::Spiral {
+    pub fn spiral(&self) -> scan::Spiral {
         scan::Spiral { track_width: self.track_width, speed: self.speed, radius: self.scan_radius() }
     }
 
@@ -173,6 +173,8 @@ impl Experiment for Exact {
         let light_time = far_field_light_time();
         let duration = s.spiral().duration();
         let until = duration + light_time + 4.0 * step;
+        // The scan decides how long a run lasts, not the system file's stop time.
+        w.system.stop_time = None;
         let mut m = Master::new(&mut w.system, Algorithm::Jacobi, step)?;
         m.initialize()?;
         while m.time() < until && !m.boolean(&w.detected)? {
@@ -190,6 +192,7 @@ fn far_field_light_time() -> f64 {
 }
 
 /// The statistics of a finished campaign.
+#[derive(Debug, Clone)]
 pub struct Summary {
     pub p_fail: Proportion,
     pub outside: Proportion,

@@ -1,0 +1,425 @@
+//! `lisa-acq reproduce`: the paper's Figs. 2 to 7 from the FMUs and the analytical models, with a
+//! Markdown report in which every number the paper states stands beside ours.
+//!
+//! Monte Carlo points are single-scan campaigns (`mc`), their results kept under
+//! `<out>/campaigns/` so that an interrupted reproduction resumes. `--quick` shrinks grids and
+//! sample sizes so that the whole reproduction fits a CI run; the default uses the paper's sample
+//! sizes.
+
+use crate::mc::{summarise, Exact, Hsm, ScanSetup, Summary};
+use crate::rd_report::Setup;
+use crate::{jitter_report, rd_report};
+use acquisition::analytic::{multi_scan_time, single_scan_time};
+use acquisition::{p_fail_two_track, p_tot, track_width_for, Configuration};
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+const URAD: f64 = 1e-6;
+const DESIGN: f64 = 0.0455;
+
+pub struct Options {
+    pub out: PathBuf,
+    pub quick: bool,
+    pub runs: Option<u64>,
+    pub figures: Vec<u32>,
+    pub threads: usize,
+    pub seed: u64,
+    pub fmu_dir: PathBuf,
+}
+
+/// The two operating points of Fig. 4: (controller, speed, paper's R_d, paper's D_t for 4.55 %).
+const FIG4: [(i32, f64, f64, f64); 2] = [(1, 30.0, 2.7, 3.5), (0, 6.0, 3.0, 5.7)];
+
+struct Reproduction<'a> {
+    o: &'a Options,
+    setup: Setup,
+    report: String,
+}
+
+impl Reproduction<'_> {
+    fn runs(&self, full: u64) -> u64 {
+        self.o.runs.unwrap_or(if self.o.quick { (full / 150).max(200) } else { full })
+    }
+
+    fn scan(&self, controller: i32, speed: f64, track_width: f64, rd: f64, confidence: f64) -> ScanSetup {
+        ScanSetup {
+            controller,
+            speed,
+            track_width,
+            sigma_uc: 14.5 * URAD,
+            confidence,
+            rd,
+            jitter: "platform",
+            sigma_n: jitter_report::PAPER[controller as usize].1.rms,
+        }
+    }
+
+    /// P_fail of one configuration by one model, resumable under campaigns/.
+    fn campaign(&self, model: &str, s: ScanSetup, runs: u64) -> Result<Summary> {
+        let name = format!(
+            "{model}-c{}-g{:.4}-d{:.4}-f{}-n{runs}-s{}.jsonl",
+            s.controller,
+            s.speed / URAD,
+            s.track_width / URAD,
+            s.confidence,
+            self.o.seed
+        );
+        let path = self.o.out.join("campaigns").join(name);
+        let records = match model {
+            "hsm" => campaign::execute(&Hsm(s), runs, self.o.seed, &path, self.o.threads)?,
+            _ => {
+                let e = Exact {
+                    setup: s,
+                    system: self.o.fmu_dir.join("single_scan.ssp"),
+                    fmu_dirs: vec![self.o.fmu_dir.clone()],
+                };
+                campaign::execute(&e, runs, self.o.seed, &path, self.o.threads)?
+            }
+        };
+        Ok(summarise(&records))
+    }
+}
+
+/// A speed in urad/s as printed in the paper (no floating-point residue).
+fn speed_text(speed: f64) -> String {
+    format!("{}", (speed / URAD * 1e3).round() / 1e3)
+}
+
+fn pct(p: f64) -> String {
+    format!("{:.3} %", 100.0 * p)
+}
+
+fn interval(s: &Summary) -> String {
+    format!(
+        "{} [{:.3}, {:.3}] ({} / {})",
+        pct(s.p_fail.value),
+        100.0 * s.p_fail.low,
+        100.0 * s.p_fail.high,
+        s.p_fail.successes,
+        s.p_fail.trials
+    )
+}
+
+pub fn run(o: &Options) -> Result<()> {
+    let started = std::time::Instant::now();
+    std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
+    let mut c = Reproduction { o, setup: Setup::defaults()?, report: String::new() };
+    let want = |n: u32| o.figures.is_empty() || o.figures.contains(&n);
+    writeln!(
+        c.report,
+        "# lisa-acq reproduction of the paper's results\n\nCommand: `lisa-acq reproduce{}`; seed {}; {} threads. \
+         Angles in urad, P_fail with its 95 % Clopper-Pearson interval (misses / receivers inside R_uc).\n",
+        if o.quick { " --quick" } else { "" },
+        o.seed,
+        o.threads
+    )?;
+    if want(2) {
+        let fmu = o.fmu_dir.join("AttitudeControl.fmu");
+        jitter_report::run(&fmu, &[0, 1], if o.quick { 4000.0 } else { 40_000.0 }, 1, &o.out)?;
+        writeln!(c.report, "## Fig. 2: platform jitter\n")?;
+        writeln!(
+            c.report,
+            "| controller | sigma_n | paper | tau_0 s | paper | tau_1/2 s | paper |\n|---|---|---|---|---|---|---|"
+        )?;
+        for k in 0..2 {
+            let s = jitter_report::measure(&fmu, k, if o.quick { 4000.0 } else { 40_000.0 }, 1)?;
+            let p = &jitter_report::PAPER[k as usize];
+            writeln!(
+                c.report,
+                "| {} | {:.3} | {} | {:.2} | {} | {:.2} | {} |",
+                p.0,
+                0.5 * (s.rms[0] + s.rms[1]) / URAD,
+                p.1.rms / URAD,
+                s.tau_0,
+                p.1.tau_0,
+                s.tau_half,
+                p.1.tau_half
+            )?;
+        }
+        writeln!(c.report, "\nPlot: `fig2_jitter.svg`.\n")?;
+    }
+    if want(3) {
+        rd_report::run(&[0.7, 1.4], 1.0 * URAD, &[], &o.out)?;
+        writeln!(c.report, "## Fig. 3: radius of detection\n\n| gamma | R_d | paper |\n|---|---|---|")?;
+        for (g, paper) in [(1.0, 3.3), (6.0, 3.0), (30.0, 2.7), (500.0, 1.8)] {
+            writeln!(c.report, "| {g} | {:.3} | {paper} |", c.setup.rd(g * URAD, 1.0 * URAD)? / URAD)?;
+        }
+        writeln!(c.report, "\nPlot: `fig3_rd_track_width.svg`.\n")?;
+    }
+    let mut fig4_low = Vec::new();
+    if want(4) || want(7) {
+        fig4_low = fig4(&mut c, want(4))?;
+    }
+    let fig5 = if want(5) || want(6) { fig5(&mut c)? } else { Vec::new() };
+    if want(6) {
+        fig6(&mut c, &fig5)?;
+    }
+    if want(7) {
+        fig7(&mut c, &fig4_low)?;
+    }
+    writeln!(c.report, "Total time: {:.0} s.", started.elapsed().as_secs_f64())?;
+    let path = o.out.join("report.md");
+    std::fs::write(&path, &c.report)?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// A Monte Carlo point: x, P_fail summary.
+type Point = (f64, Summary);
+
+/// Fig. 4: P_fail against D_t at the two operating points; returns the 50 mHz exact points.
+fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
+    let runs = c.runs(60_000);
+    let mut low = Vec::new();
+    let mut panels = Vec::new();
+    if report {
+        writeln!(c.report, "## Fig. 4: P_fail against track width ({runs} runs per point)\n")?;
+    }
+    for (controller, speed, paper_rd, paper_dt) in FIG4 {
+        let speed = speed * URAD;
+        let rd = c.setup.rd(speed, 1.0 * URAD)?;
+        let sigma = jitter_report::PAPER[controller as usize].1.rms;
+        let design = track_width_for(DESIGN, rd, sigma, 3).context("design width")?;
+        let grid: Vec<f64> = if c.o.quick {
+            vec![design - 0.8 * URAD, design]
+        } else {
+            (0..6).map(|k| design - 1.5 * URAD + 0.5 * URAD * k as f64).collect()
+        };
+        let mut hsm = Vec::new();
+        let mut exact = Vec::new();
+        for &d in &grid {
+            hsm.push((d, c.campaign("hsm", c.scan(controller, speed, d, rd, 3.44), runs)?));
+            exact.push((d, c.campaign("exact", c.scan(controller, speed, d, rd, 3.44), runs)?));
+        }
+        if report {
+            let name = jitter_report::PAPER[controller as usize].0;
+            writeln!(
+                c.report,
+                "### {name}, gamma {} urad/s, R_d {:.3} (paper {paper_rd}), sigma_n {}\n\n\
+                 D_t for an analytical 4.55 %: {:.3} (paper {paper_dt}; {:.3} with the paper's R_d)\n\n\
+                 | D_t | analytic N=3 | two-track | HSM | exact |\n|---|---|---|---|---|",
+                speed / URAD,
+                rd / URAD,
+                sigma / URAD,
+                design / URAD,
+                track_width_for(DESIGN, paper_rd * URAD, sigma, 3).unwrap_or(f64::NAN) / URAD
+            )?;
+            for ((d, h), (_, e)) in hsm.iter().zip(&exact) {
+                writeln!(
+                    c.report,
+                    "| {:.3} | {} | {} | {} | {} |",
+                    d / URAD,
+                    pct(p_tot(*d, rd, sigma, 3)),
+                    pct(p_fail_two_track(*d, rd, sigma)),
+                    interval(h),
+                    interval(e)
+                )?;
+            }
+            writeln!(c.report)?;
+        }
+        if controller == 0 {
+            low = exact.clone();
+        }
+        panels.push((controller, speed, rd, sigma, hsm, exact));
+    }
+    if report {
+        plot_fig4(&panels, &c.o.out.join("fig4_p_fail_track_width.svg"))?;
+        writeln!(
+            c.report,
+            "The paper reports agreement of analytic, HSM and exact; where ours differ beyond the intervals, \
+             the cause is still to be established by a controlled experiment (see the open issue).\n\nPlot: `fig4_p_fail_track_width.svg`.\n"
+        )?;
+    }
+    Ok(low)
+}
+
+type Panel = (i32, f64, f64, f64, Vec<Point>, Vec<Point>);
+
+fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (1100, 500)).into_drawing_area();
+        root.fill(&WHITE)?;
+        for ((controller, speed, rd, sigma, hsm, exact), area) in panels.iter().zip(root.split_evenly((1, 2)).iter()) {
+            let (lo, hi) =
+                (hsm.first().map_or(2.0, |p| p.0 / URAD) - 0.3, hsm.last().map_or(6.0, |p| p.0 / URAD) + 0.3);
+            let mut chart = ChartBuilder::on(area)
+                .caption(
+                    format!("{}, {} urad/s", jitter_report::PAPER[*controller as usize].0, speed / URAD),
+                    ("sans-serif", 18),
+                )
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(lo..hi, (1e-5f64..0.3f64).log_scale())?;
+            chart.configure_mesh().x_desc("track width D_t [urad]").y_desc("P_fail").draw()?;
+            let curve: Vec<(f64, f64)> = (0..=100)
+                .map(|k| lo + (hi - lo) * k as f64 / 100.0)
+                .map(|d| (d, p_tot(d * URAD, *rd, *sigma, 3).max(1e-6)))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(curve, BLACK.stroke_width(2)))?
+                .label("analytic (Eq. P_tot, N = 3)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            for (points, colour, label, dx) in
+                [(hsm, RGBColor(30, 60, 200), "HSM", -0.03), (exact, RGBColor(200, 30, 30), "exact (FMUs)", 0.03)]
+            {
+                let bars = points.iter().map(|(d, s)| {
+                    ErrorBar::new_vertical(
+                        d / URAD + dx,
+                        s.p_fail.low.max(1e-5),
+                        s.p_fail.value.max(1e-5),
+                        s.p_fail.high.max(1e-5),
+                        colour.filled(),
+                        6,
+                    )
+                });
+                chart
+                    .draw_series(bars)?
+                    .label(label)
+                    .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, colour.filled()));
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .border_style(BLACK)
+                .background_style(WHITE)
+                .draw()?;
+        }
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+}
+
+/// One Fig. 5 point: controller, speed, R_d, D_t, exact P_fail.
+struct SpeedPoint {
+    controller: i32,
+    speed: f64,
+    track_width: f64,
+    summary: Summary,
+}
+
+fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
+    let runs = c.runs(40_000);
+    let speeds: Vec<f64> = if c.o.quick {
+        vec![0.5, 6.0, 60.0, 500.0]
+    } else {
+        vec![0.2, 0.5, 1.0, 2.0, 4.0, 6.0, 10.0, 20.0, 30.0, 60.0, 100.0, 200.0, 500.0]
+    };
+    writeln!(
+        c.report,
+        "## Fig. 5: P_fail against scan speed, D_t for an analytical 4.55 % ({runs} exact runs per point)\n\n\
+         | controller | gamma | R_d | D_t | exact P_fail |\n|---|---|---|---|---|"
+    )?;
+    let mut out = Vec::new();
+    for controller in [0, 1] {
+        let sigma = jitter_report::PAPER[controller as usize].1.rms;
+        for &g in &speeds {
+            let speed = g * URAD;
+            let rd = c.setup.rd(speed, 1.0 * URAD)?;
+            let track_width = track_width_for(DESIGN, rd, sigma, 3).context("design width")?;
+            let summary = c.campaign("exact", c.scan(controller, speed, track_width, rd, 3.44), runs)?;
+            writeln!(
+                c.report,
+                "| {} | {g} | {:.3} | {:.3} | {} |",
+                jitter_report::PAPER[controller as usize].0,
+                rd / URAD,
+                track_width / URAD,
+                interval(&summary)
+            )?;
+            out.push(SpeedPoint { controller, speed, track_width, summary });
+        }
+    }
+    writeln!(
+        c.report,
+        "\nThe paper: the peak close to 4.55 % inside [gamma_-, gamma_+], falling by an order of magnitude or more towards both ends.\n\nPlot: `fig5_p_fail_speed.svg`.\n"
+    )?;
+    plot_speed(
+        &out,
+        &c.o.out.join("fig5_p_fail_speed.svg"),
+        "P_fail",
+        |p| p.summary.p_fail.value.max(1e-5),
+        Some(DESIGN),
+    )?;
+    Ok(out)
+}
+
+fn t_ms(p: &SpeedPoint, confidence: f64) -> f64 {
+    multi_scan_time(single_scan_time(14.5 * URAD, p.track_width, p.speed), confidence, p.summary.p_fail.value)
+}
+
+fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
+    writeln!(c.report, "## Fig. 6: mean search time T_ms against scan speed (Eq. multi_scan with the exact P_fail)\n\n| controller | gamma | T_ms [s] | analytic (4.55 %) [s] |\n|---|---|---|---|")?;
+    for p in points {
+        let analytic = multi_scan_time(single_scan_time(14.5 * URAD, p.track_width, p.speed), 3.44, DESIGN);
+        writeln!(
+            c.report,
+            "| {} | {} | {:.2} | {:.2} |",
+            jitter_report::PAPER[p.controller as usize].0,
+            speed_text(p.speed),
+            t_ms(p, 3.44),
+            analytic
+        )?;
+    }
+    writeln!(c.report, "\nThe paper (50 mHz): about 240 s at 1 urad/s down to about 1.8 s at 200 urad/s.\n\nPlot: `fig6_search_time_speed.svg`.\n")?;
+    plot_speed(points, &c.o.out.join("fig6_search_time_speed.svg"), "T_ms [s]", |p| t_ms(p, 3.44), None)
+}
+
+fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
+    let speed = 6.0 * URAD;
+    let rd = c.setup.rd(speed, 1.0 * URAD)?;
+    writeln!(c.report, "## Fig. 7: T_ms against track width (50 mHz, 6 urad/s)\n")?;
+    for f in [3.44, 4.40] {
+        let cfg = Configuration { rd, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: f, pairs: 3 };
+        let (d, p, t) = cfg.optimum();
+        writeln!(c.report, "- F = {f}: analytic optimum T_ms {t:.2} s at D_t {:.3} (P_fail {})", d / URAD, pct(p))?;
+    }
+    writeln!(c.report, "- paper: optimum 48.0 s at D_t 5.2 (P_fail 2.16 %), 49.5 s at D_t 5.7 (F = 3.44)\n")?;
+    writeln!(c.report, "| D_t | T_ms from exact P_fail (F = 3.44) [s] |\n|---|---|")?;
+    for (d, s) in low {
+        let t = multi_scan_time(single_scan_time(14.5 * URAD, *d, speed), 3.44, s.p_fail.value);
+        writeln!(c.report, "| {:.3} | {t:.2} |", d / URAD)?;
+    }
+    writeln!(c.report)?;
+    Ok(())
+}
+
+fn plot_speed(
+    points: &[SpeedPoint],
+    path: &Path,
+    y_label: &str,
+    y: impl Fn(&SpeedPoint) -> f64,
+    reference: Option<f64>,
+) -> Result<()> {
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = SVGBackend::new(path, (800, 520)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let values: Vec<f64> = points.iter().map(&y).collect();
+        let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        let mut chart = ChartBuilder::on(&root)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), ((lo * 0.5).max(1e-6)..hi * 2.0).log_scale())?;
+        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc(y_label).draw()?;
+        for controller in [0, 1] {
+            let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller as usize];
+            let series: Vec<(f64, f64)> =
+                points.iter().filter(|p| p.controller == controller).map(|p| (p.speed / URAD, y(p))).collect();
+            chart
+                .draw_series(LineSeries::new(series.clone(), colour.stroke_width(2)))?
+                .label(jitter_report::PAPER[controller as usize].0)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            chart.draw_series(series.into_iter().map(|p| TriangleMarker::new(p, 5, colour.filled())))?;
+        }
+        if let Some(r) = reference {
+            chart.draw_series(DashedLineSeries::new([(0.1, r), (1000.0, r)], 6, 4, BLACK.stroke_width(1)))?;
+        }
+        chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+}

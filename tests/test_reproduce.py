@@ -1,0 +1,30 @@
+"""`lisa-acq reproduce --quick`, as CI runs it: every figure and the report are written, the
+report sets our numbers beside the paper's, and a second run resumes from the stored campaigns."""
+
+import subprocess
+import time
+
+from conftest import ROOT
+
+LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
+
+
+def test_quick_reproduction_writes_every_figure_and_the_report(tmp_path):
+    out = tmp_path / "reproduce"
+    subprocess.run([LISA_ACQ, "reproduce", "--quick", "--out", str(out)], check=True, capture_output=True)
+    for name in ["fig2_jitter.svg", "fig3_rd_track_width.svg", "fig4_p_fail_track_width.svg",
+                 "fig5_p_fail_speed.svg", "fig6_search_time_speed.svg", "report.md"]:
+        assert (out / name).stat().st_size > 500, name
+    report = (out / "report.md").read_text()
+    for heading in ["## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5", "## Fig. 6", "## Fig. 7"]:
+        assert heading in report
+    assert "| 500 | 1.868 | 1.8 |" in report  # R_d beside the paper's
+    assert "Clopper-Pearson" in report
+    # The campaigns are kept: a second reproduction reuses them and writes the same numbers.
+    before = report.split("Total time")[0]
+    started = time.monotonic()
+    subprocess.run([LISA_ACQ, "reproduce", "--quick", "--figure", "4", "--figure", "5", "--figure", "6", "--figure", "7",
+                    "--out", str(out)], check=True, capture_output=True)
+    again = (out / "report.md").read_text()
+    assert again.split("## Fig. 4")[1].split("Total time")[0] == before.split("## Fig. 4")[1]
+    assert time.monotonic() - started < 15
