@@ -63,15 +63,8 @@ enum Command {
         /// RMS jitter sigma_n the track width is designed for [urad]
         #[arg(long, default_value_t = 0.7)]
         sigma_n: f64,
-        /// Master algorithm
-        #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
-        algorithm: AlgorithmChoice,
-        /// Communication step [s] [default: the system file's]
-        #[arg(long)]
-        step: Option<f64>,
-        /// Stop time [s] [default: the system file's]
-        #[arg(long)]
-        stop: Option<f64>,
+        #[command(flatten)]
+        master: MasterArgs,
         /// CSV trace of every output [default: target/run/trace.csv]
         #[arg(long)]
         trace: Option<PathBuf>,
@@ -81,9 +74,6 @@ enum Command {
         /// Plot of the scans with the receivers and the detection points [default: target/figures/run.svg]
         #[arg(long)]
         plot: Option<PathBuf>,
-        /// Where to look for FMUs a system names under resources/ [default: target/fmu]
-        #[arg(long)]
-        fmu_dir: Option<PathBuf>,
         /// JSON summary of the geometry and timeline of every arm
         #[arg(long)]
         summary: Option<PathBuf>,
@@ -95,14 +85,8 @@ enum Command {
         /// Set a parameter or input start value: component.variable=value, repeatable
         #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
         sets: Vec<String>,
-        #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
-        algorithm: AlgorithmChoice,
-        /// Communication step [s] [default: the file's]
-        #[arg(long)]
-        step: Option<f64>,
-        /// Stop time [s] [default: the file's]
-        #[arg(long)]
-        stop: Option<f64>,
+        #[command(flatten)]
+        master: MasterArgs,
         /// CSV trace of every output
         #[arg(long)]
         trace: PathBuf,
@@ -112,9 +96,6 @@ enum Command {
         /// Stop once this Boolean output is true (repeat: once all are)
         #[arg(long, value_name = "COMPONENT.VARIABLE")]
         stop_when: Vec<String>,
-        /// Where to look for FMUs a system names under resources/ [default: target/fmu]
-        #[arg(long)]
-        fmu_dir: Option<PathBuf>,
     },
     /// Analytical acquisition models: P_fail, T_1s, T_uc, T_ms and its optimum, gamma_-/gamma_+, arm times
     Analytic {
@@ -231,6 +212,23 @@ fn exe_dir() -> Result<PathBuf> {
         .to_path_buf())
 }
 
+/// How the master steps a system.
+#[derive(clap::Args)]
+struct MasterArgs {
+    /// Master algorithm
+    #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
+    algorithm: AlgorithmChoice,
+    /// Communication step [s] [default: the file's]
+    #[arg(long)]
+    step: Option<f64>,
+    /// Stop time [s] [default: the file's]
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Where to look for FMUs a system names under resources/ [default: target/fmu]
+    #[arg(long)]
+    fmu_dir: Option<PathBuf>,
+}
+
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum AlgorithmChoice {
     Jacobi,
@@ -286,22 +284,8 @@ fn main() -> Result<()> {
             let fmu = target_dir("fmu")?.join("AttitudeControl.fmu");
             jitter_report::run(&fmu, &controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
         }
-        Command::Run {
-            system,
-            sets,
-            seed,
-            as_written,
-            sigma_n,
-            algorithm,
-            step,
-            stop,
-            trace,
-            trace_interval,
-            plot,
-            fmu_dir,
-            summary,
-        } => {
-            let fmu_dir = fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?;
+        Command::Run { system, sets, seed, as_written, sigma_n, master, trace, trace_interval, plot, summary } => {
+            let fmu_dir = master.fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?;
             let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
             for file in [&trace, &plot] {
@@ -316,23 +300,23 @@ fn main() -> Result<()> {
                 seed,
                 as_written,
                 sigma_n: sigma_n * 1e-6,
-                algorithm: algorithm.into(),
-                step,
-                stop,
+                algorithm: master.algorithm.into(),
+                step: master.step,
+                stop: master.stop,
                 trace: Some(trace),
                 trace_interval,
                 plot: Some(plot),
                 summary,
             })?;
         }
-        Command::Simulate { path, sets, algorithm, step, stop, trace, trace_interval, stop_when, fmu_dir } => {
+        Command::Simulate { path, sets, master, trace, trace_interval, stop_when } => {
             simulate::simulate(&simulate::Options {
                 path,
-                fmu_dirs: vec![fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?],
+                fmu_dirs: vec![master.fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?],
                 sets,
-                algorithm: algorithm.into(),
-                step,
-                stop,
+                algorithm: master.algorithm.into(),
+                step: master.step,
+                stop: master.stop,
                 trace,
                 trace_interval,
                 stop_when,
