@@ -16,15 +16,18 @@ def test_quick_reproduction_writes_every_figure_and_the_report(tmp_path):
                  "fig5_p_fail_speed.svg", "fig6_search_time_speed.svg", "report.md"]:
         assert (out / name).stat().st_size > 500, name
     report = (out / "report.md").read_text()
-    for heading in ["## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5", "## Fig. 6", "## Fig. 7"]:
+    for heading in ["## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5", "## Fig. 6", "## Fig. 7", "## Constellation"]:
         assert heading in report
     assert "| 500 | 1.868 | 1.8 |" in report  # R_d beside the paper's
     assert "Clopper-Pearson" in report
     # The campaigns are kept: a second reproduction reuses them and writes the same numbers.
-    before = report.split("Total time")[0]
+    def figures_4_to_7(text):
+        return text.split("## Fig. 4")[1].split("## Constellation")[0].split("Total time")[0]
+
+    before = figures_4_to_7(report)
     started = time.monotonic()
     subprocess.run([LISA_ACQ, "reproduce", "--quick", "--figure", "4", "--figure", "5", "--figure", "6", "--figure", "7",
                     "--out", str(out)], check=True, capture_output=True)
     again = (out / "report.md").read_text()
-    assert again.split("## Fig. 4")[1].split("Total time")[0] == before.split("## Fig. 4")[1]
+    assert figures_4_to_7(again) == before
     assert time.monotonic() - started < 15

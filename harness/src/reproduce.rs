@@ -1,7 +1,8 @@
 //! `lisa-acq reproduce`: the paper's Figs. 2 to 7 from the FMUs and the analytical models, with a
 //! Markdown report in which every number the paper states stands beside ours.
 //!
-//! Monte Carlo points are single-scan campaigns (`mc`), their results kept under
+//! `--figure 8` stands for the constellation acquisition times. Monte Carlo points are
+//! single-scan campaigns (`mc`) and full-sequence campaigns of the systems, their results kept under
 //! `<out>/campaigns/` so that an interrupted reproduction resumes. `--quick` shrinks grids and
 //! sample sizes so that the whole reproduction fits a CI run; the default uses the paper's sample
 //! sizes.
@@ -158,6 +159,9 @@ pub fn run(o: &Options) -> Result<()> {
     }
     if want(7) {
         fig7(&mut c, &fig4_low)?;
+    }
+    if want(8) {
+        constellation(&mut c)?;
     }
     writeln!(c.report, "Total time: {:.0} s.", started.elapsed().as_secs_f64())?;
     let path = o.out.join("report.md");
@@ -422,4 +426,41 @@ fn plot_speed(
         Ok(())
     };
     draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+}
+
+/// The acquisition time of one arm and of the constellation, by full-sequence Monte Carlo of
+/// `arm.ssp` and `constellation.ssp` (paper section "Acquiring the constellation").
+fn constellation(c: &mut Reproduction) -> Result<()> {
+    let arm_runs = c.o.runs.unwrap_or(if c.o.quick { 40 } else { 1000 });
+    let constellation_runs = c.o.runs.unwrap_or(if c.o.quick { 20 } else { 300 });
+    writeln!(c.report, "## Constellation acquisition time (full-sequence Monte Carlo, 200 urad/s, 50 mHz)\n")?;
+    writeln!(
+        c.report,
+        "| system | runs | established | mean time [s] | standard error [s] | paper [s] |\n|---|---|---|---|---|---|"
+    )?;
+    for (name, runs, paper) in [("arm", arm_runs, 53.9), ("constellation", constellation_runs, 55.4)] {
+        let e = crate::run::FullSequence {
+            system: c.o.fmu_dir.join(format!("{name}.ssp")),
+            fmu_dirs: vec![c.o.fmu_dir.clone()],
+            sigma_n: 0.7 * URAD,
+        };
+        let path = c.o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", c.o.seed));
+        let records = campaign::execute(&e, runs, c.o.seed, &path, c.o.threads)?;
+        // A run counts when every arm was established; its time is the slowest arm's.
+        let times: Vec<f64> = records
+            .iter()
+            .filter_map(|arms| arms.iter().map(|t| t.established).collect::<Option<Vec<f64>>>())
+            .map(|t| t.into_iter().fold(0.0, f64::max))
+            .collect();
+        let n = times.len() as f64;
+        let mean = times.iter().sum::<f64>() / n;
+        let sd = (times.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+        writeln!(c.report, "| {name} | {runs} | {} | {mean:.2} | {:.2} | {paper} |", times.len(), sd / n.sqrt())?;
+    }
+    writeln!(
+        c.report,
+        "\nThe paper's values are T_const + T_ms (one arm) and T_const + H(3) T_1s (three arms in parallel), \
+         with T_const = 3 T_light + 2 T_rd = 52.1 s (it rounds T_light to 16.7 s; ours is 16.678 s, T_const 52.035 s).\n"
+    )?;
+    Ok(())
 }

@@ -66,7 +66,7 @@ struct ArmVariables {
 }
 
 /// Event times of one arm's acquisition [s].
-#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Timeline {
     pub receiver_hit: Option<f64>,
     pub receiver_pointed: Option<f64>,
@@ -228,25 +228,76 @@ pub struct ArmSummary {
     pub timeline: Timeline,
 }
 
-pub fn run(o: &Options) -> Result<Summary> {
-    let mut system = System::load(&o.system, &o.fmu_dirs)?;
-    let arms = arms(&system)?;
-    let chosen = if o.as_written {
+/// Draws positions and seeds, designs the track width (both unless `as_written`), then applies
+/// the `--set` overrides; returns the track widths it chose.
+pub fn configure(
+    system: &mut System,
+    arms: &[Arm],
+    seed: u64,
+    as_written: bool,
+    sigma_n: f64,
+    sets: &[String],
+) -> Result<Vec<(String, f64)>> {
+    let chosen = if as_written {
         Vec::new()
     } else {
-        draw(&mut system, &arms, o.seed)?;
-        design(&mut system, &arms, o.sigma_n, &o.sets)?
+        draw(system, arms, seed)?;
+        design(system, arms, sigma_n, sets)?
     };
-    for s in &o.sets {
+    for s in sets {
         let (path, value) =
             s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
         system.set(path, value)?;
     }
+    Ok(chosen)
+}
+
+/// One light time of the system's arms and the mirrors' reorientation time [s].
+pub fn delays(system: &System, arms: &[Arm]) -> Result<(f64, f64)> {
+    let light_time = real(system, &format!("{}.distance", arms[0].names.link_out))? / far_field::SPEED_OF_LIGHT;
+    let reorient_time = real(system, &format!("{}.reorient_time", arms[0].names.waiter_mirror))?;
+    Ok((light_time, reorient_time))
+}
+
+/// Steps the system until every arm is established or `stop`; returns what was recorded and the
+/// time reached.
+fn acquire(
+    system: &mut System,
+    arms: &[Arm],
+    algorithm: Algorithm,
+    step: f64,
+    stop: f64,
+    mut trace: Option<&mut master::Trace>,
+) -> Result<(Recording, f64)> {
+    let (light_time, _) = delays(system, arms)?;
+    let mut rec = Recording { spirals: vec![Vec::new(); arms.len()], timelines: vec![Timeline::default(); arms.len()] };
+    let mut master = Master::new(system, algorithm, step)?;
+    master.initialize()?;
+    let last = ((stop - master.time()) / step).round() as u64;
+    loop {
+        observe(&mut master, arms, light_time, &mut rec)?;
+        if let Some(t) = trace.as_deref_mut() {
+            t.record(&mut master)?;
+        }
+        if rec.timelines.iter().all(|t| t.established.is_some()) || master.steps() >= last {
+            break;
+        }
+        master.step()?;
+    }
+    if let Some(t) = trace {
+        t.flush_at(&mut master)?;
+    }
+    Ok((rec, master.time()))
+}
+
+pub fn run(o: &Options) -> Result<Summary> {
+    let mut system = System::load(&o.system, &o.fmu_dirs)?;
+    let arms = arms(&system)?;
+    let chosen = configure(&mut system, &arms, o.seed, o.as_written, o.sigma_n, &o.sets)?;
     let step =
         o.step.or(system.step_size).context("no step size: give --step or an OSP FixedStepAlgorithm annotation")?;
     let stop = o.stop.or(system.stop_time).unwrap_or(300.0);
-    let light_time = real(&system, &format!("{}.distance", arms[0].names.link_out))? / far_field::SPEED_OF_LIGHT;
-    let reorient_time = real(&system, &format!("{}.reorient_time", arms[0].names.waiter_mirror))?;
+    let (light_time, reorient_time) = delays(&system, &arms)?;
 
     println!(
         "system '{}' ({} components), {:?} step {} ms, seed {}",
@@ -268,37 +319,11 @@ pub fn run(o: &Options) -> Result<Summary> {
     };
     let scanners_from_receivers: Vec<[f64; 2]> =
         arms.iter().map(|a| seen_from(&format!("l{}{}", a.waiter, a.scanner))).collect::<Result<_>>()?;
-    let receivers: Vec<[f64; 2]> = arms
-        .iter()
-        .map(|a| {
-            Ok([
-                real(&system, &format!("{}.rx_dir_x", a.names.link_out))?,
-                real(&system, &format!("{}.rx_dir_y", a.names.link_out))?,
-            ])
-        })
-        .collect::<Result<_>>()?;
+    let receivers: Vec<[f64; 2]> = arms.iter().map(|a| seen_from(&a.names.link_out)).collect::<Result<_>>()?;
 
     let every = (o.trace_interval / step).round() as u64;
     let mut trace = o.trace.as_ref().map(|p| master::Trace::create(p, &system, every)).transpose()?;
-    let mut rec = Recording { spirals: vec![Vec::new(); arms.len()], timelines: vec![Timeline::default(); arms.len()] };
-    let mut master = Master::new(&mut system, o.algorithm, step)?;
-    master.initialize()?;
-    let last = ((stop - master.time()) / step).round() as u64;
-    loop {
-        observe(&mut master, &arms, light_time, &mut rec)?;
-        if let Some(t) = trace.as_mut() {
-            t.record(&mut master)?;
-        }
-        if rec.timelines.iter().all(|t| t.established.is_some()) || master.steps() >= last {
-            break;
-        }
-        master.step()?;
-    }
-    let end = master.time();
-    if let Some(t) = trace {
-        t.finish_at(&mut master)?;
-    }
-    drop(master);
+    let (rec, end) = acquire(&mut system, &arms, o.algorithm, step, stop, trace.as_mut())?;
 
     for (k, arm) in arms.iter().enumerate() {
         print_timeline(arm, &receivers[k], &rec.timelines[k], light_time, reorient_time);
@@ -444,4 +469,51 @@ fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, 
         Ok(())
     };
     draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+}
+
+/// Full-sequence Monte Carlo: each run draws the geometry and every seed from its own seed and
+/// acquires every arm of the system, instances reused with fmi2Reset.
+pub struct FullSequence {
+    pub system: PathBuf,
+    pub fmu_dirs: Vec<PathBuf>,
+    pub sigma_n: f64,
+}
+
+pub struct SequenceWorker {
+    system: System,
+    arms: Vec<Arm>,
+    fresh: bool,
+}
+
+impl campaign::Experiment for FullSequence {
+    type Worker = SequenceWorker;
+    type Record = Vec<Timeline>;
+
+    fn describe(&self) -> serde_json::Value {
+        serde_json::json!({
+            "model": "full-sequence",
+            "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
+            "sigma_n": self.sigma_n,
+        })
+    }
+
+    fn worker(&self) -> Result<SequenceWorker> {
+        let system = System::load(&self.system, &self.fmu_dirs)?;
+        let arms = arms(&system)?;
+        Ok(SequenceWorker { system, arms, fresh: true })
+    }
+
+    fn run(&self, w: &mut SequenceWorker, seed: u64) -> Result<Vec<Timeline>> {
+        if !w.fresh {
+            for c in &mut w.system.components {
+                c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
+            }
+        }
+        w.fresh = false;
+        configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
+        let step = w.system.step_size.context("the system file gives no step size")?;
+        let stop = w.system.stop_time.unwrap_or(300.0);
+        let (rec, _) = acquire(&mut w.system, &w.arms, Algorithm::Jacobi, step, stop, None)?;
+        Ok(rec.timelines)
+    }
 }

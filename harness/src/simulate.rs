@@ -51,7 +51,7 @@ pub fn simulate(o: &Options) -> Result<()> {
             && conditions.iter().map(|c| m.boolean(c)).collect::<Result<Vec<_>>>()?.iter().all(|&b| b);
     }
     let (end, done) = (m.time(), m.steps());
-    trace.finish_at(&mut m)?;
+    trace.flush_at(&mut m)?;
     let why = if met { format!("stop condition {} met", o.stop_when.join(" & ")) } else { "stop time reached".into() };
     println!(
         "simulated '{}' to t = {end} s in {done} steps of {step} s ({why}); wrote {}",

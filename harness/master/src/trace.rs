@@ -48,8 +48,8 @@ impl Trace {
         self.write_row(master)
     }
 
-    /// Writes the row of the last step unless it was recorded already, and closes the trace.
-    pub fn finish_at(mut self, master: &mut Master) -> Result<()> {
+    /// Writes the row of the last step unless it was recorded already, and flushes the file.
+    pub fn flush_at(&mut self, master: &mut Master) -> Result<()> {
         if !master.steps().is_multiple_of(self.every) {
             self.write_row(master)?;
         }
