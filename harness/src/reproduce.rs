@@ -60,11 +60,13 @@ impl Reproduction<'_> {
     /// P_fail of one configuration by one model, resumable under campaigns/.
     fn campaign(&self, model: &str, s: ScanSetup, runs: u64) -> Result<Summary> {
         let name = format!(
-            "{model}-c{}-g{:.4}-d{:.4}-f{}-n{runs}-s{}.jsonl",
+            "{model}-c{}-g{:.4}-d{:.4}-f{}-j{}{:.4}-n{runs}-s{}.jsonl",
             s.controller,
             s.speed / URAD,
             s.track_width / URAD,
             s.confidence,
+            s.jitter,
+            s.sigma_n / URAD,
             self.o.seed
         );
         let path = self.o.out.join("campaigns").join(name);
@@ -191,10 +193,18 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         } else {
             (0..6).map(|k| design - 1.5 * URAD + 0.5 * URAD * k as f64).collect()
         };
+        // The controlled experiment: the analytic model and the HSM with the jitter frozen during
+        // each pass, both at the RMS our AttitudeControl FMU actually produces, separate the
+        // effect of sigma_n from that of the jitter's correlations.
+        let ours = jitter_report::measure(&c.o.fmu_dir.join("AttitudeControl.fmu"), controller, 20_000.0, 1)?;
+        let our_sigma = 0.5 * (ours.rms[0] + ours.rms[1]);
         let mut hsm = Vec::new();
+        let mut frozen = Vec::new();
         let mut exact = Vec::new();
         for &d in &grid {
             hsm.push((d, c.campaign("hsm", c.scan(controller, speed, d, rd, 3.44), runs)?));
+            let f = ScanSetup { jitter: "frozen", sigma_n: our_sigma, ..c.scan(controller, speed, d, rd, 3.44) };
+            frozen.push((d, c.campaign("hsm", f, runs)?));
             exact.push((d, c.campaign("exact", c.scan(controller, speed, d, rd, 3.44), runs)?));
         }
         if report {
@@ -202,21 +212,25 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
             writeln!(
                 c.report,
                 "### {name}, gamma {} urad/s, R_d {:.3} (paper {paper_rd}), sigma_n {}\n\n\
-                 D_t for an analytical 4.55 %: {:.3} (paper {paper_dt}; {:.3} with the paper's R_d)\n\n\
-                 | D_t | analytic N=3 | two-track | HSM | exact |\n|---|---|---|---|---|",
+                 D_t for an analytical 4.55 %: {:.3} (paper {paper_dt}; {:.3} with the paper's R_d). \
+                 Our AttitudeControl's sigma_n: {:.3}.\n\n\
+                 | D_t | analytic N=3 | two-track | analytic, our sigma_n | HSM, frozen per pass, our sigma_n | HSM | exact |\n|---|---|---|---|---|---|---|",
                 speed / URAD,
                 rd / URAD,
                 sigma / URAD,
                 design / URAD,
-                track_width_for(DESIGN, paper_rd * URAD, sigma, 3).unwrap_or(f64::NAN) / URAD
+                track_width_for(DESIGN, paper_rd * URAD, sigma, 3).unwrap_or(f64::NAN) / URAD,
+                our_sigma / URAD
             )?;
-            for ((d, h), (_, e)) in hsm.iter().zip(&exact) {
+            for (((d, h), (_, f)), (_, e)) in hsm.iter().zip(&frozen).zip(&exact) {
                 writeln!(
                     c.report,
-                    "| {:.3} | {} | {} | {} | {} |",
+                    "| {:.3} | {} | {} | {} | {} | {} | {} |",
                     d / URAD,
                     pct(p_tot(*d, rd, sigma, 3)),
                     pct(p_fail_two_track(*d, rd, sigma)),
+                    pct(p_tot(*d, rd, our_sigma, 3)),
+                    interval(f),
                     interval(h),
                     interval(e)
                 )?;
@@ -232,8 +246,11 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         plot_fig4(&panels, &c.o.out.join("fig4_p_fail_track_width.svg"))?;
         writeln!(
             c.report,
-            "The paper reports agreement of analytic, HSM and exact; where ours differ beyond the intervals, \
-             the cause is still to be established by a controlled experiment (see the open issue).\n\nPlot: `fig4_p_fail_track_width.svg`.\n"
+            "The paper reports agreement of analytic, HSM and exact. Read the columns left to right: the analytic \
+             model at our smaller sigma_n, then the HSM with jitter frozen during each pass (the analytic model's \
+             assumption, so it tests the geometry and the counting), then the HSM and the exact model with the real \
+             jitter, whose correlation between integration windows and passes is what the analytic model leaves out.\n\n\
+             Plot: `fig4_p_fail_track_width.svg`.\n"
         )?;
     }
     Ok(low)
