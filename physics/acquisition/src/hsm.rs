@@ -7,14 +7,16 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use scan::Spiral;
+use std::f64::consts::PI;
 
 /// Where the radial jitter comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RadialJitter {
     /// The platform jitter of the AttitudeControl generator (its x axis), seeded per run.
     Platform(JitterConfig),
-    /// A fresh N(0, sigma^2) offset for every revolution, constant during it: the assumption
-    /// behind the analytical models.
+    /// A fresh N(0, sigma^2) offset for every pass of the beam by the receiver, constant during
+    /// it: the assumption behind the analytical models. Passes are separated at the angle
+    /// opposite the receiver, so that no pass is split between two offsets.
     FrozenPerPass {
         sigma: f64,
     },
@@ -45,19 +47,21 @@ pub fn scan_once(
         _ => None,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut frozen = (u64::MAX, 0.0);
+    let mut frozen = (i64::MIN, 0.0);
+    // The angle (in [pi, 3 pi)) at which one pass by the receiver ends and the next begins.
+    let opposite = receiver[1].atan2(receiver[0]).rem_euclid(2.0 * PI) + PI;
     let steps = (spiral.duration() / dt).ceil() as u64;
     for k in 0..=steps {
         let t = (k as f64 * dt).min(spiral.duration());
         let ([x, y], r) = spiral.position(t);
-        let turn = r / spiral.track_width;
         let offset = match (jitter, platform.as_mut()) {
             (RadialJitter::Platform(_), Some(j)) => {
                 j.advance_to(t);
                 j.at(t)[0].0
             }
             (RadialJitter::FrozenPerPass { sigma }, _) => {
-                let pass = turn.floor() as u64;
+                let phi = 2.0 * PI * r / spiral.track_width;
+                let pass = ((phi - opposite) / (2.0 * PI)).floor().max(-1.0) as i64;
                 if pass != frozen.0 {
                     frozen = (pass, Normal::new(0.0, *sigma).map_err(|e| e.to_string())?.sample(&mut rng));
                 }
