@@ -139,9 +139,7 @@ impl Experiment for Exact {
         let s = &self.setup;
         let receiver = s.receiver(seed)?;
         if !w.fresh {
-            for c in &mut w.system.components {
-                c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
-            }
+            w.system.reset()?;
         }
         w.fresh = false;
         let step = self.step();

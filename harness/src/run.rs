@@ -505,9 +505,7 @@ impl campaign::Experiment for FullSequence {
 
     fn run(&self, w: &mut SequenceWorker, seed: u64) -> Result<Vec<Timeline>> {
         if !w.fresh {
-            for c in &mut w.system.components {
-                c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
-            }
+            w.system.reset()?;
         }
         w.fresh = false;
         configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;

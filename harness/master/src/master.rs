@@ -24,7 +24,6 @@ pub enum Algorithm {
 pub struct Master<'s> {
     pub system: &'s mut System,
     algorithm: Algorithm,
-    step: f64,
     start_ns: i64,
     step_ns: i64,
     tick: u64,
@@ -49,7 +48,7 @@ impl<'s> Master<'s> {
         };
         let start_ns = whole_ns(system.start_time, "start time")?;
         let step_ns = whole_ns(step, "step size")?;
-        Ok(Master { system, algorithm, step, start_ns, step_ns, tick: 0, order })
+        Ok(Master { system, algorithm, start_ns, step_ns, tick: 0, order })
     }
 
     pub fn time(&self) -> f64 {
@@ -62,20 +61,6 @@ impl<'s> Master<'s> {
 
     pub fn steps(&self) -> u64 {
         self.tick
-    }
-
-    pub fn step_size(&self) -> f64 {
-        self.step
-    }
-
-    /// Resets every instance (fmi2Reset) and initializes again, for another run with the same
-    /// instances.
-    pub fn reset(&mut self) -> Result<()> {
-        for c in &mut self.system.components {
-            c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
-        }
-        self.tick = 0;
-        Ok(())
     }
 
     /// Sets up the experiment, applies the parameters, propagates initial values and leaves

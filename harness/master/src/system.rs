@@ -240,6 +240,15 @@ impl System {
         Ok(())
     }
 
+    /// Resets every instance (fmi2Reset) for another run; bound parameters stay and are applied
+    /// again at the next initialization.
+    pub fn reset(&mut self) -> Result<()> {
+        for c in &mut self.components {
+            c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
+        }
+        Ok(())
+    }
+
     pub fn component_index(&self, name: &str) -> Result<usize> {
         self.components
             .iter()
