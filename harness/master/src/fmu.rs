@@ -59,8 +59,4 @@ impl Fmu {
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
         self.description.variable(name).with_context(|| format!("{} has no variable '{name}'", self.model_identifier))
     }
-
-    pub fn default_step(&self) -> Option<f64> {
-        self.description.default_experiment.as_ref().and_then(|e| e.step_size)
-    }
 }
