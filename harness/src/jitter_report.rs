@@ -128,10 +128,8 @@ const COLOURS: [RGBColor; 2] = [RGBColor(200, 30, 30), RGBColor(30, 60, 200)];
 
 /// Fig. 2: PSD (ASD) with the cumulative RMS on top, the auto-correlation below.
 fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
-    let root = SVGBackend::new(path, (900, 900)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (top, bottom) = root.split_vertically(470);
-    let draw = || -> Result<(), Box<dyn std::error::Error + '_>> {
+    crate::plot::svg(path, (900, 900), |root| {
+        let (top, bottom) = root.split_vertically(470);
         let mut psd = ChartBuilder::on(&top)
             .caption("Fig. 2 (top): jitter ASD (solid) and cumulative RMS (dashed)", ("sans-serif", 18))
             .margin(10)
@@ -171,8 +169,6 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
         }
         acf.draw_series(LineSeries::new([(0.0, 0.0), (60.0, 0.0)], BLACK.stroke_width(1)))?;
         acf.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
-        root.present()?;
         Ok(())
-    };
-    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+    })
 }

@@ -5,6 +5,7 @@ mod jitter_report;
 mod link_report;
 mod mc;
 mod package;
+mod plot;
 mod rd_report;
 mod reproduce;
 mod run;

@@ -141,10 +141,8 @@ pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<(
 }
 
 fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
-    let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut chart = ChartBuilder::on(&root)
+    crate::plot::svg(path, (900, 600), |root| {
+        let mut chart = ChartBuilder::on(root)
             .caption("Fig. 3: radius of detection and track widths", ("sans-serif", 20))
             .margin(10)
             .x_label_area_size(45)
@@ -187,8 +185,6 @@ fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
             .border_style(BLACK)
             .background_style(WHITE)
             .draw()?;
-        root.present()?;
         Ok(())
-    };
-    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+    })
 }

@@ -259,9 +259,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
 type Panel = (i32, f64, f64, f64, Vec<Point>, Vec<Point>);
 
 fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
-    let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (1100, 500)).into_drawing_area();
-        root.fill(&WHITE)?;
+    crate::plot::svg(path, (1100, 500), |root| {
         for ((controller, speed, rd, sigma, hsm, exact), area) in panels.iter().zip(root.split_evenly((1, 2)).iter()) {
             let (lo, hi) =
                 (hsm.first().map_or(2.0, |p| p.0 / URAD) - 0.3, hsm.last().map_or(6.0, |p| p.0 / URAD) + 0.3);
@@ -308,10 +306,8 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
                 .background_style(WHITE)
                 .draw()?;
         }
-        root.present()?;
         Ok(())
-    };
-    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+    })
 }
 
 /// One Fig. 5 point: controller, speed, R_d, D_t, exact P_fail.
@@ -414,12 +410,10 @@ fn plot_speed(
     y: impl Fn(&SpeedPoint) -> f64,
     reference: Option<f64>,
 ) -> Result<()> {
-    let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let root = SVGBackend::new(path, (800, 520)).into_drawing_area();
-        root.fill(&WHITE)?;
+    crate::plot::svg(path, (800, 520), |root| {
         let values: Vec<f64> = points.iter().map(&y).collect();
         let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(60)
@@ -439,10 +433,8 @@ fn plot_speed(
             chart.draw_series(DashedLineSeries::new([(0.1, r), (1000.0, r)], 6, 4, BLACK.stroke_width(1)))?;
         }
         chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
-        root.present()?;
         Ok(())
-    };
-    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+    })
 }
 
 /// The acquisition time of one arm and of the constellation, by full-sequence Monte Carlo of

@@ -407,10 +407,8 @@ fn print_timeline(arm: &Arm, receiver: &[f64; 2], t: &Timeline, light_time: f64,
 }
 
 fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, path: &Path) -> Result<()> {
-    let draw = || -> Result<(), Box<dyn std::error::Error>> {
-        let width = 520 * arms.len() as u32;
-        let root = SVGBackend::new(path, (width, 560)).into_drawing_area();
-        root.fill(&WHITE)?;
+    let width = 520 * arms.len() as u32;
+    crate::plot::svg(path, (width, 560), |root| {
         let panels = root.split_evenly((1, arms.len()));
         for (k, (arm, panel)) in arms.iter().zip(panels.iter()).enumerate() {
             let points: Vec<(f64, f64)> = rec.spirals[k].iter().map(|&(_, x, y)| (x / URAD, y / URAD)).collect();
@@ -465,10 +463,8 @@ fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, 
             }
             chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
         }
-        root.present()?;
         Ok(())
-    };
-    draw().map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+    })
 }
 
 /// Full-sequence Monte Carlo: each run draws the geometry and every seed from its own seed and
