@@ -23,11 +23,12 @@ pub enum Algorithm {
 
 pub struct Master<'s> {
     pub system: &'s mut System,
-    algorithm: Algorithm,
     start_ns: i64,
     step_ns: i64,
     tick: u64,
-    order: Vec<usize>,
+    /// What one step does, in order: pass these connections, then step these components.
+    /// Jacobi is one stage of everything; Gauss-Seidel one stage per component with its inputs.
+    stages: Vec<(Vec<usize>, Vec<usize>)>,
 }
 
 impl<'s> Master<'s> {
@@ -35,9 +36,19 @@ impl<'s> Master<'s> {
         if !(step > 0.0 && step.is_finite()) {
             bail!("step size must be positive, got {step}");
         }
-        let order = match algorithm {
-            Algorithm::Jacobi => (0..system.components.len()).collect(),
-            Algorithm::GaussSeidel => gauss_seidel_order(system),
+        let stages = match algorithm {
+            Algorithm::Jacobi => {
+                vec![((0..system.connections.len()).collect(), (0..system.components.len()).collect())]
+            }
+            Algorithm::GaussSeidel => gauss_seidel_order(system)
+                .into_iter()
+                .map(|i| {
+                    (
+                        (0..system.connections.len()).filter(|&j| system.connections[j].to.component == i).collect(),
+                        vec![i],
+                    )
+                })
+                .collect(),
         };
         let whole_ns = |x: f64, what: &str| -> Result<i64> {
             let ns = (x * 1e9).round();
@@ -48,7 +59,7 @@ impl<'s> Master<'s> {
         };
         let start_ns = whole_ns(system.start_time, "start time")?;
         let step_ns = whole_ns(step, "step size")?;
-        Ok(Master { system, algorithm, start_ns, step_ns, tick: 0, order })
+        Ok(Master { system, start_ns, step_ns, tick: 0, stages })
     }
 
     pub fn time(&self) -> f64 {
@@ -121,25 +132,14 @@ impl<'s> Master<'s> {
     pub fn step(&mut self) -> Result<()> {
         let t = self.time();
         let h = self.time_at(self.tick + 1) - t;
-        match self.algorithm {
-            Algorithm::Jacobi => {
-                let all: Vec<usize> = (0..self.system.connections.len()).collect();
-                self.transfer(&all)?;
-                for i in 0..self.system.components.len() {
-                    self.step_component(i, t, h)?;
-                }
-            }
-            Algorithm::GaussSeidel => {
-                for k in 0..self.order.len() {
-                    let i = self.order[k];
-                    let inputs: Vec<usize> = (0..self.system.connections.len())
-                        .filter(|&j| self.system.connections[j].to.component == i)
-                        .collect();
-                    self.transfer(&inputs)?;
-                    self.step_component(i, t, h)?;
-                }
-            }
-        }
+        // The stage lists are taken out while self is borrowed mutably, and always put back.
+        let stages = std::mem::take(&mut self.stages);
+        let result = stages.iter().try_for_each(|(connections, components)| {
+            self.transfer(connections)?;
+            components.iter().try_for_each(|&i| self.step_component(i, t, h))
+        });
+        self.stages = stages;
+        result?;
         self.tick += 1;
         Ok(())
     }

@@ -1,19 +1,12 @@
 //! Long-run statistics of the jitter against the paper (sigma_n) and against the physics notes'
 //! independent continuous-time evaluation of the same loops (tau_0, tau_1/2).
 
-use attitude::{Controller, Jitter, JitterConfig};
+use attitude::Jitter;
+use fmu_variables::attitude_control;
 
-fn stats(controller: Controller, seed: u64) -> (f64, f64, f64) {
-    let config = JitterConfig {
-        controller,
-        str_noise: 4.848_136_811e-6,
-        str_rate: 10.0,
-        torque_noise_asd: 1e-6,
-        inertia: 1000.0,
-        internal_rate: 100.0,
-        settle_time: 300.0,
-        seed,
-    };
+/// RMS, tau_0 and tau_1/2 of axis x over 40 000 s with the AttitudeControl FMU's defaults.
+fn stats(controller: i32, seed: i32) -> (f64, f64, f64) {
+    let config = attitude_control::Variables { controller, seed, ..Default::default() }.jitter_config().unwrap();
     let mut j = Jitter::new(&config, 0.0).unwrap();
     let fs = 20.0;
     let x: Vec<f64> = (1..=(40_000.0 * fs) as usize)
@@ -33,7 +26,7 @@ fn stats(controller: Controller, seed: u64) -> (f64, f64, f64) {
 
 #[test]
 fn low_controller() {
-    let (rms, tau_0, tau_half) = stats(Controller::LOW, 1);
+    let (rms, tau_0, tau_half) = stats(0, 1);
     assert!((rms / 0.7e-6 - 1.0).abs() < 0.10, "sigma_n {rms}");
     assert!((tau_0 / 10.8 - 1.0).abs() < 0.15, "tau_0 {tau_0}");
     assert!((tau_half / 4.5 - 1.0).abs() < 0.15, "tau_1/2 {tau_half}");
@@ -41,7 +34,7 @@ fn low_controller() {
 
 #[test]
 fn mid_controller() {
-    let (rms, tau_0, tau_half) = stats(Controller::MID, 1);
+    let (rms, tau_0, tau_half) = stats(1, 1);
     assert!((rms / 1.4e-6 - 1.0).abs() < 0.10, "sigma_n {rms}");
     assert!((tau_0 / 3.0 - 1.0).abs() < 0.15, "tau_0 {tau_0}");
     assert!((tau_half / 0.62 - 1.0).abs() < 0.15, "tau_1/2 {tau_half}");
