@@ -114,8 +114,8 @@
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="settle_time" valueReference="14" causality="parameter" variability="fixed"
-                    description="Time the loop runs before the start time so that the jitter is stationary from the first output">
-      <Real unit="s" min="0" start="300.0"/>
+                    description="Time the loop runs before the start time so that the jitter is stationary from the first output (65 s: over five times the slowest closed-loop time constant, 12.1 s for K_low)">
+      <Real unit="s" min="0" start="65.0"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="seed" valueReference="15" causality="parameter" variability="fixed"

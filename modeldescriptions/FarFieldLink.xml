@@ -184,6 +184,11 @@
                     description="On-axis power on the acquisition sensor (P_max of the paper's Eq. Signal)">
       <Real unit="W"/>
     </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="propagation_delay" valueReference="29" causality="parameter" variability="fixed"
+                    description="Delay the far field by the light time (false: it reaches the receiver at emission, for open-loop studies such as single-scan campaigns, where only the pattern matters)">
+      <Boolean start="true"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

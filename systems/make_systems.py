@@ -129,7 +129,9 @@ def single_scan():
         component("l12", "FarFieldLink",
                   [("tx_point_x", "input", "Real"), ("tx_point_y", "input", "Real"), ("sensor_power", "output", "Real"),
                    ("spot_x", "output", "Real"), ("spot_y", "output", "Real")],
-                  [("rx_dir_x", "Real", DIRECTIONS[(1, 2)][0] * URAD), ("rx_dir_y", "Real", DIRECTIONS[(1, 2)][1] * URAD)]),
+                  # Open loop: nothing depends on when the light arrives, so no light time to step through.
+                  [("rx_dir_x", "Real", DIRECTIONS[(1, 2)][0] * URAD), ("rx_dir_y", "Real", DIRECTIONS[(1, 2)][1] * URAD),
+                   ("propagation_delay", "Boolean", "false")]),
         component("c21", "AcquisitionCamera",
                   [("sensor_power", "input", "Real"), ("spot_x", "input", "Real"), ("spot_y", "input", "Real"),
                    ("detected", "output", "Boolean")],

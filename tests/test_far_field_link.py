@@ -64,3 +64,15 @@ def test_pointing_step_arrives_one_light_time_later(link, h):
     # does the change of pointing.
     assert light_time - 1e-9 <= first_light < light_time + h
     assert light_time - 1e-9 <= dropped - switched < light_time + h
+
+
+def test_without_propagation_delay_the_far_field_follows_the_pointing_at_once(link):
+    l = link(propagation_delay=False)
+    # light_time still reports L/c; only the delay is off.
+    assert l.get("light_time") == pytest.approx(16.678, abs=1e-3)
+    peak = l.get("sensor_peak_power")
+    assert l.get("sensor_power") == pytest.approx(peak, rel=1e-12)
+    l.step(0.1)
+    l.set(tx_point_x=3.3 * URAD)
+    l.step(0.1)
+    assert l.get("sensor_power") / peak == pytest.approx(0.0163, abs=1e-4)

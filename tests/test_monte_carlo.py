@@ -4,6 +4,7 @@ determinism across thread counts, and resuming an interrupted campaign."""
 import csv
 import json
 import subprocess
+import zipfile
 
 import pytest
 
@@ -73,3 +74,29 @@ def test_a_truncated_results_file_is_completed(tmp_path):
     path.write_text("\n".join(lines[:8]) + "\n" + lines[8][: len(lines[8]) // 2])
     lisa_acq(*base)
     assert records(path) == complete
+
+
+def test_the_open_loop_scan_finds_the_same_receivers_with_and_without_the_light_time(tmp_path):
+    # single_scan.ssp turns FarFieldLink's propagation_delay off; with it on, every run waits one
+    # light time longer, and the camera frames fall differently on the beam's passes.
+    delayed = tmp_path / "delayed.ssp"
+    with zipfile.ZipFile(FMU_DIR / "single_scan.ssp") as src, zipfile.ZipFile(delayed, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "SystemStructure.ssd":
+                off = b'name="propagation_delay"><ssv:Boolean value="false"/>'
+                assert off in data
+                data = data.replace(off, b'name="propagation_delay"><ssv:Boolean value="true"/>')
+            dst.writestr(item, data)
+    base = ["mc", "exact", "--controller", "mid", "--speed", "30", "--seed", "8", "--runs", "60"]
+    lisa_acq(*base, "--results", str(tmp_path / "open.jsonl"))
+    lisa_acq(*base, "--system", str(delayed), "--results", str(tmp_path / "delayed.jsonl"))
+    _, open_loop = records(tmp_path / "open.jsonl")
+    _, with_delay = records(tmp_path / "delayed.jsonl")
+    pairs = [(a["record"], b["record"]) for a, b in zip(open_loop, with_delay)]
+    assert all(a["receiver"] == b["receiver"] for a, b in pairs)
+    assert sum(a["detected"] == b["detected"] for a, b in pairs) >= 57
+    # Detection times count from emission in both; they differ by where the frames fall.
+    window = 1e-6 / 30e-6
+    close = [abs(a["time"] - b["time"]) <= 2 * window for a, b in pairs if a["detected"] and b["detected"]]
+    assert sum(close) >= 0.9 * len(close) > 40

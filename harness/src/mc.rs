@@ -111,6 +111,7 @@ pub struct ExactWorker {
     fresh: bool,
     detected: Variable,
     detection_time: Variable,
+    light_time: Variable,
 }
 
 impl Exact {
@@ -132,7 +133,8 @@ impl Experiment for Exact {
         let system = System::load(&self.system, &self.fmu_dirs)?;
         let detected = system.variable("c21.detected")?;
         let detection_time = system.variable("c21.detection_time")?;
-        Ok(ExactWorker { system, fresh: true, detected, detection_time })
+        let light_time = system.variable("l12.light_time")?;
+        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time })
     }
 
     fn run(&self, w: &mut ExactWorker, seed: u64) -> Result<ScanRecord> {
@@ -168,25 +170,23 @@ impl Experiment for Exact {
         for (path, value) in &sets {
             w.system.set(path, value)?;
         }
-        let light_time = far_field_light_time();
-        let duration = s.spiral().duration();
-        let until = duration + light_time + 4.0 * step;
+        // single_scan.ssd turns the light-time delay off (open loop); a system that keeps it
+        // makes each run wait one light time longer and gives the same answer.
+        let delayed = !matches!(w.system.parameter("l12.propagation_delay")?, Some(master::Value::Boolean(false)));
         // The scan decides how long a run lasts, not the system file's stop time.
         w.system.stop_time = None;
         let mut m = Master::new(&mut w.system, Algorithm::Jacobi, step)?;
         m.initialize()?;
+        let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
+        let until = s.spiral().duration() + delay + 4.0 * step;
         while m.time() < until && !m.boolean(&w.detected)? {
             m.step()?;
         }
         let detected = m.boolean(&w.detected)?;
-        let time = if detected { Some(m.real(&w.detection_time)? - light_time) } else { None };
+        let time = if detected { Some(m.real(&w.detection_time)? - delay) } else { None };
         let inside = receiver[0].hypot(receiver[1]) <= s.scan_radius();
         Ok(ScanRecord { receiver, inside, detected, time })
     }
-}
-
-fn far_field_light_time() -> f64 {
-    fmu_variables::far_field_link::Variables::default().geometry().light_time()
 }
 
 /// The statistics of a finished campaign.

@@ -240,7 +240,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         if controller == 0 {
             low = exact.clone();
         }
-        panels.push((controller, speed, rd, sigma, hsm, exact));
+        panels.push((controller, speed, rd, sigma, our_sigma, hsm, exact));
     }
     if report {
         plot_fig4(&panels, &c.o.out.join("fig4_p_fail_track_width.svg"))?;
@@ -256,11 +256,14 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
     Ok(low)
 }
 
-type Panel = (i32, f64, f64, f64, Vec<Point>, Vec<Point>);
+/// controller, speed, R_d, the paper's sigma_n, ours, HSM and exact points.
+type Panel = (i32, f64, f64, f64, f64, Vec<Point>, Vec<Point>);
 
 fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
     crate::plot::svg(path, (1100, 500), |root| {
-        for ((controller, speed, rd, sigma, hsm, exact), area) in panels.iter().zip(root.split_evenly((1, 2)).iter()) {
+        for ((controller, speed, rd, sigma, our_sigma, hsm, exact), area) in
+            panels.iter().zip(root.split_evenly((1, 2)).iter())
+        {
             let (lo, hi) =
                 (hsm.first().map_or(2.0, |p| p.0 / URAD) - 0.3, hsm.last().map_or(6.0, |p| p.0 / URAD) + 0.3);
             let mut chart = ChartBuilder::on(area)
@@ -281,23 +284,19 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
                 .draw_series(LineSeries::new(curve, BLACK.stroke_width(2)))?
                 .label("analytic (Eq. P_tot, N = 3)")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            let ours: Vec<(f64, f64)> = (0..=100)
+                .map(|k| lo + (hi - lo) * k as f64 / 100.0)
+                .map(|d| (d, p_tot(d * URAD, *rd, *our_sigma, 3).max(1e-6)))
+                .collect();
+            chart
+                .draw_series(DashedLineSeries::new(ours, 6, 4, BLACK.stroke_width(1)))?
+                .label(format!("analytic at our sigma_n {:.2} urad", our_sigma / URAD))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
             for (points, colour, label, dx) in
                 [(hsm, RGBColor(30, 60, 200), "HSM", -0.03), (exact, RGBColor(200, 30, 30), "exact (FMUs)", 0.03)]
             {
-                let bars = points.iter().map(|(d, s)| {
-                    ErrorBar::new_vertical(
-                        d / URAD + dx,
-                        s.p_fail.low.max(1e-5),
-                        s.p_fail.value.max(1e-5),
-                        s.p_fail.high.max(1e-5),
-                        colour.filled(),
-                        6,
-                    )
-                });
-                chart
-                    .draw_series(bars)?
-                    .label(label)
-                    .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, colour.filled()));
+                let shifted: Vec<_> = points.iter().map(|(d, s)| (d / URAD + dx, s.p_fail)).collect();
+                crate::plot::proportions(&mut chart, &shifted, colour, label)?;
             }
             chart
                 .configure_series_labels()
@@ -310,12 +309,34 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
     })
 }
 
-/// One Fig. 5 point: controller, speed, R_d, D_t, exact P_fail.
+/// One Fig. 5 point.
 struct SpeedPoint {
     controller: i32,
     speed: f64,
     track_width: f64,
     summary: Summary,
+    hsm: Summary,
+    /// The correlated-jitter approximation (the paper's dashed lines).
+    correlated: f64,
+}
+
+/// The jitter's normalised auto-correlation measured on our AttitudeControl FMU, as a function of
+/// the lag [s]; zero beyond the measured lags.
+fn measured_acf(c: &Reproduction, controller: i32) -> Result<impl Fn(f64) -> f64> {
+    let duration = if c.o.quick { 4000.0 } else { 40_000.0 };
+    let acf: Vec<f64> = jitter_report::measure(&c.o.fmu_dir.join("AttitudeControl.fmu"), controller, duration, 1)?
+        .acf
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect();
+    Ok(move |lag: f64| {
+        let x = lag * jitter_report::SAMPLE_RATE;
+        let i = x.floor() as usize;
+        match (acf.get(i), acf.get(i + 1)) {
+            (Some(a), Some(b)) => a + (b - a) * (x - i as f64),
+            _ => 0.0,
+        }
+    })
 }
 
 fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
@@ -327,40 +348,91 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
     };
     writeln!(
         c.report,
-        "## Fig. 5: P_fail against scan speed, D_t for an analytical 4.55 % ({runs} exact runs per point)\n\n\
-         | controller | gamma | R_d | D_t | exact P_fail |\n|---|---|---|---|---|"
+        "## Fig. 5: P_fail against scan speed, D_t for an analytical 4.55 % ({runs} runs per point and model)\n\n\
+         | controller | gamma | R_d | D_t | correlated passes (dashed) | HSM | exact |\n|---|---|---|---|---|---|---|"
     )?;
     let mut out = Vec::new();
+    let mut curves = Vec::new();
     for controller in [0, 1] {
         let sigma = jitter_report::PAPER[controller as usize].1.rms;
+        let acf = measured_acf(c, controller)?;
+        let correlated = |speed: f64| acquisition::analytic::correlated_p_fail(DESIGN, &acf, 14.5 * URAD, speed);
+        curves.push((0..=60).map(|k| 0.2 * 2500f64.powf(k as f64 / 60.0)).map(|g| (g, correlated(g * URAD))).collect());
         for &g in &speeds {
             let speed = g * URAD;
             let rd = c.setup.rd(speed, 1.0 * URAD)?;
             let track_width = track_width_for(DESIGN, rd, sigma, 3).context("design width")?;
-            let summary = c.campaign("exact", c.scan(controller, speed, track_width, rd, 3.44), runs)?;
+            let setup = c.scan(controller, speed, track_width, rd, 3.44);
+            let summary = c.campaign("exact", setup, runs)?;
+            let hsm = c.campaign("hsm", setup, runs)?;
+            let point = SpeedPoint { controller, speed, track_width, summary, hsm, correlated: correlated(speed) };
             writeln!(
                 c.report,
-                "| {} | {g} | {:.3} | {:.3} | {} |",
+                "| {} | {g} | {:.3} | {:.3} | {} | {} | {} |",
                 jitter_report::PAPER[controller as usize].0,
                 rd / URAD,
                 track_width / URAD,
-                interval(&summary)
+                pct(point.correlated),
+                interval(&point.hsm),
+                interval(&point.summary)
             )?;
-            out.push(SpeedPoint { controller, speed, track_width, summary });
+            out.push(point);
         }
     }
     writeln!(
         c.report,
-        "\nThe paper: the peak close to 4.55 % inside [gamma_-, gamma_+], falling by an order of magnitude or more towards both ends.\n\nPlot: `fig5_p_fail_speed.svg`.\n"
+        "\nThe paper: the peak close to 4.55 % inside [gamma_-, gamma_+], falling by an order of magnitude or more \
+         towards both ends. The dashed lines are the paper's approximation P_fail = P_lim E_r[1 - r_xx(2 pi r/gamma)] \
+         with the auto-correlation r_xx of our AttitudeControl's jitter.\n\nPlot: `fig5_p_fail_speed.svg`.\n"
     )?;
-    plot_speed(
-        &out,
-        &c.o.out.join("fig5_p_fail_speed.svg"),
-        "P_fail",
-        |p| p.summary.p_fail.value.max(1e-5),
-        Some(DESIGN),
-    )?;
+    plot_fig5(&out, &curves, &c.o.out.join("fig5_p_fail_speed.svg"))?;
     Ok(out)
+}
+
+fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> Result<()> {
+    crate::plot::svg(path, (900, 560), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), (1e-5f64..0.2f64).log_scale())?;
+        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("P_fail").draw()?;
+        chart
+            .draw_series(DashedLineSeries::new([(0.1, DESIGN), (1000.0, DESIGN)], 3, 3, BLACK.stroke_width(1)))?
+            .label("P_lim = 4.55 %")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+        for (controller, curve) in curves.iter().enumerate() {
+            let name = jitter_report::PAPER[controller].0;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    curve.iter().map(|&(g, p)| (g, p.max(1e-6))),
+                    8,
+                    4,
+                    BLACK.stroke_width(2),
+                ))?
+                .label(format!("correlated passes, {name}"))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            let palette =
+                [[RGBColor(30, 60, 200), RGBColor(200, 30, 30)], [RGBColor(0, 150, 200), RGBColor(230, 120, 0)]];
+            let [hsm_colour, exact_colour] = palette[controller];
+            let of = |f: fn(&SpeedPoint) -> &Summary| -> Vec<(f64, campaign::Proportion)> {
+                points
+                    .iter()
+                    .filter(|p| p.controller as usize == controller)
+                    .map(|p| (p.speed / URAD, f(p).p_fail))
+                    .collect()
+            };
+            crate::plot::proportions(&mut chart, &of(|p| &p.hsm), hsm_colour, &format!("HSM, {name}"))?;
+            crate::plot::proportions(&mut chart, &of(|p| &p.summary), exact_colour, &format!("exact (FMUs), {name}"))?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerMiddle)
+            .border_style(BLACK)
+            .background_style(WHITE)
+            .draw()?;
+        Ok(())
+    })
 }
 
 fn t_ms(p: &SpeedPoint, confidence: f64) -> f64 {
@@ -381,7 +453,7 @@ fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
         )?;
     }
     writeln!(c.report, "\nThe paper (50 mHz): about 240 s at 1 urad/s down to about 1.8 s at 200 urad/s.\n\nPlot: `fig6_search_time_speed.svg`.\n")?;
-    plot_speed(points, &c.o.out.join("fig6_search_time_speed.svg"), "T_ms [s]", |p| t_ms(p, 3.44), None)
+    plot_fig6(points, &c.o.out.join("fig6_search_time_speed.svg"))
 }
 
 fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
@@ -394,43 +466,89 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
         writeln!(c.report, "- F = {f}: analytic optimum T_ms {t:.2} s at D_t {:.3} (P_fail {})", d / URAD, pct(p))?;
     }
     writeln!(c.report, "- paper: optimum 48.0 s at D_t 5.2 (P_fail 2.16 %), 49.5 s at D_t 5.7 (F = 3.44)\n")?;
-    writeln!(c.report, "| D_t | T_ms from exact P_fail (F = 3.44) [s] |\n|---|---|")?;
+    writeln!(
+        c.report,
+        "| D_t | T_ms, Eq. P_tot, F = 3.44 [s] | from exact P_fail [s] | F = 4.40 [s] | from exact P_fail [s] |\n|---|---|---|---|---|"
+    )?;
+    let cfg = Configuration { rd, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: 3.44, pairs: 3 };
     for (d, s) in low {
-        let t = multi_scan_time(single_scan_time(14.5 * URAD, *d, speed), 3.44, s.p_fail.value);
-        writeln!(c.report, "| {:.3} | {t:.2} |", d / URAD)?;
+        let exact = |f: f64| multi_scan_time(single_scan_time(cfg.sigma_uc, *d, speed), f, s.p_fail.value);
+        let analytic = |f: f64| Configuration { confidence: f, ..cfg }.at(*d).1;
+        writeln!(
+            c.report,
+            "| {:.3} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            d / URAD,
+            analytic(3.44),
+            exact(3.44),
+            analytic(4.40),
+            exact(4.40)
+        )?;
     }
-    writeln!(c.report)?;
-    Ok(())
+    writeln!(c.report, "\nPlot: `fig7_search_time_track_width.svg`.\n")?;
+    plot_fig7(&cfg, low, &c.o.out.join("fig7_search_time_track_width.svg"))
 }
 
-fn plot_speed(
-    points: &[SpeedPoint],
-    path: &Path,
-    y_label: &str,
-    y: impl Fn(&SpeedPoint) -> f64,
-    reference: Option<f64>,
-) -> Result<()> {
+/// Fig. 6: T_ms from the exact P_fail (markers) and at the design's 4.55 % (dashed), per controller.
+fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
+    let analytic =
+        |p: &SpeedPoint| multi_scan_time(single_scan_time(14.5 * URAD, p.track_width, p.speed), 3.44, DESIGN);
     crate::plot::svg(path, (800, 520), |root| {
-        let values: Vec<f64> = points.iter().map(&y).collect();
-        let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
         let mut chart = ChartBuilder::on(root)
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(60)
-            .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), ((lo * 0.5).max(1e-6)..hi * 2.0).log_scale())?;
-        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc(y_label).draw()?;
+            .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), (0.5f64..3000.0f64).log_scale())?;
+        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("T_ms [s]").draw()?;
         for controller in [0, 1] {
             let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller as usize];
-            let series: Vec<(f64, f64)> =
-                points.iter().filter(|p| p.controller == controller).map(|p| (p.speed / URAD, y(p))).collect();
+            let name = jitter_report::PAPER[controller as usize].0;
+            let mine: Vec<&SpeedPoint> = points.iter().filter(|p| p.controller == controller).collect();
+            let series: Vec<(f64, f64)> = mine.iter().map(|p| (p.speed / URAD, t_ms(p, 3.44))).collect();
             chart
                 .draw_series(LineSeries::new(series.clone(), colour.stroke_width(2)))?
-                .label(jitter_report::PAPER[controller as usize].0)
+                .label(format!("exact P_fail, {name}"))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
             chart.draw_series(series.into_iter().map(|p| TriangleMarker::new(p, 5, colour.filled())))?;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    mine.iter().map(|p| (p.speed / URAD, analytic(p))),
+                    6,
+                    4,
+                    colour.stroke_width(1),
+                ))?
+                .label(format!("P_fail = 4.55 %, {name}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1)));
         }
-        if let Some(r) = reference {
-            chart.draw_series(DashedLineSeries::new([(0.1, r), (1000.0, r)], 6, 4, BLACK.stroke_width(1)))?;
+        chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
+        Ok(())
+    })
+}
+
+/// Fig. 7: T_ms against D_t from Eq. P_tot (lines) and from the exact P_fail (markers), F = 3.44
+/// and 4.40.
+fn plot_fig7(cfg: &Configuration, low: &[Point], path: &Path) -> Result<()> {
+    crate::plot::svg(path, (800, 520), |root| {
+        let mut chart = ChartBuilder::on(root)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(3.0f64..8.0f64, 40.0f64..120.0f64)?;
+        chart.configure_mesh().x_desc("track width D_t [urad]").y_desc("T_ms [s]").draw()?;
+        for (f, colour) in [(3.44, RGBColor(200, 30, 30)), (4.40, RGBColor(30, 60, 200))] {
+            let c = Configuration { confidence: f, ..*cfg };
+            let curve = (0..=100).map(|k| 3.0 + 5.0 * k as f64 / 100.0).map(|d| (d, c.at(d * URAD).1));
+            chart
+                .draw_series(LineSeries::new(curve, colour.stroke_width(2)))?
+                .label(format!("Eq. P_tot, F = {f}"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            let exact = low.iter().map(|(d, s)| {
+                let t = multi_scan_time(single_scan_time(c.sigma_uc, *d, c.speed), f, s.p_fail.value);
+                TriangleMarker::new((d / URAD, t), 5, colour.filled())
+            });
+            chart
+                .draw_series(exact)?
+                .label(format!("exact P_fail, F = {f}"))
+                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 5, colour.filled()));
         }
         chart.configure_series_labels().border_style(BLACK).background_style(WHITE).draw()?;
         Ok(())

@@ -8,7 +8,8 @@
 //!
 //! with F the truncated-Gaussian far-field profile and P_max the on-axis sensor power of the
 //! power chain. The transmitter emits from the start time on, so nothing arrives during the first
-//! light time. The transmitter appears to the receiver at `spot = tx_dir - rx_point(t)`.
+//! light time. With `propagation_delay` false the delay is zero (for open-loop systems, where
+//! only the pattern matters). The transmitter appears to the receiver at `spot = tx_dir - rx_point(t)`.
 
 use far_field::{DelayLine, FarField, Geometry};
 use fmi2_export::{Model, StepOutcome};
@@ -49,7 +50,7 @@ impl Model for FarFieldLink {
             beam_radius: far_field.beam_radius(),
             telescope_peak_power: chain.telescope_peak_power(&geometry),
             sensor_peak_power: chain.sensor_peak_power(&geometry),
-            emitted: DelayLine::new(geometry.light_time()),
+            emitted: DelayLine::new(if v.propagation_delay { geometry.light_time() } else { 0.0 }),
             far_field: far_field.into(),
         })
     }
@@ -60,7 +61,7 @@ impl Model for FarFieldLink {
         v.beam_radius = self.beam_radius;
         v.clipped_fraction = g.clipped_fraction();
         v.link_loss = g.link_loss();
-        v.light_time = self.emitted.delay();
+        v.light_time = self.geometry.light_time();
         v.telescope_peak_power = self.telescope_peak_power;
         v.sensor_peak_power = self.sensor_peak_power;
 

@@ -76,6 +76,19 @@ pub fn multi_scan_time(single_scan_time: f64, confidence: f64, p_fail: f64) -> f
     single_scan_time * (1.0 + 0.5 * confidence * confidence * p_fail / (1.0 - p_fail))
 }
 
+/// The correlated-jitter approximation of Fig. 5's dashed lines: a receiver at radius r is passed
+/// once per revolution, T_rev = 2 pi r / gamma apart, so successive passes see jitter correlated
+/// by r_xx(T_rev), and
+///   P_fail = P_lim E_r[1 - r_xx(2 pi r / gamma)],
+/// averaged over the Rayleigh distribution of r (sigma_uc). `acf` is the normalised
+/// auto-correlation of the jitter as a function of the lag [s].
+pub fn correlated_p_fail(p_lim: f64, acf: impl Fn(f64) -> f64, sigma_uc: f64, speed: f64) -> f64 {
+    let rayleigh = |r: f64| r / (sigma_uc * sigma_uc) * (-0.5 * r * r / (sigma_uc * sigma_uc)).exp();
+    let f = |r: f64| rayleigh(r) * (1.0 - acf(2.0 * PI * r / speed));
+    // The density beyond 10 sigma_uc is below e^-50.
+    p_lim * simpson(f, 0.0, 10.0 * sigma_uc, 4 * PANELS)
+}
+
 /// The acquisition problem of one configuration, everything Eq. P_tot and Eq. multi_scan need.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Configuration {
@@ -204,6 +217,21 @@ mod tests {
         let t_uc = scan_region_time(3.44 * 14.5 * URAD, 5.7 * URAD, 6.0 * URAD);
         let t_1s = single_scan_time(14.5 * URAD, 5.7 * URAD, 6.0 * URAD);
         assert!((t_uc / t_1s - 3.44f64.powi(2) / 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn correlated_p_fail_spans_uncorrelated_to_fully_correlated_passes() {
+        let sigma_uc = 14.5 * URAD;
+        assert!((correlated_p_fail(0.0455, |_| 0.0, sigma_uc, 1.0 * URAD) - 0.0455).abs() < 1e-6);
+        assert!(correlated_p_fail(0.0455, |_| 1.0, sigma_uc, 1.0 * URAD).abs() < 1e-12);
+        // r_xx = exp(-tau/tau_c): E[1 - exp(-a r)] over the Rayleigh distribution has the closed
+        // form a sigma sqrt(pi/2) exp(a^2 sigma^2/2) erfc(a sigma/sqrt2), a = 2 pi/(gamma tau_c).
+        let (tau_c, speed) = (11.0, 30.0 * URAD);
+        let a = 2.0 * PI / (speed * tau_c);
+        let x = a * sigma_uc;
+        let expected = x * (0.5 * PI).sqrt() * (0.5 * x * x).exp() * erfc(x / SQRT_2);
+        let p = correlated_p_fail(1.0, |t| (-t / tau_c).exp(), sigma_uc, speed);
+        assert!((p - expected).abs() < 1e-6, "{p} vs {expected}");
     }
 
     #[test]
