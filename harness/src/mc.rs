@@ -6,7 +6,7 @@
 //! separately.
 
 use crate::rd_report::Setup;
-use acquisition::hsm::{scan_once, RadialJitter};
+use acquisition::hsm::{frozen_p_fail, scan_once, RadialJitter};
 use acquisition::{p_tot, track_width_for};
 use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
@@ -279,6 +279,10 @@ pub fn run(o: &Options) -> Result<Summary> {
         s.p_fail.trials
     );
     println!("  analytical (Eq. P_tot, N = 3, sigma_n {} urad): {:.4} %", sigma_n / URAD, 100.0 * analytic);
+    if jitter == "frozen" {
+        let geometric = frozen_p_fail(&setup.spiral(), rd, sigma_n, o.sigma_uc, 200, 64);
+        println!("  expected with frozen passes on this spiral (integrated, not sampled): {:.4} %", 100.0 * geometric);
+    }
     println!(
         "  receivers outside R_uc: {:.3} % ({} of {})",
         100.0 * s.outside.value,
@@ -313,14 +317,17 @@ mod tests {
         let s = setup("frozen");
         let records = campaign::execute(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap();
         let summary = summarise(&records);
-        let analytic = p_tot(s.track_width, s.rd, s.sigma_n, 3);
-        let n = summary.p_fail.trials as f64;
-        let sigma = (analytic * (1.0 - analytic) / n).sqrt();
-        assert!(
-            (summary.p_fail.value - analytic).abs() < 3.0 * sigma,
-            "{} vs {analytic} (sigma {sigma})",
-            summary.p_fail.value
-        );
+        // Eq. P_tot, and the same assumption on the true spiral.
+        let geometric = frozen_p_fail(&s.spiral(), s.rd, s.sigma_n, s.sigma_uc, 100, 32);
+        for expected in [p_tot(s.track_width, s.rd, s.sigma_n, 3), geometric] {
+            let n = summary.p_fail.trials as f64;
+            let sigma = (expected * (1.0 - expected) / n).sqrt();
+            assert!(
+                (summary.p_fail.value - expected).abs() < 3.0 * sigma,
+                "{} vs {expected} (sigma {sigma})",
+                summary.p_fail.value
+            );
+        }
     }
 
     #[test]

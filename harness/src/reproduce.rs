@@ -11,6 +11,7 @@ use crate::mc::{summarise, Exact, Hsm, ScanSetup, Summary};
 use crate::rd_report::Setup;
 use crate::{jitter_report, rd_report};
 use acquisition::analytic::{multi_scan_time, single_scan_time};
+use acquisition::hsm::frozen_p_fail;
 use acquisition::{p_fail_two_track, p_tot, track_width_for, Configuration};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
@@ -214,7 +215,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 "### {name}, gamma {} urad/s, R_d {:.3} (paper {paper_rd}), sigma_n {}\n\n\
                  D_t for an analytical 4.55 %: {:.3} (paper {paper_dt}; {:.3} with the paper's R_d). \
                  Our AttitudeControl's sigma_n: {:.3}.\n\n\
-                 | D_t | analytic N=3 | two-track | analytic, our sigma_n | HSM, frozen per pass, our sigma_n | HSM | exact |\n|---|---|---|---|---|---|---|",
+                 | D_t | analytic N=3 | two-track | analytic, our sigma_n | frozen per pass, spiral geometry, our sigma_n | HSM, frozen per pass, our sigma_n | HSM | exact |\n|---|---|---|---|---|---|---|---|",
                 speed / URAD,
                 rd / URAD,
                 sigma / URAD,
@@ -223,13 +224,15 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 our_sigma / URAD
             )?;
             for (((d, h), (_, f)), (_, e)) in hsm.iter().zip(&frozen).zip(&exact) {
+                let spiral = c.scan(controller, speed, *d, rd, 3.44).spiral();
                 writeln!(
                     c.report,
-                    "| {:.3} | {} | {} | {} | {} | {} | {} |",
+                    "| {:.3} | {} | {} | {} | {} | {} | {} | {} |",
                     d / URAD,
                     pct(p_tot(*d, rd, sigma, 3)),
                     pct(p_fail_two_track(*d, rd, sigma)),
                     pct(p_tot(*d, rd, our_sigma, 3)),
+                    pct(frozen_p_fail(&spiral, rd, our_sigma, 14.5 * URAD, 200, 64)),
                     interval(f),
                     interval(h),
                     interval(e)
@@ -246,10 +249,15 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         plot_fig4(&panels, &c.o.out.join("fig4_p_fail_track_width.svg"))?;
         writeln!(
             c.report,
-            "The paper reports agreement of analytic, HSM and exact. Read the columns left to right: the analytic \
-             model at our smaller sigma_n, then the HSM with jitter frozen during each pass (the analytic model's \
-             assumption, so it tests the geometry and the counting), then the HSM and the exact model with the real \
-             jitter, whose correlation between integration windows and passes is what the analytic model leaves out.\n\n\
+            "The paper reports agreement of analytic, HSM and exact. Read the columns left to right: Eq. P_tot at \
+             our smaller sigma_n; then the same assumption (a fresh offset for every pass, constant during it) \
+             on the true spiral instead of Eq. P_tot's straight, equally spaced tracks, first integrated over the \
+             offsets (`acquisition::hsm::frozen_p_fail`), then sampled by the HSM, which tests the geometry and \
+             the counting; then the HSM and the exact model with the real jitter, whose correlation between \
+             passes is what the analytic model leaves out. Away from the centre and the edge the spiral \
+             reproduces Eq. P_tot; receivers within its first turn, which passes them from several sides, are \
+             missed far less often, and that lowers the geometric value below Eq. P_tot (the last turn, with no \
+             outer neighbour, raises it a little).\n\n\
              Plot: `fig4_p_fail_track_width.svg`.\n"
         )?;
     }

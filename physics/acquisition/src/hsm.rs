@@ -78,6 +78,83 @@ pub fn scan_once(
     Ok(Pass { detected: false, time: None, revolutions: None })
 }
 
+/// The probability that the HSM with jitter frozen per pass misses the receiver at `receiver`,
+/// computed from the spiral's geometry instead of by sampling offsets.
+///
+/// On a pass the beam lies at (r(phi) + n) u(phi), u the unit vector at angle phi and n the pass's
+/// offset. At one phi it comes within R_d of the receiver R for the n in
+///   (R.u - r(phi)) -+ sqrt(R_d^2 - |R x u|^2)   (where |R x u| <= R_d),
+/// so a pass detects for n in the union of these intervals over its angles, and misses with
+/// probability 1 - P(n in union), n ~ N(0, sigma^2). Passes are independent: the product over
+/// passes, split at the angle opposite the receiver as in `scan_once`. Unlike Eq. P_tot this
+/// keeps the spiral's true shape: its centre, its end at R_uc, and passes that cross obliquely.
+pub fn frozen_miss_probability(spiral: &Spiral, rd: f64, sigma: f64, receiver: [f64; 2]) -> f64 {
+    let b = spiral.track_width / (2.0 * PI);
+    let end = spiral.final_angle();
+    let opposite = receiver[1].atan2(receiver[0]).rem_euclid(2.0 * PI) + PI;
+    let phi_cdf = |x: f64| 0.5 * libm::erfc(-x / (sigma * std::f64::consts::SQRT_2));
+    let near = |phi: f64| {
+        let (ux, uy) = (phi.cos(), phi.sin());
+        let cross = receiver[0] * uy - receiver[1] * ux;
+        let half = (rd * rd - cross * cross).max(0.0).sqrt();
+        let centre = receiver[0] * ux + receiver[1] * uy - b * phi;
+        (centre - half, centre + half)
+    };
+    // The angles at which the beam's line passes within R_d of the receiver: windows around its
+    // direction and the opposite one (every angle when it lies within R_d of the centre).
+    let distance = receiver[0].hypot(receiver[1]);
+    let theta = receiver[1].atan2(receiver[0]);
+    let width = if distance > rd { (rd / distance).asin() } else { PI };
+    let mut miss = 1.0;
+    let mut start = 0.0;
+    let mut pass_end = opposite;
+    while start < end {
+        let stop = pass_end.min(end);
+        let mut intervals: Vec<(f64, f64)> = Vec::new();
+        let first = ((start - width - theta) / PI).floor() as i64;
+        for k in first..=first + 4 {
+            let (a, z) = ((theta + k as f64 * PI - width).max(start), (theta + k as f64 * PI + width).min(stop));
+            if z > a {
+                // The interval ends are smooth in phi: 256 samples place them within 1e-5 R_d.
+                let samples = (0..=256).map(|i| near(a + (z - a) * i as f64 / 256.0));
+                intervals
+                    .push(samples.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (lo, hi)| (l.min(lo), h.max(hi))));
+            }
+        }
+        intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut covered = 0.0;
+        let mut reach = f64::NEG_INFINITY;
+        for (lo, hi) in intervals {
+            let lo = lo.max(reach);
+            if hi > lo {
+                covered += phi_cdf(hi) - phi_cdf(lo);
+                reach = hi;
+            }
+        }
+        miss *= 1.0 - covered;
+        start = stop;
+        pass_end += 2.0 * PI;
+    }
+    miss
+}
+
+/// The expected failure probability of the frozen-per-pass HSM for receivers drawn from
+/// N(0, sigma_uc^2) per axis and kept inside R_uc: `frozen_miss_probability` averaged with
+/// the midpoint rule over `radii` rings of equal probability, `angles` receivers on each.
+pub fn frozen_p_fail(spiral: &Spiral, rd: f64, sigma: f64, sigma_uc: f64, radii: usize, angles: usize) -> f64 {
+    let inside = 1.0 - (-0.5 * (spiral.radius / sigma_uc).powi(2)).exp();
+    let mut total = 0.0;
+    for i in 0..radii {
+        let q = inside * (i as f64 + 0.5) / radii as f64;
+        let r = sigma_uc * (-2.0 * (1.0 - q).ln()).sqrt();
+        for j in 0..angles {
+            let a = 2.0 * PI * (j as f64 + 0.5) / angles as f64;
+            total += frozen_miss_probability(spiral, rd, sigma, [r * a.cos(), r * a.sin()]);
+        }
+    }
+    total / (radii * angles) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -86,6 +163,34 @@ mod tests {
 
     fn spiral(track_width: f64) -> Spiral {
         Spiral { track_width: track_width * URAD, speed: 30.0 * URAD, radius: 20.0 * URAD }
+    }
+
+    #[test]
+    fn frozen_passes_miss_as_often_as_the_geometry_predicts() {
+        // Receivers within the first turns, where the spiral is least like Eq. P_tot's straight
+        // tracks, and further out between tracks: sampled offsets against the integral over them.
+        let s = Spiral { track_width: 5.8 * URAD, speed: 6.0 * URAD, radius: 14.0 * URAD };
+        let (rd, sigma) = (3.0 * URAD, 0.7 * URAD);
+        let jitter = RadialJitter::FrozenPerPass { sigma };
+        for receiver in [[0.0, 3.5], [4.5, 1.0], [-5.5, 0.3], [8.9, 0.2], [-6.0, 8.3]] {
+            let receiver = receiver.map(|x| x * URAD);
+            let expected = frozen_miss_probability(&s, rd, sigma, receiver);
+            let runs = 4000;
+            let misses = (0..runs)
+                .filter(|&seed| !scan_once(&s, rd, receiver, &jitter, seed, rd / s.speed / 20.0).unwrap().detected)
+                .count() as f64;
+            let p = misses / runs as f64;
+            let tolerance = 4.0 * (expected * (1.0 - expected) / runs as f64).sqrt() + 1e-3;
+            assert!((p - expected).abs() < tolerance, "{receiver:?}: sampled {p}, geometry {expected}");
+        }
+    }
+
+    #[test]
+    fn frozen_geometry_without_jitter_is_all_or_nothing() {
+        let s = spiral(6.0);
+        let sigma = 1e-4 * URAD;
+        assert!(frozen_miss_probability(&s, 2.7 * URAD, sigma, [15.0 * URAD, 0.0]) > 1.0 - 1e-9);
+        assert!(frozen_miss_probability(&s, 2.7 * URAD, sigma, [12.0 * URAD, 0.0]) < 1e-9);
     }
 
     #[test]

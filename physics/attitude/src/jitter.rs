@@ -17,7 +17,7 @@
 //!
 //! The grid is fixed in time, so any sequence of communication steps, shorter or longer than dt,
 //! gives the same trajectory at common time points: between grid points the state is propagated
-//! exactly from the last one.
+//! exactly from the last one (to the nearest nanosecond).
 
 use crate::controller::Controller;
 use nalgebra::{SMatrix, SVector};
@@ -29,6 +29,35 @@ use serde::{Deserialize, Serialize};
 type State = SVector<f64, 5>;
 type Transition = SMatrix<f64, 5, 5>;
 type InputMatrix = SMatrix<f64, 5, 2>;
+type Augmented = SMatrix<f64, 7, 7>;
+
+/// Propagation between grid points, in whole nanoseconds: exp(M 2^j ns) for every bit j of a
+/// grid interval. Any time into the interval is a product of at most `bits` of them applied to
+/// one vector, some 50 times cheaper than a matrix exponential per output. Rounding the time to
+/// 1 ns moves the attitude by its rate times 0.5 ns, some 1e-16 rad.
+#[derive(Debug, Clone)]
+struct Between {
+    powers: Vec<Augmented>,
+}
+
+impl Between {
+    fn new(dynamics: &AxisDynamics, dt: f64) -> Between {
+        let bits = (dt * 1e9).log2().ceil().max(1.0) as i32;
+        Between { powers: (0..bits).map(|j| dynamics.augmented_exp(2f64.powi(j) * 1e-9)).collect() }
+    }
+
+    fn propagate(&self, x: &State, u: &SVector<f64, 2>, nanoseconds: u64) -> State {
+        let mut z = SVector::<f64, 7>::zeros();
+        z.fixed_rows_mut::<5>(0).copy_from(x);
+        z.fixed_rows_mut::<2>(5).copy_from(u);
+        for (j, e) in self.powers.iter().enumerate() {
+            if nanoseconds >> j & 1 == 1 {
+                z = e * z;
+            }
+        }
+        z.fixed_rows::<5>(0).into_owned()
+    }
+}
 
 /// Everything that defines a jitter realisation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -110,12 +139,17 @@ impl AxisDynamics {
         Ok(AxisDynamics { a, b })
     }
 
-    /// Zero-order-hold discretisation over `dt`: the top blocks of exp([[A, B], [0, 0]] dt).
-    pub fn discretize(&self, dt: f64) -> (Transition, InputMatrix) {
-        let mut m = SMatrix::<f64, 7, 7>::zeros();
+    /// exp([[A, B], [0, 0]] dt): propagates [x; u] over dt with the inputs u held.
+    fn augmented_exp(&self, dt: f64) -> Augmented {
+        let mut m = Augmented::zeros();
         m.fixed_view_mut::<5, 5>(0, 0).copy_from(&(self.a * dt));
         m.fixed_view_mut::<5, 2>(0, 5).copy_from(&(self.b * dt));
-        let e = m.exp();
+        m.exp()
+    }
+
+    /// Zero-order-hold discretisation over `dt`: the top blocks of exp([[A, B], [0, 0]] dt).
+    pub fn discretize(&self, dt: f64) -> (Transition, InputMatrix) {
+        let e = self.augmented_exp(dt);
         (e.fixed_view::<5, 5>(0, 0).into_owned(), e.fixed_view::<5, 2>(0, 5).into_owned())
     }
 
@@ -162,6 +196,9 @@ pub struct Jitter {
     external: [f64; 2],
     previous_external: [f64; 2],
     external_from: u64,
+    /// Built on first use (and again after deserialisation): it follows from `dynamics` and `dt`.
+    #[serde(skip)]
+    between: std::sync::OnceLock<Between>,
 }
 
 impl Jitter {
@@ -203,6 +240,7 @@ impl Jitter {
             external: [0.0; 2],
             previous_external: [0.0; 2],
             external_from: 0,
+            between: std::sync::OnceLock::new(),
         };
         j.arrive();
         let settle = (config.settle_time / dt / substeps as f64).ceil() as u64 * substeps;
@@ -283,12 +321,11 @@ impl Jitter {
     /// Attitude [rad] and rate [rad/s] of both axes at `time`, at or after the current grid point
     /// and before the next.
     pub fn at(&self, time: f64) -> [(f64, f64); 2] {
-        let frac = time - self.grid_time(self.n);
-        let propagated: Option<(Transition, InputMatrix)> =
-            (frac > 1e-9 * self.dt).then(|| self.dynamics.discretize(frac));
+        let nanoseconds = ((time - self.grid_time(self.n)) * 1e9).round().max(0.0) as u64;
+        let between = (nanoseconds > 0).then(|| self.between.get_or_init(|| Between::new(&self.dynamics, self.dt)));
         std::array::from_fn(|k| {
-            let x = match &propagated {
-                Some((phi, gamma)) => phi * self.axes[k].x + gamma * self.inputs(k),
+            let x = match between {
+                Some(b) => b.propagate(&self.axes[k].x, &self.inputs(k), nanoseconds),
                 None => self.axes[k].x,
             };
             (x[0], x[1])
@@ -320,6 +357,20 @@ mod tests {
                 j.at(t)
             })
             .collect()
+    }
+
+    #[test]
+    fn propagation_between_grid_points_is_the_matrix_exponential() {
+        let dynamics = AxisDynamics::new(&Controller::MID).unwrap();
+        let between = Between::new(&dynamics, 0.01);
+        let x = State::from([1e-6, -2e-7, 3e-4, -1e-3, 5e-2]);
+        let u = SVector::<f64, 2>::new(4e-7, 1e-9);
+        for ns in [1, 999, 3_333_333, 6_666_667, 9_999_999] {
+            let (phi, gamma) = dynamics.discretize(ns as f64 * 1e-9);
+            let expected = phi * x + gamma * u;
+            let got = between.propagate(&x, &u, ns);
+            assert!((got - expected).norm() <= 1e-12 * expected.norm(), "{ns} ns: {got} vs {expected}");
+        }
     }
 
     #[test]
