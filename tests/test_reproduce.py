@@ -13,7 +13,7 @@ def test_quick_reproduction_writes_every_figure_and_the_report(tmp_path):
     out = tmp_path / "reproduce"
     subprocess.run([LISA_ACQ, "reproduce", "--quick", "--out", str(out)], check=True, capture_output=True)
     for name in ["fig2_jitter.svg", "fig3_rd_track_width.svg", "fig4_p_fail_track_width.svg",
-                 "fig5_p_fail_speed.svg", "fig6_search_time_speed.svg", "report.md"]:
+                 "fig5_p_fail_speed.svg", "fig6_search_time_speed.svg", "fig7_search_time_track_width.svg", "report.md"]:
         assert (out / name).stat().st_size > 500, name
     report = (out / "report.md").read_text()
     for heading in ["## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5", "## Fig. 6", "## Fig. 7", "## Constellation"]:

@@ -32,24 +32,26 @@ pub const SYSTEMS: [(&str, &str); 3] = [
 /// `<name>.ssp`: `SystemStructure.ssd` and, under `resources/`, every FMU it names.
 fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
     let path = out.join(format!("{name}.ssp"));
-    let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    zip.start_file("SystemStructure.ssd", deflate)?;
-    zip.write_all(ssd.as_bytes())?;
-    for m in fmu_variables::MODELS {
-        let resource = format!("resources/{}.fmu", m.model_identifier);
-        if ssd.contains(&format!("source=\"{resource}\"")) {
-            let bytes = std::fs::read(out.join(format!("{}.fmu", m.model_identifier)))?;
-            // Stored, not deflated: an FMU is already compressed.
-            zip.start_file(
-                resource.as_str(),
-                SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored),
-            )?;
-            zip.write_all(&bytes)?;
+    write_atomically(&path, |file| {
+        let mut zip = zip::ZipWriter::new(file);
+        let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("SystemStructure.ssd", deflate)?;
+        zip.write_all(ssd.as_bytes())?;
+        for m in fmu_variables::MODELS {
+            let resource = format!("resources/{}.fmu", m.model_identifier);
+            if ssd.contains(&format!("source=\"{resource}\"")) {
+                let bytes = std::fs::read(out.join(format!("{}.fmu", m.model_identifier)))?;
+                // Stored, not deflated: an FMU is already compressed.
+                zip.start_file(
+                    resource.as_str(),
+                    SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored),
+                )?;
+                zip.write_all(&bytes)?;
+            }
         }
-    }
-    zip.finish()?;
+        zip.finish()?;
+        Ok(())
+    })?;
     Ok(path)
 }
 
@@ -62,19 +64,21 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
     }
     let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
     let path = out.join(format!("{id}.fmu"));
-    let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let executable = deflate.unix_permissions(0o755);
-    for (name, bytes, options) in [
-        ("modelDescription.xml", xml.as_bytes().to_vec(), deflate),
-        (&format!("binaries/linux64/{id}.so") as &str, binary, executable),
-        ("documentation/index.html", documentation(&md, m.documentation).into_bytes(), deflate),
-    ] {
-        zip.start_file(name, options)?;
-        zip.write_all(&bytes)?;
-    }
-    zip.finish()?;
+    write_atomically(&path, |file| {
+        let mut zip = zip::ZipWriter::new(file);
+        let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let executable = deflate.unix_permissions(0o755);
+        for (name, bytes, options) in [
+            ("modelDescription.xml", xml.as_bytes().to_vec(), deflate),
+            (&format!("binaries/linux64/{id}.so") as &str, binary, executable),
+            ("documentation/index.html", documentation(&md, m.documentation).into_bytes(), deflate),
+        ] {
+            zip.start_file(name, options)?;
+            zip.write_all(&bytes)?;
+        }
+        zip.finish()?;
+        Ok(())
+    })?;
     Ok(path)
 }
 
@@ -140,4 +144,13 @@ mod tests {
             }
         }
     }
+}
+
+/// Writes `path` through a temporary file renamed over it, so that a master loading the archive
+/// meanwhile (a campaign starting its workers) sees the old file or the new one, never half of one.
+fn write_atomically(path: &Path, write: impl FnOnce(std::fs::File) -> Result<()>) -> Result<()> {
+    let partial = path.with_extension("partial");
+    let file = std::fs::File::create(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
+    write(file).with_context(|| format!("cannot write {}", partial.display()))?;
+    std::fs::rename(&partial, path).with_context(|| format!("cannot replace {}", path.display()))
 }

@@ -468,10 +468,17 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
     let speed = 6.0 * URAD;
     let rd = c.setup.rd(speed, 1.0 * URAD)?;
     writeln!(c.report, "## Fig. 7: T_ms against track width (50 mHz, 6 urad/s)\n")?;
-    for f in [3.44, 4.40] {
-        let cfg = Configuration { rd, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: f, pairs: 3 };
+    for (f, r, whose) in [(3.44, rd, "our"), (4.40, rd, "our"), (3.44, 3.0 * URAD, "the paper's")] {
+        let cfg = Configuration { rd: r, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: f, pairs: 3 };
         let (d, p, t) = cfg.optimum();
-        writeln!(c.report, "- F = {f}: analytic optimum T_ms {t:.2} s at D_t {:.3} (P_fail {})", d / URAD, pct(p))?;
+        writeln!(
+            c.report,
+            "- F = {f}, {whose} R_d {:.3}: analytic optimum T_ms {t:.2} s at D_t {:.3} (P_fail {}); T_ms(5.7) {:.2} s",
+            r / URAD,
+            d / URAD,
+            pct(p),
+            cfg.at(5.7 * URAD).1
+        )?;
     }
     writeln!(c.report, "- paper: optimum 48.0 s at D_t 5.2 (P_fail 2.16 %), 49.5 s at D_t 5.7 (F = 3.44)\n")?;
     writeln!(
