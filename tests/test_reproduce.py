@@ -2,7 +2,6 @@
 report sets our numbers beside the paper's, and a second run resumes from the stored campaigns."""
 
 import subprocess
-import time
 
 from conftest import ROOT
 
@@ -25,9 +24,10 @@ def test_quick_reproduction_writes_every_figure_and_the_report(tmp_path):
         return text.split("## Fig. 4")[1].split("## Constellation")[0].split("Total time")[0]
 
     before = figures_4_to_7(report)
-    started = time.monotonic()
+    campaigns = {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in (out / "campaigns").iterdir()}
     subprocess.run([LISA_ACQ, "reproduce", "--quick", "--figure", "4", "--figure", "5", "--figure", "6", "--figure", "7",
                     "--out", str(out)], check=True, capture_output=True)
     again = (out / "report.md").read_text()
     assert figures_4_to_7(again) == before
-    assert time.monotonic() - started < 15
+    # Nothing was recomputed: every campaign file is as the first run left it.
+    assert {p.name: (p.stat().st_mtime_ns, p.read_bytes()) for p in (out / "campaigns").iterdir()} == campaigns

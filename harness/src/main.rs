@@ -1,6 +1,7 @@
 //! `lisa-acq`: the command line of the project.
 
 mod analytic_report;
+mod bench;
 mod jitter_report;
 mod link_report;
 mod mc;
@@ -195,6 +196,12 @@ enum Command {
         /// Directory for the plot [default: target/figures]
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Speed comparisons run side by side (ratios): jitter output, light-time wait, HSM vs exact
+    Bench {
+        /// Alternating rounds per comparison
+        #[arg(long, default_value_t = 15)]
+        rounds: usize,
     },
     /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
     Link {
@@ -394,6 +401,7 @@ fn main() -> Result<()> {
         Command::Rd { sigma, window_path, at, out } => {
             rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?
         }
+        Command::Bench { rounds } => bench::run(&target_dir("fmu")?, rounds)?,
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }
     Ok(())

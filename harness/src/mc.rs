@@ -107,7 +107,7 @@ pub struct Exact {
 }
 
 pub struct ExactWorker {
-    system: System,
+    pub(crate) system: System,
     fresh: bool,
     detected: Variable,
     detection_time: Variable,

@@ -38,6 +38,67 @@ struct Reproduction<'a> {
     o: &'a Options,
     setup: Setup,
     report: String,
+    /// The paper's numbers beside ours, for the table at the top of the report.
+    summary: Vec<Row>,
+}
+
+/// One number the paper states, and ours.
+struct Row {
+    quantity: String,
+    paper: String,
+    ours: String,
+    deviation: String,
+    why: &'static str,
+}
+
+impl Reproduction<'_> {
+    /// A computed value against the paper's.
+    fn compare(&mut self, quantity: impl Into<String>, paper: f64, ours: f64, digits: usize, why: &'static str) {
+        self.summary.push(Row {
+            quantity: quantity.into(),
+            paper: format!("{paper}"),
+            ours: format!("{ours:.digits$}"),
+            deviation: format!("{:+.1} %", 100.0 * (ours - paper) / paper),
+            why,
+        });
+    }
+
+    /// A Monte Carlo estimate with its 95 % interval [low, high] against the paper's value.
+    fn compare_estimate(
+        &mut self,
+        quantity: impl Into<String>,
+        paper: f64,
+        (ours, low, high): (f64, f64, f64),
+        unit: Unit,
+        why: &'static str,
+    ) {
+        let show = |x: f64| match unit {
+            Unit::Percent => format!("{:.3} %", 100.0 * x),
+            Unit::Seconds => format!("{x:.2} s"),
+        };
+        let deviation = if (low..=high).contains(&paper) {
+            "within the 95 % interval".to_string()
+        } else {
+            format!("{:+.1} %, outside the 95 % interval", 100.0 * (ours - paper) / paper)
+        };
+        self.summary.push(Row {
+            quantity: quantity.into(),
+            paper: show(paper),
+            ours: format!("{} [{}, {}]", show(ours), show(low), show(high)),
+            deviation,
+            why,
+        });
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Unit {
+    Percent,
+    Seconds,
+}
+
+fn estimate(s: &Summary) -> (f64, f64, f64) {
+    (s.p_fail.value, s.p_fail.low, s.p_fail.high)
 }
 
 impl Reproduction<'_> {
@@ -109,10 +170,11 @@ fn interval(s: &Summary) -> String {
 pub fn run(o: &Options) -> Result<()> {
     let started = std::time::Instant::now();
     std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
-    let mut c = Reproduction { o, setup: Setup::defaults()?, report: String::new() };
+    let mut c = Reproduction { o, setup: Setup::defaults()?, report: String::new(), summary: Vec::new() };
     let want = |n: u32| o.figures.is_empty() || o.figures.contains(&n);
+    let mut header = String::new();
     writeln!(
-        c.report,
+        header,
         "# lisa-acq reproduction of the paper's results\n\nCommand: `lisa-acq reproduce{}`; seed {}; {} threads. \
          Angles in urad, P_fail with its 95 % Clopper-Pearson interval (misses / receivers inside R_uc).\n",
         if o.quick { " --quick" } else { "" },
@@ -130,6 +192,17 @@ pub fn run(o: &Options) -> Result<()> {
         for k in 0..2 {
             let s = jitter_report::measure(&fmu, k, if o.quick { 4000.0 } else { 40_000.0 }, 1)?;
             let p = &jitter_report::PAPER[k as usize];
+            const JITTER: &str = "the paper's time series are unpublished; ours match the physics notes' \
+                                  independent evaluation of the printed controllers";
+            c.compare(
+                format!("Fig. 2, {}: sigma_n [urad]", p.0),
+                p.1.rms / URAD,
+                0.5 * (s.rms[0] + s.rms[1]) / URAD,
+                3,
+                JITTER,
+            );
+            c.compare(format!("Fig. 2, {}: tau_0 [s]", p.0), p.1.tau_0, s.tau_0, 2, JITTER);
+            c.compare(format!("Fig. 2, {}: tau_1/2 [s]", p.0), p.1.tau_half, s.tau_half, 2, JITTER);
             writeln!(
                 c.report,
                 "| {} | {:.3} | {} | {:.2} | {} | {:.2} | {} |",
@@ -148,7 +221,16 @@ pub fn run(o: &Options) -> Result<()> {
         rd_report::run(&[0.7, 1.4], 1.0 * URAD, &[], &o.out)?;
         writeln!(c.report, "## Fig. 3: radius of detection\n\n| gamma | R_d | paper |\n|---|---|---|")?;
         for (g, paper) in [(1.0, 3.3), (6.0, 3.0), (30.0, 2.7), (500.0, 1.8)] {
-            writeln!(c.report, "| {g} | {:.3} | {paper} |", c.setup.rd(g * URAD, 1.0 * URAD)? / URAD)?;
+            let rd = c.setup.rd(g * URAD, 1.0 * URAD)? / URAD;
+            writeln!(c.report, "| {g} | {rd:.3} | {paper} |")?;
+            c.compare(
+                format!("Fig. 3: R_d at {g} urad/s [urad]"),
+                paper,
+                rd,
+                3,
+                "the paper reads R_d off its curve; the camera's datasheet is not public (our defaults in \
+                 AcquisitionCamera's documentation)",
+            );
         }
         writeln!(c.report, "\nPlot: `fig3_rd_track_width.svg`.\n")?;
     }
@@ -167,8 +249,17 @@ pub fn run(o: &Options) -> Result<()> {
         constellation(&mut c)?;
     }
     writeln!(c.report, "Total time: {:.0} s.", started.elapsed().as_secs_f64())?;
+    writeln!(
+        header,
+        "## The paper's numbers beside ours\n\n\
+         | quantity | paper | ours | deviation | why |\n|---|---|---|---|---|"
+    )?;
+    for r in &c.summary {
+        writeln!(header, "| {} | {} | {} | {} | {} |", r.quantity, r.paper, r.ours, r.deviation, r.why)?;
+    }
+    writeln!(header)?;
     let path = o.out.join("report.md");
-    std::fs::write(&path, &c.report)?;
+    std::fs::write(&path, header + &c.report)?;
     println!("wrote {}", path.display());
     Ok(())
 }
@@ -239,6 +330,35 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 )?;
             }
             writeln!(c.report)?;
+        }
+        if report {
+            let name = jitter_report::PAPER[controller as usize].0;
+            c.compare(
+                format!("Fig. 4, {name}: D_t for an analytical 4.55 % [urad]"),
+                paper_dt,
+                design / URAD,
+                3,
+                "with our R_d (Fig. 3); the paper's own R_d gives 3.57 and 5.69, and its 3.5 is a slip (4.27 %)",
+            );
+            // The design width is the grid point nearest it.
+            if let Some(i) = grid.iter().position(|&d| (d - design).abs() < 1e-12) {
+                const LOWER: &str = "our smaller sigma_n, the spiral's first turn and the jitter's correlation \
+                                     between passes: see the Fig. 4 columns";
+                c.compare_estimate(
+                    format!("Fig. 4, {name}: HSM P_fail at that D_t"),
+                    DESIGN,
+                    estimate(&hsm[i].1),
+                    Unit::Percent,
+                    LOWER,
+                );
+                c.compare_estimate(
+                    format!("Fig. 4, {name}: exact P_fail at that D_t"),
+                    DESIGN,
+                    estimate(&exact[i].1),
+                    Unit::Percent,
+                    LOWER,
+                );
+            }
         }
         if controller == 0 {
             low = exact.clone();
@@ -387,6 +507,38 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             out.push(point);
         }
     }
+    for controller in [0, 1] {
+        let name = jitter_report::PAPER[controller as usize].0;
+        let mine: Vec<&SpeedPoint> = out.iter().filter(|p| p.controller == controller).collect();
+        let Some(peak) = mine.iter().max_by(|a, b| a.summary.p_fail.value.total_cmp(&b.summary.p_fail.value)) else {
+            continue;
+        };
+        c.compare_estimate(
+            format!("Fig. 5, {name}: peak exact P_fail (at {} urad/s)", speed_text(peak.speed)),
+            DESIGN,
+            estimate(&peak.summary),
+            Unit::Percent,
+            "the peak lies below P_lim for the reasons of Fig. 4",
+        );
+        for (end, p) in [("slowest", mine[0]), ("fastest", mine[mine.len() - 1])] {
+            // With no miss, the fall is at least the ratio to the interval's upper limit.
+            let (value, bound) = match p.summary.p_fail.successes {
+                0 => (p.summary.p_fail.high, "at least "),
+                _ => (p.summary.p_fail.value, ""),
+            };
+            let fall = peak.summary.p_fail.value / value;
+            c.summary.push(Row {
+                quantity: format!(
+                    "Fig. 5, {name}: fall from the peak to the {end} speed ({} urad/s)",
+                    speed_text(p.speed)
+                ),
+                paper: "10 or more".into(),
+                ours: format!("{bound}{fall:.1}"),
+                deviation: if fall >= 10.0 { "as the paper".into() } else { "a smaller fall".into() },
+                why: "",
+            });
+        }
+    }
     writeln!(
         c.report,
         "\nThe paper: the peak close to 4.55 % inside [gamma_-, gamma_+], falling by an order of magnitude or more \
@@ -461,6 +613,17 @@ fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
         )?;
     }
     writeln!(c.report, "\nThe paper (50 mHz): about 240 s at 1 urad/s down to about 1.8 s at 200 urad/s.\n\nPlot: `fig6_search_time_speed.svg`.\n")?;
+    for (g, paper) in [(1.0, 240.0), (200.0, 1.8)] {
+        if let Some(p) = points.iter().find(|p| p.controller == 0 && (p.speed / URAD - g).abs() < 1e-9) {
+            c.compare(
+                format!("Fig. 6, low: T_ms at {g} urad/s [s]"),
+                paper,
+                t_ms(p, 3.44),
+                2,
+                "read off the paper's plot; our P_fail and D_t as in Fig. 5",
+            );
+        }
+    }
     plot_fig6(points, &c.o.out.join("fig6_search_time_speed.svg"))
 }
 
@@ -471,6 +634,13 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
     for (f, r, whose) in [(3.44, rd, "our"), (4.40, rd, "our"), (3.44, 3.0 * URAD, "the paper's")] {
         let cfg = Configuration { rd: r, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: f, pairs: 3 };
         let (d, p, t) = cfg.optimum();
+        if f == 3.44 {
+            let why = if whose == "our" { "our R_d at 6 urad/s is larger (Fig. 3)" } else { "" };
+            c.compare(format!("Fig. 7: optimum T_ms, {whose} R_d [s]"), 48.0, t, 2, why);
+            c.compare(format!("Fig. 7: optimum D_t, {whose} R_d [urad]"), 5.2, d / URAD, 3, why);
+            c.compare(format!("Fig. 7: P_fail at the optimum, {whose} R_d [%]"), 2.16, 100.0 * p, 3, why);
+            c.compare(format!("Fig. 7: T_ms at D_t 5.7, {whose} R_d [s]"), 49.5, cfg.at(5.7 * URAD).1, 2, why);
+        }
         writeln!(
             c.report,
             "- F = {f}, {whose} R_d {:.3}: analytic optimum T_ms {t:.2} s at D_t {:.3} (P_fail {}); T_ms(5.7) {:.2} s",
@@ -598,6 +768,15 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
         let mean = times.iter().sum::<f64>() / n;
         let sd = (times.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
         writeln!(c.report, "| {name} | {runs} | {} | {mean:.2} | {:.2} | {paper} |", times.len(), sd / n.sqrt())?;
+        let half = 1.96 * sd / n.sqrt();
+        c.compare_estimate(
+            format!("{name}: mean acquisition time, full-sequence Monte Carlo"),
+            paper,
+            (mean, mean - half, mean + half),
+            Unit::Seconds,
+            "the paper adds formulas (T_const + T_ms, T_const + H(3) T_1s) with T_light rounded to 16.7 s; \
+             ours is every run's measured time",
+        );
     }
     writeln!(
         c.report,

@@ -1,0 +1,138 @@
+//! `lisa-acq bench`: speed comparisons run side by side, reported as ratios.
+//!
+//! Each comparison times two ways of doing the same work in alternating rounds on one thread
+//! (after one unmeasured round each), so that whatever else the machine does affects both alike;
+//! it reports the median time of each and the median, lowest and highest ratio over the rounds.
+
+use crate::mc::{Exact, Hsm, ScanSetup};
+use anyhow::Result;
+use attitude::{AxisDynamics, Jitter};
+use campaign::Experiment;
+use fmu_variables::attitude_control;
+use nalgebra::SVector;
+use std::path::Path;
+use std::time::Instant;
+
+const URAD: f64 = 1e-6;
+
+struct Way<'a> {
+    label: &'a str,
+    work: Box<dyn FnMut() -> Result<()> + 'a>,
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(f64::total_cmp);
+    x[x.len() / 2]
+}
+
+/// Times `a` and `b` over `rounds` alternating rounds and prints the comparison.
+fn compare<'a>(what: &str, mut a: Way<'a>, mut b: Way<'a>, rounds: usize) -> Result<()> {
+    // A first round unmeasured: tables and propagators are built on first use.
+    (a.work)()?;
+    (b.work)()?;
+    let (mut ta, mut tb) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        for (way, times) in [(&mut a, &mut ta), (&mut b, &mut tb)] {
+            let started = Instant::now();
+            (way.work)()?;
+            times.push(started.elapsed().as_secs_f64());
+        }
+    }
+    let ratios: Vec<f64> = ta.iter().zip(&tb).map(|(x, y)| x / y).collect();
+    let (lo, hi) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
+    let ratio = median(ratios);
+    println!("{what}");
+    println!("  {:<58} {:>10.3} ms per round", a.label, 1e3 * median(ta));
+    println!("  {:<58} {:>10.3} ms per round", b.label, 1e3 * median(tb));
+    println!("  ratio {ratio:.2} (rounds {rounds}: {lo:.2} to {hi:.2})\n");
+    Ok(())
+}
+
+pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
+    println!("Side-by-side timings on one thread; the ratio is the first way's time over the second's.\n");
+
+    // 1. The attitude between grid points, as AttitudeControl and the HSM output it.
+    let config = attitude_control::Variables::default().jitter_config().map_err(anyhow::Error::msg)?;
+    let dynamics = AxisDynamics::new(&config.controller).map_err(anyhow::Error::msg)?;
+    let jitter = Jitter::new(&config, 0.0).map_err(anyhow::Error::msg)?;
+    let offsets: Vec<f64> = (1..1000).map(|k| k as f64 * 1e-5 * 0.999).collect();
+    let x = SVector::<f64, 5>::from_element(1e-6);
+    let u = SVector::<f64, 2>::from_element(1e-7);
+    compare(
+        "attitude at 1000 times between two 10 ms grid points",
+        Way {
+            label: "a matrix exponential per time (the former way)",
+            work: Box::new(|| {
+                for &t in &offsets {
+                    let (phi, gamma) = dynamics.discretize(t);
+                    std::hint::black_box(phi * x + gamma * u);
+                }
+                Ok(())
+            }),
+        },
+        Way {
+            label: "binary powers of the propagator (Jitter::at)",
+            work: Box::new(|| {
+                for &t in &offsets {
+                    std::hint::black_box(jitter.at(t));
+                }
+                Ok(())
+            }),
+        },
+        rounds,
+    )?;
+
+    // 2. An exact single-scan run with and without the light-time wait, at the constellation's
+    //    200 urad/s, where the wait is longest in steps.
+    let setup = |controller: i32, speed: f64| -> Result<ScanSetup> {
+        let rd = crate::rd_report::Setup::defaults()?.rd(speed, 1.0 * URAD)?;
+        let sigma_n = crate::jitter_report::PAPER[controller as usize].1.rms;
+        let track_width = acquisition::track_width_for(0.0455, rd, sigma_n, 3).unwrap_or(2.0 * rd);
+        Ok(ScanSetup {
+            controller,
+            speed,
+            track_width,
+            sigma_uc: 14.5 * URAD,
+            confidence: 3.44,
+            rd,
+            jitter: "platform",
+            sigma_n,
+        })
+    };
+    let exact =
+        |s: ScanSetup| Exact { setup: s, system: fmu_dir.join("single_scan.ssp"), fmu_dirs: vec![fmu_dir.into()] };
+    let runs = 20u64;
+    let fast = exact(setup(0, 200.0 * URAD)?);
+    let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
+    delayed.system.set("l12.propagation_delay", "true")?;
+    compare(
+        &format!("{runs} exact single scans through the FMUs, 200 urad/s"),
+        Way {
+            label: "FarFieldLink with propagation_delay: one light time more",
+            work: Box::new(|| (0..runs).try_for_each(|seed| fast.run(&mut delayed, seed).map(drop))),
+        },
+        Way {
+            label: "open loop, propagation_delay false (single_scan.ssp)",
+            work: Box::new(|| (0..runs).try_for_each(|seed| fast.run(&mut open, seed).map(drop))),
+        },
+        rounds,
+    )?;
+
+    // 3. The exact model against the HSM on the same receivers, at Fig. 4's 50 mHz point.
+    let s = setup(0, 6.0 * URAD)?;
+    let (e, h) = (exact(s), Hsm(s));
+    let mut worker = e.worker()?;
+    compare(
+        &format!("{runs} single scans at 6 urad/s, 50 mHz"),
+        Way {
+            label: "exact: four FMUs stepped by the master",
+            work: Box::new(|| (0..runs).try_for_each(|seed| e.run(&mut worker, seed).map(drop))),
+        },
+        Way {
+            label: "Hard Sphere Model",
+            work: Box::new(|| (0..runs).try_for_each(|seed| h.run(&mut (), seed).map(drop))),
+        },
+        rounds,
+    )?;
+    Ok(())
+}
