@@ -329,7 +329,15 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                     interval(e)
                 )?;
             }
-            writeln!(c.report)?;
+            let (outside, all) =
+                exact.iter().fold((0, 0), |(o, n), (_, s)| (o + s.outside.successes, n + s.outside.trials));
+            writeln!(
+                c.report,
+                "\nReceivers drawn outside R_uc, not counted in P_fail: {outside} of the {all} exact runs ({}; \
+                 exp(-F^2/2) = {}).\n",
+                pct(outside as f64 / all as f64),
+                pct((-0.5f64 * 3.44 * 3.44).exp())
+            )?;
         }
         if report {
             let name = jitter_report::PAPER[controller as usize].0;
@@ -448,23 +456,21 @@ struct SpeedPoint {
     correlated: f64,
 }
 
-/// The jitter's normalised auto-correlation measured on our AttitudeControl FMU, as a function of
-/// the lag [s]; zero beyond the measured lags.
-fn measured_acf(c: &Reproduction, controller: i32) -> Result<impl Fn(f64) -> f64> {
+/// The jitter measured on our AttitudeControl FMU: its normalised auto-correlation as a function
+/// of the lag [s] (zero beyond the measured lags), tau_0 and tau_1/2 [s].
+fn measured_acf(c: &Reproduction, controller: i32) -> Result<(impl Fn(f64) -> f64, f64, f64)> {
     let duration = if c.o.quick { 4000.0 } else { 40_000.0 };
-    let acf: Vec<f64> = jitter_report::measure(&c.o.fmu_dir.join("AttitudeControl.fmu"), controller, duration, 1)?
-        .acf
-        .into_iter()
-        .map(|(_, r)| r)
-        .collect();
-    Ok(move |lag: f64| {
+    let stats = jitter_report::measure(&c.o.fmu_dir.join("AttitudeControl.fmu"), controller, duration, 1)?;
+    let acf: Vec<f64> = stats.acf.into_iter().map(|(_, r)| r).collect();
+    let at = move |lag: f64| {
         let x = lag * jitter_report::SAMPLE_RATE;
         let i = x.floor() as usize;
         match (acf.get(i), acf.get(i + 1)) {
             (Some(a), Some(b)) => a + (b - a) * (x - i as f64),
             _ => 0.0,
         }
-    })
+    };
+    Ok((at, stats.tau_0, stats.tau_half))
 }
 
 fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
@@ -481,9 +487,27 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
     )?;
     let mut out = Vec::new();
     let mut curves = Vec::new();
+    let mut regimes = Vec::new();
     for controller in [0, 1] {
         let sigma = jitter_report::PAPER[controller as usize].1.rms;
-        let acf = measured_acf(c, controller)?;
+        let (acf, tau_0, tau_half) = measured_acf(c, controller)?;
+        // gamma_- = 2 R_d / tau_1/2 with R_d at gamma_- itself (R_d falls with the speed).
+        let mut g_minus = 2.0 * 3.0 * URAD / tau_half;
+        for _ in 0..8 {
+            g_minus = acquisition::analytic::gamma_minus(c.setup.rd(g_minus, 1.0 * URAD)?, tau_half);
+        }
+        let g_plus = acquisition::analytic::gamma_plus(14.5 * URAD, tau_0);
+        let name = jitter_report::PAPER[controller as usize].0;
+        let (paper_minus, paper_plus) = [(1.1, 8.65), (7.4, 47.6)][controller as usize];
+        regimes.push(format!(
+            "{name}: gamma_- {:.2} urad/s (paper {paper_minus}), gamma_+ {:.2} urad/s (paper {paper_plus}), \
+             from our tau_1/2 {tau_half:.2} s and tau_0 {tau_0:.2} s",
+            g_minus / URAD,
+            g_plus / URAD
+        ));
+        const REGIME: &str = "from our jitter's tau_1/2 and tau_0 (Fig. 2)";
+        c.compare(format!("Fig. 5, {name}: gamma_- [urad/s]"), paper_minus, g_minus / URAD, 2, REGIME);
+        c.compare(format!("Fig. 5, {name}: gamma_+ [urad/s]"), paper_plus, g_plus / URAD, 2, REGIME);
         let correlated = |speed: f64| acquisition::analytic::correlated_p_fail(DESIGN, &acf, 14.5 * URAD, speed);
         curves.push((0..=60).map(|k| 0.2 * 2500f64.powf(k as f64 / 60.0)).map(|g| (g, correlated(g * URAD))).collect());
         for &g in &speeds {
@@ -545,6 +569,10 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
          towards both ends. The dashed lines are the paper's approximation P_fail = P_lim E_r[1 - r_xx(2 pi r/gamma)] \
          with the auto-correlation r_xx of our AttitudeControl's jitter.\n\nPlot: `fig5_p_fail_speed.svg`.\n"
     )?;
+    for r in regimes {
+        writeln!(c.report, "- {r}")?;
+    }
+    writeln!(c.report)?;
     plot_fig5(&out, &curves, &c.o.out.join("fig5_p_fail_speed.svg"))?;
     Ok(out)
 }
