@@ -84,25 +84,10 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
 
     // 2. An exact single-scan run with and without the light-time wait, at the constellation's
     //    200 urad/s, where the wait is longest in steps.
-    let setup = |controller: i32, speed: f64| -> Result<ScanSetup> {
-        let rd = crate::rd_report::Setup::defaults()?.rd(speed, 1.0 * URAD)?;
-        let sigma_n = crate::jitter_report::PAPER[controller as usize].1.rms;
-        let track_width = acquisition::track_width_for(0.0455, rd, sigma_n, 3).unwrap_or(2.0 * rd);
-        Ok(ScanSetup {
-            controller,
-            speed,
-            track_width,
-            sigma_uc: 14.5 * URAD,
-            confidence: 3.44,
-            rd,
-            jitter: "platform",
-            sigma_n,
-        })
-    };
     let exact =
         |s: ScanSetup| Exact { setup: s, system: fmu_dir.join("single_scan.ssp"), fmu_dirs: vec![fmu_dir.into()] };
     let runs = 20u64;
-    let fast = exact(setup(0, 200.0 * URAD)?);
+    let fast = exact(ScanSetup::design(0, 200.0 * URAD)?);
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
     delayed.system.set("l12.propagation_delay", "true")?;
     compare(
@@ -119,7 +104,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     )?;
 
     // 3. The exact model against the HSM on the same receivers, at Fig. 4's 50 mHz point.
-    let s = setup(0, 6.0 * URAD)?;
+    let s = ScanSetup::design(0, 6.0 * URAD)?;
     let (e, h) = (exact(s), Hsm(s));
     let mut worker = e.worker()?;
     compare(

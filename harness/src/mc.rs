@@ -46,6 +46,25 @@ pub struct ScanSetup {
 }
 
 impl ScanSetup {
+    /// The paper's design at one speed: R_d from the camera, the paper's sigma_n of the
+    /// controller, the track width for an analytical 4.55 % (Eq. P_tot, N = 3), sigma_uc 14.5
+    /// urad, F = 3.44 and the platform jitter.
+    pub fn design(controller: i32, speed: f64) -> Result<ScanSetup> {
+        let rd = Setup::defaults()?.rd(speed, 1.0 * URAD)?;
+        let sigma_n = crate::jitter_report::PAPER[controller as usize].1.rms;
+        let track_width = track_width_for(0.0455, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
+        Ok(ScanSetup {
+            controller,
+            speed,
+            track_width,
+            sigma_uc: 14.5 * URAD,
+            confidence: 3.44,
+            rd,
+            jitter: "platform",
+            sigma_n,
+        })
+    }
+
     pub fn scan_radius(&self) -> f64 {
         self.confidence * self.sigma_uc
     }
@@ -225,28 +244,21 @@ pub struct Options {
 }
 
 pub fn run(o: &Options) -> Result<Summary> {
-    let rd = Setup::defaults()?.rd(o.speed, 1.0 * URAD)?;
-    let sigma_n = crate::jitter_report::PAPER[o.controller as usize].1.rms;
-    let track_width = match o.track_width {
-        Some(d) => d,
-        None => track_width_for(0.0455, rd, sigma_n, 3).context("no track width gives 4.55 %")?,
-    };
     let jitter: &'static str = match o.jitter.as_str() {
         "platform" => "platform",
         "frozen" => "frozen",
         "none" => "none",
         other => bail!("--jitter must be platform, frozen or none, got {other}"),
     };
+    let design = ScanSetup::design(o.controller, o.speed)?;
     let setup = ScanSetup {
-        controller: o.controller,
-        speed: o.speed,
-        track_width,
+        track_width: o.track_width.unwrap_or(design.track_width),
         sigma_uc: o.sigma_uc,
         confidence: o.confidence,
-        rd,
         jitter,
-        sigma_n,
+        ..design
     };
+    let (rd, sigma_n, track_width) = (setup.rd, setup.sigma_n, setup.track_width);
     let records = match o.model.as_str() {
         "hsm" => campaign::execute(&Hsm(setup), o.runs, o.seed, &o.results, o.threads)?,
         "exact" => {
