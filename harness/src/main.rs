@@ -128,8 +128,9 @@ enum Command {
     },
     /// Single-scan Monte Carlo campaign of the failure probability (Hard Sphere Model or exact, through the FMUs)
     Mc {
-        /// hsm or exact
-        #[arg(value_parser = ["hsm", "exact"])]
+        /// hsm (hard sphere of radius R_d), hsm-camera (the HSM seen through the camera's window
+        /// integration) or exact
+        #[arg(value_parser = ["hsm", "hsm-camera", "exact"])]
         model: String,
         #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
         controller: ControllerChoice,

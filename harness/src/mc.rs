@@ -6,7 +6,7 @@
 //! separately.
 
 use crate::rd_report::Setup;
-use acquisition::hsm::{frozen_p_fail, scan_once, RadialJitter};
+use acquisition::hsm::{frozen_p_fail, scan_once, Detection, RadialJitter};
 use acquisition::{p_tot, track_width_for};
 use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
@@ -80,6 +80,18 @@ impl ScanSetup {
         scan::Spiral { track_width: self.track_width, speed: self.speed, radius: self.scan_radius() }
     }
 
+    /// The exact model's master step: half the camera window gamma t_int = 1 urad, on whole
+    /// nanoseconds.
+    pub fn camera_step(&self) -> f64 {
+        (0.5e-6 / self.speed * 1e9).round() / 1e9
+    }
+
+    fn scan(&self, detection: Detection, receiver: [f64; 2], jitter: &RadialJitter, seed: u64) -> Result<ScanRecord> {
+        let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed).map_err(anyhow::Error::msg)?;
+        let inside = receiver[0].hypot(receiver[1]) <= self.scan_radius();
+        Ok(ScanRecord { receiver, inside, detected: pass.detected, time: pass.time })
+    }
+
     fn jitter_config(&self) -> Result<JitterConfig> {
         let v = attitude_control::Variables { controller: self.controller, ..Default::default() };
         v.jitter_config().map_err(anyhow::Error::msg)
@@ -110,10 +122,37 @@ impl Experiment for Hsm {
             _ => RadialJitter::None,
         };
         // Ten samples while the beam crosses the detection radius.
-        let dt = s.rd / s.speed / 10.0;
-        let pass = scan_once(&s.spiral(), s.rd, receiver, &jitter, seed, dt).map_err(anyhow::Error::msg)?;
-        let inside = receiver[0].hypot(receiver[1]) <= s.scan_radius();
-        Ok(ScanRecord { receiver, inside, detected: pass.detected, time: pass.time })
+        let detection = Detection::Sphere { rd: s.rd, dt: s.rd / s.speed / 10.0 };
+        s.scan(detection, receiver, &jitter, seed)
+    }
+}
+
+/// The HSM with the exact model's detection instead of the hard sphere: the receiver sees the
+/// far field's power, held over each master step, and detects when one camera window collects
+/// the energy of the SNR threshold. It separates what the camera's integration does from what
+/// the FMUs and the master do.
+pub struct HsmCamera(pub ScanSetup);
+
+impl Experiment for HsmCamera {
+    type Worker = Setup;
+    type Record = ScanRecord;
+
+    fn describe(&self) -> serde_json::Value {
+        serde_json::json!({"model": "hsm-camera", "setup": self.0})
+    }
+
+    fn worker(&self) -> Result<Setup> {
+        Setup::defaults()
+    }
+
+    fn run(&self, camera: &mut Setup, seed: u64) -> Result<ScanRecord> {
+        let s = &self.0;
+        let receiver = s.receiver(seed)?;
+        let jitter = RadialJitter::Platform(s.jitter_config()?);
+        let window = 2.0 * s.camera_step();
+        let energy = camera.detector.photons_for_snr(camera.snr_threshold, window) * camera.detector.photon_energy();
+        let power = |d: f64| camera.peak_power * camera.far_field.intensity(d);
+        s.scan(Detection::Window { power: &power, energy, window, samples: 2 }, receiver, &jitter, seed)
     }
 }
 
@@ -131,13 +170,6 @@ pub struct ExactWorker {
     detected: Variable,
     detection_time: Variable,
     light_time: Variable,
-}
-
-impl Exact {
-    /// Camera window gamma t_int = 1 urad, stepped twice per window on whole nanoseconds.
-    fn step(&self) -> f64 {
-        (0.5e-6 / self.setup.speed * 1e9).round() / 1e9
-    }
 }
 
 impl Experiment for Exact {
@@ -163,7 +195,7 @@ impl Experiment for Exact {
             w.system.reset()?;
         }
         w.fresh = false;
-        let step = self.step();
+        let step = s.camera_step();
         let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
         let quiet = s.jitter == "none";
         let sets = [
@@ -261,6 +293,12 @@ pub fn run(o: &Options) -> Result<Summary> {
     let (rd, sigma_n, track_width) = (setup.rd, setup.sigma_n, setup.track_width);
     let records = match o.model.as_str() {
         "hsm" => campaign::execute(&Hsm(setup), o.runs, o.seed, &o.results, o.threads)?,
+        "hsm-camera" => {
+            if jitter != "platform" {
+                bail!("hsm-camera runs the platform jitter only");
+            }
+            campaign::execute(&HsmCamera(setup), o.runs, o.seed, &o.results, o.threads)?
+        }
         "exact" => {
             if jitter == "frozen" {
                 bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
@@ -268,7 +306,7 @@ pub fn run(o: &Options) -> Result<Summary> {
             let e = Exact { setup, system: o.system.clone(), fmu_dirs: o.fmu_dirs.clone() };
             campaign::execute(&e, o.runs, o.seed, &o.results, o.threads)?
         }
-        other => bail!("model must be hsm or exact, got {other}"),
+        other => bail!("model must be hsm, hsm-camera or exact, got {other}"),
     };
     let s = summarise(&records);
     let analytic = p_tot(track_width, rd, sigma_n, 3);

@@ -7,7 +7,7 @@
 //! sample sizes so that the whole reproduction fits a CI run; the default uses the paper's sample
 //! sizes.
 
-use crate::mc::{summarise, Exact, Hsm, ScanSetup, Summary};
+use crate::mc::{summarise, Exact, Hsm, HsmCamera, ScanSetup, Summary};
 use crate::rd_report::Setup;
 use crate::{jitter_report, rd_report};
 use acquisition::analytic::{multi_scan_time, single_scan_time};
@@ -134,6 +134,7 @@ impl Reproduction<'_> {
         let path = self.o.out.join("campaigns").join(name);
         let records = match model {
             "hsm" => campaign::execute(&Hsm(s), runs, self.o.seed, &path, self.o.threads)?,
+            "hsm-camera" => campaign::execute(&HsmCamera(s), runs, self.o.seed, &path, self.o.threads)?,
             _ => {
                 let e = Exact {
                     setup: s,
@@ -293,11 +294,13 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         let mut hsm = Vec::new();
         let mut frozen = Vec::new();
         let mut exact = Vec::new();
+        let mut camera = Vec::new();
         for &d in &grid {
             hsm.push((d, c.campaign("hsm", c.scan(controller, speed, d, rd, 3.44), runs)?));
             let f = ScanSetup { jitter: "frozen", sigma_n: our_sigma, ..c.scan(controller, speed, d, rd, 3.44) };
             frozen.push((d, c.campaign("hsm", f, runs)?));
             exact.push((d, c.campaign("exact", c.scan(controller, speed, d, rd, 3.44), runs)?));
+            camera.push((d, c.campaign("hsm-camera", c.scan(controller, speed, d, rd, 3.44), runs)?));
         }
         if report {
             let name = jitter_report::PAPER[controller as usize].0;
@@ -306,7 +309,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 "### {name}, gamma {} urad/s, R_d {:.3} (paper {paper_rd}), sigma_n {}\n\n\
                  D_t for an analytical 4.55 %: {:.3} (paper {paper_dt}; {:.3} with the paper's R_d). \
                  Our AttitudeControl's sigma_n: {:.3}.\n\n\
-                 | D_t | analytic N=3 | two-track | analytic, our sigma_n | frozen per pass, spiral geometry, our sigma_n | HSM, frozen per pass, our sigma_n | HSM | exact |\n|---|---|---|---|---|---|---|---|",
+                 | D_t | analytic N=3 | two-track | analytic, our sigma_n | frozen per pass, spiral geometry, our sigma_n | HSM, frozen per pass, our sigma_n | HSM | HSM, camera windows | exact |\n|---|---|---|---|---|---|---|---|---|",
                 speed / URAD,
                 rd / URAD,
                 sigma / URAD,
@@ -314,19 +317,20 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 track_width_for(DESIGN, paper_rd * URAD, sigma, 3).unwrap_or(f64::NAN) / URAD,
                 our_sigma / URAD
             )?;
-            for (((d, h), (_, f)), (_, e)) in hsm.iter().zip(&frozen).zip(&exact) {
-                let spiral = c.scan(controller, speed, *d, rd, 3.44).spiral();
+            for (i, &d) in grid.iter().enumerate() {
+                let spiral = c.scan(controller, speed, d, rd, 3.44).spiral();
                 writeln!(
                     c.report,
-                    "| {:.3} | {} | {} | {} | {} | {} | {} | {} |",
+                    "| {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
                     d / URAD,
-                    pct(p_tot(*d, rd, sigma, 3)),
-                    pct(p_fail_two_track(*d, rd, sigma)),
-                    pct(p_tot(*d, rd, our_sigma, 3)),
+                    pct(p_tot(d, rd, sigma, 3)),
+                    pct(p_fail_two_track(d, rd, sigma)),
+                    pct(p_tot(d, rd, our_sigma, 3)),
                     pct(frozen_p_fail(&spiral, rd, our_sigma, 14.5 * URAD, 200, 64)),
-                    interval(f),
-                    interval(h),
-                    interval(e)
+                    interval(&frozen[i].1),
+                    interval(&hsm[i].1),
+                    interval(&camera[i].1),
+                    interval(&exact[i].1)
                 )?;
             }
             let (outside, all) =
@@ -350,12 +354,20 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
             );
             // The design width is the grid point nearest it.
             if let Some(i) = grid.iter().position(|&d| (d - design).abs() < 1e-12) {
-                const LOWER: &str = "our smaller sigma_n, the spiral's first turn and the jitter's correlation \
-                                     between passes: see the Fig. 4 columns";
+                const LOWER: &str = "below: our smaller sigma_n, the spiral's first turn and the jitter's \
+                                     correlation between passes; exact above HSM: the camera integrates a \
+                                     moving beam over its window (see the Fig. 4 columns)";
                 c.compare_estimate(
                     format!("Fig. 4, {name}: HSM P_fail at that D_t"),
                     DESIGN,
                     estimate(&hsm[i].1),
+                    Unit::Percent,
+                    LOWER,
+                );
+                c.compare_estimate(
+                    format!("Fig. 4, {name}: HSM with camera windows, P_fail at that D_t"),
+                    DESIGN,
+                    estimate(&camera[i].1),
                     Unit::Percent,
                     LOWER,
                 );
@@ -371,7 +383,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         if controller == 0 {
             low = exact.clone();
         }
-        panels.push((controller, speed, rd, sigma, our_sigma, hsm, exact));
+        panels.push((controller, speed, rd, sigma, our_sigma, hsm, camera, exact));
     }
     if report {
         plot_fig4(&panels, &c.o.out.join("fig4_p_fail_track_width.svg"))?;
@@ -386,18 +398,25 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
              reproduces Eq. P_tot; receivers within its first turn, which passes them from several sides, are \
              missed far less often, and that lowers the geometric value below Eq. P_tot (the last turn, with no \
              outer neighbour, raises it a little).\n\n\
+             Where the exact model lies above the HSM (at 50 mHz and 6 urad/s), the column `HSM, camera windows` \
+             tells why: the same HSM scan and jitter, but detected as the exact model's camera detects, by the \
+             energy one window collects from the far field held over each master step, instead of the hard \
+             sphere R_d (`lisa-acq mc hsm-camera`). R_d is defined for a straight, steady sweep with the window \
+             centred on the closest approach; the beam's jitter during a 1/6 s window and the window's random \
+             phase leave less energy in it, so the camera needs a closer pass. At 30 urad/s the window lasts \
+             1/30 s and the difference vanishes.\n\n\
              Plot: `fig4_p_fail_track_width.svg`.\n"
         )?;
     }
     Ok(low)
 }
 
-/// controller, speed, R_d, the paper's sigma_n, ours, HSM and exact points.
-type Panel = (i32, f64, f64, f64, f64, Vec<Point>, Vec<Point>);
+/// controller, speed, R_d, the paper's sigma_n, ours, HSM, HSM with camera windows and exact points.
+type Panel = (i32, f64, f64, f64, f64, Vec<Point>, Vec<Point>, Vec<Point>);
 
 fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
     crate::plot::svg(path, (1100, 500), |root| {
-        for ((controller, speed, rd, sigma, our_sigma, hsm, exact), area) in
+        for ((controller, speed, rd, sigma, our_sigma, hsm, camera, exact), area) in
             panels.iter().zip(root.split_evenly((1, 2)).iter())
         {
             let (lo, hi) =
@@ -428,9 +447,11 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
                 .draw_series(DashedLineSeries::new(ours, 6, 4, BLACK.stroke_width(1)))?
                 .label(format!("analytic at our sigma_n {:.2} urad", our_sigma / URAD))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
-            for (points, colour, label, dx) in
-                [(hsm, RGBColor(30, 60, 200), "HSM", -0.03), (exact, RGBColor(200, 30, 30), "exact (FMUs)", 0.03)]
-            {
+            for (points, colour, label, dx) in [
+                (hsm, RGBColor(30, 60, 200), "HSM", -0.04),
+                (camera, RGBColor(20, 150, 60), "HSM, camera windows", 0.0),
+                (exact, RGBColor(200, 30, 30), "exact (FMUs)", 0.04),
+            ] {
                 let shifted: Vec<_> = points.iter().map(|(d, s)| (d / URAD + dx, s.p_fail)).collect();
                 crate::plot::proportions(&mut chart, &shifted, colour, label)?;
             }

@@ -33,15 +33,29 @@ pub struct Pass {
     pub revolutions: Option<f64>,
 }
 
-/// Scans once from the centre to R_uc, sampling every `dt`, for a receiver at `receiver` [rad].
+/// How the receiver decides that the beam has found it.
+#[derive(Clone, Copy)]
+pub enum Detection<'a> {
+    /// The paper's HSM: the beam centre comes within R_d, checked every `dt`.
+    Sphere { rd: f64, dt: f64 },
+    /// As the exact model's camera: the energy of one window of `window` seconds, the received
+    /// `power(distance)` [W] held over each of `samples` samples per window, exceeds `energy` [J].
+    Window { power: &'a dyn Fn(f64) -> f64, energy: f64, window: f64, samples: u32 },
+}
+
+/// Scans once from the centre to R_uc for a receiver at `receiver` [rad].
 pub fn scan_once(
     spiral: &Spiral,
-    rd: f64,
+    detection: Detection,
     receiver: [f64; 2],
     jitter: &RadialJitter,
     seed: u64,
-    dt: f64,
 ) -> Result<Pass, String> {
+    let dt = match detection {
+        Detection::Sphere { dt, .. } => dt,
+        Detection::Window { window, samples, .. } => window / samples as f64,
+    };
+    let mut collected = 0.0;
     let mut platform = match jitter {
         RadialJitter::Platform(c) => Some(Jitter::new(&JitterConfig { seed, ..*c }, 0.0)?),
         _ => None,
@@ -71,7 +85,20 @@ pub fn scan_once(
         };
         let (ux, uy) = if r > 0.0 { (x / r, y / r) } else { (1.0, 0.0) };
         let (bx, by) = (x + offset * ux, y + offset * uy);
-        if (bx - receiver[0]).hypot(by - receiver[1]) <= rd {
+        let distance = (bx - receiver[0]).hypot(by - receiver[1]);
+        let found = match detection {
+            Detection::Sphere { rd, .. } => distance <= rd,
+            Detection::Window { power, energy, samples, .. } => {
+                collected += power(distance) * dt;
+                let window_ends = (k + 1) % samples as u64 == 0;
+                let found = window_ends && collected > energy;
+                if window_ends {
+                    collected = 0.0;
+                }
+                found
+            }
+        };
+        if found {
             return Ok(Pass { detected: true, time: Some(t), revolutions: Some(r / spiral.track_width) });
         }
     }
@@ -161,6 +188,25 @@ mod tests {
 
     const URAD: f64 = 1e-6;
 
+    fn sphere(rd: f64, dt: f64) -> Detection<'static> {
+        Detection::Sphere { rd: rd * URAD, dt }
+    }
+
+    #[test]
+    fn a_window_detects_where_its_energy_says() {
+        // 1 W within 2.7 urad of the beam, none beyond; the track 1 urad inside the receiver
+        // crosses that disc along a 5 urad chord, 0.167 s at 30 urad/s.
+        let s = spiral(4.0);
+        let power = |d: f64| if d <= 2.7 * URAD { 1.0 } else { 0.0 };
+        let receiver = [9.0 * URAD, 0.0];
+        // Some 0.1 s window lies wholly inside the crossing: 0.1 J.
+        let short = Detection::Window { power: &power, energy: 0.05, window: 0.1, samples: 10 };
+        assert!(scan_once(&s, short, receiver, &RadialJitter::None, 1).unwrap().detected);
+        // Half a second inside one window never happens.
+        let long = Detection::Window { power: &power, energy: 0.5, window: 1.0, samples: 100 };
+        assert!(!scan_once(&s, long, receiver, &RadialJitter::None, 1).unwrap().detected);
+    }
+
     fn spiral(track_width: f64) -> Spiral {
         Spiral { track_width: track_width * URAD, speed: 30.0 * URAD, radius: 20.0 * URAD }
     }
@@ -177,7 +223,11 @@ mod tests {
             let expected = frozen_miss_probability(&s, rd, sigma, receiver);
             let runs = 4000;
             let misses = (0..runs)
-                .filter(|&seed| !scan_once(&s, rd, receiver, &jitter, seed, rd / s.speed / 20.0).unwrap().detected)
+                .filter(|&seed| {
+                    !scan_once(&s, Detection::Sphere { rd, dt: rd / s.speed / 20.0 }, receiver, &jitter, seed)
+                        .unwrap()
+                        .detected
+                })
                 .count() as f64;
             let p = misses / runs as f64;
             let tolerance = 4.0 * (expected * (1.0 - expected) / runs as f64).sqrt() + 1e-3;
@@ -199,7 +249,7 @@ mod tests {
         for k in 0..50 {
             let a = k as f64 * 0.77;
             let r = (1.0 + 0.37 * k as f64) * URAD;
-            let p = scan_once(&s, 2.7 * URAD, [r * a.cos(), r * a.sin()], &RadialJitter::None, 1, 0.005).unwrap();
+            let p = scan_once(&s, sphere(2.7, 0.005), [r * a.cos(), r * a.sin()], &RadialJitter::None, 1).unwrap();
             assert!(p.detected, "{k}");
         }
     }
@@ -208,9 +258,9 @@ mod tests {
     fn without_jitter_a_receiver_midway_between_separate_tracks_is_missed() {
         // D_t = 6 > 2 R_d = 5.4: the point midway between turns 2 and 3 along phi = 0 is missed.
         let s = spiral(6.0);
-        let p = scan_once(&s, 2.7 * URAD, [15.0 * URAD, 0.0], &RadialJitter::None, 1, 0.005).unwrap();
+        let p = scan_once(&s, sphere(2.7, 0.005), [15.0 * URAD, 0.0], &RadialJitter::None, 1).unwrap();
         assert!(!p.detected);
-        let hit = scan_once(&s, 2.7 * URAD, [12.0 * URAD, 0.0], &RadialJitter::None, 1, 0.005).unwrap();
+        let hit = scan_once(&s, sphere(2.7, 0.005), [12.0 * URAD, 0.0], &RadialJitter::None, 1).unwrap();
         assert!(hit.detected);
     }
 }
