@@ -124,6 +124,15 @@ pub fn documentation(md: &ModelDescription, fragment: &str) -> String {
     )
 }
 
+/// Writes `path` through a temporary file renamed over it, so that a master loading the archive
+/// meanwhile (a campaign starting its workers) sees the old file or the new one, never half of one.
+fn write_atomically(path: &Path, write: impl FnOnce(std::fs::File) -> Result<()>) -> Result<()> {
+    let partial = path.with_extension("partial");
+    let file = std::fs::File::create(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
+    write(file).with_context(|| format!("cannot write {}", partial.display()))?;
+    std::fs::rename(&partial, path).with_context(|| format!("cannot replace {}", path.display()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,13 +153,4 @@ mod tests {
             }
         }
     }
-}
-
-/// Writes `path` through a temporary file renamed over it, so that a master loading the archive
-/// meanwhile (a campaign starting its workers) sees the old file or the new one, never half of one.
-fn write_atomically(path: &Path, write: impl FnOnce(std::fs::File) -> Result<()>) -> Result<()> {
-    let partial = path.with_extension("partial");
-    let file = std::fs::File::create(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
-    write(file).with_context(|| format!("cannot write {}", partial.display()))?;
-    std::fs::rename(&partial, path).with_context(|| format!("cannot replace {}", path.display()))
 }
