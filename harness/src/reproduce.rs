@@ -333,13 +333,15 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                     interval(&exact[i].1)
                 )?;
             }
-            let (outside, all) =
-                exact.iter().fold((0, 0), |(o, n), (_, s)| (o + s.outside.successes, n + s.outside.trials));
+            // Every point draws the same receivers (the run seeds depend on the run index only).
+            let first = &exact[0].1.outside;
             writeln!(
                 c.report,
-                "\nReceivers drawn outside R_uc, not counted in P_fail: {outside} of the {all} exact runs ({}; \
-                 exp(-F^2/2) = {}).\n",
-                pct(outside as f64 / all as f64),
+                "\nEvery D_t scans the same {} receivers, so the points share their random numbers. {} of them lie \
+                 outside R_uc and do not count in P_fail ({}; exp(-F^2/2) = {}).\n",
+                first.trials,
+                first.successes,
+                pct(first.value),
                 pct((-0.5f64 * 3.44 * 3.44).exp())
             )?;
         }
