@@ -475,6 +475,8 @@ struct SpeedPoint {
     track_width: f64,
     summary: Summary,
     hsm: Summary,
+    /// The HSM detected through the camera's windows.
+    camera: Summary,
     /// The correlated-jitter approximation (the paper's dashed lines).
     correlated: f64,
 }
@@ -506,7 +508,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
     writeln!(
         c.report,
         "## Fig. 5: P_fail against scan speed, D_t for an analytical 4.55 % ({runs} runs per point and model)\n\n\
-         | controller | gamma | R_d | D_t | correlated passes (dashed) | HSM | exact |\n|---|---|---|---|---|---|---|"
+         | controller | gamma | R_d | D_t | correlated passes (dashed) | HSM | HSM, camera windows | exact |\n|---|---|---|---|---|---|---|---|"
     )?;
     let mut out = Vec::new();
     let mut curves = Vec::new();
@@ -540,15 +542,18 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             let setup = c.scan(controller, speed, track_width, rd, 3.44);
             let summary = c.campaign("exact", setup, runs)?;
             let hsm = c.campaign("hsm", setup, runs)?;
-            let point = SpeedPoint { controller, speed, track_width, summary, hsm, correlated: correlated(speed) };
+            let camera = c.campaign("hsm-camera", setup, runs)?;
+            let point =
+                SpeedPoint { controller, speed, track_width, summary, hsm, camera, correlated: correlated(speed) };
             writeln!(
                 c.report,
-                "| {} | {g} | {:.3} | {:.3} | {} | {} | {} |",
+                "| {} | {g} | {:.3} | {:.3} | {} | {} | {} | {} |",
                 jitter_report::PAPER[controller as usize].0,
                 rd / URAD,
                 track_width / URAD,
                 pct(point.correlated),
                 interval(&point.hsm),
+                interval(&point.camera),
                 interval(&point.summary)
             )?;
             out.push(point);
@@ -590,7 +595,11 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
         c.report,
         "\nThe paper: the peak close to 4.55 % inside [gamma_-, gamma_+], falling by an order of magnitude or more \
          towards both ends. The dashed lines are the paper's approximation P_fail = P_lim E_r[1 - r_xx(2 pi r/gamma)] \
-         with the auto-correlation r_xx of our AttitudeControl's jitter.\n\nPlot: `fig5_p_fail_speed.svg`.\n"
+         with the auto-correlation r_xx of our AttitudeControl's jitter. Below some 10 urad/s the exact model \
+         misses more than the HSM, by a factor that grows as the speed falls: the camera window gamma t_int = \
+         1 urad then lasts seconds, during which the jitter moves the beam, and the column `HSM, camera \
+         windows` (the HSM detected through the camera's windows, as in Fig. 4) follows the exact model.\n\n\
+         Plot: `fig5_p_fail_speed.svg`.\n"
     )?;
     for r in regimes {
         writeln!(c.report, "- {r}")?;
