@@ -587,7 +587,12 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
                 paper: "10 or more".into(),
                 ours: format!("{bound}{fall:.1}"),
                 deviation: if fall >= 10.0 { "as the paper".into() } else { "a smaller fall".into() },
-                why: "",
+                why: if fall >= 10.0 {
+                    ""
+                } else {
+                    "the correlated-passes line (Fig. 5, dashed) predicts as small a fall: our jitter decorrelates \
+                     faster than the paper's (tau_1/2, Fig. 2), so revolutions stay less correlated"
+                },
             });
         }
     }
