@@ -32,7 +32,7 @@ type InputMatrix = SMatrix<f64, 5, 2>;
 type Augmented = SMatrix<f64, 7, 7>;
 
 /// Propagation between grid points, in whole nanoseconds: exp(M 2^j ns) for every bit j of a
-/// grid interval. Any time into the interval is a product of at most `bits` of them applied to
+/// grid interval. Any time into the interval is a product of at most 24 of them (10 ms grid) on
 /// one vector, four times cheaper than a matrix exponential per output (`lisa-acq bench`).
 /// Rounding the time to 1 ns moves the attitude by its rate times 0.5 ns, some 1e-16 rad.
 #[derive(Debug, Clone)]
