@@ -23,6 +23,7 @@ pub const PAPER: [(&str, PaperFigures); 2] = [
 ];
 
 /// Measured statistics of one controller's jitter.
+#[derive(Clone)]
 pub struct Statistics {
     pub rms: [f64; 2],
     pub tau_0: f64,
@@ -79,7 +80,12 @@ pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<
 }
 
 pub fn run(fmu: &Path, controllers: &[i32], duration: f64, seed: i32, out: &Path) -> Result<()> {
-    let mut all = Vec::new();
+    let all = controllers.iter().map(|&c| Ok((c, measure(fmu, c, duration, seed)?))).collect::<Result<Vec<_>>>()?;
+    show(&all, fmu, duration, seed, out)
+}
+
+/// Prints the statistics of each controller beside the paper's and draws Fig. 2.
+pub fn show(all: &[(i32, Statistics)], fmu: &Path, duration: f64, seed: i32, out: &Path) -> Result<()> {
     println!(
         "Platform jitter per axis over {duration} s (seed {seed}), AttitudeControl FMU {}; angles in urad",
         fmu.display()
@@ -98,9 +104,8 @@ pub fn run(fmu: &Path, controllers: &[i32], duration: f64, seed: i32, out: &Path
         "fc mHz",
         "BW mHz"
     );
-    for &c in controllers {
-        let s = measure(fmu, c, duration, seed)?;
-        let (name, paper) = (&PAPER[c as usize].0, &PAPER[c as usize].1);
+    for (c, s) in all {
+        let (name, paper) = (&PAPER[*c as usize].0, &PAPER[*c as usize].1);
         println!(
             "{:<22} {:>9.3} {:>9.3} {:>7.2} {:>9.2} {:>7.1} {:>9.2} {:>7.1} {:>9.4} {:>8.1} {:>8.1}",
             name,
@@ -115,11 +120,10 @@ pub fn run(fmu: &Path, controllers: &[i32], duration: f64, seed: i32, out: &Path
             s.crossover * 1e3,
             s.bandwidth * 1e3
         );
-        all.push((c, s));
     }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("fig2_jitter.svg");
-    plot(&all, &path)?;
+    plot(all, &path)?;
     println!("wrote {}", path.display());
     Ok(())
 }

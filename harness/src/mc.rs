@@ -86,10 +86,20 @@ impl ScanSetup {
         (0.5e-6 / self.speed * 1e9).round() / 1e9
     }
 
+    /// The camera window gamma t_int = 1 urad: two master steps.
+    pub fn camera_window(&self) -> f64 {
+        2.0 * self.camera_step()
+    }
+
     fn scan(&self, detection: Detection, receiver: [f64; 2], jitter: &RadialJitter, seed: u64) -> Result<ScanRecord> {
         let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed).map_err(anyhow::Error::msg)?;
+        Ok(self.record(receiver, pass.time))
+    }
+
+    /// What a run found: the receiver, whether it lies inside R_uc, and when it was found.
+    fn record(&self, receiver: [f64; 2], time: Option<f64>) -> ScanRecord {
         let inside = receiver[0].hypot(receiver[1]) <= self.scan_radius();
-        Ok(ScanRecord { receiver, inside, detected: pass.detected, time: pass.time })
+        ScanRecord { receiver, inside, detected: time.is_some(), time }
     }
 
     fn jitter_config(&self) -> Result<JitterConfig> {
@@ -149,7 +159,7 @@ impl Experiment for HsmCamera {
         let s = &self.0;
         let receiver = s.receiver(seed)?;
         let jitter = RadialJitter::Platform(s.jitter_config()?);
-        let window = 2.0 * s.camera_step();
+        let window = s.camera_window();
         let energy = camera.detector.photons_for_snr(camera.snr_threshold, window) * camera.detector.photon_energy();
         let power = |d: f64| camera.peak_power * camera.far_field.intensity(d);
         s.scan(Detection::Window { power: &power, energy, window, samples: 2 }, receiver, &jitter, seed)
@@ -213,7 +223,7 @@ impl Experiment for Exact {
             ("m12.track_width", s.track_width.to_string()),
             ("m12.sigma_uc", s.sigma_uc.to_string()),
             ("m12.scan_confidence", s.confidence.to_string()),
-            ("c21.integration_time", (2.0 * step).to_string()),
+            ("c21.integration_time", s.camera_window().to_string()),
             ("c21.seed", seeds[1].to_string()),
             ("l12.rx_dir_x", receiver[0].to_string()),
             ("l12.rx_dir_y", receiver[1].to_string()),
@@ -233,10 +243,8 @@ impl Experiment for Exact {
         while m.time() < until && !m.boolean(&w.detected)? {
             m.step()?;
         }
-        let detected = m.boolean(&w.detected)?;
-        let time = if detected { Some(m.real(&w.detection_time)? - delay) } else { None };
-        let inside = receiver[0].hypot(receiver[1]) <= s.scan_radius();
-        Ok(ScanRecord { receiver, inside, detected, time })
+        let time = if m.boolean(&w.detected)? { Some(m.real(&w.detection_time)? - delay) } else { None };
+        Ok(s.record(receiver, time))
     }
 }
 

@@ -40,6 +40,8 @@ struct Reproduction<'a> {
     report: String,
     /// The paper's numbers beside ours, for the table at the top of the report.
     summary: Vec<Row>,
+    /// Each controller's jitter as our AttitudeControl FMU produces it, measured once.
+    jitter: [Option<jitter_report::Statistics>; 2],
 }
 
 /// One number the paper states, and ours.
@@ -52,6 +54,24 @@ struct Row {
 }
 
 impl Reproduction<'_> {
+    /// The length of the jitter series every figure's statistics come from [s].
+    fn jitter_duration(&self) -> f64 {
+        if self.o.quick {
+            4000.0
+        } else {
+            40_000.0
+        }
+    }
+
+    fn jitter(&mut self, controller: i32) -> Result<jitter_report::Statistics> {
+        let slot = controller as usize;
+        if self.jitter[slot].is_none() {
+            let fmu = self.o.fmu_dir.join("AttitudeControl.fmu");
+            self.jitter[slot] = Some(jitter_report::measure(&fmu, controller, self.jitter_duration(), 1)?);
+        }
+        Ok(self.jitter[slot].clone().expect("measured above"))
+    }
+
     /// A computed value against the paper's.
     fn compare(&mut self, quantity: impl Into<String>, paper: f64, ours: f64, digits: usize, why: &'static str) {
         self.summary.push(Row {
@@ -171,7 +191,8 @@ fn interval(s: &Summary) -> String {
 pub fn run(o: &Options) -> Result<()> {
     let started = std::time::Instant::now();
     std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
-    let mut c = Reproduction { o, setup: Setup::defaults()?, report: String::new(), summary: Vec::new() };
+    let mut c =
+        Reproduction { o, setup: Setup::defaults()?, report: String::new(), summary: Vec::new(), jitter: [None, None] };
     let want = |n: u32| o.figures.is_empty() || o.figures.contains(&n);
     let mut header = String::new();
     writeln!(
@@ -183,15 +204,14 @@ pub fn run(o: &Options) -> Result<()> {
         o.threads
     )?;
     if want(2) {
-        let fmu = o.fmu_dir.join("AttitudeControl.fmu");
-        jitter_report::run(&fmu, &[0, 1], if o.quick { 4000.0 } else { 40_000.0 }, 1, &o.out)?;
+        let all = [(0, c.jitter(0)?), (1, c.jitter(1)?)];
+        jitter_report::show(&all, &o.fmu_dir.join("AttitudeControl.fmu"), c.jitter_duration(), 1, &o.out)?;
         writeln!(c.report, "## Fig. 2: platform jitter\n")?;
         writeln!(
             c.report,
             "| controller | sigma_n | paper | tau_0 s | paper | tau_1/2 s | paper |\n|---|---|---|---|---|---|---|"
         )?;
-        for k in 0..2 {
-            let s = jitter_report::measure(&fmu, k, if o.quick { 4000.0 } else { 40_000.0 }, 1)?;
+        for (k, s) in all {
             let p = &jitter_report::PAPER[k as usize];
             const JITTER: &str = "the paper's time series are unpublished; ours match the physics notes' \
                                   independent evaluation of the printed controllers";
@@ -289,18 +309,18 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         // The controlled experiment: the analytic model and the HSM with the jitter frozen during
         // each pass, both at the RMS our AttitudeControl FMU actually produces, separate the
         // effect of sigma_n from that of the jitter's correlations.
-        let ours = jitter_report::measure(&c.o.fmu_dir.join("AttitudeControl.fmu"), controller, 20_000.0, 1)?;
+        let ours = c.jitter(controller)?;
         let our_sigma = 0.5 * (ours.rms[0] + ours.rms[1]);
         let mut hsm = Vec::new();
         let mut frozen = Vec::new();
         let mut exact = Vec::new();
         let mut camera = Vec::new();
         for &d in &grid {
-            hsm.push((d, c.campaign("hsm", c.scan(controller, speed, d, rd, 3.44), runs)?));
-            let f = ScanSetup { jitter: "frozen", sigma_n: our_sigma, ..c.scan(controller, speed, d, rd, 3.44) };
-            frozen.push((d, c.campaign("hsm", f, runs)?));
-            exact.push((d, c.campaign("exact", c.scan(controller, speed, d, rd, 3.44), runs)?));
-            camera.push((d, c.campaign("hsm-camera", c.scan(controller, speed, d, rd, 3.44), runs)?));
+            let setup = c.scan(controller, speed, d, rd, 3.44);
+            hsm.push((d, c.campaign("hsm", setup, runs)?));
+            frozen.push((d, c.campaign("hsm", ScanSetup { jitter: "frozen", sigma_n: our_sigma, ..setup }, runs)?));
+            exact.push((d, c.campaign("exact", setup, runs)?));
+            camera.push((d, c.campaign("hsm-camera", setup, runs)?));
         }
         if report {
             let name = jitter_report::PAPER[controller as usize].0;
@@ -483,9 +503,8 @@ struct SpeedPoint {
 
 /// The jitter measured on our AttitudeControl FMU: its normalised auto-correlation as a function
 /// of the lag [s] (zero beyond the measured lags), tau_0 and tau_1/2 [s].
-fn measured_acf(c: &Reproduction, controller: i32) -> Result<(impl Fn(f64) -> f64, f64, f64)> {
-    let duration = if c.o.quick { 4000.0 } else { 40_000.0 };
-    let stats = jitter_report::measure(&c.o.fmu_dir.join("AttitudeControl.fmu"), controller, duration, 1)?;
+fn measured_acf(c: &mut Reproduction, controller: i32) -> Result<(impl Fn(f64) -> f64, f64, f64)> {
+    let stats = c.jitter(controller)?;
     let acf: Vec<f64> = stats.acf.into_iter().map(|(_, r)| r).collect();
     let at = move |lag: f64| {
         let x = lag * jitter_report::SAMPLE_RATE;

@@ -43,6 +43,12 @@ pub enum Detection<'a> {
     Window { power: &'a dyn Fn(f64) -> f64, energy: f64, window: f64, samples: u32 },
 }
 
+/// The spiral angle (in [pi, 3 pi)) at which the first pass by the receiver ends and the next
+/// begins: the angle opposite the receiver, so that no pass is split.
+fn first_pass_end(receiver: [f64; 2]) -> f64 {
+    receiver[1].atan2(receiver[0]).rem_euclid(2.0 * PI) + PI
+}
+
 /// Scans once from the centre to R_uc for a receiver at `receiver` [rad].
 pub fn scan_once(
     spiral: &Spiral,
@@ -62,8 +68,7 @@ pub fn scan_once(
     };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut frozen = (i64::MIN, 0.0);
-    // The angle (in [pi, 3 pi)) at which one pass by the receiver ends and the next begins.
-    let opposite = receiver[1].atan2(receiver[0]).rem_euclid(2.0 * PI) + PI;
+    let opposite = first_pass_end(receiver);
     let steps = (spiral.duration() / dt).ceil() as u64;
     for k in 0..=steps {
         let t = (k as f64 * dt).min(spiral.duration());
@@ -116,9 +121,8 @@ pub fn scan_once(
 /// passes, split at the angle opposite the receiver as in `scan_once`. Unlike Eq. P_tot this
 /// keeps the spiral's true shape: its centre, its end at R_uc, and passes that cross obliquely.
 pub fn frozen_miss_probability(spiral: &Spiral, rd: f64, sigma: f64, receiver: [f64; 2]) -> f64 {
-    let b = spiral.track_width / (2.0 * PI);
+    let b = spiral.b();
     let end = spiral.final_angle();
-    let opposite = receiver[1].atan2(receiver[0]).rem_euclid(2.0 * PI) + PI;
     let phi_cdf = |x: f64| 0.5 * libm::erfc(-x / (sigma * std::f64::consts::SQRT_2));
     let near = |phi: f64| {
         let (ux, uy) = (phi.cos(), phi.sin());
@@ -134,7 +138,7 @@ pub fn frozen_miss_probability(spiral: &Spiral, rd: f64, sigma: f64, receiver: [
     let width = if distance > rd { (rd / distance).asin() } else { PI };
     let mut miss = 1.0;
     let mut start = 0.0;
-    let mut pass_end = opposite;
+    let mut pass_end = first_pass_end(receiver);
     while start < end {
         let stop = pass_end.min(end);
         let mut intervals: Vec<(f64, f64)> = Vec::new();

@@ -42,8 +42,9 @@ struct Between {
 
 impl Between {
     fn new(dynamics: &AxisDynamics, dt: f64) -> Between {
-        let bits = (dt * 1e9).log2().ceil().max(1.0) as i32;
-        Between { powers: (0..bits).map(|j| dynamics.augmented_exp(2f64.powi(j) * 1e-9)).collect() }
+        // Enough bits for a whole interval: a time rounded up to the next grid point included.
+        let bits = u64::BITS - ((dt * 1e9).ceil() as u64).leading_zeros();
+        Between { powers: (0..bits as i32).map(|j| dynamics.augmented_exp(2f64.powi(j) * 1e-9)).collect() }
     }
 
     fn propagate(&self, x: &State, u: &SVector<f64, 2>, nanoseconds: u64) -> State {
@@ -365,10 +366,17 @@ mod tests {
         let between = Between::new(&dynamics, 0.01);
         let x = State::from([1e-6, -2e-7, 3e-4, -1e-3, 5e-2]);
         let u = SVector::<f64, 2>::new(4e-7, 1e-9);
-        for ns in [1, 999, 3_333_333, 6_666_667, 9_999_999] {
+        // A grid of 2^23 ns as well, where a time rounded up to the next grid point needs a bit
+        // of its own.
+        let binary = Between::new(&dynamics, 8_388_608e-9);
+        for (b, ns) in [1, 999, 3_333_333, 6_666_667, 9_999_999, 10_000_000]
+            .map(|ns| (&between, ns))
+            .into_iter()
+            .chain([(&binary, 8_388_607), (&binary, 8_388_608)])
+        {
             let (phi, gamma) = dynamics.discretize(ns as f64 * 1e-9);
             let expected = phi * x + gamma * u;
-            let got = between.propagate(&x, &u, ns);
+            let got = b.propagate(&x, &u, ns);
             assert!((got - expected).norm() <= 1e-12 * expected.norm(), "{ns} ns: {got} vs {expected}");
         }
     }

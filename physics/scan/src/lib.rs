@@ -33,7 +33,8 @@ impl Spiral {
         Ok(())
     }
 
-    fn b(&self) -> f64 {
+    /// The spiral's radius per angle, r = b phi: b = D_t / (2 pi) [rad/rad].
+    pub fn b(&self) -> f64 {
         self.track_width / (2.0 * PI)
     }
 
