@@ -38,7 +38,7 @@ pub fn run(o: &Options) -> Result<()> {
     let c = Configuration { rd, sigma_n, sigma_uc: o.sigma_uc, speed: o.speed, confidence: o.confidence, pairs: 3 };
     let width = match o.track_width {
         Some(d) => d,
-        None => track_width_for(0.0455, rd, sigma_n, 3).context("no track width gives 4.55 %")?,
+        None => track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?,
     };
     let (p, t_ms) = c.at(width);
     let t_1s = single_scan_time(o.sigma_uc, width, o.speed);

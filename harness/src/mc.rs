@@ -52,7 +52,8 @@ impl ScanSetup {
     pub fn design(controller: i32, speed: f64) -> Result<ScanSetup> {
         let rd = Setup::defaults()?.rd(speed, 1.0 * URAD)?;
         let sigma_n = crate::jitter_report::PAPER[controller as usize].1.rms;
-        let track_width = track_width_for(0.0455, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
+        let track_width =
+            track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
         Ok(ScanSetup {
             controller,
             speed,
@@ -360,7 +361,7 @@ mod tests {
         ScanSetup {
             controller: 1,
             speed: 30.0 * URAD,
-            track_width: track_width_for(0.0455, rd, 1.4 * URAD, 3).unwrap(),
+            track_width: track_width_for(acquisition::DESIGN_P_FAIL, rd, 1.4 * URAD, 3).unwrap(),
             sigma_uc: 14.5 * URAD,
             confidence: 3.44,
             rd,

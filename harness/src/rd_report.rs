@@ -14,7 +14,7 @@ use std::path::Path;
 const URAD: f64 = 1e-6;
 
 /// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
-pub const TARGETS: [f64; 2] = [0.0455, 0.0027];
+pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
 /// Number of track pairs in Eq. P_tot, as in the paper.
 pub const PAIRS: i32 = 3;
 
@@ -101,7 +101,7 @@ pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<(
                 "{:<46} {:>8.3} {:>10.3} {:>10.2} {:>8.3}",
                 format!("{label} ({which})"),
                 rd / URAD,
-                dt(0.0455),
+                dt(acquisition::DESIGN_P_FAIL),
                 paper_dt,
                 dt(0.0027)
             );

@@ -19,7 +19,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 const URAD: f64 = 1e-6;
-const DESIGN: f64 = 0.0455;
+const DESIGN: f64 = acquisition::DESIGN_P_FAIL;
 
 pub struct Options {
     pub out: PathBuf,

@@ -19,8 +19,6 @@ use std::path::{Path, PathBuf};
 const URAD: f64 = 1e-6;
 /// The paper's constellation time T_const = 3 T_light + 2 T_rd [s] (section "Acquisition time").
 const PAPER_T_CONST: f64 = 52.1;
-/// The failure probability the default track width is chosen for (2 sigma).
-const DESIGN_P_FAIL: f64 = 0.0455;
 
 pub struct Options {
     pub system: PathBuf,
@@ -161,7 +159,8 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> R
         let m = &arm.names.scanner_mirror;
         let speed = real(system, &format!("{m}.scan_speed"))?;
         let rd = setup.rd(speed, 1.0 * URAD)?;
-        let width = track_width_for(DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
+        let width =
+            track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
         if !given(&format!("{m}.track_width")) {
             system.set(&format!("{m}.track_width"), &width.to_string())?;
             chosen.push((format!("{m}.track_width"), width));

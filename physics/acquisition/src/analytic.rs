@@ -8,6 +8,9 @@ fn erfc(x: f64) -> f64 {
     libm::erfc(x)
 }
 
+/// P_lim: the failure probability the paper designs every track width for (2 sigma, 4.55 %).
+pub const DESIGN_P_FAIL: f64 = 0.0455;
+
 /// Simpson's rule with `n` (even) panels.
 fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
     let h = (b - a) / n as f64;
