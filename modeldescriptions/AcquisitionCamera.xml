@@ -46,7 +46,7 @@
     <!-- 1 -->
     <ScalarVariable name="wavelength" valueReference="0" causality="parameter" variability="fixed"
                     description="Laser wavelength, for the photon energy (paper: 1064 nm)">
-      <Real unit="m" min="0" start="1.064e-06"/>
+      <Real unit="m" min="1e-07" max="0.0001" start="1.064e-06"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="quantum_efficiency" valueReference="1" causality="parameter" variability="fixed"
@@ -56,57 +56,57 @@
     <!-- 3 -->
     <ScalarVariable name="roi_size" valueReference="2" causality="parameter" variability="fixed"
                     description="Side of the square region of interest in pixels, N_pix = roi_size^2 (paper: 2 to 3 times the PSF); 9 reproduces the paper's R_d curve">
-      <Integer min="1" start="9"/>
+      <Integer min="1" max="64" start="9"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="read_noise" valueReference="3" causality="parameter" variability="fixed"
                     description="Read noise N_r in electrons per pixel and frame; chosen so that read noise stays ten times below the stray-light shot noise, as the paper states">
-      <Real unit="1" min="0" start="15.0"/>
+      <Real unit="1" min="0" max="10000" start="15.0"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="frame_rate" valueReference="4" causality="parameter" variability="fixed"
                     description="Frame rate f_s (paper: 300 Hz full frame, up to 500 Hz for the acquisition sub-frame)">
-      <Real unit="Hz" min="0" start="500.0"/>
+      <Real unit="Hz" min="0.001" max="100000" start="500.0"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="dark_current" valueReference="5" causality="parameter" variability="fixed"
                     description="Dark current D_dark in electrons per pixel and second; chosen ten times below the stray-light shot noise in amplitude, as the paper states">
-      <Real unit="1/s" min="0" start="120000.0"/>
+      <Real unit="1/s" min="0" max="10000000000.0" start="120000.0"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="stray_radiant_intensity" valueReference="6" causality="parameter" variability="fixed"
                     description="Stray-light radiant intensity on the detector I_rad (paper: 200 uW/sr, conservative)">
-      <Real unit="W/sr" displayUnit="uW/sr" min="0" start="0.0002"/>
+      <Real unit="W/sr" displayUnit="uW/sr" min="0" max="1000" start="0.0002"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="pixel_scale" valueReference="7" causality="parameter" variability="fixed"
                     description="Pixel scale on sky (paper: 0.94 urad)">
-      <Real unit="rad" displayUnit="urad" min="0" start="9.4e-07"/>
+      <Real unit="rad" displayUnit="urad" min="1e-09" max="0.01" start="9.4e-07"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="magnification" valueReference="8" causality="parameter" variability="fixed"
                     description="Telescope magnification M (paper: 134)">
-      <Real unit="1" min="0" start="134.0"/>
+      <Real unit="1" min="1" max="100000" start="134.0"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="psf_fwhm" valueReference="9" causality="parameter" variability="fixed"
                     description="Point-spread function FWHM on sky (paper: 3.75 urad)">
-      <Real unit="rad" displayUnit="urad" min="0" start="3.75e-06"/>
+      <Real unit="rad" displayUnit="urad" min="1e-09" max="0.01" start="3.75e-06"/>
     </ScalarVariable>
     <!-- 11 -->
     <ScalarVariable name="field_of_view" valueReference="10" causality="parameter" variability="fixed"
                     description="Field of view, full diameter on sky (paper: 400 urad); nothing outside is seen">
-      <Real unit="rad" displayUnit="urad" min="0" start="0.0004"/>
+      <Real unit="rad" displayUnit="urad" min="1e-06" max="1" start="0.0004"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="integration_time" valueReference="11" causality="parameter" variability="fixed"
                     description="Integration window t_int; default from the paper's convention gamma t_int = 1 urad at gamma = 200 urad/s">
-      <Real unit="s" min="0" start="0.005"/>
+      <Real unit="s" min="1e-05" max="10" start="0.005"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="snr_threshold" valueReference="12" causality="parameter" variability="fixed"
                     description="Detection threshold on the SNR (paper: 40)">
-      <Real unit="1" min="0" start="40.0"/>
+      <Real unit="1" min="0.001" max="1000000" start="40.0"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="noise_model" valueReference="13" causality="parameter" variability="fixed"
@@ -116,7 +116,7 @@
     <!-- 15 -->
     <ScalarVariable name="seed" valueReference="14" causality="parameter" variability="fixed"
                     description="Seed of the centroid error and frame noise">
-      <Integer min="0" start="1"/>
+      <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="sensor_power" valueReference="15" causality="input" variability="continuous"

@@ -50,77 +50,77 @@
     <!-- 2 -->
     <ScalarVariable name="k_num_3" valueReference="1" causality="parameter" variability="fixed"
                     description="Custom K(s), numerator coefficient of s^3 (SI, per unit inertia); default K_low">
-      <Real unit="1" start="0.0"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="k_num_2" valueReference="2" causality="parameter" variability="fixed"
                     description="Custom K(s), numerator coefficient of s^2; default K_low">
-      <Real unit="1" start="309.0"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="309.0"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="k_num_1" valueReference="3" causality="parameter" variability="fixed"
                     description="Custom K(s), numerator coefficient of s; default K_low">
-      <Real unit="1" start="508.4"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="508.4"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="k_num_0" valueReference="4" causality="parameter" variability="fixed"
                     description="Custom K(s), numerator constant; default K_low">
-      <Real unit="1" start="87.1"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="87.1"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="k_den_3" valueReference="5" causality="parameter" variability="fixed"
                     description="Custom K(s), denominator coefficient of s^3 (must not be 0); default K_low">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="1.0"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="k_den_2" valueReference="6" causality="parameter" variability="fixed"
                     description="Custom K(s), denominator coefficient of s^2; default K_low">
-      <Real unit="1" start="39.9"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="39.9"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="k_den_1" valueReference="7" causality="parameter" variability="fixed"
                     description="Custom K(s), denominator coefficient of s; default K_low">
-      <Real unit="1" start="786.4"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="786.4"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="k_den_0" valueReference="8" causality="parameter" variability="fixed"
                     description="Custom K(s), denominator constant; default K_low">
-      <Real unit="1" start="2750.0"/>
+      <Real unit="1" min="-1000000000.0" max="1000000000.0" start="2750.0"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="inertia" valueReference="9" causality="parameter" variability="fixed"
                     description="Moment of inertia J per axis; the paper gives none, 1000 kg m^2 is the order of a LISA spacecraft (torque noise enters as torque/J)">
-      <Real unit="kg.m2" min="0" start="1000.0"/>
+      <Real unit="kg.m2" min="0.001" max="1000000000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- 11 -->
     <ScalarVariable name="str_noise" valueReference="10" causality="parameter" variability="fixed"
                     description="Star-tracker noise per axis, 1 sigma (paper: 1 arcsec)">
-      <Real unit="rad" displayUnit="urad" min="0" start="4.84813681109536e-06"/>
+      <Real unit="rad" displayUnit="urad" min="0" max="0.01" start="4.84813681109536e-06"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="str_rate" valueReference="11" causality="parameter" variability="fixed"
                     description="Star-tracker sample rate, measurement held between samples (paper: 10 Hz)">
-      <Real unit="Hz" min="0" start="10.0"/>
+      <Real unit="Hz" min="0.01" max="1000" start="10.0"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="torque_noise_asd" valueReference="12" causality="parameter" variability="fixed"
                     description="Thruster torque noise ASD per axis (paper: 1 uN/sqrt(Hz) through a 1 m lever arm)">
-      <Real unit="N.m/sqrt(Hz)" min="0" start="1e-06"/>
+      <Real unit="N.m/sqrt(Hz)" min="0" max="1000" start="1e-06"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="internal_rate" valueReference="13" causality="parameter" variability="fixed"
                     description="Rate of the internal exact-discretisation grid, an integer multiple of str_rate (well above the controller poles near 4 Hz)">
-      <Real unit="Hz" min="0" start="100.0"/>
+      <Real unit="Hz" min="0.01" max="1000" start="100.0"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="settle_time" valueReference="14" causality="parameter" variability="fixed"
                     description="Time the loop runs before the start time so that the jitter is stationary from the first output (65 s: over five times the slowest closed-loop time constant, 12.1 s for K_low)">
-      <Real unit="s" min="0" start="65.0"/>
+      <Real unit="s" min="0" max="1000" start="65.0"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="seed" valueReference="15" causality="parameter" variability="fixed"
                     description="Seed of the noise realisation; the same seed gives the same jitter bit for bit">
-      <Integer min="0" start="1"/>
+      <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="torque_x" valueReference="16" causality="input" variability="continuous"

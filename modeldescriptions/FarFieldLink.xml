@@ -42,32 +42,32 @@
     <!-- 1 -->
     <ScalarVariable name="wavelength" valueReference="0" causality="parameter" variability="fixed"
                     description="Laser wavelength lambda (paper: 1064 nm)">
-      <Real unit="m" min="0" start="1.064e-06"/>
+      <Real unit="m" min="1e-07" max="0.0001" start="1.064e-06"/>
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="aperture_radius" valueReference="1" causality="parameter" variability="fixed"
                     description="Transmit aperture radius R_A (paper: 40 cm telescope)">
-      <Real unit="m" min="0" start="0.2"/>
+      <Real unit="m" min="0.001" max="10" start="0.2"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="truncation_ratio" valueReference="2" causality="parameter" variability="fixed"
                     description="R_A/w0, aperture radius over Gaussian waist (paper: 1.12, maximises far-field peak power)">
-      <Real unit="1" min="0" start="1.12"/>
+      <Real unit="1" min="0.05" max="5" start="1.12"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="distance" valueReference="3" causality="parameter" variability="fixed"
                     description="Arm length L between the spacecraft (paper: 5 million km in every calculation)">
-      <Real unit="m" min="0" start="5000000000.0"/>
+      <Real unit="m" min="1" max="100000000000.0" start="5000000000.0"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="rx_aperture_radius" valueReference="4" causality="parameter" variability="fixed"
                     description="Receive aperture radius (paper: same 40 cm telescope)">
-      <Real unit="m" min="0" start="0.2"/>
+      <Real unit="m" min="0.001" max="10" start="0.2"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="laser_power" valueReference="5" causality="parameter" variability="fixed"
                     description="Laser output power (paper: minimum 2 W)">
-      <Real unit="W" min="0" start="2.0"/>
+      <Real unit="W" min="0" max="1000" start="2.0"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="delivery_efficiency" valueReference="6" causality="parameter" variability="fixed"
@@ -97,22 +97,22 @@
     <!-- 12 -->
     <ScalarVariable name="rx_dir_x" valueReference="11" causality="parameter" variability="fixed"
                     description="True direction of the receiver seen from the transmitter, x, relative to the transmitter's nominal pointing">
-      <Real unit="rad" displayUnit="urad" start="0.0"/>
+      <Real unit="rad" displayUnit="urad" min="-0.1" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="rx_dir_y" valueReference="12" causality="parameter" variability="fixed"
                     description="True direction of the receiver seen from the transmitter, y, relative to the transmitter's nominal pointing">
-      <Real unit="rad" displayUnit="urad" start="0.0"/>
+      <Real unit="rad" displayUnit="urad" min="-0.1" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="tx_dir_x" valueReference="13" causality="parameter" variability="fixed"
                     description="True direction of the transmitter seen from the receiver, x, relative to the receiver's nominal pointing">
-      <Real unit="rad" displayUnit="urad" start="0.0"/>
+      <Real unit="rad" displayUnit="urad" min="-0.1" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- 15 -->
     <ScalarVariable name="tx_dir_y" valueReference="14" causality="parameter" variability="fixed"
                     description="True direction of the transmitter seen from the receiver, y, relative to the receiver's nominal pointing">
-      <Real unit="rad" displayUnit="urad" start="0.0"/>
+      <Real unit="rad" displayUnit="urad" min="-0.1" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="tx_point_x" valueReference="15" causality="input" variability="continuous"

@@ -47,52 +47,52 @@
     <!-- 2 -->
     <ScalarVariable name="scan_speed" valueReference="1" causality="parameter" variability="fixed"
                     description="Scan speed gamma along the spiral (paper's LISA configuration: 200 urad/s)">
-      <Real unit="rad/s" displayUnit="urad/s" min="0" start="0.0002"/>
+      <Real unit="rad/s" displayUnit="urad/s" min="1e-08" max="0.1" start="0.0002"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="track_width" valueReference="2" causality="parameter" variability="fixed"
                     description="Track width D_t of the Archimedean spiral; default gives an analytical P_fail of 4.55 % at 200 urad/s for sigma_n 0.7 urad (lisa-acq rd --at 200)">
-      <Real unit="rad" displayUnit="urad" min="0" start="3.854e-06"/>
+      <Real unit="rad" displayUnit="urad" min="1e-09" max="0.001" start="3.854e-06"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="sigma_uc" valueReference="3" causality="parameter" variability="fixed"
                     description="1-sigma pointing uncertainty per axis sigma_uc (paper: 14.5 urad)">
-      <Real unit="rad" displayUnit="urad" min="0" start="1.45e-05"/>
+      <Real unit="rad" displayUnit="urad" min="1e-08" max="0.01" start="1.45e-05"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="scan_confidence" valueReference="4" causality="parameter" variability="fixed"
                     description="F: the scan covers R_uc = F sigma_uc (paper: 3.44 for 3 sigma Rayleigh, 4.40 for 4 sigma)">
-      <Real unit="1" min="0" start="3.44"/>
+      <Real unit="1" min="0.1" max="10" start="3.44"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="scan_radius" valueReference="5" causality="parameter" variability="fixed"
                     description="Scan radius R_uc; 0 means scan_confidence * sigma_uc">
-      <Real unit="rad" displayUnit="urad" min="0" start="0.0"/>
+      <Real unit="rad" displayUnit="urad" min="0" max="0.1" start="0.0"/>
     </ScalarVariable>
     <!-- 7 -->
     <ScalarVariable name="max_scans" valueReference="6" causality="parameter" variability="fixed"
                     description="Scans started at most before the mirror gives up">
-      <Integer min="1" start="5"/>
+      <Integer min="1" max="1000" start="5"/>
     </ScalarVariable>
     <!-- 8 -->
     <ScalarVariable name="reorient_time" valueReference="7" causality="parameter" variability="fixed"
                     description="T_rd: time from detection until the line of sight is on the measured direction (paper: 1 s)">
-      <Real unit="s" min="0" start="1.0"/>
+      <Real unit="s" min="0" max="10000" start="1.0"/>
     </ScalarVariable>
     <!-- 9 -->
     <ScalarVariable name="mirror_jitter_rms" valueReference="8" causality="parameter" variability="fixed"
                     description="RMS of the mirror's own pointing jitter per axis, white and held at mirror_jitter_rate (paper: negligible, 0)">
-      <Real unit="rad" displayUnit="urad" min="0" start="0.0"/>
+      <Real unit="rad" displayUnit="urad" min="0" max="0.001" start="0.0"/>
     </ScalarVariable>
     <!-- 10 -->
     <ScalarVariable name="mirror_jitter_rate" valueReference="9" causality="parameter" variability="fixed"
                     description="Rate at which the mirror jitter is drawn and held">
-      <Real unit="Hz" min="0" start="10.0"/>
+      <Real unit="Hz" min="0.01" max="10000" start="10.0"/>
     </ScalarVariable>
     <!-- 11 -->
     <ScalarVariable name="seed" valueReference="10" causality="parameter" variability="fixed"
                     description="Seed of the mirror jitter">
-      <Integer min="0" start="1"/>
+      <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="att_x" valueReference="11" causality="input" variability="continuous"

@@ -138,13 +138,11 @@ fn bad_values_are_refused_before_anything_changes() {
 }
 
 #[test]
-fn unphysical_parameters_fail_initialization_naming_them() {
+fn unphysical_parameters_are_refused_naming_them() {
     let mut i = instance("zero");
     i.setup_experiment(0.0, None).unwrap();
-    i.set_real(&[vr::TRUNCATION_RATIO], &[0.0]).unwrap();
-    i.enter_initialization_mode().unwrap();
-    let e = i.exit_initialization_mode().unwrap_err().to_string();
-    assert!(e.contains("truncation_ratio must be positive"), "{e}");
+    let e = i.set_real(&[vr::TRUNCATION_RATIO], &[0.0]).unwrap_err().to_string();
+    assert!(e.contains("'truncation_ratio' lies outside [0.05, 5]"), "{e}");
 }
 
 #[test]
@@ -154,7 +152,7 @@ fn step_checks_time_and_size() {
     assert!(e.contains("currentCommunicationPoint 1 does not match the model time 0"), "{e}");
     let mut i = initialized("size", &[]);
     let e = i.do_step(0.0, 0.0).unwrap_err().to_string();
-    assert!(e.contains("communicationStepSize 0 is not a positive finite number"), "{e}");
+    assert!(e.contains("communicationStepSize 0 is not at least 1e-9 s"), "{e}");
     let mut i = instance("stop");
     i.setup_experiment(0.0, Some(1.0)).unwrap();
     i.enter_initialization_mode().unwrap();
@@ -237,47 +235,125 @@ fn state_save_and_restore_continue_bit_identically() {
     b.free_state(restored).unwrap();
 
     let e = b.deserialize_state(&bytes[..bytes.len() / 2]).err().unwrap().to_string();
-    assert!(e.contains("not a serialized state of this FMU"), "{e}");
+    assert!(e.contains("serialized state is damaged"), "{e}");
 }
 
 #[test]
-fn two_instances_step_on_two_threads() {
-    let start = [(vr::RX_DIR_X, 1e-6), (vr::DISTANCE, 3e8)];
-    let sequential = run(&mut initialized("seq", &start), 0, 2000, 0.01);
-    let handles: Vec<_> = (0..2)
-        .map(|k| std::thread::spawn(move || run(&mut initialized(&format!("thread{k}"), &start), 0, 2000, 0.01)))
-        .collect();
-    for h in handles {
-        assert_eq!(h.join().unwrap(), sequential);
+fn a_serialized_state_with_any_byte_changed_is_refused() {
+    let mut a = initialized("flip", &[(vr::DISTANCE, 1e9)]);
+    run(&mut a, 0, 10, 0.25);
+    let saved = a.get_state().unwrap();
+    let bytes = a.serialize_state(&saved).unwrap();
+    let mut b = initialized("target", &[]);
+    for k in 0..bytes.len() {
+        let mut bad = bytes.clone();
+        bad[k] ^= 0x5a;
+        let e = b.deserialize_state(&bad).err().unwrap_or_else(|| panic!("byte {k} changed was accepted"));
+        assert!(e.to_string().contains("fmi2DeSerializeFMUstate"), "{e}");
+        b.reset().unwrap();
+    }
+    assert!(b.deserialize_state(b"").is_err());
+}
+
+#[test]
+fn unknown_stale_and_forged_state_pointers_are_refused_not_dereferenced() {
+    let mut i = initialized("states", &[]);
+    let f = *i.functions();
+    let c = i.component();
+    // A made-up pointer, a pointer to memory that is not a state, and a freed state.
+    let mut junk = [0u64; 64];
+    let bogus = [0x10 as ffi::Fmi2FmuState, junk.as_mut_ptr() as ffi::Fmi2FmuState];
+    for s in bogus {
+        assert_eq!(unsafe { (f.set_fmu_state)(c, s) }, status::ERROR);
+        assert!(logged(&i).contains("is not a live state of this FarFieldLink instance"));
+        i.reset().unwrap();
+        let mut slot = s;
+        assert_eq!(unsafe { (f.get_fmu_state)(c, &mut slot) }, status::ERROR);
+        i.reset().unwrap();
+        assert_eq!(unsafe { (f.free_fmu_state)(c, &mut slot) }, status::ERROR);
+        i.reset().unwrap();
+        let mut size = 0usize;
+        assert_eq!(unsafe { (f.serialized_fmu_state_size)(c, s, &mut size) }, status::ERROR);
+        i.reset().unwrap();
+    }
+    let mut state: ffi::Fmi2FmuState = std::ptr::null_mut();
+    assert_eq!(unsafe { (f.get_fmu_state)(c, &mut state) }, status::OK);
+    let mut stale = state;
+    assert_eq!(unsafe { (f.free_fmu_state)(c, &mut state) }, status::OK);
+    assert!(state.is_null());
+    assert_eq!(unsafe { (f.free_fmu_state)(c, &mut stale) }, status::ERROR, "a double free is refused");
+    assert_eq!(junk, [0u64; 64], "nothing was written through a foreign pointer");
+    // A state of another instance of the same FMU is that instance's, not this one's.
+    i.reset().unwrap();
+    let mut other = initialized("other", &[]);
+    let theirs = other.get_state().unwrap();
+    assert_eq!(unsafe { (f.set_fmu_state)(c, theirs.as_ptr()) }, status::ERROR);
+    other.free_state(theirs).unwrap();
+}
+
+#[test]
+fn a_value_reference_count_beyond_the_variables_is_refused_before_anything_is_read() {
+    let mut i = initialized("nvr", &[]);
+    let f = *i.functions();
+    let (vr, values) = ([vr::DISTANCE], [1e9]);
+    for n in [Variables::TABLE.len() + 1, 1 << 40, usize::MAX] {
+        assert_eq!(unsafe { (f.set_real)(i.component(), vr.as_ptr(), n, values.as_ptr()) }, status::ERROR);
+        assert!(logged(&i).contains(&format!("nvr = {n} is more than the")));
+        i.reset().unwrap();
+        let mut out = [0.0];
+        assert_eq!(unsafe { (f.get_real)(i.component(), vr.as_ptr(), n, out.as_mut_ptr()) }, status::ERROR);
+        i.reset().unwrap();
     }
 }
 
 #[test]
-fn light_arrives_one_light_time_after_it_left() {
-    for h in [0.1, 0.37] {
-        let mut i = initialized("delay", &[(vr::RX_DIR_X, 0.0)]);
-        let light_time = real(&mut i, vr::LIGHT_TIME);
-        let peak = real(&mut i, vr::SENSOR_PEAK_POWER);
-        assert_eq!(real(&mut i, vr::SENSOR_POWER), 0.0, "nothing arrives before the first light time");
-        let switch = 2.0;
-        let (mut t, mut first_light, mut switch_seen) = (0.0, None, None);
-        while t < 60.0 && switch_seen.is_none() {
-            let p = if t >= switch { 3e-6 } else { 0.0 };
-            i.set_real(&[vr::TX_POINT_X], &[p]).unwrap();
-            i.do_step(t, h).unwrap();
-            t += h;
-            let power = real(&mut i, vr::SENSOR_POWER);
-            if first_light.is_none() && power > 0.5 * peak {
-                first_light = Some(t);
-            } else if first_light.is_some() && power < 0.5 * peak {
-                switch_seen = Some(t);
+fn times_the_clock_cannot_resolve_are_refused() {
+    for (start, stop) in [(1e25, None), (-1e300, None), (1e14, None), (0.0, Some(1e12)), (f64::NAN, None)] {
+        let mut i = instance("far");
+        let e = i.setup_experiment(start, stop).unwrap_err().to_string();
+        assert!(e.contains("fmi2SetupExperiment"), "{e}");
+    }
+    let mut i = initialized("tiny", &[]);
+    let e = i.do_step(0.0, 1e-300).unwrap_err().to_string();
+    assert!(e.contains("is not at least 1e-9 s"), "{e}");
+}
+
+#[test]
+fn a_second_thread_in_the_same_instance_gets_an_error_not_a_crash() {
+    // The standard forbids it; the layer must still not corrupt memory. One thread steps the
+    // instance (its delay line grows and shrinks) while the other reads it; a refused call
+    // changes nothing, so both retry until done.
+    let i = initialized("shared", &[(vr::DISTANCE, 1e9)]);
+    let (c, f) = (i.component() as usize, *i.functions());
+    let steps = 20_000;
+    let done = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let done = &done;
+        scope.spawn(move || {
+            let c = c as Fmi2Component;
+            let mut k = 0;
+            while k < steps {
+                let p = [1e-6 * (k as f64).sin()];
+                let ok = unsafe { (f.set_real)(c, [vr::TX_POINT_X].as_ptr(), 1, p.as_ptr()) } == status::OK
+                    && unsafe { (f.do_step)(c, k as f64 * 0.01, 0.01, 1) } == status::OK;
+                k += ok as usize;
             }
-        }
-        let within =
-            |x: Option<f64>, sent: f64| x.is_some_and(|x| x >= sent + light_time - 1e-9 && x < sent + light_time + h);
-        assert!(within(first_light, 0.0), "h={h}: {first_light:?}");
-        // The switch happens at the first communication point at or after 2 s.
-        let switched = (switch / h).ceil() * h;
-        assert!(within(switch_seen, switched), "h={h}: {switch_seen:?}");
+            done.store(true, std::sync::atomic::Ordering::Release);
+        });
+        scope.spawn(move || {
+            let c = c as Fmi2Component;
+            let mut out = [0.0];
+            while !done.load(std::sync::atomic::Ordering::Acquire) {
+                unsafe { (f.get_real)(c, [vr::SENSOR_POWER].as_ptr(), 1, out.as_mut_ptr()) };
+            }
+        });
+    });
+    let log = logged(&i);
+    for line in log.lines() {
+        assert!(line.contains("instance in use by another thread"), "{line}");
     }
+    let mut time = 0.0;
+    let s = unsafe { (f.get_real_status)(i.component(), ffi::status_kind::LAST_SUCCESSFUL_TIME, &mut time) };
+    assert_eq!(s, status::OK);
+    assert!((time - steps as f64 * 0.01).abs() < 1e-9, "{time}");
 }

@@ -14,8 +14,10 @@
 
 use crate::ffi::*;
 pub use crate::instance::Call;
-use crate::instance::{c_string, emit, Core, Instance, State};
-use crate::{BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables};
+use crate::instance::{c_string, emit, Core, Handle, Instance, Logger, State};
+use crate::{
+    BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables, MAX_TIME, MIN_STEP,
+};
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -43,9 +45,21 @@ unsafe fn guarded<M: Model>(
     body: impl FnOnce(&mut Instance<M>) -> Result<Fmi2Status, String>,
 ) -> Fmi2Status {
     // Without a valid instance there is no logger to report to.
-    let Some(inst) = Instance::<M>::from_ptr(c) else {
+    let Some(handle) = Handle::<M>::from_ptr(c) else {
         return status::ERROR;
     };
+    let Some(mut inst) = handle.enter() else {
+        handle.logger.log(
+            status::ERROR,
+            crate::instance::CATEGORY_ERROR,
+            &format!(
+                "{}: instance in use by another thread (FMI 2.0 allows one call at a time per instance)",
+                call.name()
+            ),
+        );
+        return status::ERROR;
+    };
+    let inst = &mut *inst;
     let state = inst.core.state;
     if !call.allowed_in(state) {
         return inst.fail(call, &format!("not allowed in state {state:?}"));
@@ -56,6 +70,15 @@ unsafe fn guarded<M: Model>(
         Ok(Err(message)) => inst.fail(call, &message),
         Err(payload) => inst.fail(call, &format!("internal error (panic): {}", panic_message(&*payload))),
     }
+}
+
+/// A value-reference count, refused before anything is read or allocated when it exceeds the
+/// number of variables: no call on this FMU can mean more.
+fn count<V: Variables>(n: usize) -> Result<usize, String> {
+    if n > V::TABLE.len() {
+        return Err(format!("nvr = {n} is more than the {} variables of {}", V::TABLE.len(), V::MODEL_IDENTIFIER));
+    }
+    Ok(n)
 }
 
 /// A slice argument; NULL is accepted only for an empty array.
@@ -127,6 +150,7 @@ unsafe fn get<M: Model, C>(
     read: impl Fn(&M::Variables, u32) -> C,
 ) -> Fmi2Status {
     guarded::<M>(c, Call::Get(ty), |inst| {
+        let n = count::<M::Variables>(n)?;
         let vrs = slice(vr, n, "vr")?;
         let out = slice_mut(out, n, "value")?;
         for &r in vrs {
@@ -150,6 +174,7 @@ unsafe fn set<M: Model, C: Copy, T>(
     write: impl Fn(&mut M::Variables, u32, T),
 ) -> Fmi2Status {
     guarded::<M>(c, Call::Set(ty), |inst| {
+        let n = count::<M::Variables>(n)?;
         let vrs = slice(vr, n, "vr")?;
         let values = slice(values, n, "value")?;
         let state = inst.core.state;
@@ -215,6 +240,7 @@ pub unsafe fn get_string<M: Model>(
     v: *mut Fmi2String,
 ) -> Fmi2Status {
     guarded::<M>(c, Call::Get(BaseType::String), |inst| {
+        let n = count::<M::Variables>(n)?;
         let vrs = slice(vr, n, "vr")?;
         let out = slice_mut(v, n, "value")?;
         for &r in vrs {
@@ -346,9 +372,9 @@ pub unsafe fn instantiate<M: Model>(
                 ))
             }
         }
-        let inst = Instance::<M>::new(c_string(&instance_name), logger, env, logging_on != FMI2_FALSE);
-        inst.debug(|| "fmi2Instantiate".to_string());
-        Some(Box::into_raw(Box::new(inst)) as Fmi2Component)
+        let handle = Handle::<M>::new(Logger::new(c_string(&instance_name), logger, env), logging_on != FMI2_FALSE);
+        handle.enter().expect("a new instance is free").debug(|| "fmi2Instantiate".to_string());
+        Some(Box::into_raw(Box::new(handle)) as Fmi2Component)
     });
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -356,13 +382,19 @@ pub unsafe fn instantiate<M: Model>(
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     let mut free = false;
     guarded::<M>(c, Call::FreeInstance, |inst| {
-        inst.retire();
+        // States not freed by the importer go with their instance.
+        for s in inst.states.drain() {
+            drop(Box::from_raw(s as *mut Snapshot<M>));
+        }
         free = true;
         Ok(status::OK)
     });
     if free {
-        // SAFETY: `c` came from Box::into_raw in instantiate and was just checked to be live.
-        let _ = catch_unwind(|| drop(Box::from_raw(c as *mut Instance<M>)));
+        // SAFETY: `c` came from Box::into_raw in instantiate and was just checked to be live and
+        // not in use.
+        let handle = Box::from_raw(c as *mut Handle<M>);
+        handle.retire();
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
     }
 }
 
@@ -391,13 +423,13 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
     guarded::<M>(c, Call::SetupExperiment, |inst| {
-        if !start_time.is_finite() {
-            return Err(format!("startTime {start_time} is not finite"));
+        if !(start_time.abs() <= MAX_TIME) {
+            return Err(format!("startTime {start_time} lies outside [-{MAX_TIME:e}, {MAX_TIME:e}] s"));
         }
         let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
         if let Some(s) = stop {
-            if !(s >= start_time) {
-                return Err(format!("stopTime {s} is before startTime {start_time}"));
+            if !(s >= start_time && s <= MAX_TIME) {
+                return Err(format!("stopTime {s} is not between startTime {start_time} and {MAX_TIME:e} s"));
             }
         }
         let core = &mut inst.core;
@@ -450,8 +482,10 @@ pub unsafe fn do_step<M: Model>(
 ) -> Fmi2Status {
     guarded::<M>(c, Call::DoStep, |inst| {
         let core = &mut inst.core;
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(format!("communicationStepSize {step} is not a positive finite number"));
+        if !(step >= MIN_STEP && current + step <= MAX_TIME && current + step > current) {
+            return Err(format!(
+                "communicationStepSize {step} is not at least {MIN_STEP:e} s or ends beyond {MAX_TIME:e} s"
+            ));
         }
         if !((current - core.time).abs() <= TIME_MATCH * core.time.abs().max(1.0)) {
             return Err(format!("currentCommunicationPoint {current} does not match the model time {}", core.time));
@@ -486,39 +520,67 @@ pub unsafe fn do_step<M: Model>(
     })
 }
 
-/// What fmi2GetFMUstate hands out: a copy of the instance's core.
+/// What fmi2GetFMUstate hands out: a copy of the instance's core, tagged with the GUID of the
+/// model that made it.
 struct Snapshot<M: Model> {
+    guid: &'static str,
     core: Core<M>,
 }
 
-unsafe fn snapshot<'a, M: Model>(s: Fmi2FmuState) -> Result<&'a mut Snapshot<M>, String> {
-    (s as *mut Snapshot<M>).as_mut().ok_or_else(|| "FMUstate is NULL".to_string())
+/// The snapshot behind a state pointer the importer passed back, used only if this instance
+/// handed it out and has not freed it, so a foreign, stale or made-up pointer is never read.
+unsafe fn snapshot<'a, M: Model>(inst: &Instance<M>, s: Fmi2FmuState) -> Result<&'a mut Snapshot<M>, String> {
+    if s.is_null() {
+        return Err("FMUstate is NULL".to_string());
+    }
+    if !inst.states.contains(&(s as usize)) {
+        return Err(format!(
+            "FMUstate {s:p} is not a live state of this {} instance (foreign, freed, or never handed out)",
+            M::Variables::MODEL_IDENTIFIER
+        ));
+    }
+    let snap = &mut *(s as *mut Snapshot<M>);
+    if snap.guid != M::Variables::GUID {
+        return Err(format!("FMUstate {s:p} carries the GUID {}, not this FMU's", snap.guid));
+    }
+    Ok(snap)
+}
+
+/// Stores `core` in the slot: into the state already there (which must be one of ours), or in a
+/// new state the instance records as handed out.
+unsafe fn store<M: Model>(inst: &mut Instance<M>, slot: &mut Fmi2FmuState, core: Core<M>) -> Result<(), String> {
+    if slot.is_null() {
+        let p = Box::into_raw(Box::new(Snapshot { guid: M::Variables::GUID, core }));
+        inst.states.insert(p as usize);
+        *slot = p as Fmi2FmuState;
+    } else {
+        snapshot::<M>(inst, *slot)?.core = core;
+    }
+    Ok(())
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     guarded::<M>(c, Call::GetFmuState, |inst| {
         let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
         let core = inst.core.clone();
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(Snapshot { core })) as Fmi2FmuState;
-        } else {
-            snapshot::<M>(*slot)?.core = core;
-        }
+        store(inst, slot, core)?;
         Ok(status::OK)
     })
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     guarded::<M>(c, Call::SetFmuState, |inst| {
-        inst.core = snapshot::<M>(state)?.core.clone();
+        inst.core = snapshot::<M>(inst, state)?.core.clone();
         Ok(status::OK)
     })
 }
 
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    guarded::<M>(c, Call::FreeFmuState, |_| {
+    guarded::<M>(c, Call::FreeFmuState, |inst| {
         let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
         if !slot.is_null() {
+            snapshot::<M>(inst, *slot)?;
+            inst.states.remove(&(*slot as usize));
             drop(Box::from_raw(*slot as *mut Snapshot<M>));
             *slot = std::ptr::null_mut();
         }
@@ -526,11 +588,69 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
     })
 }
 
-/// Serialized form: the model identifier and GUID, then the core, so a state is never restored
-/// into a different model or version.
+/// First bytes of every serialized state.
+const STATE_MAGIC: &[u8; 8] = b"LISAACQS";
+/// Version of the serialized layout; bumped whenever `Core` or a model's state changes shape.
+const STATE_FORMAT: u32 = 1;
+
+/// Serialized form: `STATE_MAGIC`, then (format version, model identifier, GUID, core) in
+/// postcard, then the CRC-32 of everything before it, so that a state is never restored into a
+/// different model, layout or version, and a damaged buffer is refused before it is decoded.
 fn encode<M: Model>(core: &Core<M>) -> Result<Vec<u8>, String> {
-    postcard::to_stdvec(&(M::Variables::MODEL_IDENTIFIER, M::Variables::GUID, core))
-        .map_err(|e| format!("cannot serialize the FMU state: {e}"))
+    let mut out = STATE_MAGIC.to_vec();
+    out = postcard::to_extend(&(STATE_FORMAT, M::Variables::MODEL_IDENTIFIER, M::Variables::GUID, core), out)
+        .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    Ok(out)
+}
+
+/// The inverse of [`encode`], with every check made before the core is trusted.
+fn decode<M: Model>(bytes: &[u8]) -> Result<Core<M>, String> {
+    let body_len = bytes.len().checked_sub(4).filter(|&n| n >= STATE_MAGIC.len());
+    let Some(body_len) = body_len.filter(|_| bytes.starts_with(STATE_MAGIC)) else {
+        return Err("not a serialized state of a lisa-acq FMU (no header)".to_string());
+    };
+    let (body, crc) = bytes.split_at(body_len);
+    if crc32fast::hash(body).to_le_bytes() != crc {
+        return Err("serialized state is damaged (checksum mismatch)".to_string());
+    }
+    let (format, id, guid, core): (u32, String, String, Core<M>) = postcard::from_bytes(&body[STATE_MAGIC.len()..])
+        .map_err(|e| format!("serialized state cannot be decoded: {e}"))?;
+    if format != STATE_FORMAT {
+        return Err(format!("serialized state has format {format}, this FMU reads {STATE_FORMAT}"));
+    }
+    if id != M::Variables::MODEL_IDENTIFIER || guid != M::Variables::GUID {
+        return Err(format!("state was serialized by {id} {guid}, not by this FMU"));
+    }
+    check_core(&core)?;
+    Ok(core)
+}
+
+/// What a decoded core must satisfy to be used: the times the layer accepts and every parameter
+/// and input within its declared range.
+fn check_core<M: Model>(core: &Core<M>) -> Result<(), String> {
+    let times = [Some(core.time), Some(core.start_time), core.stop_time];
+    if times.iter().flatten().any(|t| !(t.abs() <= MAX_TIME)) || core.time < core.start_time {
+        return Err(format!("serialized state has times outside the accepted range ({} s)", core.time));
+    }
+    if matches!(core.state, State::StepInProgress | State::StepCanceled) {
+        return Err(format!("serialized state is in state {:?}, which this FMU never enters", core.state));
+    }
+    for info in M::Variables::TABLE {
+        if !matches!(info.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        match info.base_type {
+            BaseType::Real => in_range(info, core.vars.get_real(info.value_reference)),
+            BaseType::Integer | BaseType::Enumeration => {
+                in_range(info, core.vars.get_integer(info.value_reference) as f64)
+            }
+            BaseType::Boolean | BaseType::String => Ok(()),
+        }
+        .map_err(|e| format!("serialized state: {e}"))?;
+    }
+    Ok(())
 }
 
 pub unsafe fn serialized_fmu_state_size<M: Model>(
@@ -538,9 +658,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::SerializedFmuStateSize, |_| {
+    guarded::<M>(c, Call::SerializedFmuStateSize, |inst| {
         let size = size.as_mut().ok_or("size is NULL")?;
-        *size = encode(&snapshot::<M>(state)?.core)?.len();
+        *size = encode(&snapshot::<M>(inst, state)?.core)?.len();
         Ok(status::OK)
     })
 }
@@ -551,8 +671,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::SerializeFmuState, |_| {
-        let encoded = encode(&snapshot::<M>(state)?.core)?;
+    guarded::<M>(c, Call::SerializeFmuState, |inst| {
+        let encoded = encode(&snapshot::<M>(inst, state)?.core)?;
         if encoded.len() != size {
             return Err(format!("buffer holds {size} bytes, the state needs {}", encoded.len()));
         }
@@ -567,19 +687,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::DeSerializeFmuState, |_| {
+    guarded::<M>(c, Call::DeSerializeFmuState, |inst| {
         let bytes = slice(bytes as *const u8, size, "serializedState")?;
         let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
-        let (id, guid, core): (String, String, Core<M>) =
-            postcard::from_bytes(bytes).map_err(|e| format!("not a serialized state of this FMU: {e}"))?;
-        if id != M::Variables::MODEL_IDENTIFIER || guid != M::Variables::GUID {
-            return Err(format!("state was serialized by {id} {guid}, not by this FMU"));
-        }
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(Snapshot { core })) as Fmi2FmuState;
-        } else {
-            snapshot::<M>(*slot)?.core = core;
-        }
+        let core = decode::<M>(bytes)?;
+        store(inst, slot, core)?;
         Ok(status::OK)
     })
 }

@@ -4,7 +4,10 @@
 use crate::ffi::*;
 use crate::{BaseType, Model, Variables};
 use serde::{Deserialize, Serialize};
+use std::cell::UnsafeCell;
+use std::collections::HashSet;
 use std::ffi::{CStr, CString};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// States of the FMI 2.0 Co-Simulation state machine (standard, section 4.2.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -200,53 +203,120 @@ const MAGIC: u64 = 0x4c49_5341_2d41_4351; // "LISA-ACQ"
 pub const CATEGORY_ERROR: &str = "logStatusError";
 pub const CATEGORY_CALLS: &str = "logCalls";
 
-pub struct Instance<M: Model> {
-    magic: u64,
+/// Where an instance's messages go: the importer's logger with its environment and the
+/// instance name. Fixed at instantiation, so it can be used without entering the instance.
+#[derive(Clone)]
+pub struct Logger {
     pub name: CString,
     logger: Fmi2CallbackLogger,
     environment: Fmi2ComponentEnvironment,
+}
+
+impl Logger {
+    pub fn new(name: CString, logger: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment) -> Self {
+        Logger { name, logger, environment }
+    }
+
+    pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
+        emit(self.logger, self.environment, &self.name, status, category, message);
+    }
+}
+
+/// What an fmi2Component points to. The instance itself is reached only through [`Handle::enter`],
+/// which lets one thread in at a time: the standard forbids concurrent calls on one instance, and
+/// a second thread gets fmi2Error instead of a data race.
+pub struct Handle<M: Model> {
+    magic: AtomicU64,
+    busy: AtomicBool,
+    pub logger: Logger,
+    instance: UnsafeCell<Instance<M>>,
+}
+
+/// Exclusive access to an instance for the duration of one call.
+pub struct Entered<'a, M: Model> {
+    handle: &'a Handle<M>,
+}
+
+impl<M: Model> std::ops::Deref for Entered<'_, M> {
+    type Target = Instance<M>;
+    fn deref(&self) -> &Instance<M> {
+        // SAFETY: `busy` is held by this value, so no other reference to the instance exists.
+        unsafe { &*self.handle.instance.get() }
+    }
+}
+
+impl<M: Model> std::ops::DerefMut for Entered<'_, M> {
+    fn deref_mut(&mut self) -> &mut Instance<M> {
+        // SAFETY: as for Deref; `&mut self` makes this the only live reference.
+        unsafe { &mut *self.handle.instance.get() }
+    }
+}
+
+impl<M: Model> Drop for Entered<'_, M> {
+    fn drop(&mut self) {
+        self.handle.busy.store(false, Ordering::Release);
+    }
+}
+
+impl<M: Model> Handle<M> {
+    pub fn new(logger: Logger, logging_on: bool) -> Self {
+        Handle {
+            magic: AtomicU64::new(MAGIC),
+            busy: AtomicBool::new(false),
+            instance: UnsafeCell::new(Instance::new(logger.clone(), logging_on)),
+            logger,
+        }
+    }
+
+    /// The handle behind a component pointer, or `None` for NULL or a pointer that is not a live
+    /// instance of this model.
+    ///
+    /// # Safety
+    /// `c` must be NULL or a pointer returned by this model's fmi2Instantiate.
+    pub unsafe fn from_ptr<'a>(c: Fmi2Component) -> Option<&'a Self> {
+        let handle = (c as *const Self).as_ref()?;
+        (handle.magic.load(Ordering::Acquire) == MAGIC).then_some(handle)
+    }
+
+    /// The instance, if no other thread is inside a call on it.
+    pub fn enter(&self) -> Option<Entered<'_, M>> {
+        self.busy
+            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
+            .is_ok()
+            .then_some(Entered { handle: self })
+    }
+
+    /// Marks the handle dead so a later call through a dangling pointer is more likely refused.
+    pub fn retire(&self) {
+        self.magic.store(0, Ordering::Release);
+    }
+}
+
+pub struct Instance<M: Model> {
+    pub logger: Logger,
     /// Debug logging switched on, per entry of `LOG_CATEGORIES`.
     categories: Vec<bool>,
     pub core: Core<M>,
     /// Strings handed out by the last fmi2GetString, alive until the next call.
     pub returned_strings: Vec<CString>,
+    /// The FMU states this instance handed out and has not freed: a pointer the importer passes
+    /// back is used only if it is one of these.
+    pub states: HashSet<usize>,
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(
-        name: CString,
-        logger: Fmi2CallbackLogger,
-        environment: Fmi2ComponentEnvironment,
-        logging_on: bool,
-    ) -> Self {
+    fn new(logger: Logger, logging_on: bool) -> Self {
         Instance {
-            magic: MAGIC,
-            name,
             logger,
-            environment,
             categories: vec![logging_on; M::Variables::LOG_CATEGORIES.len()],
             core: Core::new(),
             returned_strings: Vec::new(),
+            states: HashSet::new(),
         }
     }
 
-    /// The instance behind a component pointer, or `None` for NULL or a pointer that is not a
-    /// live instance of this model.
-    ///
-    /// # Safety
-    /// `c` must be NULL or a pointer returned by this model's fmi2Instantiate.
-    pub unsafe fn from_ptr<'a>(c: Fmi2Component) -> Option<&'a mut Self> {
-        let inst = (c as *mut Self).as_mut()?;
-        (inst.magic == MAGIC).then_some(inst)
-    }
-
-    /// Marks the instance dead so a later call through a dangling pointer is more likely refused.
-    pub fn retire(&mut self) {
-        self.magic = 0;
-    }
-
     pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
-        emit(self.logger, self.environment, &self.name, status, category, message);
+        self.logger.log(status, category, message);
     }
 
     /// Debug messages go out only for categories the importer switched on.

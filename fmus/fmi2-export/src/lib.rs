@@ -20,6 +20,16 @@ pub use serde;
 
 use serde::{de::DeserializeOwned, Serialize};
 
+/// The largest |time| (start, stop, any communication point) the layer accepts, in seconds:
+/// about 32 years, where an f64 still resolves 119 ns, so the finest internal period the model
+/// descriptions allow (10 us) stays resolved to about 1 % and an integer-nanosecond clock
+/// (i64, up to 9.2e9 s) represents every point.
+pub const MAX_TIME: f64 = 1e9;
+
+/// The shortest communication step the layer accepts: one nanosecond, the resolution of the
+/// masters' integer clocks. A shorter step would leave the time unchanged at large times.
+pub const MIN_STEP: f64 = 1e-9;
+
 /// What the export layer needs to know of one variable; generated from the model description.
 #[derive(Debug, Clone, Copy)]
 pub struct VariableInfo {

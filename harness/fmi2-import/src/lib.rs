@@ -463,3 +463,10 @@ impl Drop for Instance {
 pub struct State {
     ptr: Fmi2FmuState,
 }
+
+impl State {
+    /// The FMU's pointer, for calls made directly through [`Instance::functions`].
+    pub fn as_ptr(&self) -> Fmi2FmuState {
+        self.ptr
+    }
+}

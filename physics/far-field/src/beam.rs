@@ -14,7 +14,8 @@
 //! and the intensity relative to the beam axis is F(theta) = (g(v) / g(0))^2.
 
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex, Weak};
 
 /// Speed of light in vacuum [m/s] (exact, SI definition).
 pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
@@ -37,6 +38,34 @@ pub fn aperture_integral(alpha: f64, v: f64) -> f64 {
 /// g(0) in closed form.
 pub fn aperture_integral_on_axis(alpha: f64) -> f64 {
     (1.0 - (-alpha * alpha).exp()) / (2.0 * alpha * alpha)
+}
+
+/// The profiles in use, by truncation ratio. Weak, so a table lives only as long as a far field
+/// uses it: nothing stays allocated when the last FMU instance is freed or the library unloaded.
+static PROFILES: Mutex<Vec<Weak<Profile>>> = Mutex::new(Vec::new());
+
+/// A handle on a cached [`Profile`]. The last handle of a profile drops it under the cache's lock
+/// and takes its entry out, and an empty cache gives its buffer back.
+#[derive(Debug, Clone)]
+pub struct SharedProfile(ManuallyDrop<Arc<Profile>>);
+
+impl std::ops::Deref for SharedProfile {
+    type Target = Profile;
+    fn deref(&self) -> &Profile {
+        &self.0
+    }
+}
+
+impl Drop for SharedProfile {
+    fn drop(&mut self) {
+        let mut cache = PROFILES.lock().unwrap_or_else(|e| e.into_inner());
+        // SAFETY: the field is never used again after this.
+        drop(unsafe { ManuallyDrop::take(&mut self.0) });
+        cache.retain(|w| w.strong_count() > 0);
+        if cache.is_empty() {
+            *cache = Vec::new();
+        }
+    }
 }
 
 /// Tabulated normalised intensity F(v) for one truncation ratio, linearly interpolated.
@@ -64,21 +93,20 @@ impl Profile {
         Profile { alpha, g0, step: TABLE_STEP, intensity }
     }
 
-    /// The profile for `alpha`, computed once per process and shared by every instance.
-    pub fn shared(alpha: f64) -> Arc<Profile> {
-        static CACHE: OnceLock<Mutex<Vec<Arc<Profile>>>> = OnceLock::new();
-        let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
-        if let Some(p) = cache.lock().expect("profile cache").iter().find(|p| p.alpha == alpha) {
-            return p.clone();
+    /// The profile for `alpha`, computed once and shared by every far field that uses it.
+    pub fn shared(alpha: f64) -> SharedProfile {
+        let find = |cache: &[Weak<Profile>]| cache.iter().filter_map(Weak::upgrade).find(|p| p.alpha == alpha);
+        if let Some(p) = find(&PROFILES.lock().expect("profile cache")) {
+            return SharedProfile(ManuallyDrop::new(p));
         }
         // Computed outside the lock so that other truncation ratios are not held up.
         let p = Arc::new(Profile::compute(alpha));
-        let mut c = cache.lock().expect("profile cache");
-        if let Some(existing) = c.iter().find(|q| q.alpha == alpha) {
-            return existing.clone();
+        let mut cache = PROFILES.lock().expect("profile cache");
+        if let Some(existing) = find(&cache) {
+            return SharedProfile(ManuallyDrop::new(existing));
         }
-        c.push(p.clone());
-        p
+        cache.push(Arc::downgrade(&p));
+        SharedProfile(ManuallyDrop::new(p))
     }
 
     /// F(v) = I(v) / I(0).
@@ -209,7 +237,7 @@ impl Geometry {
 #[derive(Debug, Clone)]
 pub struct FarField {
     pub geometry: Geometry,
-    profile: Arc<Profile>,
+    profile: SharedProfile,
 }
 
 impl FarField {
