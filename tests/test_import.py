@@ -4,6 +4,7 @@ archives. Every problem must be refused with a message naming it."""
 
 import csv
 import pathlib
+import shutil
 import subprocess
 import zipfile
 
@@ -74,9 +75,13 @@ LINK = '<ssd:Connection startElement="{src}" startConnector="{out}" endElement="
 
 
 def system(tmp_path, integrator, out="x", out_type="Real", src="a", dst="b", connect=True, source=None):
+    """A bare .ssd beside resources/Integrator.fmu, which its components name relatively."""
     connections = LINK.format(src=src, out=out, dst=dst) if connect else ""
+    (tmp_path / "resources").mkdir(exist_ok=True)
+    shutil.copy(integrator, tmp_path / "resources" / "Integrator.fmu")
     path = tmp_path / "two.ssd"
-    path.write_text(SSD.format(source=source or integrator, out=out, out_type=out_type, connections=connections))
+    source = source or "resources/Integrator.fmu"
+    path.write_text(SSD.format(source=source, out=out, out_type=out_type, connections=connections))
     return path
 
 
@@ -98,7 +103,7 @@ def test_a_chain_of_foreign_fmus_runs(integrator, tmp_path):
         (dict(out="steps", out_type="Integer"), "type mismatch, Integer to Real"),
         (dict(connect=False), "input connectors without a connection: b.u"),
         (dict(dst="c"), "no component 'c'"),
-        (dict(source="resources/Missing.fmu"), "FMU 'resources/Missing.fmu' not found"),
+        (dict(source="resources/Missing.fmu"), "FMU 'resources/Missing.fmu' is not in the system"),
     ],
 )
 def test_broken_systems_are_refused_with_the_reason(integrator, tmp_path, change, message):

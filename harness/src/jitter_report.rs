@@ -41,9 +41,8 @@ pub const SAMPLE_RATE: f64 = 20.0;
 
 /// Runs the jitter of `controller` (0 = low, 1 = mid) for `duration` seconds.
 pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
-    let mut system = System::single(fmu)?;
-    system.set("AttitudeControl.controller", &controller.to_string())?;
-    system.set("AttitudeControl.seed", &seed.to_string())?;
+    let sets = [format!("AttitudeControl.controller={controller}"), format!("AttitudeControl.seed={seed}")];
+    let mut system = System::single(fmu, &sets)?;
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
     let config = Variables { controller, ..Variables::default() }.jitter_config().map_err(anyhow::Error::msg)?;
     let mut m = Master::new(&mut system, Algorithm::Jacobi, 1.0 / SAMPLE_RATE)?;

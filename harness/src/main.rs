@@ -233,7 +233,8 @@ struct MasterArgs {
     /// Stop time [s] [default: the file's]
     #[arg(long)]
     stop: Option<f64>,
-    /// Where to look for FMUs a system names under resources/ [default: target/fmu]
+    /// Directory to take FMUs from that a system names but does not hold (used only when given,
+    /// and each use is reported)
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
 }
@@ -274,6 +275,14 @@ fn main() -> Result<()> {
     // Like any Unix tool, end quietly when the reader of our output (`| head`) goes away.
     // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
+    // Interrupted (SIGINT, SIGTERM, SIGHUP): leave no unpacked FMUs behind. Campaign results are
+    // flushed line by line, so nothing finished is lost.
+    ctrlc::set_handler(|| {
+        master::archive::remove_all();
+        eprintln!("lisa-acq: interrupted");
+        std::process::exit(130);
+    })
+    .context("cannot install the signal handler")?;
     match Cli::parse().command {
         Command::Package { out, lib_dir } => {
             let exe_dir = exe_dir()?;
@@ -294,7 +303,7 @@ fn main() -> Result<()> {
             jitter_report::run(&fmu, &controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
         }
         Command::Run { system, sets, seed, as_written, sigma_n, master, trace, trace_interval, plot, summary } => {
-            let fmu_dir = master.fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?;
+            let fmu_dir = master.fmu_dir.clone().map_or_else(|| target_dir("fmu"), Ok)?;
             let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
             for file in [&trace, &plot] {
@@ -304,7 +313,7 @@ fn main() -> Result<()> {
             }
             run::run(&run::Options {
                 system: system.unwrap_or_else(|| fmu_dir.join("constellation.ssp")),
-                fmu_dirs: vec![fmu_dir],
+                fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
                 seed,
                 as_written,
@@ -321,7 +330,7 @@ fn main() -> Result<()> {
         Command::Simulate { path, sets, master, trace, trace_interval, stop_when } => {
             simulate::simulate(&simulate::Options {
                 path,
-                fmu_dirs: vec![master.fmu_dir.map_or_else(|| target_dir("fmu"), Ok)?],
+                fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
                 algorithm: master.algorithm.into(),
                 step: master.step,
@@ -387,7 +396,7 @@ fn main() -> Result<()> {
                 threads: threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
                 results,
                 system: system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp")),
-                fmu_dirs: vec![fmu_dir],
+                fmu_dirs: Vec::new(),
             })?;
         }
         Command::Reproduce { figures, runs, quick, out, seed, threads } => reproduce::run(&reproduce::Options {

@@ -192,7 +192,7 @@ impl Experiment for Exact {
     }
 
     fn worker(&self) -> Result<ExactWorker> {
-        let system = System::load(&self.system, &self.fmu_dirs)?;
+        let system = System::load(&self.system, &self.fmu_dirs, &[])?;
         let detected = system.variable("c21.detected")?;
         let detection_time = system.variable("c21.detection_time")?;
         let light_time = system.variable("l12.light_time")?;

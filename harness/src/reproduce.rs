@@ -156,11 +156,7 @@ impl Reproduction<'_> {
             "hsm" => campaign::execute(&Hsm(s), runs, self.o.seed, &path, self.o.threads)?,
             "hsm-camera" => campaign::execute(&HsmCamera(s), runs, self.o.seed, &path, self.o.threads)?,
             _ => {
-                let e = Exact {
-                    setup: s,
-                    system: self.o.fmu_dir.join("single_scan.ssp"),
-                    fmu_dirs: vec![self.o.fmu_dir.clone()],
-                };
+                let e = Exact { setup: s, system: self.o.fmu_dir.join("single_scan.ssp"), fmu_dirs: Vec::new() };
                 campaign::execute(&e, runs, self.o.seed, &path, self.o.threads)?
             }
         };
@@ -837,7 +833,7 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
     for (name, runs, paper) in [("arm", arm_runs, 53.9), ("constellation", constellation_runs, 55.4)] {
         let e = crate::run::FullSequence {
             system: c.o.fmu_dir.join(format!("{name}.ssp")),
-            fmu_dirs: vec![c.o.fmu_dir.clone()],
+            fmu_dirs: Vec::new(),
             sigma_n: 0.7 * URAD,
         };
         let path = c.o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", c.o.seed));

@@ -270,9 +270,11 @@ fn acquire(
 ) -> Result<(Recording, f64)> {
     let (light_time, _) = delays(system, arms)?;
     let mut rec = Recording { spirals: vec![Vec::new(); arms.len()], timelines: vec![Timeline::default(); arms.len()] };
+    // The FMUs are told the stop time the master runs to.
+    system.stop_time = Some(stop);
     let mut master = Master::new(system, algorithm, step)?;
+    let last = master.steps_until(stop)?;
     master.initialize()?;
-    let last = ((stop - master.time()) / step).round() as u64;
     loop {
         observe(&mut master, arms, light_time, &mut rec)?;
         if let Some(t) = trace.as_deref_mut() {
@@ -290,7 +292,7 @@ fn acquire(
 }
 
 pub fn run(o: &Options) -> Result<Summary> {
-    let mut system = System::load(&o.system, &o.fmu_dirs)?;
+    let mut system = System::load(&o.system, &o.fmu_dirs, &o.sets)?;
     let arms = arms(&system)?;
     let chosen = configure(&mut system, &arms, o.seed, o.as_written, o.sigma_n, &o.sets)?;
     let step =
@@ -493,7 +495,7 @@ impl campaign::Experiment for FullSequence {
     }
 
     fn worker(&self) -> Result<SequenceWorker> {
-        let system = System::load(&self.system, &self.fmu_dirs)?;
+        let system = System::load(&self.system, &self.fmu_dirs, &[])?;
         let arms = arms(&system)?;
         Ok(SequenceWorker { system, arms, fresh: true })
     }

@@ -18,30 +18,28 @@ pub struct Options {
     pub stop_when: Vec<String>,
 }
 
-/// Loads a `.fmu` as a one-component system, anything else as an SSP system.
-pub fn load(path: &Path, fmu_dirs: &[PathBuf]) -> Result<System> {
+/// Loads a `.fmu` as a one-component system, anything else as an SSP system, with the overrides
+/// `sets` checked before any FMU's code is loaded.
+pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String]) -> Result<System> {
     if path.extension().is_some_and(|e| e == "fmu") {
-        System::single(path)
+        System::single(path, sets)
     } else {
-        System::load(path, fmu_dirs)
+        System::load(path, fmu_dirs, sets)
     }
 }
 
 pub fn simulate(o: &Options) -> Result<()> {
-    let mut system = load(&o.path, &o.fmu_dirs)?;
-    for s in &o.sets {
-        let (path, value) =
-            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
-        system.set(path, value)?;
-    }
+    let mut system = load(&o.path, &o.fmu_dirs, &o.sets)?;
     let step = o.step.or(system.step_size).context("no step size: give --step")?;
     let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
     let mut trace = Trace::create(&o.trace, &system, every)?;
     let conditions = o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?;
+    // The FMUs are told the stop time the master runs to.
+    system.stop_time = Some(stop);
     let mut m = Master::new(&mut system, o.algorithm, step)?;
+    let steps = m.steps_until(stop)?;
     m.initialize()?;
-    let steps = ((stop - m.time()) / step).round() as u64;
     trace.record(&mut m)?;
     let mut met = false;
     while m.steps() < steps && !met {

@@ -1,9 +1,23 @@
 /* A minimal FMI 2.0 Co-Simulation FMU written directly against the standard headers, so the
  * lisa-acq importer is tested on a binary this project's export layer did not produce.
  * Model: x' = k u, output x; it integrates exactly for inputs held over each step. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "fmi2Functions.h"
+
+/* Leaves a mark when the library is loaded, if asked to: the importer tests check that a system
+ * that is refused never loads (and so never runs) any FMU's code. */
+__attribute__((constructor)) static void loaded(void) {
+    const char *marker = getenv("LISA_ACQ_TEST_LOADED");
+    if (marker) {
+        FILE *f = fopen(marker, "a");
+        if (f) {
+            fputs("loaded\n", f);
+            fclose(f);
+        }
+    }
+}
 
 enum { VR_K, VR_U, VR_X, VR_STEPS };
 

@@ -358,6 +358,19 @@ impl ScalarVariable {
         self.string.as_ref().and_then(|s| s.start.clone().map(Start::String))
     }
 
+    /// The declared [min, max] of a Real, Integer or Enumeration variable, infinite where the
+    /// variable gives no bound.
+    pub fn range(&self) -> (f64, f64) {
+        let (min, max) = if let Some(r) = &self.real {
+            (r.min, r.max)
+        } else if let Some(i) = self.integer.as_ref().or(self.enumeration.as_ref()) {
+            (i.min.map(f64::from), i.max.map(f64::from))
+        } else {
+            (None, None)
+        };
+        (min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))
+    }
+
     pub fn unit(&self) -> Option<&str> {
         self.real.as_ref().and_then(|r| r.unit.as_deref())
     }

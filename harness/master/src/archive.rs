@@ -3,7 +3,8 @@
 
 use anyhow::{bail, Context, Result};
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use tempfile::TempDir;
 
 /// Bounds on what an archive may unpack to.
@@ -20,19 +21,71 @@ impl Default for Limits {
     }
 }
 
-/// Unpacks `archive` into a new temporary directory, removed when the returned value is dropped.
+/// The unpack directories alive in this process, so that a signal handler can remove them.
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// An unpacked archive: a private temporary directory, removed when this is dropped, or by
+/// [`remove_all`] when the process is told to stop.
+#[derive(Debug)]
+pub struct Unpacked {
+    dir: TempDir,
+}
+
+impl Unpacked {
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+}
+
+impl Drop for Unpacked {
+    fn drop(&mut self) {
+        let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
+        live.retain(|p| p != self.dir.path());
+    }
+}
+
+/// Removes every unpack directory still alive; for a SIGINT or SIGTERM handler that then ends
+/// the process (a library loaded from such a directory stays mapped until then).
+pub fn remove_all() {
+    let live = std::mem::take(&mut *LIVE.lock().unwrap_or_else(|e| e.into_inner()));
+    for dir in live {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+/// Unpacks `archive` into a new temporary directory.
 ///
-/// Every entry must stay inside the directory (no absolute paths, no `..`), must not be a
-/// symbolic link, and the sizes actually written are bounded by `limits` whatever the headers
-/// claim.
-pub fn unpack(archive: &Path, limits: Limits) -> Result<TempDir> {
+/// Every entry must stay inside the directory (no absolute paths, no `..`) and must not be a
+/// symbolic link. Sizes are bounded twice: the sizes the headers declare are checked against
+/// `limits` before anything is written, and what an entry actually inflates to is cut off as it
+/// streams, at its declared size, so an archive that lies in its headers writes no more than it
+/// claimed.
+pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
     let file = std::fs::File::open(archive).with_context(|| format!("cannot open {}", archive.display()))?;
     let mut zip = zip::ZipArchive::new(file).with_context(|| format!("{} is not a zip archive", archive.display()))?;
     if zip.len() > limits.entries {
         bail!("{} holds {} entries, more than the {} allowed", archive.display(), zip.len(), limits.entries);
     }
+    let mut declared = 0u64;
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i)?;
+        if entry.size() > limits.entry_bytes {
+            bail!(
+                "{}: entry '{}' declares {} bytes, more than the {} allowed",
+                archive.display(),
+                entry.name(),
+                entry.size(),
+                limits.entry_bytes
+            );
+        }
+        declared = declared.saturating_add(entry.size());
+    }
+    if declared > limits.total_bytes {
+        bail!("{} declares {declared} bytes in all, more than the {} allowed", archive.display(), limits.total_bytes);
+    }
     let dir = tempfile::Builder::new().prefix("lisa-acq-").tempdir().context("cannot create a temporary directory")?;
-    let mut total = 0u64;
+    LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(dir.path().to_path_buf());
+    let unpacked = Unpacked { dir };
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i)?;
         let name = entry.name().to_string();
@@ -42,7 +95,7 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<TempDir> {
         if entry.is_symlink() {
             bail!("{}: entry '{name}' is a symbolic link", archive.display());
         }
-        let target = dir.path().join(relative);
+        let target = unpacked.path().join(relative);
         if entry.is_dir() {
             std::fs::create_dir_all(&target)?;
             continue;
@@ -51,14 +104,13 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<TempDir> {
             std::fs::create_dir_all(parent)?;
         }
         let mut out = std::fs::File::create(&target).with_context(|| format!("cannot write {}", target.display()))?;
-        let budget = limits.entry_bytes.min(limits.total_bytes - total);
+        let budget = entry.size();
         let written = std::io::copy(&mut (&mut entry).take(budget + 1), &mut out)?;
         if written > budget {
-            bail!("{}: entry '{name}' unpacks to more than the {budget} bytes allowed", archive.display());
+            bail!("{}: entry '{name}' unpacks to more than the {budget} bytes its header declares", archive.display());
         }
-        total += written;
     }
-    Ok(dir)
+    Ok(unpacked)
 }
 
 #[cfg(test)]
@@ -108,13 +160,36 @@ mod tests {
     }
 
     #[test]
-    fn sizes_are_bounded_by_what_is_written() {
+    fn declared_sizes_are_bounded_before_anything_is_written() {
         let a = archive(&[("big", &[0u8; 4096])]);
         let e = unpack(a.path(), Limits { entry_bytes: 1000, ..Limits::default() }).unwrap_err().to_string();
-        assert!(e.contains("more than the 1000 bytes"), "{e}");
+        assert!(e.contains("entry 'big' declares 4096 bytes, more than the 1000 allowed"), "{e}");
         let two = archive(&[("a", &[0u8; 600]), ("b", &[0u8; 600])]);
         let e = unpack(two.path(), Limits { total_bytes: 1000, ..Limits::default() }).unwrap_err().to_string();
-        assert!(e.contains("more than the 400 bytes"), "{e}");
+        assert!(e.contains("declares 1200 bytes in all, more than the 1000 allowed"), "{e}");
+    }
+
+    /// Rewrites the uncompressed size in an archive's headers, as a zip bomb lies about it.
+    fn lying(data: &[u8], real: u32, claimed: u32) -> tempfile::NamedTempFile {
+        let mut bytes = std::fs::read(archive(&[("bomb", data)]).path()).unwrap();
+        let (from, to) = (real.to_le_bytes(), claimed.to_le_bytes());
+        // Local header: size at offset 22; central directory: at offset 24 of its entry.
+        for (signature, offset) in [([0x50, 0x4b, 0x03, 0x04], 22), ([0x50, 0x4b, 0x01, 0x02], 24)] {
+            let at = bytes.windows(4).position(|w| w == signature).unwrap() + offset;
+            assert_eq!(bytes[at..at + 4], from);
+            bytes[at..at + 4].copy_from_slice(&to);
+        }
+        let f = tempfile::NamedTempFile::new().unwrap();
+        std::fs::write(f.path(), bytes).unwrap();
+        f
+    }
+
+    #[test]
+    fn an_entry_inflating_beyond_its_declared_size_is_cut_off_while_it_streams() {
+        let data = vec![7u8; 1 << 20];
+        let bomb = lying(&data, 1 << 20, 1000);
+        let e = format!("{:#}", unpack(bomb.path(), Limits::default()).unwrap_err());
+        assert!(e.contains("more than the 1000 bytes its header declares"), "{e}");
     }
 
     #[test]

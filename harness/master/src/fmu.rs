@@ -1,29 +1,33 @@
-//! Importing an FMU archive: unpack it safely, read and check its model description before any of
-//! its code is loaded, then load its linux64 binary.
+//! Importing an FMU archive: unpack it safely, read and check its model description, and only
+//! when the importer has checked everything else too, load its linux64 binary.
 
-use crate::archive::{unpack, Limits};
+use crate::archive::{unpack, Limits, Unpacked};
 use anyhow::{bail, Context, Result};
 use fmi2_import::{Instance, Library};
 use model_description::{ModelDescription, ScalarVariable};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use tempfile::TempDir;
+use std::sync::{Arc, OnceLock};
+
+/// The largest modelDescription.xml read, in bytes (large generated models reach tens of MB).
+const MAX_MODEL_DESCRIPTION_BYTES: u64 = 256 << 20;
 
 /// One imported FMU, shared by all its instances.
 pub struct Fmu {
     pub path: PathBuf,
     pub description: ModelDescription,
     pub model_identifier: String,
-    library: Arc<Library>,
+    binary: PathBuf,
+    library: OnceLock<Arc<Library>>,
     // Declared last so it is removed after the library is closed.
-    dir: TempDir,
+    dir: Unpacked,
 }
 
 impl Fmu {
-    pub fn open(path: &Path) -> Result<Fmu> {
+    /// Unpacks and checks an FMU without running any of its code.
+    pub fn read(path: &Path) -> Result<Fmu> {
         let dir = unpack(path, Limits::default())?;
         let md_path = dir.path().join("modelDescription.xml");
-        let xml = std::fs::read_to_string(&md_path)
+        let xml = crate::ssp::read_bounded(&md_path, MAX_MODEL_DESCRIPTION_BYTES)
             .with_context(|| format!("{} has no readable modelDescription.xml", path.display()))?;
         let description = ModelDescription::parse_checked(&xml)
             .with_context(|| format!("{}: modelDescription.xml", path.display()))?;
@@ -33,18 +37,34 @@ impl Fmu {
         }
         let model_identifier = cs.model_identifier.clone();
         let binary = dir.path().join("binaries").join("linux64").join(format!("{model_identifier}.so"));
-        if !binary.is_file() {
+        if !std::fs::symlink_metadata(&binary).is_ok_and(|m| m.is_file()) {
             bail!("{}: no binaries/linux64/{model_identifier}.so", path.display());
         }
-        let library = Library::open(&binary).map_err(anyhow::Error::msg)?;
+        Ok(Fmu { path: path.to_path_buf(), description, model_identifier, binary, library: OnceLock::new(), dir })
+    }
+
+    /// Loads the FMU's binary (runs its code: library constructors) and checks what it reports.
+    pub fn load(&self) -> Result<()> {
+        if self.library.get().is_some() {
+            return Ok(());
+        }
+        let library = Library::open(&self.binary).map_err(anyhow::Error::msg)?;
         let (version, platform) = (library.version(), library.types_platform());
         if version != "2.0" || platform != "default" {
             bail!(
                 "{}: binary reports FMI version '{version}' and platform '{platform}', expected 2.0 and default",
-                path.display()
+                self.path.display()
             );
         }
-        Ok(Fmu { path: path.to_path_buf(), description, model_identifier, library: Arc::new(library), dir })
+        let _ = self.library.set(Arc::new(library));
+        Ok(())
+    }
+
+    /// [`Fmu::read`], then [`Fmu::load`].
+    pub fn open(path: &Path) -> Result<Fmu> {
+        let fmu = Fmu::read(path)?;
+        fmu.load()?;
+        Ok(fmu)
     }
 
     /// `file://` URI of the unpacked `resources/` folder, as fmi2Instantiate expects.
@@ -53,7 +73,8 @@ impl Fmu {
     }
 
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance> {
-        Ok(Instance::new(self.library.clone(), name, &self.description.guid, &self.resource_uri(), logging_on)?)
+        let library = self.library.get().context("the FMU's binary is not loaded")?;
+        Ok(Instance::new(library.clone(), name, &self.description.guid, &self.resource_uri(), logging_on)?)
     }
 
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {

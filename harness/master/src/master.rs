@@ -74,6 +74,20 @@ impl<'s> Master<'s> {
         self.tick
     }
 
+    /// The number of steps from the start time to `stop` (rounded to the nearest step): at least
+    /// one, or an error naming what is wrong with the stop time or the step.
+    pub fn steps_until(&self, stop: f64) -> Result<u64> {
+        let (start, step) = (self.time_at(0), self.step_ns as f64 / 1e9);
+        if !(stop.is_finite() && stop > start) {
+            bail!("stop time {stop} s is not a finite time after the start time {start} s");
+        }
+        let steps = ((stop - start) / step).round();
+        if steps < 1.0 {
+            bail!("step size {step} s is longer than the simulated interval from {start} s to {stop} s");
+        }
+        Ok(steps as u64)
+    }
+
     /// Sets up the experiment, applies the parameters, propagates initial values and leaves
     /// initialization mode.
     pub fn initialize(&mut self) -> Result<()> {

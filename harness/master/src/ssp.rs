@@ -235,17 +235,74 @@ impl DefaultExperiment {
     }
 }
 
-/// A system description read from disk, with the directory its relative paths refer to.
+/// A system description read from disk, with the directory every path it names must stay in.
 #[derive(Debug)]
 pub struct SystemFile {
     pub description: SystemStructureDescription,
-    pub base: PathBuf,
+    /// The root of the system: the unpacked `.ssp`, or the directory of a bare `.ssd`.
+    pub root: PathBuf,
     /// Holds an unpacked `.ssp` for as long as the description is used.
-    pub unpacked: Option<tempfile::TempDir>,
+    pub unpacked: Option<crate::archive::Unpacked>,
+}
+
+/// The largest `.ssd` or `.ssv` read, in bytes; real ones are a few hundred kilobytes.
+const MAX_XML_BYTES: u64 = 64 << 20;
+
+/// Reads a text file of at most `limit` bytes, the bound checked while reading.
+pub fn read_bounded(path: &Path, limit: u64) -> Result<String> {
+    let file = std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, limit + 1), &mut bytes)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    if bytes.len() as u64 > limit {
+        bail!("{} is larger than the {limit} bytes allowed", path.display());
+    }
+    String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{} is not UTF-8 text", path.display()))
 }
 
 fn parse<'a, T: Deserialize<'a>>(xml: &'a str, what: &Path) -> Result<T> {
-    quick_xml::de::from_str(xml).with_context(|| format!("{} is not a readable SSP 1.0 file", what.display()))
+    quick_xml::de::from_str(xml).map_err(|e| {
+        // The reason names the construct that failed; it is cut short so that a file that is not
+        // XML at all is never echoed back.
+        let reason: String = e.to_string().chars().take(120).collect();
+        anyhow::anyhow!("{} is not a readable SSP 1.0 file: {reason}", what.display())
+    })
+}
+
+/// Checks that `source`, the value of `attribute`, is a relative URI reference that stays inside
+/// the system's root (SSP 1.0 section 4.3: relative references resolve against the `.ssd`),
+/// and returns its path there. Absolute paths, URI schemes, `..` and symbolic links are refused.
+pub fn confined(root: &Path, attribute: &str, source: &str) -> Result<PathBuf> {
+    let refuse = |why: &str| anyhow::anyhow!("{attribute}=\"{source}\" is refused: {why}");
+    let has_scheme = source.split_once(':').is_some_and(|(scheme, _)| {
+        scheme.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+            && scheme.chars().all(|c| c.is_ascii_alphanumeric() || "+.-".contains(c))
+    });
+    if has_scheme {
+        return Err(refuse("only relative references inside the system are followed, not URIs"));
+    }
+    if source.is_empty() || source.contains(['\\', '\0', '?', '#']) {
+        return Err(refuse("not a plain relative path"));
+    }
+    let relative = Path::new(source);
+    let mut clean = PathBuf::new();
+    for part in relative.components() {
+        match part {
+            std::path::Component::Normal(p) => clean.push(p),
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => return Err(refuse("'..' would leave the system")),
+            _ => return Err(refuse("an absolute path would leave the system")),
+        }
+    }
+    let path = root.join(&clean);
+    let mut at = root.to_path_buf();
+    for part in clean.components() {
+        at.push(part);
+        if std::fs::symlink_metadata(&at).is_ok_and(|m| m.file_type().is_symlink()) {
+            return Err(refuse("it passes through a symbolic link"));
+        }
+    }
+    Ok(path)
 }
 
 impl SystemFile {
@@ -258,7 +315,7 @@ impl SystemFile {
         } else {
             (path.to_path_buf(), None)
         };
-        let xml = std::fs::read_to_string(&ssd_path).with_context(|| format!("cannot read {}", ssd_path.display()))?;
+        let xml = read_bounded(&ssd_path, MAX_XML_BYTES)?;
         let description: SystemStructureDescription = parse(&xml, path)?;
         if description.version != "1.0" {
             bail!("{}: SSP version '{}' is not supported (1.0 is)", path.display(), description.version);
@@ -266,21 +323,25 @@ impl SystemFile {
         if !description.system.elements.subsystems.is_empty() {
             bail!("{}: nested systems are not supported", path.display());
         }
-        let base = ssd_path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Ok(SystemFile { description, base, unpacked })
+        let root = match ssd_path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        Ok(SystemFile { description, root, unpacked })
     }
 
-    /// The parameter values bound to a component, inline or from `.ssv` files, in document order.
+    /// The parameter values bound to a component, inline or from `.ssv` files inside the system,
+    /// in document order.
     pub fn parameters(&self, component: &Component) -> Result<Vec<(String, Value)>> {
         let mut out = Vec::new();
         for binding in &component.parameter_bindings.bindings {
             let set = match (&binding.source, &binding.values) {
                 (Some(source), None) => {
-                    let path = self.base.join(source);
-                    let xml = std::fs::read_to_string(&path).with_context(|| {
-                        format!("component '{}': cannot read parameter file {}", component.name, path.display())
-                    })?;
-                    parse::<ParameterSet>(&xml, &path)?
+                    let path = confined(&self.root, "ParameterBinding source", source)
+                        .with_context(|| format!("component '{}'", component.name))?;
+                    let xml = read_bounded(&path, MAX_XML_BYTES)
+                        .with_context(|| format!("component '{}': parameter file '{source}'", component.name))?;
+                    parse::<ParameterSet>(&xml, Path::new(source))?
                 }
                 (None, Some(values)) => values.set.clone(),
                 _ => bail!(
@@ -351,5 +412,46 @@ mod tests {
         std::fs::write(&path, "<ssd:SystemStructureDescription name=\"x\" version=\"1.0\">").unwrap();
         let e = format!("{:#}", SystemFile::open(&path).unwrap_err());
         assert!(e.contains("bad.ssd is not a readable SSP 1.0 file"), "{e}");
+    }
+
+    #[test]
+    fn references_that_leave_the_system_are_refused_naming_the_attribute() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("resources")).unwrap();
+        std::os::unix::fs::symlink("/etc", dir.path().join("resources/etc")).unwrap();
+        for (bad, why) in [
+            ("/etc/passwd", "absolute path"),
+            ("../x.ssv", "'..'"),
+            ("resources/../../x.ssv", "'..'"),
+            ("file:///etc/passwd", "not URIs"),
+            ("http://example.com/x.fmu", "not URIs"),
+            ("resources/etc/passwd", "symbolic link"),
+            ("", "not a plain relative path"),
+        ] {
+            let e = confined(dir.path(), "ParameterBinding source", bad).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("ParameterBinding source=\"{bad}\" is refused")), "{e}");
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+        let ok = confined(dir.path(), "source", "./resources/A.fmu").unwrap();
+        assert_eq!(ok, dir.path().join("resources/A.fmu"));
+    }
+
+    #[test]
+    fn a_parameter_file_outside_the_system_is_never_read_or_echoed() {
+        let dir = tempfile::tempdir().unwrap();
+        let secret = dir.path().join("secret.txt");
+        std::fs::write(&secret, "root:x:0:0:root").unwrap();
+        let sys = dir.path().join("sys");
+        std::fs::create_dir(&sys).unwrap();
+        for source in [secret.display().to_string(), "../secret.txt".to_string()] {
+            let ssd = SSD.replace(
+                "<ssd:ParameterBinding><ssd:ParameterValues>",
+                &format!("<ssd:ParameterBinding source=\"{source}\"/><ssd:ParameterBinding><ssd:ParameterValues>"),
+            );
+            std::fs::write(sys.join("t.ssd"), ssd).unwrap();
+            let f = SystemFile::open(&sys.join("t.ssd")).unwrap();
+            let e = format!("{:#}", f.parameters(&f.description.system.elements.components[0]).unwrap_err());
+            assert!(e.contains("is refused") && !e.contains("root:x"), "{e}");
+        }
     }
 }

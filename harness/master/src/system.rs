@@ -75,51 +75,124 @@ pub fn parse_value(text: &str, t: BaseType) -> Result<Value> {
     })
 }
 
+/// A component before its FMU's code is loaded: everything the system file says of it, checked.
+struct Planned {
+    name: String,
+    fmu: Arc<Fmu>,
+    parameters: Vec<(Variable, Value)>,
+}
+
+fn variable_of<'f>(fmu: &'f Fmu, component: &str, name: &str) -> Result<&'f ScalarVariable> {
+    fmu.description
+        .variable(name)
+        .with_context(|| format!("component '{component}': {} has no variable '{name}'", fmu.model_identifier))
+}
+
+/// Checks a value for a variable against its type, causality and declared range, and adds it to
+/// `parameters` (replacing an earlier value of the same variable).
+fn bind_checked(
+    parameters: &mut Vec<(Variable, Value)>,
+    component: usize,
+    component_name: &str,
+    fmu: &Fmu,
+    name: &str,
+    value: Value,
+) -> Result<()> {
+    let v = variable_of(fmu, component_name, name).with_context(|| format!("parameter {component_name}.{name}"))?;
+    let t = v.base_type().map_err(anyhow::Error::msg)?;
+    if base_type_name(t) != value_type(&value) {
+        bail!("parameter {component_name}.{name}: a {} value for a {} variable", value_type(&value), base_type_name(t));
+    }
+    if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+        bail!("parameter {component_name}.{name}: a {:?} variable cannot be given a value", v.causality);
+    }
+    let x = match value {
+        Value::Real(x) => Some(x),
+        Value::Integer(i) => Some(i as f64),
+        _ => None,
+    };
+    if let Some(x) = x {
+        let (min, max) = v.range();
+        if !x.is_finite() || x < min || x > max {
+            bail!("parameter {component_name}.{name}: value {x} lies outside [{min}, {max}] or is not finite");
+        }
+    }
+    let var = Variable { component, value_reference: v.value_reference, base_type: t };
+    parameters.retain(|(p, _)| *p != var);
+    parameters.push((var, value));
+    Ok(())
+}
+
+/// Applies `component.variable=value` overrides, checked as the file's own values are.
+fn apply_sets(planned: &mut [Planned], sets: &[String]) -> Result<()> {
+    for s in sets {
+        let (target, text) =
+            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
+        let (component, name) =
+            target.split_once('.').with_context(|| format!("--set {s}: '{target}' is not component.variable"))?;
+        let ci = planned
+            .iter()
+            .position(|p| p.name == component)
+            .with_context(|| format!("--set {s}: the system has no component '{component}'"))?;
+        let p = &mut planned[ci];
+        let t = variable_of(&p.fmu, component, name)?.base_type().map_err(anyhow::Error::msg)?;
+        let value = parse_value(text, t).with_context(|| format!("--set {target}"))?;
+        bind_checked(&mut p.parameters, ci, &p.name, &p.fmu, name, value)?;
+    }
+    Ok(())
+}
+
+/// Loads the binaries of checked components (their code runs from here on) and instantiates them.
+fn instantiate(planned: Vec<Planned>) -> Result<Vec<Component>> {
+    planned
+        .into_iter()
+        .map(|p| {
+            p.fmu.load().with_context(|| format!("component '{}'", p.name))?;
+            let instance = p.fmu.instantiate(&p.name, false).with_context(|| format!("component '{}'", p.name))?;
+            Ok(Component { name: p.name, fmu: p.fmu, instance, parameters: p.parameters })
+        })
+        .collect()
+}
+
 impl System {
-    /// Loads a `.ssd` or `.ssp`. Component sources are resolved against the description's
-    /// directory first, then by file name in each of `fmu_dirs`.
-    pub fn load(path: &Path, fmu_dirs: &[PathBuf]) -> Result<System> {
+    /// Loads a `.ssd` or `.ssp` with the overrides `sets` (`component.variable=value`).
+    ///
+    /// Everything is checked before any FMU's code runs: every path the file names stays inside
+    /// the system, every model description is read, and connectors, connections, parameter names,
+    /// types and ranges are checked against them; only then are the binaries loaded and
+    /// instantiated. A component whose FMU is missing from the system is an error, unless
+    /// `fmu_dirs` (the user's `--fmu-dir`) holds a file of that name, which is then used and
+    /// named on stderr.
+    pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String]) -> Result<System> {
         let file = SystemFile::open(path)?;
         let d = &file.description;
         let mut fmus: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
-        let mut components = Vec::new();
+        let mut planned: Vec<Planned> = Vec::new();
         let mut index = HashMap::new();
         for c in &d.system.elements.components {
-            if index.insert(c.name.clone(), components.len()).is_some() {
+            if index.insert(c.name.clone(), planned.len()).is_some() {
                 bail!("{}: component name '{}' is used twice", path.display(), c.name);
             }
             if c.kind.as_deref().is_some_and(|k| k != "application/x-fmu-sharedlibrary") {
                 bail!("component '{}': type '{}' is not an FMU", c.name, c.kind.as_deref().unwrap_or(""));
             }
-            let source = resolve(&file.base, &c.source, fmu_dirs)
-                .with_context(|| format!("component '{}': FMU '{}' not found", c.name, c.source))?;
+            let source = resolve(&file.root, &c.source, fmu_dirs).with_context(|| format!("component '{}'", c.name))?;
             let fmu = match fmus.get(&source) {
                 Some(f) => f.clone(),
                 None => {
-                    let f = Arc::new(Fmu::open(&source).with_context(|| format!("component '{}'", c.name))?);
+                    let f = Arc::new(Fmu::read(&source).with_context(|| format!("component '{}'", c.name))?);
                     fmus.insert(source.clone(), f.clone());
                     f
                 }
             };
-            let instance = fmu.instantiate(&c.name, false).with_context(|| format!("component '{}'", c.name))?;
-            components.push(Component { name: c.name.clone(), fmu, instance, parameters: Vec::new() });
+            planned.push(Planned { name: c.name.clone(), fmu, parameters: Vec::new() });
         }
-        let mut system = System {
-            name: d.system.name.clone(),
-            components,
-            connections: Vec::new(),
-            start_time: d.default_experiment.as_ref().and_then(|e| e.start_time).unwrap_or(0.0),
-            stop_time: d.default_experiment.as_ref().and_then(|e| e.stop_time),
-            step_size: d.default_experiment.as_ref().and_then(|e| e.step_size()),
-        };
 
         // Connectors: each must be a variable of the FMU with that causality and type.
         let mut inputs: HashMap<(usize, String), usize> = HashMap::new();
         for (ci, c) in d.system.elements.components.iter().enumerate() {
             for k in &c.connectors.connectors {
-                let v = system.components[ci]
-                    .fmu
-                    .variable(&k.name)
+                let v = variable_of(&planned[ci].fmu, &c.name, &k.name)
                     .with_context(|| format!("connector {}.{}", c.name, k.name))?;
                 let causality = match k.kind.as_str() {
                     "input" => Causality::Input,
@@ -153,6 +226,7 @@ impl System {
                 }
             }
         }
+        let mut connections = Vec::new();
         for conn in &d.system.connections.connections {
             let what = format!(
                 "connection {}.{} -> {}.{}",
@@ -165,7 +239,7 @@ impl System {
                 if !declared {
                     bail!("{what}: {element} declares no connector '{connector}'");
                 }
-                Ok((ci, system.components[ci].fmu.variable(connector)?))
+                variable_of(&planned[ci].fmu, element, connector).map(|v| (ci, v))
             };
             let (fi, fv) = endpoint(&conn.start_element, &conn.start_connector)?;
             let (ti, tv) = endpoint(&conn.end_element, &conn.end_connector)?;
@@ -184,7 +258,7 @@ impl System {
             if *count > 1 {
                 bail!("{what}: input {}.{} is connected twice", conn.end_element, conn.end_connector);
             }
-            system.connections.push(Connection {
+            connections.push(Connection {
                 from: Variable { component: fi, value_reference: fv.value_reference, base_type: ft },
                 to: Variable { component: ti, value_reference: tv.value_reference, base_type: tt },
             });
@@ -192,7 +266,7 @@ impl System {
         let mut unconnected: Vec<String> = inputs
             .iter()
             .filter(|(_, &n)| n == 0)
-            .map(|((ci, name), _)| format!("{}.{name}", system.components[*ci].name))
+            .map(|((ci, name), _)| format!("{}.{name}", planned[*ci].name))
             .collect();
         if !unconnected.is_empty() {
             unconnected.sort();
@@ -201,21 +275,34 @@ impl System {
 
         for (ci, c) in d.system.elements.components.iter().enumerate() {
             for (name, value) in file.parameters(c)? {
-                system.bind(ci, &name, value)?;
+                let p = &mut planned[ci];
+                bind_checked(&mut p.parameters, ci, &p.name, &p.fmu, &name, value)?;
             }
         }
-        Ok(system)
+        apply_sets(&mut planned, sets)?;
+        let components = instantiate(planned)?;
+        let experiment = d.default_experiment.as_ref();
+        Ok(System {
+            name: d.system.name.clone(),
+            components,
+            connections,
+            start_time: experiment.and_then(|e| e.start_time).unwrap_or(0.0),
+            stop_time: experiment.and_then(|e| e.stop_time),
+            step_size: experiment.and_then(|e| e.step_size()),
+        })
     }
 
-    /// A system of one FMU, named after its model identifier, with the FMU's default experiment.
-    pub fn single(path: &Path) -> Result<System> {
-        let fmu = Arc::new(Fmu::open(path)?);
+    /// A system of one FMU, named after its model identifier, with the FMU's default experiment
+    /// and the overrides `sets` (`<modelIdentifier>.variable=value`), checked before it is loaded.
+    pub fn single(path: &Path, sets: &[String]) -> Result<System> {
+        let fmu = Arc::new(Fmu::read(path)?);
         let name = fmu.model_identifier.clone();
-        let instance = fmu.instantiate(&name, false)?;
         let experiment = fmu.description.default_experiment.clone().unwrap_or_default();
+        let mut planned = vec![Planned { name: name.clone(), fmu, parameters: Vec::new() }];
+        apply_sets(&mut planned, sets)?;
         Ok(System {
-            name: name.clone(),
-            components: vec![Component { name, fmu, instance, parameters: Vec::new() }],
+            name,
+            components: instantiate(planned)?,
             connections: Vec::new(),
             start_time: experiment.start_time.unwrap_or(0.0),
             stop_time: experiment.stop_time,
@@ -224,20 +311,8 @@ impl System {
     }
 
     fn bind(&mut self, component: usize, name: &str, value: Value) -> Result<()> {
-        let c = &self.components[component];
-        let v = c.fmu.variable(name).with_context(|| format!("parameter {}.{name}", c.name))?;
-        let t = v.base_type().map_err(anyhow::Error::msg)?;
-        if base_type_name(t) != value_type(&value) {
-            bail!("parameter {}.{name}: a {} value for a {} variable", c.name, value_type(&value), base_type_name(t));
-        }
-        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-            bail!("parameter {}.{name}: a {:?} variable cannot be given a value", c.name, v.causality);
-        }
-        let var = Variable { component, value_reference: v.value_reference, base_type: t };
         let c = &mut self.components[component];
-        c.parameters.retain(|(p, _)| *p != var);
-        c.parameters.push((var, value));
-        Ok(())
+        bind_checked(&mut c.parameters, component, &c.name, &c.fmu, name, value)
     }
 
     /// Resets every instance (fmi2Reset) for another run; bound parameters stay and are applied
@@ -308,11 +383,17 @@ impl System {
     }
 }
 
-fn resolve(base: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Option<PathBuf> {
-    let direct = base.join(source);
-    if direct.is_file() {
-        return Some(direct);
+/// The FMU a component's `source` names: inside the system, or (only when the user gave
+/// `fmu_dirs`) a file of the same name there, which is then said on stderr.
+fn resolve(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
+    let inside = crate::ssp::confined(root, "Component source", source)?;
+    if inside.is_file() {
+        return Ok(inside);
     }
-    let file = Path::new(source).file_name()?;
-    fmu_dirs.iter().map(|d| d.join(file)).find(|p| p.is_file())
+    let name = Path::new(source).file_name().context("source names no file")?;
+    if let Some(found) = fmu_dirs.iter().map(|d| d.join(name)).find(|p| p.is_file()) {
+        eprintln!("note: '{source}' is not in the system; using {} from --fmu-dir", found.display());
+        return Ok(found);
+    }
+    bail!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)")
 }

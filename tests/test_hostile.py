@@ -1,0 +1,232 @@
+"""Deliberately bad input, as a security-minded user of FMI tools would try it: systems that reach
+outside themselves, FMU states from elsewhere, values that would never return, interrupted runs,
+archives that lie about their sizes. Each case must be refused cleanly (an error naming what was
+wrong) or work; none may crash, hang, leak files or read what it should not.
+
+Calls that crashed or hung the host before run in a child process with a timeout, so that a
+regression fails one test instead of the whole session."""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+import zipfile
+
+import pytest
+
+from conftest import FMU_DIR, MODELS, fmu_path
+from test_import import LISA_ACQ, SSD, integrator, lisa_acq, system  # noqa: F401 (fixture)
+
+
+def child(code, timeout=60):
+    """Runs `code` in a fresh Python; returns the completed process (a crash is a signal)."""
+    prelude = "import sys; sys.path.insert(0, %r)\n" % os.path.dirname(__file__)
+    return subprocess.run([sys.executable, "-c", prelude + textwrap.dedent(code)], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+# --- Systems confined to their archive --------------------------------------------------------
+
+@pytest.fixture
+def marker(tmp_path, monkeypatch):
+    """A file the foreign FMU's library constructor writes when the library is loaded."""
+    path = tmp_path / "loaded.txt"
+    monkeypatch.setenv("LISA_ACQ_TEST_LOADED", str(path))
+    return path
+
+
+def with_binding(path, source):
+    text = path.read_text().replace(
+        "</ssd:Connectors>",
+        f'</ssd:Connectors><ssd:ParameterBindings><ssd:ParameterBinding source="{source}"/></ssd:ParameterBindings>',
+        1,
+    )
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("source", ["/etc/passwd", "../outside.ssv", "resources/../../outside.ssv",
+                                    "file:///etc/passwd", "resources/link.ssv"])
+def test_a_parameter_file_outside_the_system_is_refused_unread(integrator, tmp_path, marker, source):
+    sysdir = tmp_path / "sys"
+    sysdir.mkdir()
+    (tmp_path / "outside.ssv").write_text(
+        '<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" '
+        'name="x"><ssv:Parameters><ssv:Parameter name="k"><ssv:Real value="99"/></ssv:Parameter></ssv:Parameters>'
+        '</ssv:ParameterSet>')
+    path = with_binding(system(sysdir, integrator), source)
+    os.symlink(tmp_path / "outside.ssv", sysdir / "resources" / "link.ssv")
+    run = lisa_acq("simulate", str(path), "--step", "0.1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1, run.stderr
+    assert f'ParameterBinding source="{source}" is refused' in run.stderr, run.stderr
+    assert "root:" not in run.stderr and "99" not in run.stderr
+    assert not marker.exists(), "no FMU code may run for a refused system"
+
+
+@pytest.mark.parametrize("source", ["ABSOLUTE", "../Integrator.fmu", "resources/../../Integrator.fmu",
+                                    "file:///tmp/Integrator.fmu"])
+def test_a_component_source_outside_the_system_is_never_loaded(integrator, tmp_path, marker, source):
+    sysdir = tmp_path / "sys"
+    sysdir.mkdir()
+    shutil.copy(integrator, tmp_path / "Integrator.fmu")
+    source = str(tmp_path / "Integrator.fmu") if source == "ABSOLUTE" else source
+    path = system(sysdir, integrator, source=source)
+    run = lisa_acq("simulate", str(path), "--step", "0.1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1
+    assert f'Component source="{source}" is refused' in run.stderr, run.stderr
+    assert not marker.exists()
+
+
+def test_a_system_with_a_bad_connection_loads_no_library(integrator, tmp_path, marker):
+    run = lisa_acq("simulate", str(system(tmp_path, integrator, dst="nowhere")), "--step", "0.1",
+                   "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1 and "no component 'nowhere'" in run.stderr, run.stderr
+    assert not marker.exists()
+    run = lisa_acq("simulate", str(system(tmp_path, integrator)), "--step", "0.1", "--trace", str(tmp_path / "t.csv"),
+                   "--set", "a.k=abc")
+    assert run.returncode == 1 and "'abc' is not a Real" in run.stderr, run.stderr
+    assert not marker.exists()
+    run = lisa_acq("simulate", str(system(tmp_path, integrator)), "--step", "0.1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 0, run.stderr
+    assert marker.exists(), "the marker works: a good system does load the library"
+
+
+def test_an_archive_missing_its_fmu_is_an_error_not_a_silent_substitute(tmp_path):
+    arm = FMU_DIR / "arm.ssp"
+    lacking = tmp_path / "arm.ssp"
+    with zipfile.ZipFile(arm) as src, zipfile.ZipFile(lacking, "w") as dst:
+        for item in src.infolist():
+            if item.filename != "resources/IfpMirror.fmu":
+                dst.writestr(item, src.read(item))
+    run = lisa_acq("simulate", str(lacking), "--stop", "0.01", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1
+    assert "FMU 'resources/IfpMirror.fmu' is not in the system" in run.stderr, run.stderr
+    # Only when the user names a directory is it used, and the output says so.
+    run = lisa_acq("simulate", str(lacking), "--stop", "0.01", "--trace", str(tmp_path / "t.csv"),
+                   "--fmu-dir", str(FMU_DIR))
+    assert run.returncode == 0, run.stderr
+    assert f"using {FMU_DIR / 'IfpMirror.fmu'} from --fmu-dir" in run.stderr, run.stderr
+
+
+# --- Archives ----------------------------------------------------------------------------------
+
+def test_an_archive_that_lies_about_its_sizes_writes_no_more_than_it_claimed(tmp_path):
+    """A zip bomb: 64 MiB of zeros whose headers claim 1 kB."""
+    bomb = tmp_path / "bomb.fmu"
+    with zipfile.ZipFile(bomb, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", b"\0" * (64 << 20))
+    data = bytearray(bomb.read_bytes())
+    real, claimed = (64 << 20).to_bytes(4, "little"), (1000).to_bytes(4, "little")
+    for signature, offset in [(b"PK\x03\x04", 22), (b"PK\x01\x02", 24)]:
+        at = data.index(signature) + offset
+        assert data[at:at + 4] == real
+        data[at:at + 4] = claimed
+    bomb.write_bytes(bytes(data))
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    run = subprocess.run([LISA_ACQ, "simulate", str(bomb), "--trace", str(tmp_path / "t.csv")], capture_output=True,
+                         text=True, env={**os.environ, "TMPDIR": str(tmp)})
+    assert run.returncode == 1
+    assert "more than the 1000 bytes its header declares" in run.stderr, run.stderr
+    assert list(tmp.iterdir()) == [], "the unpack directory is removed after the error"
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_an_interrupted_run_leaves_no_unpacked_fmus_behind(tmp_path, sig):
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    p = subprocess.Popen([LISA_ACQ, "simulate", str(FMU_DIR / "constellation.ssp"), "--trace", str(tmp_path / "t.csv")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env={**os.environ, "TMPDIR": str(tmp)})
+    deadline = time.monotonic() + 30
+    while len(list(tmp.iterdir())) < 4 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert list(tmp.iterdir()), "the run unpacked its FMUs"
+    time.sleep(0.3)
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode == 130 and "interrupted" in err, err
+    assert list(tmp.iterdir()) == []
+
+
+# --- FMU states from elsewhere ------------------------------------------------------------------
+
+STATES = """
+from conftest import Slave
+import ctypes
+a = Slave("AttitudeControl")
+theirs = ctypes.c_void_p()
+assert a.fmu.dll.fmi2GetFMUstate(a.fmu.component, ctypes.byref(theirs)) == 0
+b = Slave("%s")
+dll, c = b.fmu.dll, b.fmu.component
+results = {}
+results["set foreign"] = dll.fmi2SetFMUstate(c, theirs)
+b.fmu.reset(); b.initialize()
+slot = ctypes.c_void_p(theirs.value)
+results["get into foreign slot"] = dll.fmi2GetFMUstate(c, ctypes.byref(slot))
+b.fmu.reset(); b.initialize()
+junk = (ctypes.c_uint64 * 64)()
+results["set junk"] = dll.fmi2SetFMUstate(c, ctypes.cast(junk, ctypes.c_void_p))
+b.fmu.reset(); b.initialize()
+results["free foreign"] = dll.fmi2FreeFMUstate(c, ctypes.byref(ctypes.c_void_p(theirs.value)))
+b.fmu.reset(); b.initialize()
+mine = ctypes.c_void_p()
+assert dll.fmi2GetFMUstate(c, ctypes.byref(mine)) == 0
+stale = ctypes.c_void_p(mine.value)
+assert dll.fmi2FreeFMUstate(c, ctypes.byref(mine)) == 0
+results["free stale copy"] = dll.fmi2FreeFMUstate(c, ctypes.byref(stale))
+b.fmu.reset(); b.initialize()
+vr = (ctypes.c_uint * 1)(0)
+val = (ctypes.c_double * 1)(0.0)
+results["setReal nvr 2^40"] = dll.fmi2SetReal(c, vr, ctypes.c_size_t(1 << 40), val)
+assert sum(junk) == 0
+print(results)
+"""
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_states_and_counts_from_elsewhere_get_fmi2error_never_a_crash(model):
+    run = child(STATES % model)
+    assert run.returncode == 0, run.stderr[-3000:]
+    results = eval(run.stdout.strip().splitlines()[-1])
+    assert all(status == 3 for status in results.values()), results
+
+
+# --- Values whose cost has no bound ------------------------------------------------------------
+
+HANG = """
+from conftest import Slave
+from fmpy.fmi1 import FMICallException
+try:
+    s = Slave(%r, start_time=%r, **%r)
+    s.step(%r)
+    print("accepted")
+except FMICallException as e:
+    print("refused", e)
+"""
+
+
+@pytest.mark.parametrize("model, start, values", [
+    ("AttitudeControl", 0.0, {"settle_time": 1e12}),
+    ("AttitudeControl", 0.0, {"internal_rate": 1e12}),
+    ("AttitudeControl", 0.0, {"str_rate": 1e12}),
+    ("AcquisitionCamera", 0.0, {"integration_time": 1e-300}),
+    ("AttitudeControl", 1e25, {}),
+    ("AttitudeControl", -1e300, {}),
+    ("AcquisitionCamera", 1e25, {}),
+    ("AcquisitionCamera", 1e14, {}),
+    ("IfpMirror", 0.0, {"mirror_jitter_rate": 1e12}),
+    ("FarFieldLink", 0.0, {"distance": 1e30}),
+])
+def test_values_that_would_never_return_are_refused(model, start, values):
+    run = child(HANG % (model, start, values, 1.0), timeout=20)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.stdout.strip().splitlines()[-1].startswith("refused"), run.stdout
+
+
+def test_the_stop_time_of_the_master_is_the_one_the_fmus_get(tmp_path):
+    run = lisa_acq("simulate", str(fmu_path("AttitudeControl")), "--stop", "200", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 0, run.stderr
+    assert "to t = 200 s" in run.stdout, run.stdout
