@@ -230,3 +230,30 @@ def test_the_stop_time_of_the_master_is_the_one_the_fmus_get(tmp_path):
     run = lisa_acq("simulate", str(fmu_path("AttitudeControl")), "--stop", "200", "--trace", str(tmp_path / "t.csv"))
     assert run.returncode == 0, run.stderr
     assert "to t = 200 s" in run.stdout, run.stdout
+
+
+# --- Campaign results read back ----------------------------------------------------------------
+
+def test_forged_and_damaged_campaign_lines_are_dropped_named_and_recomputed(tmp_path):
+    results = tmp_path / "r.jsonl"
+    args = ["mc", "hsm", "--runs", "200", "--speed", "200", "--results", str(results), "--threads", "2"]
+    first = lisa_acq(*args)
+    assert first.returncode == 0, first.stderr
+    honest = first.stdout
+    lines = results.read_bytes().split(b"\n")
+    # A forged record for run 7 (its seed is not the campaign's), appended as the issue saw it,
+    # a line made invalid UTF-8, and a record of a receiver the seed does not draw.
+    import json
+    forged = json.loads(lines[8])
+    forged["seed"] += 1
+    forged["record"]["detected"] = not forged["record"]["detected"]
+    moved = json.loads(lines[20])
+    moved["record"]["receiver"][0] += 1e-6
+    lines[20] = json.dumps(moved).encode()
+    lines[30] = lines[30][:10] + b"\xff\xfe" + lines[30][12:]
+    results.write_bytes(b"\n".join(lines).rstrip(b"\n") + b"\n" + json.dumps(forged).encode() + b"\n")
+    again = lisa_acq(*args)
+    assert again.returncode == 0, again.stderr
+    assert again.stdout == honest
+    for n, why in [(21, "is not the one seed"), (31, "not UTF-8"), (202, "carries seed")]:
+        assert f"{results}:{n}: dropped" in again.stderr and why in again.stderr, again.stderr

@@ -98,6 +98,24 @@ impl ScanSetup {
     }
 
     /// What a run found: the receiver, whether it lies inside R_uc, and when it was found.
+    /// Whether `r` is what a run with `seed` can have produced: the receiver its seed draws, the
+    /// flags that follow from it, a finite detection time within the scan.
+    pub fn check_record(&self, seed: u64, r: &ScanRecord) -> Result<(), String> {
+        let receiver = self.receiver(seed).map_err(|e| e.to_string())?;
+        if r.receiver.map(f64::to_bits) != receiver.map(f64::to_bits) {
+            return Err(format!("receiver {:?} is not the one seed {seed} draws, {receiver:?}", r.receiver));
+        }
+        if r.inside != (receiver[0].hypot(receiver[1]) <= self.scan_radius()) || r.detected != r.time.is_some() {
+            return Err("its flags contradict its receiver and time".to_string());
+        }
+        match r.time {
+            Some(t) if !(t >= 0.0 && t <= self.spiral().duration()) => {
+                Err(format!("detection time {t} s lies outside the scan"))
+            }
+            _ => Ok(()),
+        }
+    }
+
     fn record(&self, receiver: [f64; 2], time: Option<f64>) -> ScanRecord {
         let inside = receiver[0].hypot(receiver[1]) <= self.scan_radius();
         ScanRecord { receiver, inside, detected: time.is_some(), time }
@@ -115,6 +133,10 @@ pub struct Hsm(pub ScanSetup);
 impl Experiment for Hsm {
     type Worker = ();
     type Record = ScanRecord;
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.0.check_record(seed, record)
+    }
 
     fn describe(&self) -> serde_json::Value {
         serde_json::json!({"model": "hsm", "setup": self.0})
@@ -147,6 +169,10 @@ pub struct HsmCamera(pub ScanSetup);
 impl Experiment for HsmCamera {
     type Worker = Setup;
     type Record = ScanRecord;
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.0.check_record(seed, record)
+    }
 
     fn describe(&self) -> serde_json::Value {
         serde_json::json!({"model": "hsm-camera", "setup": self.0})
@@ -186,6 +212,10 @@ pub struct ExactWorker {
 impl Experiment for Exact {
     type Worker = ExactWorker;
     type Record = ScanRecord;
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.setup.check_record(seed, record)
+    }
 
     fn describe(&self) -> serde_json::Value {
         serde_json::json!({"model": "exact", "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())})

@@ -494,6 +494,17 @@ impl campaign::Experiment for FullSequence {
         })
     }
 
+    fn check(&self, _seed: u64, record: &Vec<Timeline>) -> Result<(), String> {
+        let times = record
+            .iter()
+            .flat_map(|t| [t.receiver_hit, t.receiver_pointed, t.scanner_detects, t.scanner_pointed, t.established]);
+        match times.flatten().find(|t| !(t.is_finite() && *t >= 0.0)) {
+            _ if record.is_empty() => Err("no arm recorded".to_string()),
+            Some(t) => Err(format!("time {t} s is not a finite time after the start")),
+            None => Ok(()),
+        }
+    }
+
     fn worker(&self) -> Result<SequenceWorker> {
         let system = System::load(&self.system, &self.fmu_dirs, &[])?;
         let arms = arms(&system)?;

@@ -5,6 +5,11 @@
 //! - Each finished run is appended to the results file (JSON lines, flushed per run), so an
 //!   interrupted campaign resumes where it stopped and a finished run is never recomputed; the
 //!   file's first line describes the campaign, and a file of another campaign is refused.
+//! - A results file is untrusted when read back: every line must be valid UTF-8 and JSON, name
+//!   a run once, carry the seed the campaign derives for that run, and pass the experiment's
+//!   [`Experiment::check`]; any other line is reported with its file and line number, dropped,
+//!   and its run computed again. While a campaign runs, `<results>.lock` is locked, so a second
+//!   process on the same file is refused instead of interleaving lines.
 //! - Workers each own their simulator (FMU instances are reused with fmi2Reset) and pull run
 //!   indices from a shared counter; results are reported in run order.
 
@@ -13,7 +18,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use statrs::distribution::{Beta, ContinuousCDF};
 use std::collections::BTreeMap;
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -29,6 +34,11 @@ pub trait Experiment: Sync {
     fn describe(&self) -> serde_json::Value;
     fn worker(&self) -> Result<Self::Worker>;
     fn run(&self, worker: &mut Self::Worker, seed: u64) -> Result<Self::Record>;
+    /// Whether `record` is what a run with `seed` can have produced: every field finite and in
+    /// its range, and everything the seed determines (drawn positions) equal to its draw. A
+    /// record read back from a results file is used only if it passes; fresh ones are checked
+    /// too, so that a failing check is found at once rather than on resume.
+    fn check(&self, seed: u64, record: &Self::Record) -> std::result::Result<(), String>;
 }
 
 /// Seed of run `index`: SplitMix64 of the campaign seed and the index.
@@ -52,59 +62,110 @@ struct Line<R> {
     record: R,
 }
 
+/// The intact records of a results file, by run; what was dropped is reported on stderr.
+fn read_results<E: Experiment>(e: &E, header: &Header, results: &Path) -> Result<BTreeMap<u64, E::Record>> {
+    let name = results.display();
+    let bytes = std::fs::read(results).with_context(|| format!("cannot read {name}"))?;
+    let mut lines = bytes.split(|&b| b == b'\n');
+    let first = std::str::from_utf8(lines.next().unwrap_or_default())
+        .with_context(|| format!("{name}: line 1 is not UTF-8"))?;
+    let found: Header =
+        serde_json::from_str(first).with_context(|| format!("{name}: line 1 is not a campaign description"))?;
+    if found.campaign != header.campaign || found.seed != header.seed {
+        bail!(
+            "{name} holds the results of another campaign ({} with seed {}); use another file",
+            found.campaign,
+            found.seed
+        );
+    }
+    let mut done = BTreeMap::new();
+    let mut dropped = 0;
+    for (n, raw) in lines.enumerate() {
+        let line_number = n + 2;
+        if raw.iter().all(u8::is_ascii_whitespace) {
+            continue;
+        }
+        let verdict = std::str::from_utf8(raw)
+            .map_err(|_| "not UTF-8".to_string())
+            .and_then(|text| serde_json::from_str::<Line<E::Record>>(text).map_err(|err| err.to_string()))
+            .and_then(|l| {
+                let expected = run_seed(header.seed, l.run);
+                if l.seed != expected {
+                    Err(format!("run {} carries seed {}, the campaign's seed for it is {expected}", l.run, l.seed))
+                } else if done.contains_key(&l.run) {
+                    Err(format!("run {} is recorded twice", l.run))
+                } else {
+                    let run = l.run;
+                    e.check(l.seed, &l.record).map(|_| l).map_err(|why| format!("run {run}: {why}"))
+                }
+            });
+        match verdict {
+            Ok(l) => {
+                done.insert(l.run, l.record);
+            }
+            Err(why) => {
+                // A run cut off mid-write leaves a partial last line, reported the same way.
+                eprintln!("{name}:{line_number}: dropped, its run is computed again: {why}");
+                dropped += 1;
+            }
+        }
+    }
+    if dropped > 0 {
+        // Rewrite the file with the intact lines only, through a temporary file so that a crash
+        // now loses nothing either.
+        let tmp = results.with_extension("rewrite");
+        let mut text = serde_json::to_string(header)? + "\n";
+        for (run, record) in &done {
+            text += &(serde_json::to_string(&Line { run: *run, seed: run_seed(header.seed, *run), record })? + "\n");
+        }
+        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
+        std::fs::rename(&tmp, results).with_context(|| format!("cannot replace {name}"))?;
+    }
+    Ok(done)
+}
+
+/// Holds `<results>.lock` exclusively for as long as it lives.
+fn lock(results: &Path) -> Result<std::fs::File> {
+    let mut path = results.as_os_str().to_owned();
+    path.push(".lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .with_context(|| format!("cannot create the lock file {}", Path::new(&path).display()))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => bail!(
+            "{} is being written by another process (its lock file is held); wait for it or give another results file",
+            results.display()
+        ),
+        Err(std::fs::TryLockError::Error(err)) => {
+            Err(err).with_context(|| format!("cannot lock {}", Path::new(&path).display()))
+        }
+    }
+}
+
 /// Runs (or completes) a campaign of `runs` runs and returns every record in run order.
 pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Vec<E::Record>> {
     let header = Header { campaign: e.describe(), seed };
-    let mut done: BTreeMap<u64, E::Record> = BTreeMap::new();
-    if results.exists() {
-        let file = std::fs::File::open(results).with_context(|| format!("cannot read {}", results.display()))?;
-        let mut lines = std::io::BufReader::new(file).lines();
-        let first = lines.next().transpose()?.unwrap_or_default();
-        let found: Header = serde_json::from_str(&first)
-            .with_context(|| format!("{}: first line is not a campaign description", results.display()))?;
-        if found.campaign != header.campaign || found.seed != seed {
-            bail!(
-                "{} holds the results of another campaign ({} with seed {}); use another file",
-                results.display(),
-                found.campaign,
-                found.seed
-            );
-        }
-        let mut damaged = false;
-        for (n, line) in lines.enumerate() {
-            let line = line?;
-            // A run cut off mid-write leaves a partial last line: it is simply run again.
-            match serde_json::from_str::<Line<E::Record>>(&line) {
-                Ok(l) => {
-                    done.insert(l.run, l.record);
-                }
-                Err(_) if line.trim().is_empty() => {}
-                Err(err) => {
-                    eprintln!("{}: line {} dropped, its run is repeated: {err}", results.display(), n + 2);
-                    damaged = true;
-                }
-            }
-        }
-        if damaged {
-            // Rewrite the file with the intact lines only, through a temporary file so that a
-            // crash now loses nothing either.
-            let tmp = results.with_extension("rewrite");
-            let mut text = serde_json::to_string(&header)? + "\n";
-            for (run, record) in &done {
-                text += &(serde_json::to_string(&Line { run: *run, seed: run_seed(seed, *run), record })? + "\n");
-            }
-            std::fs::write(&tmp, text)?;
-            std::fs::rename(&tmp, results)?;
-        }
-    } else {
-        if let Some(dir) = results.parent() {
-            std::fs::create_dir_all(dir)?;
-        }
-        std::fs::write(results, serde_json::to_string(&header)? + "\n")?;
+    if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
+    let _lock = lock(results)?;
+    let mut done: BTreeMap<u64, E::Record> = if results.exists() {
+        read_results(e, &header, results)?
+    } else {
+        std::fs::write(results, serde_json::to_string(&header)? + "\n")
+            .with_context(|| format!("cannot write {}", results.display()))?;
+        BTreeMap::new()
+    };
     let todo: Vec<u64> = (0..runs).filter(|i| !done.contains_key(i)).collect();
     if !todo.is_empty() {
-        let mut out = std::fs::OpenOptions::new().append(true).open(results)?;
+        let mut out = std::fs::OpenOptions::new()
+            .append(true)
+            .open(results)
+            .with_context(|| format!("cannot append to {}", results.display()))?;
         let bar = ProgressBar::new(runs).with_position(runs - todo.len() as u64);
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}").expect("valid template"),
@@ -128,7 +189,10 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
                         let k = next.fetch_add(1, Ordering::Relaxed);
                         let Some(&index) = todo.get(k) else { break };
                         let s = run_seed(seed, index);
-                        let r = e.run(&mut worker, s).with_context(|| format!("run {index} (seed {s})"));
+                        let r = e
+                            .run(&mut worker, s)
+                            .and_then(|rec| e.check(s, &rec).map(|_| rec).map_err(anyhow::Error::msg))
+                            .with_context(|| format!("run {index} (seed {s})"));
                         if tx.send(r.map(|rec| (index, s, rec))).is_err() {
                             break;
                         }
@@ -140,8 +204,9 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
                 match r {
                     Ok((run, seed, record)) => {
                         let line = Line { run, seed, record };
-                        writeln!(out, "{}", serde_json::to_string(&line)?)?;
-                        out.flush()?;
+                        writeln!(out, "{}", serde_json::to_string(&line)?)
+                            .and_then(|_| out.flush())
+                            .with_context(|| format!("cannot append to {}", results.display()))?;
                         done.insert(run, line.record);
                         bar.inc(1);
                     }
@@ -203,6 +268,9 @@ mod tests {
             }
             Ok(seed % 6)
         }
+        fn check(&self, seed: u64, record: &u64) -> std::result::Result<(), String> {
+            (*record == seed % 6).then_some(()).ok_or_else(|| format!("{record} is not this seed's throw"))
+        }
     }
 
     fn dice(fail_at: Option<u64>) -> Dice {
@@ -241,6 +309,56 @@ mod tests {
         execute(&dice(None), 10, 7, &path, 1).unwrap();
         let e = execute(&dice(None), 10, 9, &path, 1).unwrap_err().to_string();
         assert!(e.contains("holds the results of another campaign"), "{e}");
+    }
+
+    #[test]
+    fn forged_damaged_and_duplicated_lines_are_dropped_and_recomputed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.jsonl");
+        let honest = execute(&dice(None), 20, 7, &path, 1).unwrap();
+        let good = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = good.lines().collect();
+        let line = |run: u64, seed: u64, record: u64| format!("{{\"run\":{run},\"seed\":{seed},\"record\":{record}}}");
+        // Run 3's line replaced by a forged seed, run 5's by a wrong record, run 8's by bad
+        // UTF-8; run 9 duplicated with another record; garbage and a cut-off line at the end.
+        let mut text: Vec<u8> = Vec::new();
+        for (k, l) in lines.iter().enumerate() {
+            let run = k as u64 - 1;
+            let replaced = match k {
+                0 => l.to_string(),
+                _ if run == 3 => line(3, 12345, 0),
+                _ if run == 5 => line(5, run_seed(7, 5), (run_seed(7, 5) + 1) % 6),
+                _ if run == 8 => String::from_utf8_lossy(b"{\"run\":8,\"seed\":1,\"record\":\xff}").into_owned(),
+                _ => l.to_string(),
+            };
+            if k > 0 && run == 8 {
+                text.extend_from_slice(b"{\"run\":8,\xff\xfe}");
+            } else {
+                text.extend_from_slice(replaced.as_bytes());
+            }
+            text.push(b'\n');
+        }
+        text.extend_from_slice(line(9, run_seed(7, 9), (run_seed(7, 9) + 1) % 6).as_bytes());
+        text.extend_from_slice(b"\nnot json\n{\"run\":1");
+        std::fs::write(&path, &text).unwrap();
+        let again = dice(None);
+        assert_eq!(execute(&again, 20, 7, &path, 2).unwrap(), honest);
+        assert_eq!(again.calls.load(Ordering::SeqCst), 3, "runs 3, 5 and 8 computed again");
+        // The file was rewritten clean: nothing to drop or compute next time.
+        let third = dice(None);
+        assert_eq!(execute(&third, 20, 7, &path, 2).unwrap(), honest);
+        assert_eq!(third.calls.load(Ordering::SeqCst), 0);
+    }
+
+    #[test]
+    fn a_second_writer_of_one_results_file_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.jsonl");
+        let held = lock(&path).unwrap();
+        let e = execute(&dice(None), 10, 7, &path, 1).unwrap_err().to_string();
+        assert!(e.contains("is being written by another process"), "{e}");
+        drop(held);
+        execute(&dice(None), 10, 7, &path, 1).unwrap();
     }
 
     #[test]
