@@ -257,3 +257,43 @@ def test_forged_and_damaged_campaign_lines_are_dropped_named_and_recomputed(tmp_
     assert again.stdout == honest
     for n, why in [(21, "is not the one seed"), (31, "not UTF-8"), (202, "carries seed")]:
         assert f"{results}:{n}: dropped" in again.stderr and why in again.stderr, again.stderr
+
+
+# --- The command line --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("args, named", [
+    ("jitter --duration 0", "--duration"),
+    ("bench --rounds 0", "--rounds"),
+    ("mc hsm --track-width 0", "--track-width"),
+    ("mc hsm --runs 0", "--runs"),
+    ("mc hsm --speed inf", "--speed"),
+    ("mc hsm --threads 0", "--threads"),
+    ("analytic --track-width 0", "--track-width"),
+    ("analytic --arms 0", "--arms"),
+    ("analytic --speed -3", "--speed"),
+    ("rd --at NaN", "--at"),
+    ("rd --sigma 0.7,-1", "--sigma"),
+    ("reproduce --figure 99", "figure 99"),
+    ("simulate {fmu}/arm.ssp --stop NaN --trace {tmp}/t.csv", "--stop"),
+    ("simulate {fmu}/arm.ssp --stop -1 --trace {tmp}/t.csv", "stop time -1 s"),
+    ("simulate {fmu}/arm.ssp --step 1e9 --trace {tmp}/t.csv", "step size 1000000000 s is longer"),
+    ("simulate {fmu}/arm.ssp --step 1e-12 --trace {tmp}/t.csv", "not a whole number of nanoseconds"),
+    ("simulate {fmu}/arm.ssp --set m12.scan_speed=nan --trace {tmp}/t.csv", "m12.scan_speed"),
+    ("run --trace-interval 0", "--trace-interval"),
+])
+def test_nonsense_on_the_command_line_is_refused_naming_the_option(tmp_path, args, named):
+    run = lisa_acq(*args.format(fmu=FMU_DIR, tmp=tmp_path).split())
+    assert run.returncode in (1, 2), (run.returncode, run.stderr)
+    assert named in run.stderr, run.stderr
+    assert "panicked" not in run.stderr and "internal error" not in run.stderr
+
+
+@pytest.mark.parametrize("option", ["--trace"])
+def test_an_output_over_the_input_is_refused(tmp_path, option):
+    fmu = tmp_path / "AttitudeControl.fmu"
+    shutil.copy(fmu_path("AttitudeControl"), fmu)
+    before = fmu.read_bytes()
+    for given in [str(fmu), str(tmp_path / "." / "AttitudeControl.fmu")]:
+        run = lisa_acq("simulate", str(fmu), option, given)
+        assert run.returncode == 1 and "is the input file" in run.stderr, run.stderr
+    assert fmu.read_bytes() == before

@@ -40,7 +40,7 @@ enum Command {
         #[arg(long, value_enum)]
         controller: Option<ControllerChoice>,
         /// Length of the simulated series [s]
-        #[arg(long, default_value_t = 20000.0)]
+        #[arg(long, default_value_t = 20000.0, value_parser = duration, allow_negative_numbers = true)]
         duration: f64,
         /// Seed of the noise realisation
         #[arg(long, default_value_t = 1)]
@@ -63,7 +63,7 @@ enum Command {
         #[arg(long)]
         as_written: bool,
         /// RMS jitter sigma_n the track width is designed for [urad]
-        #[arg(long, default_value_t = 0.7)]
+        #[arg(long, default_value_t = 0.7, value_parser = positive, allow_negative_numbers = true)]
         sigma_n: f64,
         #[command(flatten)]
         master: MasterArgs,
@@ -71,7 +71,7 @@ enum Command {
         #[arg(long)]
         trace: Option<PathBuf>,
         /// Interval between trace rows [s]
-        #[arg(long, default_value_t = 0.01)]
+        #[arg(long, default_value_t = 0.01, value_parser = positive, allow_negative_numbers = true)]
         trace_interval: f64,
         /// Plot of the scans with the receivers and the detection points [default: target/figures/run.svg]
         #[arg(long)]
@@ -93,7 +93,7 @@ enum Command {
         #[arg(long)]
         trace: PathBuf,
         /// Interval between trace rows [s] [default: every step]
-        #[arg(long)]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         trace_interval: Option<f64>,
         /// Stop once this Boolean output is true (repeat: once all are)
         #[arg(long, value_name = "COMPONENT.VARIABLE")]
@@ -105,25 +105,25 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
         controller: ControllerChoice,
         /// Scan speed gamma [urad/s]
-        #[arg(long, default_value_t = 6.0)]
+        #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
         speed: f64,
         /// RMS jitter sigma_n [urad] [default: the paper's 0.7 or 1.4 for the controller]
-        #[arg(long)]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         sigma_n: Option<f64>,
         /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
-        #[arg(long)]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         track_width: Option<f64>,
         /// Radius of detection R_d [urad] [default: from the camera and link defaults at this speed]
-        #[arg(long)]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         rd: Option<f64>,
         /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = 14.5)]
+        #[arg(long, default_value_t = 14.5, value_parser = positive, allow_negative_numbers = true)]
         sigma_uc: f64,
         /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = 3.44)]
+        #[arg(long, default_value_t = 3.44, value_parser = positive, allow_negative_numbers = true)]
         confidence: f64,
         /// Arms acquired in parallel
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
         arms: u32,
     },
     /// Single-scan Monte Carlo campaign of the failure probability (Hard Sphere Model or exact, through the FMUs)
@@ -135,27 +135,27 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
         controller: ControllerChoice,
         /// Scan speed gamma [urad/s]
-        #[arg(long, default_value_t = 6.0)]
+        #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
         speed: f64,
         /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
-        #[arg(long)]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         track_width: Option<f64>,
         /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = 14.5)]
+        #[arg(long, default_value_t = 14.5, value_parser = positive, allow_negative_numbers = true)]
         sigma_uc: f64,
         /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = 3.44)]
+        #[arg(long, default_value_t = 3.44, value_parser = positive, allow_negative_numbers = true)]
         confidence: f64,
         /// platform (AttitudeControl jitter), frozen (constant per pass, HSM only) or none
         #[arg(long, default_value = "platform", value_parser = ["platform", "frozen", "none"])]
         jitter: String,
-        #[arg(long, default_value_t = 1000)]
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
         runs: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Worker threads [default: all cores]
-        #[arg(long)]
-        threads: Option<usize>,
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
         /// Results file (JSON lines; an interrupted campaign resumes from it) [default: target/mc/<model>-<settings>.jsonl]
         #[arg(long)]
         results: Option<PathBuf>,
@@ -166,10 +166,10 @@ enum Command {
     /// Regenerate the paper's Figs. 2-7 and a report with the paper's numbers beside ours
     Reproduce {
         /// Only these figures (repeatable) [default: all]
-        #[arg(long = "figure")]
+        #[arg(long = "figure", value_parser = figure)]
         figures: Vec<u32>,
         /// Monte Carlo runs per point [default: the paper's sample sizes, or CI-sized with --quick]
-        #[arg(long)]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         runs: Option<u64>,
         /// Small grids and sample sizes, for CI
         #[arg(long)]
@@ -180,19 +180,19 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Worker threads [default: all cores]
-        #[arg(long)]
-        threads: Option<usize>,
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
     },
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
         /// RMS jitter levels sigma_n for the track-width curves [urad]
-        #[arg(long, value_delimiter = ',', default_values_t = [0.7, 1.4])]
+        #[arg(long, value_delimiter = ',', default_values_t = [0.7, 1.4], value_parser = positive, allow_negative_numbers = true)]
         sigma: Vec<f64>,
         /// Path of the beam during one window, gamma * t_int [urad]
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
         window_path: f64,
         /// Tabulate only these scan speeds [urad/s] instead of the Fig. 3 range (no plot)
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
         at: Vec<f64>,
         /// Directory for the plot [default: target/figures]
         #[arg(long)]
@@ -201,8 +201,8 @@ enum Command {
     /// Speed comparisons run side by side (ratios): jitter output, light-time wait, HSM vs exact
     Bench {
         /// Alternating rounds per comparison
-        #[arg(long, default_value_t = 15)]
-        rounds: usize,
+        #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+        rounds: u64,
     },
     /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
     Link {
@@ -210,6 +210,52 @@ enum Command {
         #[arg(long)]
         lib_dir: Option<PathBuf>,
     },
+}
+
+/// A finite number greater than zero.
+fn positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Ok(x) => Err(format!("{x} is not a finite number greater than 0")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A finite number.
+fn finite(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(x) => Err(format!("{x} is not a finite number")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A scan speed in urad/s, within what the IfpMirror FMU accepts (0.01 to 1e5 urad/s).
+fn speed(text: &str) -> Result<f64, String> {
+    let x = positive(text)?;
+    if !(1e-2..=1e5).contains(&x) {
+        return Err(format!("{x} urad/s lies outside [0.01, 100000] urad/s"));
+    }
+    Ok(x)
+}
+
+/// A series length for the jitter statistics: long enough for a PSD (100 s at 20 Hz is 2000
+/// samples) and short enough to finish (1e7 s).
+fn duration(text: &str) -> Result<f64, String> {
+    let x = positive(text)?;
+    if !(100.0..=1e7).contains(&x) {
+        return Err(format!("{x} s lies outside [100, 1e7] s"));
+    }
+    Ok(x)
+}
+
+/// The figures `reproduce` makes: 2 to 7, and 8 for the constellation times.
+fn figure(text: &str) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(n) if (2..=8).contains(&n) => Ok(n),
+        Ok(n) => Err(format!("figure {n} is not one of 2 to 7, or 8 (the constellation times)")),
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 /// Where cargo put this executable, and with it the FMU libraries (target/release).
@@ -228,10 +274,10 @@ struct MasterArgs {
     #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
     algorithm: AlgorithmChoice,
     /// Communication step [s] [default: the file's]
-    #[arg(long)]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     step: Option<f64>,
     /// Stop time [s] [default: the file's]
-    #[arg(long)]
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
     stop: Option<f64>,
     /// Directory to take FMUs from that a system names but does not hold (used only when given,
     /// and each use is reported)
@@ -271,7 +317,39 @@ fn figures_dir() -> Result<PathBuf> {
     target_dir("figures")
 }
 
-fn main() -> Result<()> {
+/// Refuses to write an output over an input: `simulate x.fmu --trace x.fmu` would destroy it.
+fn distinct(outputs: &[(&str, &std::path::Path)], inputs: &[&std::path::Path]) -> Result<()> {
+    // The path a file has or would have once written, whether or not it exists yet.
+    let resolved = |p: &std::path::Path| -> Option<PathBuf> {
+        p.canonicalize().ok().or_else(|| {
+            let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+            Some(parent.canonicalize().ok()?.join(p.file_name()?))
+        })
+    };
+    for (option, out) in outputs {
+        for input in inputs {
+            if resolved(out).is_some_and(|o| Some(o) == resolved(input)) {
+                anyhow::bail!("{option} {} is the input file; give another path", out.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    // A bug must still end with a message and a plain failure status, never a raw panic.
+    std::panic::set_hook(Box::new(|info| eprintln!("lisa-acq: internal error (a bug; please report it): {info}")));
+    match std::panic::catch_unwind(cli) {
+        Ok(Ok(())) => std::process::ExitCode::SUCCESS,
+        Ok(Err(e)) => {
+            eprintln!("Error: {e:?}");
+            std::process::ExitCode::FAILURE
+        }
+        Err(_) => std::process::ExitCode::from(2),
+    }
+}
+
+fn cli() -> Result<()> {
     // Like any Unix tool, end quietly when the reader of our output (`| head`) goes away.
     // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
@@ -306,13 +384,17 @@ fn main() -> Result<()> {
             let fmu_dir = master.fmu_dir.clone().map_or_else(|| target_dir("fmu"), Ok)?;
             let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
+            let system = system.unwrap_or_else(|| fmu_dir.join("constellation.ssp"));
+            let mut outputs = vec![("--trace", trace.as_path()), ("--plot", plot.as_path())];
+            outputs.extend(summary.as_deref().map(|s| ("--summary", s)));
+            distinct(&outputs, &[&system])?;
             for file in [&trace, &plot] {
                 if let Some(dir) = file.parent() {
                     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
                 }
             }
             run::run(&run::Options {
-                system: system.unwrap_or_else(|| fmu_dir.join("constellation.ssp")),
+                system,
                 fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
                 seed,
@@ -328,6 +410,7 @@ fn main() -> Result<()> {
             })?;
         }
         Command::Simulate { path, sets, master, trace, trace_interval, stop_when } => {
+            distinct(&[("--trace", &trace)], &[&path])?;
             simulate::simulate(&simulate::Options {
                 path,
                 fmu_dirs: master.fmu_dir.into_iter().collect(),
@@ -383,6 +466,8 @@ fn main() -> Result<()> {
                     track_width.map_or("auto".into(), |d| d.to_string())
                 )),
             };
+            let system = system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp"));
+            distinct(&[("--results", &results)], &[&system])?;
             mc::run(&mc::Options {
                 model,
                 controller,
@@ -393,9 +478,10 @@ fn main() -> Result<()> {
                 jitter,
                 runs,
                 seed,
-                threads: threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+                threads: threads
+                    .map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize),
                 results,
-                system: system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp")),
+                system,
                 fmu_dirs: Vec::new(),
             })?;
         }
@@ -404,14 +490,15 @@ fn main() -> Result<()> {
             quick,
             runs,
             figures,
-            threads: threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            threads: threads
+                .map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize),
             seed,
             fmu_dir: target_dir("fmu")?,
         })?,
         Command::Rd { sigma, window_path, at, out } => {
             rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?
         }
-        Command::Bench { rounds } => bench::run(&target_dir("fmu")?, rounds)?,
+        Command::Bench { rounds } => bench::run(&target_dir("fmu")?, rounds as usize)?,
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }
     Ok(())
