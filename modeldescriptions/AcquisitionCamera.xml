@@ -56,7 +56,7 @@
     <!-- 3 -->
     <ScalarVariable name="roi_size" valueReference="2" causality="parameter" variability="fixed"
                     description="Side of the square region of interest in pixels, N_pix = roi_size^2 (paper: 2 to 3 times the PSF); 9 reproduces the paper's R_d curve">
-      <Integer min="1" max="64" start="9"/>
+      <Integer min="1" max="32" start="9"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="read_noise" valueReference="3" causality="parameter" variability="fixed"
@@ -101,7 +101,7 @@
     <!-- 12 -->
     <ScalarVariable name="integration_time" valueReference="11" causality="parameter" variability="fixed"
                     description="Integration window t_int; default from the paper's convention gamma t_int = 1 urad at gamma = 200 urad/s">
-      <Real unit="s" min="1e-05" max="10" start="0.005"/>
+      <Real unit="s" min="0.0001" max="10" start="0.005"/>
     </ScalarVariable>
     <!-- 13 -->
     <ScalarVariable name="snr_threshold" valueReference="12" causality="parameter" variability="fixed"

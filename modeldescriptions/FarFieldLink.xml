@@ -52,7 +52,7 @@
     <!-- 3 -->
     <ScalarVariable name="truncation_ratio" valueReference="2" causality="parameter" variability="fixed"
                     description="R_A/w0, aperture radius over Gaussian waist (paper: 1.12, maximises far-field peak power)">
-      <Real unit="1" min="0.05" max="5" start="1.12"/>
+      <Real unit="1" min="0.2" max="3" start="1.12"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="distance" valueReference="3" causality="parameter" variability="fixed"

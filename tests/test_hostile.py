@@ -297,3 +297,80 @@ def test_an_output_over_the_input_is_refused(tmp_path, option):
         run = lisa_acq("simulate", str(fmu), option, given)
         assert run.returncode == 1 and "is the input file" in run.stderr, run.stderr
     assert fmu.read_bytes() == before
+
+
+# --- Every accepted value has a bounded cost ---------------------------------------------------
+
+BOUNDED = """
+import math, random, time
+from fmpy import read_model_description
+from fmpy.fmi1 import FMICallException
+from conftest import Slave, fmu_path
+
+model, seed = %r, %r
+rng = random.Random(seed)
+md = read_model_description(str(fmu_path(model)))
+limit, worst, accepted = 1.0, 0.0, 0
+
+
+def draw(v):
+    if v.type == "Boolean":
+        return rng.random() < 0.5
+    lo, hi = float(v.min), float(v.max)
+    pick = rng.random()
+    if pick < 0.15:
+        x = lo
+    elif pick < 0.3:
+        x = hi
+    elif pick < 0.5 and v.start is not None:
+        x = float(v.start)
+    elif lo > 0:
+        x = math.exp(rng.uniform(math.log(lo), math.log(hi)))
+    else:
+        x = rng.uniform(lo, hi)
+    return int(round(x)) if v.type == "Integer" else x
+
+
+def timed(what, f, *args, **kw):
+    global worst
+    t = time.perf_counter()
+    try:
+        return f(*args, **kw)
+    finally:
+        dt = time.perf_counter() - t
+        worst = max(worst, dt)
+        assert dt < limit, f"{what} took {dt:.2f} s with {values}"
+
+
+params = [v for v in md.modelVariables if v.causality == "parameter"]
+inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+outputs = [v.name for v in md.modelVariables if v.causality in ("output", "calculatedParameter") and v.type == "Real"]
+slave = Slave(model)
+for trial in range(25):
+    values = {v.name: draw(v) for v in params}
+    if model == "AttitudeControl" and rng.random() < 0.7:
+        values["controller"] = rng.choice([0, 1])
+        values["internal_rate"] = min(1000.0, values["str_rate"] * rng.randint(1, 10))
+    slave.fmu.reset()
+    slave.start_time = rng.choice([0.0, rng.uniform(-1e8, 1e8)])
+    try:
+        timed("initialization", slave.initialize, **values)
+    except FMICallException:
+        continue
+    accepted += 1
+    for k in range(15):
+        slave.set(**{v.name: rng.uniform(-1e-4, 1e-4) if v.name != "sensor_power" else rng.uniform(0, 1e-9) for v in inputs})
+        h = math.exp(rng.uniform(math.log(1e-3), math.log(1.0)))
+        timed(f"doStep({h:.4g})", slave.step, h)
+        timed("getReal", slave.get_reals, outputs)
+print(accepted, worst)
+"""
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_random_accepted_values_return_within_a_second(model):
+    run = child(BOUNDED % (model, 20261213), timeout=300)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-3000:]
+    accepted, worst = run.stdout.split()[-2:]
+    assert int(accepted) >= 3, "the draws must reach the stepping, not only be refused"
+    print(model, "accepted", accepted, "worst call", worst, "s")

@@ -142,7 +142,7 @@ fn unphysical_parameters_are_refused_naming_them() {
     let mut i = instance("zero");
     i.setup_experiment(0.0, None).unwrap();
     let e = i.set_real(&[vr::TRUNCATION_RATIO], &[0.0]).unwrap_err().to_string();
-    assert!(e.contains("'truncation_ratio' lies outside [0.05, 5]"), "{e}");
+    assert!(e.contains("'truncation_ratio' lies outside [0.2, 3]"), "{e}");
 }
 
 #[test]

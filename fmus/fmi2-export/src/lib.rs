@@ -22,7 +22,7 @@ use serde::{de::DeserializeOwned, Serialize};
 
 /// The largest |time| (start, stop, any communication point) the layer accepts, in seconds:
 /// about 32 years, where an f64 still resolves 119 ns, so the finest internal period the model
-/// descriptions allow (10 us) stays resolved to about 1 % and an integer-nanosecond clock
+/// descriptions allow (100 us) stays resolved to about 0.1 % and an integer-nanosecond clock
 /// (i64, up to 9.2e9 s) represents every point.
 pub const MAX_TIME: f64 = 1e9;
 

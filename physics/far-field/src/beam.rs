@@ -35,6 +35,20 @@ pub fn aperture_integral(alpha: f64, v: f64) -> f64 {
     (f(0.0) + interior + f(1.0)) * h / 3.0
 }
 
+/// Beyond this v the quadrature, whose cost grows with v, gives way to [`aperture_integral_far`].
+const DIRECT_END: f64 = 1000.0;
+
+/// g(v) for large v, from integrating by parts twice: the aperture's edge dominates,
+///
+///   g(v) = exp(-alpha^2) (J1(v) / v - 2 alpha^2 J0(v) / v^2) + O(v^-2.5),
+///
+/// within 1e-3 of g(v) at v = 1000 for every accepted alpha, and cheap at any v (a far field
+/// seen a hundred beam widths off axis, or an aperture of many wavelengths).
+pub fn aperture_integral_far(alpha: f64, v: f64) -> f64 {
+    let v = v.abs();
+    (-alpha * alpha).exp() * (libm::j1(v) / v - 2.0 * alpha * alpha * libm::j0(v) / (v * v))
+}
+
 /// g(0) in closed form.
 pub fn aperture_integral_on_axis(alpha: f64) -> f64 {
     (1.0 - (-alpha * alpha).exp()) / (2.0 * alpha * alpha)
@@ -116,17 +130,26 @@ impl Profile {
         if i + 1 < self.intensity.len() {
             let f = x - i as f64;
             self.intensity[i] * (1.0 - f) + self.intensity[i + 1] * f
-        } else {
+        } else if v.abs() <= DIRECT_END {
             (aperture_integral(self.alpha, v) / self.g0).powi(2)
+        } else {
+            (aperture_integral_far(self.alpha, v) / self.g0).powi(2)
         }
     }
 
-    /// The first v > 0 where the amplitude g(v) changes sign (the first dark ring).
+    /// The first v > 0 where the amplitude g(v) changes sign (the first dark ring), searched up
+    /// to the end of the table: a weakly truncated beam (large alpha) is nearly Gaussian, its
+    /// first ring lies where the truncation ripple, of relative size exp(-alpha^2), outgrows the
+    /// Gaussian core, and below the quadrature's resolution the central lobe is taken to end at
+    /// the table's end.
     pub fn first_null(&self) -> f64 {
         let g = |v: f64| aperture_integral(self.alpha, v);
         let mut lo = 0.0;
         while g(lo + 0.05) > 0.0 {
             lo += 0.05;
+            if lo >= TABLE_END {
+                return TABLE_END;
+            }
         }
         bisect(g, lo, lo + 0.05, 0.0)
     }
@@ -271,6 +294,29 @@ mod tests {
     use super::*;
 
     const URAD: f64 = 1e-6;
+
+    #[test]
+    fn every_accepted_truncation_ratio_has_a_central_lobe_found_in_bounded_time() {
+        for alpha in [0.2, 0.5, 1.12, 2.0, 2.5, 3.0] {
+            let p = Profile::compute(alpha);
+            let (null, e2) = (p.first_null(), p.width_at((-2.0f64).exp()));
+            assert!(e2 > 0.0 && e2 < null && null <= TABLE_END, "alpha {alpha}: {e2} {null}");
+        }
+    }
+
+    #[test]
+    fn the_edge_asymptote_takes_over_from_the_quadrature_without_a_jump() {
+        for alpha in [0.2, 1.12, 3.0] {
+            // Compared where J0 and J1 are both far from their zeros, relative to the envelope.
+            for v in [DIRECT_END - 1.3, DIRECT_END + 0.4] {
+                let (direct, far) = (aperture_integral(alpha, v), aperture_integral_far(alpha, v));
+                let envelope = (-alpha * alpha).exp() * (2.0 / (std::f64::consts::PI * v)).sqrt() / v;
+                assert!((direct - far).abs() < 2e-3 * envelope, "alpha {alpha}, v {v}: {direct} vs {far}");
+            }
+        }
+        let p = Profile::compute(1.12);
+        assert!(p.intensity(1e12) < 1e-30 && p.intensity(1e12) >= 0.0);
+    }
 
     fn lisa() -> FarField {
         FarField::new(Geometry::LISA)
