@@ -374,3 +374,33 @@ def test_random_accepted_values_return_within_a_second(model):
     accepted, worst = run.stdout.split()[-2:]
     assert int(accepted) >= 3, "the draws must reach the stepping, not only be refused"
     print(model, "accepted", accepted, "worst call", worst, "s")
+
+
+# --- Memory -------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def lifecycle(tmp_path_factory):
+    """tests/foreign/lifecycle.c: an FMU's whole life through plain C, for valgrind."""
+    import fmpy
+    exe = tmp_path_factory.mktemp("lifecycle") / "lifecycle"
+    headers = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
+    subprocess.run(["gcc", "-O1", "-g", "-Wall", "-Werror", f"-I{headers}",
+                    str(FMU_DIR.parent.parent / "tests" / "foreign" / "lifecycle.c"), "-o", str(exe), "-ldl"], check=True)
+    return exe
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_an_fmus_whole_life_under_valgrind_has_no_leak_or_invalid_access(model, lifecycle, tmp_path):
+    """dlopen, two instances each initialized twice, 200 steps with inputs set and every Real
+    read, FMU states got, serialized, restored, freed (and some left to fmi2FreeInstance),
+    fmi2Reset, dlclose."""
+    from fmpy import extract, read_model_description
+    md = read_model_description(str(fmu_path(model)))
+    unzipped = extract(str(fmu_path(model)), unzipdir=str(tmp_path / "fmu"))
+    binary = os.path.join(unzipped, "binaries", "linux64", f"{md.coSimulation.modelIdentifier}.so")
+    inputs = [str(v.valueReference) for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    run = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite", "--error-exitcode=99",
+                          str(lifecycle), binary, md.guid, "200", *inputs], capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0, run.stderr[-4000:]
+    assert "definitely lost: 0 bytes in 0 blocks" in run.stderr, run.stderr[-2000:]
+    assert "ERROR SUMMARY: 0 errors" in run.stderr, run.stderr[-2000:]

@@ -14,8 +14,7 @@
 //! and the intensity relative to the beam axis is F(theta) = (g(v) / g(0))^2.
 
 use serde::{Deserialize, Serialize};
-use std::mem::ManuallyDrop;
-use std::sync::{Arc, Mutex, Weak};
+use std::sync::{Arc, Mutex};
 
 /// Speed of light in vacuum [m/s] (exact, SI definition).
 pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
@@ -54,31 +53,21 @@ pub fn aperture_integral_on_axis(alpha: f64) -> f64 {
     (1.0 - (-alpha * alpha).exp()) / (2.0 * alpha * alpha)
 }
 
-/// The profiles in use, by truncation ratio. Weak, so a table lives only as long as a far field
-/// uses it: nothing stays allocated when the last FMU instance is freed or the library unloaded.
-static PROFILES: Mutex<Vec<Weak<Profile>>> = Mutex::new(Vec::new());
+/// The profiles computed most recently, so that an instance reset and initialized again (every
+/// run of a Monte Carlo worker) reuses its table instead of computing it anew.
+static PROFILES: Mutex<Vec<Arc<Profile>>> = Mutex::new(Vec::new());
 
-/// A handle on a cached [`Profile`]. The last handle of a profile drops it under the cache's lock
-/// and takes its entry out, and an empty cache gives its buffer back.
-#[derive(Debug, Clone)]
-pub struct SharedProfile(ManuallyDrop<Arc<Profile>>);
+/// Profiles kept by [`PROFILES`]: a sweep over truncation ratios must not grow memory without
+/// bound (48 kB a profile); instances keep theirs alive however many there are.
+const CACHED_PROFILES: usize = 16;
 
-impl std::ops::Deref for SharedProfile {
-    type Target = Profile;
-    fn deref(&self) -> &Profile {
-        &self.0
-    }
-}
-
-impl Drop for SharedProfile {
-    fn drop(&mut self) {
-        let mut cache = PROFILES.lock().unwrap_or_else(|e| e.into_inner());
-        // SAFETY: the field is never used again after this.
-        drop(unsafe { ManuallyDrop::take(&mut self.0) });
-        cache.retain(|w| w.strong_count() > 0);
-        if cache.is_empty() {
-            *cache = Vec::new();
-        }
+/// Empties the cache when the library is unloaded (dlclose) or the process exits, so that no
+/// table outlives the code that owns it.
+#[dtor::dtor(unsafe)]
+fn free_profiles() {
+    // try_lock: at exit another thread may still hold the lock, and then the OS reclaims all.
+    if let Ok(mut cache) = PROFILES.try_lock() {
+        *cache = Vec::new();
     }
 }
 
@@ -107,20 +96,29 @@ impl Profile {
         Profile { alpha, g0, step: TABLE_STEP, intensity }
     }
 
-    /// The profile for `alpha`, computed once and shared by every far field that uses it.
-    pub fn shared(alpha: f64) -> SharedProfile {
-        let find = |cache: &[Weak<Profile>]| cache.iter().filter_map(Weak::upgrade).find(|p| p.alpha == alpha);
-        if let Some(p) = find(&PROFILES.lock().expect("profile cache")) {
-            return SharedProfile(ManuallyDrop::new(p));
+    /// The profile for `alpha`, shared by every far field that uses it.
+    pub fn shared(alpha: f64) -> Arc<Profile> {
+        let take = |cache: &mut Vec<Arc<Profile>>| {
+            let k = cache.iter().position(|p| p.alpha == alpha)?;
+            // Most recently used last: eviction takes the front.
+            let p = cache.remove(k);
+            cache.push(p.clone());
+            Some(p)
+        };
+        if let Some(p) = take(&mut PROFILES.lock().expect("profile cache")) {
+            return p;
         }
         // Computed outside the lock so that other truncation ratios are not held up.
         let p = Arc::new(Profile::compute(alpha));
         let mut cache = PROFILES.lock().expect("profile cache");
-        if let Some(existing) = find(&cache) {
-            return SharedProfile(ManuallyDrop::new(existing));
+        if let Some(existing) = take(&mut cache) {
+            return existing;
         }
-        cache.push(Arc::downgrade(&p));
-        SharedProfile(ManuallyDrop::new(p))
+        if cache.len() == CACHED_PROFILES {
+            cache.remove(0);
+        }
+        cache.push(p.clone());
+        p
     }
 
     /// F(v) = I(v) / I(0).
@@ -260,7 +258,7 @@ impl Geometry {
 #[derive(Debug, Clone)]
 pub struct FarField {
     pub geometry: Geometry,
-    profile: SharedProfile,
+    profile: Arc<Profile>,
 }
 
 impl FarField {
