@@ -98,18 +98,23 @@ fn start_text(v: &ScalarVariable) -> String {
 }
 
 /// `documentation/index.html`: the model's own text, then every variable with its unit,
-/// causality, start value and description (which names where the default comes from).
+/// causality, start value, the range the FMU accepts, and description (which names where the
+/// default comes from).
 pub fn documentation(md: &ModelDescription, fragment: &str) -> String {
     let mut rows = String::new();
     for v in md.variables() {
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&v.name),
             v.value_reference,
             v.causality,
             v.variability,
             v.unit().map(escape).unwrap_or_default(),
             start_text(v),
+            match v.range() {
+                (min, max) if min.is_finite() || max.is_finite() => format!("[{min}, {max}]"),
+                _ => String::new(),
+            },
             escape(v.description.as_deref().unwrap_or(""))
         ));
     }
@@ -118,7 +123,7 @@ pub fn documentation(md: &ModelDescription, fragment: &str) -> String {
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style>\n\
 </head><body>\n<h1>{name}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, built by lisa-acq.</p>\n{fragment}\n\
-<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>accepted range</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         escape(md.description.as_deref().unwrap_or("")),
         escape(&md.guid),
     )

@@ -589,7 +589,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuStat
 }
 
 /// First bytes of every serialized state.
-const STATE_MAGIC: &[u8; 8] = b"LISAACQS";
+pub const STATE_MAGIC: &[u8; 8] = b"LISAACQS";
 /// Version of the serialized layout; bumped whenever `Core` or a model's state changes shape.
 const STATE_FORMAT: u32 = 1;
 
@@ -625,6 +625,12 @@ fn decode<M: Model>(bytes: &[u8]) -> Result<Core<M>, String> {
     }
     check_core(&core)?;
     Ok(core)
+}
+
+/// Decodes and checks a serialized state of model `M` as fmi2DeSerializeFMUstate does, without an
+/// instance: the entry point of the fuzzer's state targets.
+pub fn check_serialized_state<M: Model>(bytes: &[u8]) -> Result<(), String> {
+    decode::<M>(bytes).map(|_| ())
 }
 
 /// What a decoded core must satisfy to be used: the times the layer accepts and every parameter

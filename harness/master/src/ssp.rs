@@ -305,6 +305,16 @@ pub fn confined(root: &Path, attribute: &str, source: &str) -> Result<PathBuf> {
     Ok(path)
 }
 
+/// Reads a system structure description (`.ssd`) from text.
+pub fn parse_description(xml: &str, what: &Path) -> Result<SystemStructureDescription> {
+    parse(xml, what)
+}
+
+/// Reads a parameter set (`.ssv`) from text.
+pub fn parse_parameter_set(xml: &str, what: &Path) -> Result<ParameterSet> {
+    parse(xml, what)
+}
+
 impl SystemFile {
     /// Reads a `.ssd`, or the `SystemStructure.ssd` of a `.ssp` archive.
     pub fn open(path: &Path) -> Result<SystemFile> {
@@ -316,7 +326,7 @@ impl SystemFile {
             (path.to_path_buf(), None)
         };
         let xml = read_bounded(&ssd_path, MAX_XML_BYTES)?;
-        let description: SystemStructureDescription = parse(&xml, path)?;
+        let description = parse_description(&xml, path)?;
         if description.version != "1.0" {
             bail!("{}: SSP version '{}' is not supported (1.0 is)", path.display(), description.version);
         }
@@ -341,7 +351,7 @@ impl SystemFile {
                         .with_context(|| format!("component '{}'", component.name))?;
                     let xml = read_bounded(&path, MAX_XML_BYTES)
                         .with_context(|| format!("component '{}': parameter file '{source}'", component.name))?;
-                    parse::<ParameterSet>(&xml, Path::new(source))?
+                    parse_parameter_set(&xml, Path::new(source))?
                 }
                 (None, Some(values)) => values.set.clone(),
                 _ => bail!(
