@@ -106,7 +106,7 @@
     <!-- 13 -->
     <ScalarVariable name="snr_threshold" valueReference="12" causality="parameter" variability="fixed"
                     description="Detection threshold on the SNR (paper: 40)">
-      <Real unit="1" min="0.001" max="1000000" start="40.0"/>
+      <Real unit="1" min="0.001" max="1000000000000.0" start="40.0"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="noise_model" valueReference="13" causality="parameter" variability="fixed"
