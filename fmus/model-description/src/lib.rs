@@ -448,6 +448,8 @@ pub struct Unknown {
     pub index: usize,
     #[serde(rename = "@dependencies", default)]
     pub dependencies: Option<String>,
+    #[serde(rename = "@dependenciesKind", default)]
+    pub dependencies_kind: Option<String>,
 }
 
 impl Unknowns {
@@ -564,6 +566,15 @@ impl ModelDescription {
                         p.push(format!("variable '{n}' uses displayUnit '{d}', which its unit does not define"));
                     }
                 }
+                if let Some(state) = r.derivative {
+                    let is_real = (state as usize)
+                        .checked_sub(1)
+                        .and_then(|k| self.variables().get(k))
+                        .is_some_and(|s| s.real.is_some());
+                    if !is_real {
+                        p.push(format!("variable '{n}': derivative=\"{state}\" is not the index of a Real variable"));
+                    }
+                }
                 if let (Some(lo), Some(hi)) = (r.min, r.max) {
                     if lo > hi {
                         p.push(format!("variable '{n}': min {lo} exceeds max {hi}"));
@@ -595,8 +606,12 @@ impl ModelDescription {
         }
     }
 
-    /// ModelStructure must list exactly the outputs, and as initial unknowns exactly the outputs
-    /// with initial approx/calculated and the calculated parameters (FMI 2.0 section 2.2.8).
+    /// ModelStructure (FMI 2.0 section 2.2.8): Outputs lists exactly the outputs; Derivatives,
+    /// optional for Co-Simulation, only state derivatives (Real variables with a `derivative`
+    /// attribute); InitialUnknowns exactly (1) the outputs with initial approx/calculated, (2) the
+    /// calculated parameters and (3) the states and derivatives of Derivatives with initial
+    /// approx/calculated; every dependency a variable index, and `dependenciesKind`, where given,
+    /// one of the five kinds for each dependency.
     fn check_structure(&self, p: &mut Vec<String>) {
         let vars = self.variables();
         let listed = |u: &Option<Unknowns>| u.as_ref().map(Unknowns::indices).unwrap_or_default();
@@ -630,24 +645,44 @@ impl ModelDescription {
                 expected_outputs
             ));
         }
+        // A derivative's `derivative` attribute names its state (checked per variable).
+        let derivatives: Vec<usize> =
+            listed(&ms.derivatives).into_iter().filter(|&i| (1..=vars.len()).contains(&i)).collect();
+        let mut states = HashSet::new();
+        for &i in &derivatives {
+            match vars[i - 1].real.as_ref().and_then(|r| r.derivative) {
+                Some(state) => {
+                    states.insert(state as usize);
+                }
+                None => p.push(format!(
+                    "ModelStructure/Derivatives: '{}' (index {i}) is not a state derivative (a Real with a derivative attribute)",
+                    vars[i - 1].name
+                )),
+            }
+        }
         let expected_initial: Vec<usize> = (1..=vars.len())
             .filter(|&i| {
                 let v = &vars[i - 1];
-                let init = v.effective_initial();
-                (v.causality == Causality::Output && matches!(init, Some(Initial::Approx | Initial::Calculated)))
-                    || (v.causality == Causality::CalculatedParameter)
+                let not_exact = matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated));
+                (v.causality == Causality::Output && not_exact)
+                    || v.causality == Causality::CalculatedParameter
+                    || ((derivatives.contains(&i) || states.contains(&i)) && not_exact)
             })
             .collect();
         if listed(&ms.initial_unknowns) != expected_initial {
             p.push(format!(
-                "ModelStructure/InitialUnknowns lists {:?}, expected {:?} (outputs with initial approx or calculated, and calculated parameters)",
+                "ModelStructure/InitialUnknowns lists {:?}, expected {:?} (outputs with initial approx or calculated, calculated parameters, and the states and derivatives of Derivatives with initial approx or calculated)",
                 listed(&ms.initial_unknowns),
                 expected_initial
             ));
         }
-        for (what, u) in [("Outputs", &ms.outputs), ("InitialUnknowns", &ms.initial_unknowns)] {
+        let kinds = ["dependent", "constant", "fixed", "tunable", "discrete"];
+        for (what, u) in
+            [("Outputs", &ms.outputs), ("Derivatives", &ms.derivatives), ("InitialUnknowns", &ms.initial_unknowns)]
+        {
             for unknown in u.iter().flat_map(|u| u.unknowns.iter()) {
-                for dep in unknown.dependencies.iter().flat_map(|d| d.split_whitespace()) {
+                let deps: Vec<&str> = unknown.dependencies.iter().flat_map(|d| d.split_whitespace()).collect();
+                for dep in &deps {
                     match dep.parse::<usize>() {
                         Ok(i) if (1..=vars.len()).contains(&i) => {}
                         _ => p.push(format!(
@@ -655,6 +690,22 @@ impl ModelDescription {
                             unknown.index
                         )),
                     }
+                }
+                let Some(kind) = &unknown.dependencies_kind else { continue };
+                let listed_kinds: Vec<&str> = kind.split_whitespace().collect();
+                if unknown.dependencies.is_none() || listed_kinds.len() != deps.len() {
+                    p.push(format!(
+                        "ModelStructure/{what}: index {} gives {} dependenciesKind for {} dependencies (they must pair up)",
+                        unknown.index,
+                        listed_kinds.len(),
+                        deps.len()
+                    ));
+                }
+                for k in listed_kinds.iter().filter(|k| !kinds.contains(k)) {
+                    p.push(format!(
+                        "ModelStructure/{what}: dependenciesKind '{k}' of index {} is not one of {kinds:?}",
+                        unknown.index
+                    ));
                 }
             }
         }
@@ -727,6 +778,44 @@ mod tests {
             e.contains("ModelStructure/Outputs lists [], but the variables with causality 'output' are [3]"),
             "{e}"
         );
+    }
+
+    /// A bouncing ball's structure: h (state, exact), der(h) (calculated), v (state, exact),
+    /// der(v) (calculated), g (parameter); outputs h and v.
+    const BALL: &str = r#"
+    <ScalarVariable name="h" valueReference="0" causality="output" initial="exact"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="der(h)" valueReference="1"><Real derivative="1"/></ScalarVariable>
+    <ScalarVariable name="v" valueReference="2" causality="output" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="der(v)" valueReference="3"><Real derivative="3"/></ScalarVariable>
+    <ScalarVariable name="g" valueReference="4" causality="parameter" variability="fixed"><Real start="-9.81"/></ScalarVariable>"#;
+
+    fn ball(derivatives: &str, initial: &str) -> String {
+        doc(BALL, r#"<Unknown index="1"/><Unknown index="3"/>"#, initial)
+            .replace("</Outputs>", &format!("</Outputs><Derivatives>{derivatives}</Derivatives>"))
+    }
+
+    #[test]
+    fn state_derivatives_belong_in_the_initial_unknowns() {
+        let derivatives = r#"<Unknown index="2" dependencies="3" dependenciesKind="constant"/><Unknown index="4" dependencies="5" dependenciesKind="dependent"/>"#;
+        ModelDescription::parse_checked(&ball(derivatives, r#"<Unknown index="2"/><Unknown index="4"/>"#)).unwrap();
+        let e = ModelDescription::parse_checked(&ball(derivatives, "")).unwrap_err().to_string();
+        assert!(e.contains("InitialUnknowns lists [], expected [2, 4]"), "{e}");
+        // Without Derivatives (allowed for Co-Simulation) nothing of (3) is expected.
+        ModelDescription::parse_checked(&ball("", "")).unwrap();
+    }
+
+    #[test]
+    fn derivatives_and_dependency_kinds_are_checked() {
+        let e = ModelDescription::parse_checked(&ball(r#"<Unknown index="5"/>"#, "")).unwrap_err().to_string();
+        assert!(e.contains("'g' (index 5) is not a state derivative"), "{e}");
+        let bad_kinds = r#"<Unknown index="2" dependencies="3" dependenciesKind="linear"/><Unknown index="4" dependenciesKind="constant"/>"#;
+        let e = ModelDescription::parse_checked(&ball(bad_kinds, r#"<Unknown index="2"/><Unknown index="4"/>"#))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("dependenciesKind 'linear' of index 2 is not one of"), "{e}");
+        assert!(e.contains("index 4 gives 1 dependenciesKind for 0 dependencies"), "{e}");
+        let e = problems(&BALL.replace(r#"derivative="3""#, r#"derivative="9""#), "", "");
+        assert!(e.contains("variable 'der(v)': derivative=\"9\" is not the index of a Real variable"), "{e}");
     }
 
     #[test]
