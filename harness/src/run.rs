@@ -280,7 +280,8 @@ fn acquire(
         if let Some(t) = trace.as_deref_mut() {
             t.record(&mut master)?;
         }
-        if rec.timelines.iter().all(|t| t.established.is_some()) || master.steps() >= last {
+        let done = rec.timelines.iter().all(|t| t.established.is_some());
+        if done || master.steps() >= last || master.ended().is_some() {
             break;
         }
         master.step()?;

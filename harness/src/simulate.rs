@@ -42,7 +42,7 @@ pub fn simulate(o: &Options) -> Result<()> {
     m.initialize()?;
     trace.record(&mut m)?;
     let mut met = false;
-    while m.steps() < steps && !met {
+    while m.steps() < steps && !met && m.ended().is_none() {
         m.step()?;
         trace.record(&mut m)?;
         met = !conditions.is_empty()
@@ -50,7 +50,11 @@ pub fn simulate(o: &Options) -> Result<()> {
     }
     let (end, done) = (m.time(), m.steps());
     trace.flush_at(&mut m)?;
-    let why = if met { format!("stop condition {} met", o.stop_when.join(" & ")) } else { "stop time reached".into() };
+    let why = match m.ended() {
+        Some(e) => format!("component '{}' asked to end the simulation (fmi2Terminated)", e.component),
+        None if met => format!("stop condition {} met", o.stop_when.join(" & ")),
+        None => "stop time reached".into(),
+    };
     println!(
         "simulated '{}' to t = {end} s in {done} steps of {step} s ({why}); wrote {}",
         m.system.name,

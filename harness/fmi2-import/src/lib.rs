@@ -293,9 +293,11 @@ impl Instance {
     }
 
     /// Turns a status into a result, attaching what the FMU logged.
+    /// The call's status as a result: fmi2OK and fmi2Warning (the call did what it should and
+    /// logged why it warns) are success, anything else an error with the log.
     pub fn check(&self, function: &'static str, s: Fmi2Status) -> Result<Fmi2Status, CallError> {
         match s {
-            status::OK => Ok(s),
+            status::OK | status::WARNING => Ok(s),
             _ => Err(CallError { instance: self.name.clone(), function, status: s, log: self.log.take() }),
         }
     }
@@ -385,6 +387,43 @@ impl Instance {
         // SAFETY: both arrays hold vr.len() elements.
         let s = unsafe { (self.lib.functions.set_boolean)(self.component, vr.as_ptr(), vr.len(), raw.as_ptr()) };
         self.check("fmi2SetBoolean", s).map(drop)
+    }
+
+    pub fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>, CallError> {
+        let mut raw: Vec<Fmi2String> = vec![std::ptr::null(); vr.len()];
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe { (self.lib.functions.get_string)(self.component, vr.as_ptr(), vr.len(), raw.as_mut_ptr()) };
+        self.check("fmi2GetString", s)?;
+        // The FMU's strings are valid until its next call: copied now.
+        Ok(raw.into_iter().map(lossy).collect())
+    }
+
+    pub fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<(), CallError> {
+        assert_eq!(vr.len(), values.len(), "one value per reference");
+        let owned: Vec<CString> =
+            values.iter().map(|v| CString::new(v.replace('\0', "\u{FFFD}")).expect("NULs replaced")).collect();
+        let raw: Vec<Fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        // SAFETY: both arrays hold vr.len() elements; the strings outlive the call.
+        let s = unsafe { (self.lib.functions.set_string)(self.component, vr.as_ptr(), vr.len(), raw.as_ptr()) };
+        self.check("fmi2SetString", s).map(drop)
+    }
+
+    /// fmi2GetBooleanStatus, e.g. of fmi2Terminated after a step returned fmi2Discard.
+    pub fn get_boolean_status(&mut self, kind: Fmi2StatusKind) -> Result<bool, CallError> {
+        let mut value = FMI2_FALSE;
+        // SAFETY: valid component and out pointer.
+        let s = unsafe { (self.lib.functions.get_boolean_status)(self.component, kind, &mut value) };
+        self.check("fmi2GetBooleanStatus", s)?;
+        Ok(value != FMI2_FALSE)
+    }
+
+    /// fmi2GetRealStatus, e.g. fmi2LastSuccessfulTime.
+    pub fn get_real_status(&mut self, kind: Fmi2StatusKind) -> Result<f64, CallError> {
+        let mut value = 0.0;
+        // SAFETY: valid component and out pointer.
+        let s = unsafe { (self.lib.functions.get_real_status)(self.component, kind, &mut value) };
+        self.check("fmi2GetRealStatus", s)?;
+        Ok(value)
     }
 
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<Fmi2Status, CallError> {

@@ -29,6 +29,16 @@ pub struct Master<'s> {
     /// What one step does, in order: pass these connections, then step these components.
     /// Jacobi is one stage of everything; Gauss-Seidel one stage per component with its inputs.
     stages: Vec<(Vec<usize>, Vec<usize>)>,
+    /// Set when a component asked to end the simulation: who, and the time the system ended at.
+    ended: Option<Ended>,
+}
+
+/// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
+/// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    pub component: String,
+    pub time: f64,
 }
 
 impl<'s> Master<'s> {
@@ -59,11 +69,18 @@ impl<'s> Master<'s> {
         };
         let start_ns = whole_ns(system.start_time, "start time")?;
         let step_ns = whole_ns(step, "step size")?;
-        Ok(Master { system, start_ns, step_ns, tick: 0, stages })
+        Ok(Master { system, start_ns, step_ns, tick: 0, stages, ended: None })
     }
 
+    /// The time of the last communication point, or, once a component ended the simulation, the
+    /// time that component reached.
     pub fn time(&self) -> f64 {
-        self.time_at(self.tick)
+        self.ended.as_ref().map_or_else(|| self.time_at(self.tick), |e| e.time)
+    }
+
+    /// Whether, and by whom, the simulation was ended before its stop time.
+    pub fn ended(&self) -> Option<&Ended> {
+        self.ended.as_ref()
     }
 
     fn time_at(&self, tick: u64) -> f64 {
@@ -131,30 +148,57 @@ impl<'s> Master<'s> {
     }
 
     /// Steps one component from t to t + h, h = t_{k+1} - t_k in floating point so that
-    /// t + h lands exactly on the next communication point (libcosim does the same).
-    fn step_component(&mut self, i: usize, t: f64, h: f64) -> Result<()> {
+    /// t + h lands exactly on the next communication point (libcosim does the same). Returns
+    /// whether the component asked to end the simulation.
+    fn step_component(&mut self, i: usize, t: f64, h: f64) -> Result<bool> {
+        use fmi2_import::ffi::{status, status_kind};
         let c = &mut self.system.components[i];
-        let s = c.instance.do_step(t, h).with_context(|| format!("component '{}' at t = {t}", c.name))?;
-        if s != fmi2_import::ffi::status::OK {
-            bail!("component '{}' ended the simulation at t = {t} (fmi2DoStep returned fmi2Discard)", c.name);
+        let what = || format!("component '{}' at t = {t}", c.name);
+        let s = c.instance.do_step(t, h).with_context(what)?;
+        if s != status::DISCARD {
+            return Ok(false);
         }
-        Ok(())
+        if !c.instance.get_boolean_status(status_kind::TERMINATED).with_context(what)? {
+            bail!(
+                "component '{}' discarded the step from t = {t} without asking to terminate; this master cannot \
+                 repeat a step with a smaller size",
+                c.name
+            );
+        }
+        let reached = c.instance.get_real_status(status_kind::LAST_SUCCESSFUL_TIME).with_context(what)?;
+        self.ended = Some(Ended { component: c.name.clone(), time: reached.clamp(t, t + h) });
+        Ok(true)
     }
 
     /// Advances the whole system by one step. Outputs read afterwards are those the step
-    /// produced; the inputs for the next step are passed at its beginning.
+    /// produced; the inputs for the next step are passed at its beginning. When a component asks
+    /// to end the simulation the step stops there, [`Master::ended`] says so, and no further step
+    /// is taken.
     pub fn step(&mut self) -> Result<()> {
+        if let Some(e) = &self.ended {
+            bail!("the simulation was ended by component '{}' at t = {} s", e.component, e.time);
+        }
         let t = self.time();
         let h = self.time_at(self.tick + 1) - t;
         // The stage lists are taken out while self is borrowed mutably, and always put back.
         let stages = std::mem::take(&mut self.stages);
-        let result = stages.iter().try_for_each(|(connections, components)| {
-            self.transfer(connections)?;
-            components.iter().try_for_each(|&i| self.step_component(i, t, h))
-        });
+        let mut run = || -> Result<()> {
+            for (connections, components) in &stages {
+                self.transfer(connections)?;
+                for &i in components {
+                    if self.step_component(i, t, h)? {
+                        return Ok(());
+                    }
+                }
+            }
+            Ok(())
+        };
+        let result = run();
         self.stages = stages;
         result?;
-        self.tick += 1;
+        if self.ended.is_none() {
+            self.tick += 1;
+        }
         Ok(())
     }
 
@@ -174,7 +218,7 @@ impl<'s> Master<'s> {
                 let mut x = [false];
                 c.instance.get_boolean(&r, &mut x).map(|_| Value::Boolean(x[0]))
             }
-            BaseType::String => bail!("String variables are not transferred by this master"),
+            BaseType::String => c.instance.get_string(&r).map(|mut s| Value::String(s.remove(0))),
         };
         value.with_context(|| format!("component '{}'", c.name))
     }
@@ -184,7 +228,7 @@ impl<'s> Master<'s> {
             Value::Real(x) => Ok(x),
             Value::Integer(i) => Ok(i as f64),
             Value::Boolean(b) => Ok(b as i32 as f64),
-            Value::String(_) => bail!("not a number"),
+            Value::String(_) => bail!("{} is a String, not a number", self.system.name_of(v)),
         }
     }
 
@@ -202,7 +246,7 @@ fn write(instance: &mut fmi2_import::Instance, vr: u32, value: &Value) -> Result
         Value::Real(x) => instance.set_real(&r, &[*x])?,
         Value::Integer(i) => instance.set_integer(&r, &[*i])?,
         Value::Boolean(b) => instance.set_boolean(&r, &[*b])?,
-        Value::String(_) => bail!("String variables are not transferred by this master"),
+        Value::String(s) => instance.set_string(&r, &[s])?,
     }
     Ok(())
 }

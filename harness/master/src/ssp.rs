@@ -73,16 +73,19 @@ pub struct Connector {
     pub boolean: Option<serde::de::IgnoredAny>,
     #[serde(rename = "String", default)]
     pub string: Option<serde::de::IgnoredAny>,
+    #[serde(rename = "Enumeration", default)]
+    pub enumeration: Option<serde::de::IgnoredAny>,
 }
 
 impl Connector {
-    /// The declared type: "Real", "Integer", "Boolean", "String", or none.
+    /// The declared type: "Real", "Integer", "Boolean", "String", "Enumeration", or none.
     pub fn declared_type(&self) -> Option<&'static str> {
         [
             (self.real.is_some(), "Real"),
             (self.integer.is_some(), "Integer"),
             (self.boolean.is_some(), "Boolean"),
             (self.string.is_some(), "String"),
+            (self.enumeration.is_some(), "Enumeration"),
         ]
         .into_iter()
         .find_map(|(present, t)| present.then_some(t))

@@ -212,12 +212,12 @@ impl System {
                 }
                 let t = v.base_type().map_err(anyhow::Error::msg)?;
                 if let Some(declared) = k.declared_type() {
-                    if declared != base_type_name(t) {
+                    let actual = if t == BaseType::Enumeration { "Enumeration" } else { base_type_name(t) };
+                    if declared != actual {
                         bail!(
-                            "connector {}.{} is declared {declared}, but the FMU's variable is {}",
+                            "connector {}.{} is declared {declared}, but the FMU's variable is {actual}",
                             c.name,
                             k.name,
-                            base_type_name(t)
                         );
                     }
                 }

@@ -1,10 +1,12 @@
-//! CSV traces of a running system: the time and every non-string output of every component,
-//! written with full round-trip precision so traces of two masters can be compared exactly.
+//! CSV traces of a running system: the time and every output of every component (Booleans as
+//! 0/1, Strings as text), numbers written with full round-trip precision so traces of two
+//! masters can be compared exactly.
 
 use crate::master::Master;
+use crate::ssp::Value;
 use crate::system::{System, Variable};
 use anyhow::{Context, Result};
-use model_description::{BaseType, Causality};
+use model_description::Causality;
 use std::path::Path;
 
 pub struct Trace {
@@ -13,13 +15,13 @@ pub struct Trace {
     every: u64,
 }
 
-/// Every output of every component except strings, in component and description order.
+/// Every output of every component, in component and description order.
 pub fn outputs(system: &System) -> Vec<Variable> {
     let mut out = Vec::new();
     for (ci, c) in system.components.iter().enumerate() {
         for v in c.fmu.description.variables() {
             match (v.causality, v.base_type()) {
-                (Causality::Output, Ok(t)) if t != BaseType::String => {
+                (Causality::Output, Ok(t)) => {
                     out.push(Variable { component: ci, value_reference: v.value_reference, base_type: t })
                 }
                 _ => {}
@@ -60,7 +62,12 @@ impl Trace {
         let mut row = Vec::with_capacity(self.variables.len() + 1);
         row.push(master.time().to_string());
         for v in &self.variables {
-            row.push(master.real(v)?.to_string());
+            row.push(match master.read(v)? {
+                Value::Real(x) => x.to_string(),
+                Value::Integer(i) => i.to_string(),
+                Value::Boolean(b) => (b as i32).to_string(),
+                Value::String(s) => s,
+            });
         }
         self.writer.write_record(&row)?;
         Ok(())
