@@ -20,11 +20,8 @@ pub fn outputs(system: &System) -> Vec<Variable> {
     let mut out = Vec::new();
     for (ci, c) in system.components.iter().enumerate() {
         for v in c.fmu.description.variables() {
-            match (v.causality, v.base_type()) {
-                (Causality::Output, Ok(t)) => {
-                    out.push(Variable { component: ci, value_reference: v.value_reference, base_type: t })
-                }
-                _ => {}
+            if let (Causality::Output, Ok(t)) = (v.causality, v.base_type()) {
+                out.push(Variable { component: ci, value_reference: v.value_reference, base_type: t })
             }
         }
     }
