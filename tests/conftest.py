@@ -1,7 +1,10 @@
 """Shared fixtures: the packaged FMUs under target/fmu, built by tests/run before pytest."""
 
 import pathlib
+import subprocess
+import zipfile
 
+import fmpy
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -9,6 +12,26 @@ from fmpy.fmi2 import FMU2Slave
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
 MODELS = ["FarFieldLink", "AttitudeControl", "IfpMirror", "AcquisitionCamera"]
+
+
+FOREIGN = ROOT / "tests" / "foreign"
+
+
+def foreign_fmu(directory: pathlib.Path, identifier: str, source: str, description: str, resources=None) -> pathlib.Path:
+    """Compiles tests/foreign/<source> against the standard headers fmpy ships and packs it with
+    tests/foreign/<description> (and `resources`, name to bytes) into <directory>/<identifier>.fmu:
+    an FMU this project's export layer did not produce."""
+    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
+    so = directory / f"{identifier}.so"
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", f"-I{headers}", str(FOREIGN / source),
+                    "-o", str(so), "-lm"], check=True)
+    fmu = directory / f"{identifier}.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(FOREIGN / description, "modelDescription.xml")
+        z.write(so, f"binaries/linux64/{identifier}.so")
+        for name, data in (resources or {}).items():
+            z.writestr(f"resources/{name}", data)
+    return fmu
 
 
 def fmu_path(model: str) -> pathlib.Path:

@@ -5,30 +5,19 @@ Dependencies with dependenciesKind, and a simulation the FMU itself ends (fmi2Di
 fmi2Terminated). lisa-acq must run it as fmpy does."""
 
 import csv
-import pathlib
-import subprocess
-import zipfile
 
-import fmpy
 import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from test_import import FOREIGN, lisa_acq
+from conftest import foreign_fmu
+from test_import import lisa_acq
 
 
 @pytest.fixture(scope="module")
 def features(tmp_path_factory):
-    d = tmp_path_factory.mktemp("features")
-    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
-    so = d / "Features.so"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", f"-I{headers}",
-                    str(FOREIGN / "features.c"), "-o", str(so), "-lm"], check=True)
-    fmu = d / "Features.fmu"
-    with zipfile.ZipFile(fmu, "w") as z:
-        z.write(FOREIGN / "features.xml", "modelDescription.xml")
-        z.write(so, "binaries/linux64/Features.so")
-        z.writestr("resources/offset.txt", "100\n")
+    fmu = foreign_fmu(tmp_path_factory.mktemp("features"), "Features", "features.c", "features.xml",
+                      resources={"offset.txt": "100\n"})
     assert validate_fmu(str(fmu)) == []
     return fmu
 

@@ -17,8 +17,8 @@ import zipfile
 
 import pytest
 
-from conftest import FMU_DIR, MODELS, fmu_path
-from test_import import LISA_ACQ, SSD, integrator, lisa_acq, system  # noqa: F401 (fixture)
+from conftest import FMU_DIR, FOREIGN, MODELS, fmu_path
+from test_import import LISA_ACQ, integrator, lisa_acq, system  # noqa: F401 (fixture)
 
 
 def child(code, timeout=60):
@@ -385,7 +385,7 @@ def lifecycle(tmp_path_factory):
     exe = tmp_path_factory.mktemp("lifecycle") / "lifecycle"
     headers = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
     subprocess.run(["gcc", "-O1", "-g", "-Wall", "-Werror", f"-I{headers}",
-                    str(FMU_DIR.parent.parent / "tests" / "foreign" / "lifecycle.c"), "-o", str(exe), "-ldl"], check=True)
+                    str(FOREIGN / "lifecycle.c"), "-o", str(exe), "-ldl"], check=True)
     return exe
 
 

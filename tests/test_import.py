@@ -3,33 +3,21 @@ here from plain C against the standard headers, broken system descriptions and h
 archives. Every problem must be refused with a message naming it."""
 
 import csv
-import pathlib
 import shutil
 import subprocess
 import zipfile
 
-import fmpy
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT
+from conftest import ROOT, foreign_fmu
 
 LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
-FOREIGN = ROOT / "tests" / "foreign"
 
 
 @pytest.fixture(scope="module")
 def integrator(tmp_path_factory):
-    d = tmp_path_factory.mktemp("integrator")
-    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
-    so = d / "Integrator.so"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", f"-I{headers}",
-                    str(FOREIGN / "integrator.c"), "-o", str(so)], check=True)
-    fmu = d / "Integrator.fmu"
-    with zipfile.ZipFile(fmu, "w") as z:
-        z.write(FOREIGN / "modelDescription.xml", "modelDescription.xml")
-        z.write(so, "binaries/linux64/Integrator.so")
-    return fmu
+    return foreign_fmu(tmp_path_factory.mktemp("integrator"), "Integrator", "integrator.c", "modelDescription.xml")
 
 
 def lisa_acq(*args):
