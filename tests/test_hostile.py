@@ -255,7 +255,7 @@ def test_forged_and_damaged_campaign_lines_are_dropped_named_and_recomputed(tmp_
     again = lisa_acq(*args)
     assert again.returncode == 0, again.stderr
     assert again.stdout == honest
-    for n, why in [(21, "is not the one seed"), (31, "not UTF-8"), (202, "carries seed")]:
+    for n, why in [(21, "is not the record of the receiver seed"), (31, "not UTF-8"), (202, "carries seed")]:
         assert f"{results}:{n}: dropped" in again.stderr and why in again.stderr, again.stderr
 
 

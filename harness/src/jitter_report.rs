@@ -46,9 +46,8 @@ pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
     let config = Variables { controller, ..Variables::default() }.jitter_config().map_err(anyhow::Error::msg)?;
     let mut m = Master::new(&mut system, Algorithm::Jacobi, 1.0 / SAMPLE_RATE)?;
-    m.system.stop_time = Some(duration);
+    let n = m.stop_at(duration)? as usize;
     m.initialize()?;
-    let n = (duration * SAMPLE_RATE) as usize;
     let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for _ in 0..n {
         m.step()?;

@@ -212,15 +212,6 @@ enum Command {
     },
 }
 
-/// A finite number greater than zero.
-fn positive(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        Ok(x) => Err(format!("{x} is not a finite number greater than 0")),
-        Err(e) => Err(e.to_string()),
-    }
-}
-
 /// A finite number.
 fn finite(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -230,11 +221,23 @@ fn finite(text: &str) -> Result<f64, String> {
     }
 }
 
-/// A scan speed in urad/s, within what the IfpMirror FMU accepts (0.01 to 1e5 urad/s).
+/// A finite number greater than zero.
+fn positive(text: &str) -> Result<f64, String> {
+    let x = finite(text)?;
+    if !(x > 0.0) {
+        return Err(format!("{x} is not a finite number greater than 0"));
+    }
+    Ok(x)
+}
+
+/// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
 fn speed(text: &str) -> Result<f64, String> {
+    use fmu_variables::ifp_mirror::{vr, Variables};
     let x = positive(text)?;
-    if !(1e-2..=1e5).contains(&x) {
-        return Err(format!("{x} urad/s lies outside [0.01, 100000] urad/s"));
+    let info = &<Variables as fmi2_export::Variables>::TABLE[vr::SCAN_SPEED as usize];
+    let (min, max) = (info.min * 1e6, info.max * 1e6);
+    if !(min..=max).contains(&x) {
+        return Err(format!("{x} urad/s lies outside [{min}, {max}] urad/s, the range IfpMirror accepts"));
     }
     Ok(x)
 }

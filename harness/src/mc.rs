@@ -97,16 +97,12 @@ impl ScanSetup {
         Ok(self.record(receiver, pass.time))
     }
 
-    /// What a run found: the receiver, whether it lies inside R_uc, and when it was found.
-    /// Whether `r` is what a run with `seed` can have produced: the receiver its seed draws, the
-    /// flags that follow from it, a finite detection time within the scan.
+    /// Whether `r` is what a run with `seed` can have produced: the record of the receiver that
+    /// seed draws, found at a time within the scan (or not found).
     pub fn check_record(&self, seed: u64, r: &ScanRecord) -> Result<(), String> {
         let receiver = self.receiver(seed).map_err(|e| e.to_string())?;
-        if r.receiver.map(f64::to_bits) != receiver.map(f64::to_bits) {
-            return Err(format!("receiver {:?} is not the one seed {seed} draws, {receiver:?}", r.receiver));
-        }
-        if r.inside != (receiver[0].hypot(receiver[1]) <= self.scan_radius()) || r.detected != r.time.is_some() {
-            return Err("its flags contradict its receiver and time".to_string());
+        if *r != self.record(receiver, r.time) {
+            return Err(format!("{r:?} is not the record of the receiver seed {seed} draws, {receiver:?}"));
         }
         match r.time {
             Some(t) if !(t >= 0.0 && t <= self.spiral().duration()) => {
@@ -116,6 +112,7 @@ impl ScanSetup {
         }
     }
 
+    /// What a run found: the receiver, whether it lies inside R_uc, and when it was found.
     fn record(&self, receiver: [f64; 2], time: Option<f64>) -> ScanRecord {
         let inside = receiver[0].hypot(receiver[1]) <= self.scan_radius();
         ScanRecord { receiver, inside, detected: time.is_some(), time }

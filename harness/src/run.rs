@@ -270,10 +270,8 @@ fn acquire(
 ) -> Result<(Recording, f64)> {
     let (light_time, _) = delays(system, arms)?;
     let mut rec = Recording { spirals: vec![Vec::new(); arms.len()], timelines: vec![Timeline::default(); arms.len()] };
-    // The FMUs are told the stop time the master runs to.
-    system.stop_time = Some(stop);
     let mut master = Master::new(system, algorithm, step)?;
-    let last = master.steps_until(stop)?;
+    let last = master.stop_at(stop)?;
     master.initialize()?;
     loop {
         observe(&mut master, arms, light_time, &mut rec)?;
@@ -499,8 +497,10 @@ impl campaign::Experiment for FullSequence {
         let times = record
             .iter()
             .flat_map(|t| [t.receiver_hit, t.receiver_pointed, t.scanner_detects, t.scanner_pointed, t.established]);
+        if record.is_empty() {
+            return Err("no arm recorded".to_string());
+        }
         match times.flatten().find(|t| !(t.is_finite() && *t >= 0.0)) {
-            _ if record.is_empty() => Err("no arm recorded".to_string()),
             Some(t) => Err(format!("time {t} s is not a finite time after the start")),
             None => Ok(()),
         }

@@ -35,10 +35,8 @@ pub fn simulate(o: &Options) -> Result<()> {
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
     let mut trace = Trace::create(&o.trace, &system, every)?;
     let conditions = o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?;
-    // The FMUs are told the stop time the master runs to.
-    system.stop_time = Some(stop);
     let mut m = Master::new(&mut system, o.algorithm, step)?;
-    let steps = m.steps_until(stop)?;
+    let steps = m.stop_at(stop)?;
     m.initialize()?;
     trace.record(&mut m)?;
     let mut met = false;

@@ -292,7 +292,6 @@ impl Instance {
         self.log.take()
     }
 
-    /// Turns a status into a result, attaching what the FMU logged.
     /// The call's status as a result: fmi2OK and fmi2Warning (the call did what it should and
     /// logged why it warns) are success, anything else an error with the log.
     pub fn check(&self, function: &'static str, s: Fmi2Status) -> Result<Fmi2Status, CallError> {

@@ -91,9 +91,10 @@ impl<'s> Master<'s> {
         self.tick
     }
 
-    /// The number of steps from the start time to `stop` (rounded to the nearest step): at least
-    /// one, or an error naming what is wrong with the stop time or the step.
-    pub fn steps_until(&self, stop: f64) -> Result<u64> {
+    /// Sets the time the run ends at, which [`Master::initialize`] gives every FMU in
+    /// fmi2SetupExperiment, and returns the number of steps to it from the start time (rounded to
+    /// the nearest step): at least one, or an error naming what is wrong with it or the step.
+    pub fn stop_at(&mut self, stop: f64) -> Result<u64> {
         let (start, step) = (self.time_at(0), self.step_ns as f64 / 1e9);
         if !(stop.is_finite() && stop > start) {
             bail!("stop time {stop} s is not a finite time after the start time {start} s");
@@ -102,6 +103,7 @@ impl<'s> Master<'s> {
         if steps < 1.0 {
             bail!("step size {step} s is longer than the simulated interval from {start} s to {stop} s");
         }
+        self.system.stop_time = Some(stop);
         Ok(steps as u64)
     }
 

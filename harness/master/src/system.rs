@@ -82,12 +82,6 @@ struct Planned {
     parameters: Vec<(Variable, Value)>,
 }
 
-fn variable_of<'f>(fmu: &'f Fmu, component: &str, name: &str) -> Result<&'f ScalarVariable> {
-    fmu.description
-        .variable(name)
-        .with_context(|| format!("component '{component}': {} has no variable '{name}'", fmu.model_identifier))
-}
-
 /// Checks a value for a variable against its type, causality and declared range, and adds it to
 /// `parameters` (replacing an earlier value of the same variable).
 fn bind_checked(
@@ -98,7 +92,7 @@ fn bind_checked(
     name: &str,
     value: Value,
 ) -> Result<()> {
-    let v = variable_of(fmu, component_name, name).with_context(|| format!("parameter {component_name}.{name}"))?;
+    let v = fmu.variable(name).with_context(|| format!("parameter {component_name}.{name}"))?;
     let t = v.base_type().map_err(anyhow::Error::msg)?;
     if base_type_name(t) != value_type(&value) {
         bail!("parameter {component_name}.{name}: a {} value for a {} variable", value_type(&value), base_type_name(t));
@@ -123,6 +117,20 @@ fn bind_checked(
     Ok(())
 }
 
+/// [`bind_checked`] of a value given as text (`--set`), parsed as the variable's type.
+fn bind_text(
+    parameters: &mut Vec<(Variable, Value)>,
+    component: usize,
+    component_name: &str,
+    fmu: &Fmu,
+    name: &str,
+    text: &str,
+) -> Result<()> {
+    let t = fmu.variable(name)?.base_type().map_err(anyhow::Error::msg)?;
+    let value = parse_value(text, t).with_context(|| format!("--set {component_name}.{name}"))?;
+    bind_checked(parameters, component, component_name, fmu, name, value)
+}
+
 /// Applies `component.variable=value` overrides, checked as the file's own values are.
 fn apply_sets(planned: &mut [Planned], sets: &[String]) -> Result<()> {
     for s in sets {
@@ -135,9 +143,7 @@ fn apply_sets(planned: &mut [Planned], sets: &[String]) -> Result<()> {
             .position(|p| p.name == component)
             .with_context(|| format!("--set {s}: the system has no component '{component}'"))?;
         let p = &mut planned[ci];
-        let t = variable_of(&p.fmu, component, name)?.base_type().map_err(anyhow::Error::msg)?;
-        let value = parse_value(text, t).with_context(|| format!("--set {target}"))?;
-        bind_checked(&mut p.parameters, ci, &p.name, &p.fmu, name, value)?;
+        bind_text(&mut p.parameters, ci, &p.name, &p.fmu, name, text)?;
     }
     Ok(())
 }
@@ -192,8 +198,8 @@ impl System {
         let mut inputs: HashMap<(usize, String), usize> = HashMap::new();
         for (ci, c) in d.system.elements.components.iter().enumerate() {
             for k in &c.connectors.connectors {
-                let v = variable_of(&planned[ci].fmu, &c.name, &k.name)
-                    .with_context(|| format!("connector {}.{}", c.name, k.name))?;
+                let v =
+                    planned[ci].fmu.variable(&k.name).with_context(|| format!("connector {}.{}", c.name, k.name))?;
                 let causality = match k.kind.as_str() {
                     "input" => Causality::Input,
                     "output" => Causality::Output,
@@ -239,7 +245,7 @@ impl System {
                 if !declared {
                     bail!("{what}: {element} declares no connector '{connector}'");
                 }
-                variable_of(&planned[ci].fmu, element, connector).map(|v| (ci, v))
+                planned[ci].fmu.variable(connector).map(|v| (ci, v))
             };
             let (fi, fv) = endpoint(&conn.start_element, &conn.start_connector)?;
             let (ti, tv) = endpoint(&conn.end_element, &conn.end_connector)?;
@@ -310,11 +316,6 @@ impl System {
         })
     }
 
-    fn bind(&mut self, component: usize, name: &str, value: Value) -> Result<()> {
-        let c = &mut self.components[component];
-        bind_checked(&mut c.parameters, component, &c.name, &c.fmu, name, value)
-    }
-
     /// Resets every instance (fmi2Reset) for another run; bound parameters stay and are applied
     /// again at the next initialization.
     pub fn reset(&mut self) -> Result<()> {
@@ -345,10 +346,10 @@ impl System {
 
     /// Sets a parameter (or input start value) given as `component.variable` and text.
     pub fn set(&mut self, path: &str, text: &str) -> Result<()> {
-        let v = self.variable(path)?;
-        let value = parse_value(text, v.base_type).with_context(|| format!("--set {path}"))?;
-        let name = path.split_once('.').map(|(_, n)| n).unwrap_or(path).to_string();
-        self.bind(v.component, &name, value)
+        let (component, name) = path.split_once('.').with_context(|| format!("'{path}' is not component.variable"))?;
+        let ci = self.component_index(component)?;
+        let c = &mut self.components[ci];
+        bind_text(&mut c.parameters, ci, &c.name, &c.fmu, name, text)
     }
 
     /// The value bound to a parameter, or its start value in the model description.

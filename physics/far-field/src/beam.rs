@@ -41,8 +41,9 @@ const DIRECT_END: f64 = 1000.0;
 ///
 ///   g(v) = exp(-alpha^2) (J1(v) / v - 2 alpha^2 J0(v) / v^2) + O(v^-2.5),
 ///
-/// within 1e-3 of g(v) at v = 1000 for every accepted alpha, and cheap at any v (a far field
-/// seen a hundred beam widths off axis, or an aperture of many wavelengths).
+/// within 2e-3 of the edge term's envelope exp(-alpha^2) sqrt(2 / (pi v)) / v of the quadrature
+/// at v = 1000 for every accepted alpha, and cheap at any v (a far field seen a hundred beam
+/// widths off axis, or an aperture of many wavelengths).
 pub fn aperture_integral_far(alpha: f64, v: f64) -> f64 {
     let v = v.abs();
     (-alpha * alpha).exp() * (libm::j1(v) / v - 2.0 * alpha * alpha * libm::j0(v) / (v * v))
