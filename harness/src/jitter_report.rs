@@ -6,7 +6,7 @@
 
 use anyhow::{Context, Result};
 use fmu_variables::attitude_control::Variables;
-use master::{Algorithm, Master, System};
+use master::{Flow, Jacobi, Master, Observer, System, Variable};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -39,21 +39,35 @@ pub struct Statistics {
 /// Output sample rate of the analysed series [Hz]: resolves tau_1/2 of the mid controller.
 pub const SAMPLE_RATE: f64 = 20.0;
 
+/// The attitude after every step (not the initial point, which the controller has not moved yet).
+struct Series {
+    variables: [Variable; 2],
+    samples: [Vec<f64>; 2],
+}
+
+impl Observer for Series {
+    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+        if m.steps() > 0 {
+            for (v, s) in self.variables.iter().zip(&mut self.samples) {
+                s.push(m.real(v)?);
+            }
+        }
+        Ok(Flow::Continue)
+    }
+}
+
 /// Runs the jitter of `controller` (0 = low, 1 = mid) for `duration` seconds.
 pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
     let sets = [format!("AttitudeControl.controller={controller}"), format!("AttitudeControl.seed={seed}")];
     let mut system = System::single(fmu, &sets)?;
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
     let config = Variables { controller, ..Variables::default() }.jitter_config().map_err(anyhow::Error::msg)?;
-    let mut m = Master::new(&mut system, Algorithm::Jacobi, 1.0 / SAMPLE_RATE)?;
+    let mut m = Master::new(&mut system, Jacobi::boxed(), 1.0 / SAMPLE_RATE)?;
     let n = m.stop_at(duration)? as usize;
     m.initialize()?;
-    let (mut x, mut y) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for _ in 0..n {
-        m.step()?;
-        x.push(m.real(&vx)?);
-        y.push(m.real(&vy)?);
-    }
+    let mut series = Series { variables: [vx, vy], samples: [Vec::with_capacity(n), Vec::with_capacity(n)] };
+    m.run_until(Some(duration), &mut [&mut series])?;
+    let [x, y] = series.samples;
     let segment = (1 << 14).min(n);
     let (px, py) = (spectral::welch(&x, SAMPLE_RATE, segment), spectral::welch(&y, SAMPLE_RATE, segment));
     let psd = spectral::Psd {

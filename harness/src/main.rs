@@ -294,11 +294,11 @@ enum AlgorithmChoice {
     GaussSeidel,
 }
 
-impl From<AlgorithmChoice> for master::Algorithm {
-    fn from(a: AlgorithmChoice) -> Self {
-        match a {
-            AlgorithmChoice::Jacobi => master::Algorithm::Jacobi,
-            AlgorithmChoice::GaussSeidel => master::Algorithm::GaussSeidel,
+impl AlgorithmChoice {
+    fn build(self) -> fn() -> Box<dyn master::Algorithm> {
+        match self {
+            AlgorithmChoice::Jacobi => master::Jacobi::boxed,
+            AlgorithmChoice::GaussSeidel => master::GaussSeidel::boxed,
         }
     }
 }
@@ -403,7 +403,7 @@ fn cli() -> Result<()> {
                 seed,
                 as_written,
                 sigma_n: sigma_n * 1e-6,
-                algorithm: master.algorithm.into(),
+                algorithm: master.algorithm.build(),
                 step: master.step,
                 stop: master.stop,
                 trace: Some(trace),
@@ -418,7 +418,7 @@ fn cli() -> Result<()> {
                 path,
                 fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
-                algorithm: master.algorithm.into(),
+                algorithm: master.algorithm.build(),
                 step: master.step,
                 stop: master.stop,
                 trace,

@@ -12,7 +12,7 @@ use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
 use campaign::{clopper_pearson, Experiment, Proportion};
 use fmu_variables::attitude_control;
-use master::{Algorithm, Master, System, Variable};
+use master::{Jacobi, Master, Outcome, StopWhen, System, Variable};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -264,14 +264,13 @@ impl Experiment for Exact {
         let delayed = !matches!(w.system.parameter("l12.propagation_delay")?, Some(master::Value::Boolean(false)));
         // The scan decides how long a run lasts, not the system file's stop time.
         w.system.stop_time = None;
-        let mut m = Master::new(&mut w.system, Algorithm::Jacobi, step)?;
+        let mut m = Master::new(&mut w.system, Jacobi::boxed(), step)?;
         m.initialize()?;
         let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
-        let until = s.spiral().duration() + delay + 4.0 * step;
-        while m.time() < until && !m.boolean(&w.detected)? {
-            m.step()?;
-        }
-        let time = if m.boolean(&w.detected)? { Some(m.real(&w.detection_time)? - delay) } else { None };
+        // Four steps past the spiral's end (and the light time) for the last window to close.
+        let until = s.spiral().duration() + delay + 5.0 * step;
+        let detected = m.run_until(Some(until), &mut [&mut StopWhen(vec![w.detected])])? == Outcome::Observer(0);
+        let time = if detected { Some(m.real(&w.detection_time)? - delay) } else { None };
         Ok(s.record(receiver, time))
     }
 }

@@ -9,7 +9,7 @@
 use crate::rd_report::Setup;
 use acquisition::track_width_for;
 use anyhow::{bail, Context, Result};
-use master::{Algorithm, Master, System, Value, Variable};
+use master::{Algorithm, Flow, Master, System, Value, Variable};
 use plotters::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -29,7 +29,7 @@ pub struct Options {
     /// width.
     pub as_written: bool,
     pub sigma_n: f64,
-    pub algorithm: Algorithm,
+    pub algorithm: fn() -> Box<dyn Algorithm>,
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub trace: Option<PathBuf>,
@@ -175,35 +175,42 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> R
     Ok(chosen)
 }
 
-struct Recording {
+/// Watches a run: the spiral of each scanner and the timeline of each arm; ends the run once
+/// every arm is established.
+struct Recording<'a> {
+    arms: &'a [Arm],
+    light_time: f64,
     spirals: Vec<Vec<(f64, f64, f64)>>,
     timelines: Vec<Timeline>,
 }
 
-/// Reads the event outputs after a step. The link counts as established once the receiver sees
-/// the beam the scanner sent after re-pointing, one light time after it.
-fn observe(m: &mut Master, arms: &[Arm], light_time: f64, rec: &mut Recording) -> Result<()> {
-    let t = m.time();
-    for (k, arm) in arms.iter().enumerate() {
-        let v = &arm.vars;
-        if m.boolean(&v.scanner_scanning)? {
-            let (x, y) = (m.real(&v.scanner_deflect[0])?, m.real(&v.scanner_deflect[1])?);
-            rec.spirals[k].push((t, x, y));
+impl master::Observer for Recording<'_> {
+    /// Reads the event outputs. The link counts as established once the receiver sees the beam
+    /// the scanner sent after re-pointing, one light time after it.
+    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+        let t = m.time();
+        for (k, arm) in self.arms.iter().enumerate() {
+            let v = &arm.vars;
+            if m.boolean(&v.scanner_scanning)? {
+                let (x, y) = (m.real(&v.scanner_deflect[0])?, m.real(&v.scanner_deflect[1])?);
+                self.spirals[k].push((t, x, y));
+            }
+            let tl = &mut self.timelines[k];
+            let when = |x: f64| (x >= 0.0).then_some(x);
+            if tl.receiver_hit.is_none() && m.boolean(&v.receiver_camera_detected)? {
+                tl.receiver_hit = when(m.real(&v.receiver_camera_time)?);
+            }
+            tl.receiver_pointed = tl.receiver_pointed.or(when(m.real(&v.receiver_mirror_pointed_time)?));
+            tl.scanner_detects = tl.scanner_detects.or(when(m.real(&v.scanner_camera_time)?));
+            tl.scanner_pointed = tl.scanner_pointed.or(when(m.real(&v.scanner_mirror_pointed_time)?));
+            let arrived = tl.scanner_pointed.is_some_and(|p| t >= p + self.light_time);
+            if tl.established.is_none() && arrived && m.boolean(&v.receiver_camera_locked)? {
+                tl.established = Some(t);
+            }
         }
-        let tl = &mut rec.timelines[k];
-        let when = |x: f64| (x >= 0.0).then_some(x);
-        if tl.receiver_hit.is_none() && m.boolean(&v.receiver_camera_detected)? {
-            tl.receiver_hit = when(m.real(&v.receiver_camera_time)?);
-        }
-        tl.receiver_pointed = tl.receiver_pointed.or(when(m.real(&v.receiver_mirror_pointed_time)?));
-        tl.scanner_detects = tl.scanner_detects.or(when(m.real(&v.scanner_camera_time)?));
-        tl.scanner_pointed = tl.scanner_pointed.or(when(m.real(&v.scanner_mirror_pointed_time)?));
-        let arrived = tl.scanner_pointed.is_some_and(|p| t >= p + light_time);
-        if tl.established.is_none() && arrived && m.boolean(&v.receiver_camera_locked)? {
-            tl.established = Some(t);
-        }
+        let done = self.timelines.iter().all(|t| t.established.is_some());
+        Ok(if done { Flow::Stop } else { Flow::Continue })
     }
-    Ok(())
 }
 
 /// What `--summary` writes: the geometry and timeline of every arm.
@@ -258,36 +265,32 @@ pub fn delays(system: &System, arms: &[Arm]) -> Result<(f64, f64)> {
     Ok((light_time, reorient_time))
 }
 
-/// Steps the system until every arm is established or `stop`; returns what was recorded and the
-/// time reached.
-fn acquire(
+/// Steps the system until every arm is established or `stop`, shown to `watchers` too; returns
+/// what was recorded and the time reached.
+fn acquire<'a>(
     system: &mut System,
-    arms: &[Arm],
-    algorithm: Algorithm,
+    arms: &'a [Arm],
+    algorithm: Box<dyn Algorithm>,
     step: f64,
     stop: f64,
-    mut trace: Option<&mut master::Trace>,
-) -> Result<(Recording, f64)> {
+    watchers: &mut [&mut dyn master::Observer],
+) -> Result<(Recording<'a>, f64)> {
     let (light_time, _) = delays(system, arms)?;
-    let mut rec = Recording { spirals: vec![Vec::new(); arms.len()], timelines: vec![Timeline::default(); arms.len()] };
+    let mut rec = Recording {
+        arms,
+        light_time,
+        spirals: vec![Vec::new(); arms.len()],
+        timelines: vec![Timeline::default(); arms.len()],
+    };
     let mut master = Master::new(system, algorithm, step)?;
-    let last = master.stop_at(stop)?;
+    master.stop_at(stop)?;
     master.initialize()?;
-    loop {
-        observe(&mut master, arms, light_time, &mut rec)?;
-        if let Some(t) = trace.as_deref_mut() {
-            t.record(&mut master)?;
-        }
-        let done = rec.timelines.iter().all(|t| t.established.is_some());
-        if done || master.steps() >= last || master.ended().is_some() {
-            break;
-        }
-        master.step()?;
-    }
-    if let Some(t) = trace {
-        t.flush_at(&mut master)?;
-    }
-    Ok((rec, master.time()))
+    let mut observers: Vec<&mut dyn master::Observer> = vec![&mut rec];
+    observers.extend(watchers.iter_mut().map(|w| &mut **w as &mut dyn master::Observer));
+    master.run_until(Some(stop), &mut observers)?;
+    let end = master.time();
+    drop(observers);
+    Ok((rec, end))
 }
 
 pub fn run(o: &Options) -> Result<Summary> {
@@ -300,10 +303,10 @@ pub fn run(o: &Options) -> Result<Summary> {
     let (light_time, reorient_time) = delays(&system, &arms)?;
 
     println!(
-        "system '{}' ({} components), {:?} step {} ms, seed {}",
+        "system '{}' ({} components), {} step {} ms, seed {}",
         system.name,
         system.components.len(),
-        o.algorithm,
+        (o.algorithm)().name(),
         step * 1e3,
         o.seed
     );
@@ -323,7 +326,12 @@ pub fn run(o: &Options) -> Result<Summary> {
 
     let every = (o.trace_interval / step).round() as u64;
     let mut trace = o.trace.as_ref().map(|p| master::Trace::create(p, &system, every)).transpose()?;
-    let (rec, end) = acquire(&mut system, &arms, o.algorithm, step, stop, trace.as_mut())?;
+    let mut progress = master::Progress::new(system.start_time, stop, step);
+    let mut watchers: Vec<&mut dyn master::Observer> = vec![&mut progress];
+    if let Some(t) = trace.as_mut() {
+        watchers.push(t);
+    }
+    let (rec, end) = acquire(&mut system, &arms, (o.algorithm)(), step, stop, &mut watchers)?;
 
     for (k, arm) in arms.iter().enumerate() {
         print_timeline(arm, &receivers[k], &rec.timelines[k], light_time, reorient_time);
@@ -520,7 +528,7 @@ impl campaign::Experiment for FullSequence {
         configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
         let step = w.system.step_size.context("the system file gives no step size")?;
         let stop = w.system.stop_time.unwrap_or(300.0);
-        let (rec, _) = acquire(&mut w.system, &w.arms, Algorithm::Jacobi, step, stop, None)?;
+        let (rec, _) = acquire(&mut w.system, &w.arms, master::Jacobi::boxed(), step, stop, &mut [])?;
         Ok(rec.timelines)
     }
 }

@@ -2,14 +2,14 @@
 //! master and writes the trace of every output; no acquisition logic.
 
 use anyhow::{Context, Result};
-use master::{Algorithm, Master, System, Trace};
+use master::{Algorithm, Master, Outcome, Progress, StopWhen, System, Trace};
 use std::path::{Path, PathBuf};
 
 pub struct Options {
     pub path: PathBuf,
     pub fmu_dirs: Vec<PathBuf>,
     pub sets: Vec<String>,
-    pub algorithm: Algorithm,
+    pub algorithm: fn() -> Box<dyn Algorithm>,
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub trace: PathBuf,
@@ -34,28 +34,22 @@ pub fn simulate(o: &Options) -> Result<()> {
     let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
     let mut trace = Trace::create(&o.trace, &system, every)?;
-    let conditions = o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?;
-    let mut m = Master::new(&mut system, o.algorithm, step)?;
-    let steps = m.stop_at(stop)?;
+    let mut condition = StopWhen(o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?);
+    let mut m = Master::new(&mut system, (o.algorithm)(), step)?;
+    m.stop_at(stop)?;
+    let mut progress = Progress::new(m.time(), stop, step);
     m.initialize()?;
-    trace.record(&mut m)?;
-    let mut met = false;
-    while m.steps() < steps && !met && m.ended().is_none() {
-        m.step()?;
-        trace.record(&mut m)?;
-        met = !conditions.is_empty()
-            && conditions.iter().map(|c| m.boolean(c)).collect::<Result<Vec<_>>>()?.iter().all(|&b| b);
-    }
-    let (end, done) = (m.time(), m.steps());
-    trace.flush_at(&mut m)?;
-    let why = match m.ended() {
-        Some(e) => format!("component '{}' asked to end the simulation (fmi2Terminated)", e.component),
-        None if met => format!("stop condition {} met", o.stop_when.join(" & ")),
-        None => "stop time reached".into(),
+    let outcome = m.run_until(Some(stop), &mut [&mut condition, &mut trace, &mut progress])?;
+    let why = match outcome {
+        Outcome::Ended(e) => format!("component '{}' asked to end the simulation (fmi2Terminated)", e.component),
+        Outcome::Observer(_) => format!("stop condition {} met", o.stop_when.join(" & ")),
+        Outcome::StopTime => "stop time reached".into(),
     };
     println!(
-        "simulated '{}' to t = {end} s in {done} steps of {step} s ({why}); wrote {}",
+        "simulated '{}' to t = {} s in {} steps of {step} s ({why}); wrote {}",
         m.system.name,
+        m.time(),
+        m.steps(),
         o.trace.display()
     );
     Ok(())

@@ -1,15 +1,20 @@
 //! The lisa-acq co-simulation master: imports FMI 2.0 Co-Simulation FMUs (ours or anyone's),
-//! builds systems from SSP 1.0 descriptions and steps them with Jacobi or Gauss-Seidel.
+//! builds systems from SSP 1.0 descriptions and steps them with one step loop, a pluggable
+//! algorithm (Jacobi, Gauss-Seidel) and observers (traces, stop conditions, progress).
 
+pub mod algorithm;
 pub mod archive;
 pub mod fmu;
 pub mod master;
+pub mod observer;
 pub mod ssp;
 pub mod system;
 pub mod trace;
 
+pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi};
 pub use fmu::Fmu;
-pub use master::{Algorithm, Master};
+pub use master::{Master, Outcome};
+pub use observer::{Flow, Observer, Progress, StopWhen};
 pub use ssp::Value;
 pub use system::{System, Variable};
 pub use trace::Trace;

@@ -1,65 +1,44 @@
-//! Fixed-step master algorithms over a [`System`].
+//! The fixed-step master: keeps the time of a [`System`], initializes it, and runs the one step
+//! loop, [`Master::run_until`], with a pluggable [`Algorithm`] and any number of [`Observer`]s.
 //!
 //! Time is kept in integer nanoseconds, t_k = (t_0 + k h) with t_0 and h whole nanoseconds, as
 //! libcosim keeps it, so that long scans accumulate no floating-point drift and both masters hand
-//! the FMUs the very same communication points. Before the first step, initial values are propagated through the
-//! connections in initialization mode, one pass per component as libcosim does.
-//!
-//! - Jacobi (the convention of libcosim and fmpy): all outputs at t_k are passed to the inputs,
-//!   then every component steps to t_k + h.
-//! - Gauss-Seidel: components step one after the other in an order that follows the connections
-//!   (cycles broken in declaration order), each with the freshest outputs of those before it.
+//! the FMUs the very same communication points. Before the first step, initial values are
+//! propagated through the connections in initialization mode, one pass per component as
+//! libcosim does.
 
+use crate::algorithm::{transfer, Algorithm, Ended};
+use crate::observer::{Flow, Observer};
 use crate::ssp::Value;
-use crate::system::{System, Variable};
+use crate::system::{write, System, Variable};
 use anyhow::{bail, Context, Result};
-use model_description::BaseType;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Algorithm {
-    Jacobi,
-    GaussSeidel,
-}
 
 pub struct Master<'s> {
     pub system: &'s mut System,
+    algorithm: Box<dyn Algorithm>,
     start_ns: i64,
     step_ns: i64,
     tick: u64,
-    /// What one step does, in order: pass these connections, then step these components.
-    /// Jacobi is one stage of everything; Gauss-Seidel one stage per component with its inputs.
-    stages: Vec<(Vec<usize>, Vec<usize>)>,
     /// Set when a component asked to end the simulation: who, and the time the system ended at.
     ended: Option<Ended>,
 }
 
-/// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
-/// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.
+/// Why [`Master::run_until`] returned.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Ended {
-    pub component: String,
-    pub time: f64,
+pub enum Outcome {
+    /// The last communication point not beyond the stop time was reached.
+    StopTime,
+    /// The observer with this index (in the slice given) ended the run.
+    Observer(usize),
+    /// A component asked to end the simulation.
+    Ended(Ended),
 }
 
 impl<'s> Master<'s> {
-    pub fn new(system: &'s mut System, algorithm: Algorithm, step: f64) -> Result<Master<'s>> {
+    pub fn new(system: &'s mut System, mut algorithm: Box<dyn Algorithm>, step: f64) -> Result<Master<'s>> {
         if !(step > 0.0 && step.is_finite()) {
             bail!("step size must be positive, got {step}");
         }
-        let stages = match algorithm {
-            Algorithm::Jacobi => {
-                vec![((0..system.connections.len()).collect(), (0..system.components.len()).collect())]
-            }
-            Algorithm::GaussSeidel => gauss_seidel_order(system)
-                .into_iter()
-                .map(|i| {
-                    (
-                        (0..system.connections.len()).filter(|&j| system.connections[j].to.component == i).collect(),
-                        vec![i],
-                    )
-                })
-                .collect(),
-        };
         let whole_ns = |x: f64, what: &str| -> Result<i64> {
             let ns = (x * 1e9).round();
             if (ns * 1e-9 - x).abs() > 1e-15 * x.abs().max(1.0) || ns.abs() > 9e18 {
@@ -69,7 +48,8 @@ impl<'s> Master<'s> {
         };
         let start_ns = whole_ns(system.start_time, "start time")?;
         let step_ns = whole_ns(step, "step size")?;
-        Ok(Master { system, start_ns, step_ns, tick: 0, stages, ended: None })
+        algorithm.plan(system)?;
+        Ok(Master { system, algorithm, start_ns, step_ns, tick: 0, ended: None })
     }
 
     /// The time of the last communication point, or, once a component ended the simulation, the
@@ -91,20 +71,30 @@ impl<'s> Master<'s> {
         self.tick
     }
 
+    /// The number of steps from the start to the last communication point not beyond `stop`
+    /// (allowing for 1 ns of rounding in `stop`).
+    pub fn steps_to(&self, stop: f64) -> u64 {
+        let ns = (stop * 1e9).round() - self.start_ns as f64;
+        if ns.is_nan() || ns < 0.0 {
+            return 0;
+        }
+        ((ns + 1.0) / self.step_ns as f64).floor().min(u64::MAX as f64) as u64
+    }
+
     /// Sets the time the run ends at, which [`Master::initialize`] gives every FMU in
-    /// fmi2SetupExperiment, and returns the number of steps to it from the start time (rounded to
-    /// the nearest step): at least one, or an error naming what is wrong with it or the step.
+    /// fmi2SetupExperiment, and returns the number of steps to it from the start time: at
+    /// least one, or an error naming what is wrong with it or the step.
     pub fn stop_at(&mut self, stop: f64) -> Result<u64> {
         let (start, step) = (self.time_at(0), self.step_ns as f64 / 1e9);
         if !(stop.is_finite() && stop > start) {
             bail!("stop time {stop} s is not a finite time after the start time {start} s");
         }
-        let steps = ((stop - start) / step).round();
-        if steps < 1.0 {
+        let steps = self.steps_to(stop);
+        if steps < 1 {
             bail!("step size {step} s is longer than the simulated interval from {start} s to {stop} s");
         }
         self.system.stop_time = Some(stop);
-        Ok(steps as u64)
+        Ok(steps)
     }
 
     /// Sets up the experiment, applies the parameters, propagates initial values and leaves
@@ -115,14 +105,14 @@ impl<'s> Master<'s> {
             c.instance
                 .setup_experiment(self.system.start_time, stop)
                 .with_context(|| format!("component '{}'", c.name))?;
-            for (v, value) in c.parameters.clone() {
-                write(&mut c.instance, v.value_reference, &value).with_context(|| format!("component '{}'", c.name))?;
+            for (v, value) in &c.parameters {
+                write(&mut c.instance, v.value_reference, value).with_context(|| format!("component '{}'", c.name))?;
             }
             c.instance.enter_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
         }
         let all: Vec<usize> = (0..self.system.connections.len()).collect();
         for _ in 0..self.system.components.len() {
-            self.transfer(&all)?;
+            transfer(self.system, &all)?;
         }
         for c in &mut self.system.components {
             c.instance.exit_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
@@ -130,99 +120,61 @@ impl<'s> Master<'s> {
         Ok(())
     }
 
-    /// Passes the values of the given connections: every source is read before any target is
-    /// set, so that an output with direct feedthrough is never read with half-updated inputs.
-    fn transfer(&mut self, connections: &[usize]) -> Result<()> {
-        let values = connections
-            .iter()
-            .map(|&i| {
-                let from = self.system.connections[i].from;
-                self.read(&from)
-            })
-            .collect::<Result<Vec<_>>>()?;
-        for (&i, value) in connections.iter().zip(values) {
-            let to = self.system.connections[i].to;
-            let target = &mut self.system.components[to.component];
-            write(&mut target.instance, to.value_reference, &value)
-                .with_context(|| format!("component '{}'", target.name))?;
-        }
-        Ok(())
-    }
-
-    /// Steps one component from t to t + h, h = t_{k+1} - t_k in floating point so that
-    /// t + h lands exactly on the next communication point (libcosim does the same). Returns
-    /// whether the component asked to end the simulation.
-    fn step_component(&mut self, i: usize, t: f64, h: f64) -> Result<bool> {
-        use fmi2_import::ffi::{status, status_kind};
-        let c = &mut self.system.components[i];
-        let what = || format!("component '{}' at t = {t}", c.name);
-        let s = c.instance.do_step(t, h).with_context(what)?;
-        if s != status::DISCARD {
-            return Ok(false);
-        }
-        if !c.instance.get_boolean_status(status_kind::TERMINATED).with_context(what)? {
-            bail!(
-                "component '{}' discarded the step from t = {t} without asking to terminate; this master cannot \
-                 repeat a step with a smaller size",
-                c.name
-            );
-        }
-        let reached = c.instance.get_real_status(status_kind::LAST_SUCCESSFUL_TIME).with_context(what)?;
-        self.ended = Some(Ended { component: c.name.clone(), time: reached.clamp(t, t + h) });
-        Ok(true)
-    }
-
-    /// Advances the whole system by one step. Outputs read afterwards are those the step
-    /// produced; the inputs for the next step are passed at its beginning. When a component asks
-    /// to end the simulation the step stops there, [`Master::ended`] says so, and no further step
-    /// is taken.
+    /// Advances the whole system by one step with the algorithm. When a component asks to end
+    /// the simulation the step stops there, [`Master::ended`] says so, and no further step is
+    /// taken.
     pub fn step(&mut self) -> Result<()> {
         if let Some(e) = &self.ended {
             bail!("the simulation was ended by component '{}' at t = {} s", e.component, e.time);
         }
         let t = self.time();
+        // h from the integer grid, so that t + h lands exactly on the next communication point
+        // (libcosim does the same).
         let h = self.time_at(self.tick + 1) - t;
-        // The stage lists are taken out while self is borrowed mutably, and always put back.
-        let stages = std::mem::take(&mut self.stages);
-        let mut run = || -> Result<()> {
-            for (connections, components) in &stages {
-                self.transfer(connections)?;
-                for &i in components {
-                    if self.step_component(i, t, h)? {
-                        return Ok(());
-                    }
-                }
-            }
-            Ok(())
-        };
-        let result = run();
-        self.stages = stages;
-        result?;
-        if self.ended.is_none() {
-            self.tick += 1;
+        match self.algorithm.step(self.system, t, h)? {
+            Some(e) => self.ended = Some(e),
+            None => self.tick += 1,
         }
         Ok(())
     }
 
-    pub fn read(&mut self, v: &Variable) -> Result<Value> {
-        let c = &mut self.system.components[v.component];
-        let r = [v.value_reference];
-        let value = match v.base_type {
-            BaseType::Real => {
-                let mut x = [0.0];
-                c.instance.get_real(&r, &mut x).map(|_| Value::Real(x[0]))
+    /// The step loop: shows the current point to every observer, then steps until the last
+    /// communication point not beyond `stop` (`None`: no limit), an observer stops the run, or
+    /// a component ends the simulation, showing every point reached to every observer in
+    /// order. Each observer's `finish` then sees the last point.
+    pub fn run_until(&mut self, stop: Option<f64>, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
+        let last = stop.map_or(u64::MAX, |s| self.steps_to(s));
+        let outcome = loop {
+            if let Some(i) = self.observe(observers)? {
+                break Outcome::Observer(i);
             }
-            BaseType::Integer | BaseType::Enumeration => {
-                let mut x = [0];
-                c.instance.get_integer(&r, &mut x).map(|_| Value::Integer(x[0]))
+            if let Some(e) = &self.ended {
+                break Outcome::Ended(e.clone());
             }
-            BaseType::Boolean => {
-                let mut x = [false];
-                c.instance.get_boolean(&r, &mut x).map(|_| Value::Boolean(x[0]))
+            if self.tick >= last {
+                break Outcome::StopTime;
             }
-            BaseType::String => c.instance.get_string(&r).map(|mut s| Value::String(s.remove(0))),
+            self.step()?;
         };
-        value.with_context(|| format!("component '{}'", c.name))
+        for o in observers.iter_mut() {
+            o.finish(self)?;
+        }
+        Ok(outcome)
+    }
+
+    /// Shows the current point to every observer; the first that asked to stop, if any.
+    fn observe(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Option<usize>> {
+        let mut stop = None;
+        for (i, o) in observers.iter_mut().enumerate() {
+            if o.observe(self)? == Flow::Stop && stop.is_none() {
+                stop = Some(i);
+            }
+        }
+        Ok(stop)
+    }
+
+    pub fn read(&mut self, v: &Variable) -> Result<Value> {
+        self.system.read(v)
     }
 
     pub fn real(&mut self, v: &Variable) -> Result<f64> {
@@ -242,39 +194,71 @@ impl<'s> Master<'s> {
     }
 }
 
-fn write(instance: &mut fmi2_import::Instance, vr: u32, value: &Value) -> Result<()> {
-    let r = [vr];
-    match value {
-        Value::Real(x) => instance.set_real(&r, &[*x])?,
-        Value::Integer(i) => instance.set_integer(&r, &[*i])?,
-        Value::Boolean(b) => instance.set_boolean(&r, &[*b])?,
-        Value::String(s) => instance.set_string(&r, &[s])?,
-    }
-    Ok(())
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithm::{GaussSeidel, Jacobi};
 
-/// Components in connection order: Kahn's algorithm, taking the first remaining component in
-/// declaration order whenever a cycle leaves none without pending inputs.
-fn gauss_seidel_order(system: &System) -> Vec<usize> {
-    let n = system.components.len();
-    let mut pending = vec![0usize; n];
-    for c in &system.connections {
-        if c.from.component != c.to.component {
-            pending[c.to.component] += 1;
+    fn empty(start_time: f64) -> System {
+        System {
+            name: "empty".into(),
+            components: Vec::new(),
+            connections: Vec::new(),
+            start_time,
+            stop_time: None,
+            step_size: None,
         }
     }
-    let mut done = vec![false; n];
-    let mut order = Vec::with_capacity(n);
-    while order.len() < n {
-        let next =
-            (0..n).find(|&i| !done[i] && pending[i] == 0).or_else(|| (0..n).find(|&i| !done[i])).expect("one left");
-        done[next] = true;
-        order.push(next);
-        for c in &system.connections {
-            if c.from.component == next && c.to.component != next && !done[c.to.component] {
-                pending[c.to.component] = pending[c.to.component].saturating_sub(1);
-            }
+
+    /// Counts the points it sees and stops at the `stop_after`-th.
+    struct Count {
+        seen: Vec<f64>,
+        stop_after: usize,
+        finished: bool,
+    }
+
+    impl Observer for Count {
+        fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+            self.seen.push(m.time());
+            Ok(if self.seen.len() == self.stop_after { Flow::Stop } else { Flow::Continue })
+        }
+        fn finish(&mut self, _m: &mut Master) -> Result<()> {
+            self.finished = true;
+            Ok(())
         }
     }
-    order
+
+    #[test]
+    fn steps_never_go_beyond_the_stop_time() {
+        let mut s = empty(0.5);
+        let mut m = Master::new(&mut s, Jacobi::boxed(), 0.4).unwrap();
+        assert_eq!(m.steps_to(1.5), 2);
+        assert_eq!(m.steps_to(1.3), 2);
+        assert_eq!(m.steps_to(1.3 - 1e-10), 2, "1 ns of rounding is allowed");
+        assert_eq!(m.steps_to(1.29), 1);
+        assert_eq!(m.steps_to(0.0), 0);
+        assert!(m.stop_at(0.8).is_err(), "shorter than one step");
+        assert_eq!(m.stop_at(1.7).unwrap(), 3);
+    }
+
+    #[test]
+    fn every_observer_sees_every_point_and_the_first_to_stop_is_named() {
+        for algorithm in [Jacobi::boxed(), GaussSeidel::boxed()] {
+            let mut s = empty(0.0);
+            let mut m = Master::new(&mut s, algorithm, 0.25).unwrap();
+            let mut a = Count { seen: Vec::new(), stop_after: usize::MAX, finished: false };
+            let mut b = Count { seen: Vec::new(), stop_after: usize::MAX, finished: false };
+            assert_eq!(m.run_until(Some(1.0), &mut [&mut a, &mut b]).unwrap(), Outcome::StopTime);
+            assert_eq!(a.seen, [0.0, 0.25, 0.5, 0.75, 1.0]);
+            assert_eq!(a.seen, b.seen);
+            assert!(a.finished && b.finished);
+        }
+        let mut s = empty(0.0);
+        let mut m = Master::new(&mut s, Jacobi::boxed(), 0.25).unwrap();
+        let mut a = Count { seen: Vec::new(), stop_after: usize::MAX, finished: false };
+        let mut b = Count { seen: Vec::new(), stop_after: 3, finished: false };
+        assert_eq!(m.run_until(None, &mut [&mut a, &mut b]).unwrap(), Outcome::Observer(1));
+        assert_eq!(a.seen, [0.0, 0.25, 0.5], "all observers see the point a run stops at");
+        assert_eq!(m.steps(), 2);
+    }
 }

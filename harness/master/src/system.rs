@@ -368,6 +368,34 @@ impl System {
         }))
     }
 
+    /// The current value of a variable, read from its instance.
+    pub fn read(&mut self, v: &Variable) -> Result<Value> {
+        let c = &mut self.components[v.component];
+        let r = [v.value_reference];
+        let value = match v.base_type {
+            BaseType::Real => {
+                let mut x = [0.0];
+                c.instance.get_real(&r, &mut x).map(|_| Value::Real(x[0]))
+            }
+            BaseType::Integer | BaseType::Enumeration => {
+                let mut x = [0];
+                c.instance.get_integer(&r, &mut x).map(|_| Value::Integer(x[0]))
+            }
+            BaseType::Boolean => {
+                let mut x = [false];
+                c.instance.get_boolean(&r, &mut x).map(|_| Value::Boolean(x[0]))
+            }
+            BaseType::String => c.instance.get_string(&r).map(|mut s| Value::String(s.remove(0))),
+        };
+        value.with_context(|| format!("component '{}'", c.name))
+    }
+
+    /// Sets a variable of its instance.
+    pub fn write(&mut self, v: &Variable, value: &Value) -> Result<()> {
+        let c = &mut self.components[v.component];
+        write(&mut c.instance, v.value_reference, value).with_context(|| format!("component '{}'", c.name))
+    }
+
     pub fn name_of(&self, v: &Variable) -> String {
         let c = &self.components[v.component];
         let name = c
@@ -397,4 +425,16 @@ fn resolve(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
         return Ok(found);
     }
     bail!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)")
+}
+
+/// Sets one variable of an instance to a value of its type.
+pub(crate) fn write(instance: &mut Instance, vr: u32, value: &Value) -> Result<()> {
+    let r = [vr];
+    match value {
+        Value::Real(x) => instance.set_real(&r, &[*x])?,
+        Value::Integer(i) => instance.set_integer(&r, &[*i])?,
+        Value::Boolean(b) => instance.set_boolean(&r, &[*b])?,
+        Value::String(s) => instance.set_string(&r, &[s])?,
+    }
+    Ok(())
 }

@@ -3,6 +3,7 @@
 //! masters can be compared exactly.
 
 use crate::master::Master;
+use crate::observer::{Flow, Observer};
 use crate::ssp::Value;
 use crate::system::{System, Variable};
 use anyhow::{Context, Result};
@@ -13,6 +14,8 @@ pub struct Trace {
     writer: csv::Writer<std::fs::File>,
     variables: Vec<Variable>,
     every: u64,
+    /// The time of the last row written.
+    written: Option<f64>,
 }
 
 /// Every output of every component, in component and description order.
@@ -36,26 +39,11 @@ impl Trace {
         let mut header = vec!["time".to_string()];
         header.extend(variables.iter().map(|v| system.name_of(v)));
         writer.write_record(&header)?;
-        Ok(Trace { writer, variables, every: every.max(1) })
-    }
-
-    /// Writes a row if this step is one to record.
-    pub fn record(&mut self, master: &mut Master) -> Result<()> {
-        if !master.steps().is_multiple_of(self.every) {
-            return Ok(());
-        }
-        self.write_row(master)
-    }
-
-    /// Writes the row of the last step unless it was recorded already, and flushes the file.
-    pub fn flush_at(&mut self, master: &mut Master) -> Result<()> {
-        if !master.steps().is_multiple_of(self.every) {
-            self.write_row(master)?;
-        }
-        Ok(self.writer.flush()?)
+        Ok(Trace { writer, variables, every: every.max(1), written: None })
     }
 
     fn write_row(&mut self, master: &mut Master) -> Result<()> {
+        self.written = Some(master.time());
         let mut row = Vec::with_capacity(self.variables.len() + 1);
         row.push(master.time().to_string());
         for v in &self.variables {
@@ -68,5 +56,23 @@ impl Trace {
         }
         self.writer.write_record(&row)?;
         Ok(())
+    }
+}
+
+impl Observer for Trace {
+    /// Writes a row at every `every`-th step.
+    fn observe(&mut self, master: &mut Master) -> Result<Flow> {
+        if master.steps().is_multiple_of(self.every) {
+            self.write_row(master)?;
+        }
+        Ok(Flow::Continue)
+    }
+
+    /// Writes the row of the last point unless it was just written, and flushes the file.
+    fn finish(&mut self, master: &mut Master) -> Result<()> {
+        if self.written != Some(master.time()) {
+            self.write_row(master)?;
+        }
+        Ok(self.writer.flush()?)
     }
 }

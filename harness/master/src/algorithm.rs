@@ -1,0 +1,169 @@
+//! Co-simulation algorithms: how one communication step of a [`System`] is taken.
+//!
+//! An algorithm is a pluggable unit, as in libcosim: the [`crate::Master`] keeps the time and calls
+//! [`Algorithm::step`] once per communication step; what happens inside (which values are passed
+//! when, which components step in what order) is the algorithm's alone. A new algorithm is a new
+//! implementation of the trait, built from [`transfer`] and [`step_component`], with no change to
+//! the master or to the other algorithms.
+
+use crate::system::System;
+use anyhow::{bail, Context, Result};
+
+/// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
+/// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    pub component: String,
+    pub time: f64,
+}
+
+pub trait Algorithm {
+    /// What the algorithm is called in reports.
+    fn name(&self) -> &'static str;
+
+    /// Prepares the steps of `system`, once, before initialization (connections and components
+    /// do not change afterwards).
+    fn plan(&mut self, system: &System) -> Result<()>;
+
+    /// Advances every component of `system` from `t` to `t + h`. Outputs read afterwards are
+    /// those the step produced. Returns the component that asked to end the simulation, if one
+    /// did; components after it in the step are then not stepped.
+    fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>>;
+}
+
+/// The convention of libcosim and fmpy: all outputs at t_k are passed to the inputs, then every
+/// component steps to t_k + h.
+#[derive(Default)]
+pub struct Jacobi {
+    connections: Vec<usize>,
+}
+
+impl Jacobi {
+    pub fn boxed() -> Box<dyn Algorithm> {
+        Box::<Jacobi>::default()
+    }
+}
+
+impl Algorithm for Jacobi {
+    fn name(&self) -> &'static str {
+        "Jacobi"
+    }
+
+    fn plan(&mut self, system: &System) -> Result<()> {
+        self.connections = (0..system.connections.len()).collect();
+        Ok(())
+    }
+
+    fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>> {
+        transfer(system, &self.connections)?;
+        for i in 0..system.components.len() {
+            if let Some(e) = step_component(system, i, t, h)? {
+                return Ok(Some(e));
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// Components step one after the other in an order that follows the connections (cycles broken
+/// in declaration order), each with the freshest outputs of those before it.
+#[derive(Default)]
+pub struct GaussSeidel {
+    /// In stepping order: a component and the connections into it.
+    stages: Vec<(usize, Vec<usize>)>,
+}
+
+impl GaussSeidel {
+    pub fn boxed() -> Box<dyn Algorithm> {
+        Box::<GaussSeidel>::default()
+    }
+}
+
+impl Algorithm for GaussSeidel {
+    fn name(&self) -> &'static str {
+        "Gauss-Seidel"
+    }
+
+    fn plan(&mut self, system: &System) -> Result<()> {
+        self.stages = connection_order(system)
+            .into_iter()
+            .map(|i| (i, (0..system.connections.len()).filter(|&j| system.connections[j].to.component == i).collect()))
+            .collect();
+        Ok(())
+    }
+
+    fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>> {
+        for (i, connections) in &self.stages {
+            transfer(system, connections)?;
+            if let Some(e) = step_component(system, *i, t, h)? {
+                return Ok(Some(e));
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// Passes the values of the given connections: every source is read before any target is set,
+/// so that an output with direct feedthrough is never read with half-updated inputs.
+pub fn transfer(system: &mut System, connections: &[usize]) -> Result<()> {
+    let values = connections
+        .iter()
+        .map(|&i| {
+            let from = system.connections[i].from;
+            system.read(&from)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    for (&i, value) in connections.iter().zip(values) {
+        let to = system.connections[i].to;
+        system.write(&to, &value)?;
+    }
+    Ok(())
+}
+
+/// Steps one component from t to t + h. A component that discards the step must ask to
+/// terminate (this master cannot repeat a step with a smaller size); its
+/// fmi2LastSuccessfulTime is then the time the simulation ended at.
+pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<Option<Ended>> {
+    use fmi2_import::ffi::{status, status_kind};
+    let c = &mut system.components[i];
+    let what = || format!("component '{}' at t = {t}", c.name);
+    let s = c.instance.do_step(t, h).with_context(what)?;
+    if s != status::DISCARD {
+        return Ok(None);
+    }
+    if !c.instance.get_boolean_status(status_kind::TERMINATED).with_context(what)? {
+        bail!(
+            "component '{}' discarded the step from t = {t} without asking to terminate; this master cannot \
+             repeat a step with a smaller size",
+            c.name
+        );
+    }
+    let reached = c.instance.get_real_status(status_kind::LAST_SUCCESSFUL_TIME).with_context(what)?;
+    Ok(Some(Ended { component: c.name.clone(), time: reached.clamp(t, t + h) }))
+}
+
+/// Components in connection order: Kahn's algorithm, taking the first remaining component in
+/// declaration order whenever a cycle leaves none without pending inputs.
+fn connection_order(system: &System) -> Vec<usize> {
+    let n = system.components.len();
+    let mut pending = vec![0usize; n];
+    for c in &system.connections {
+        if c.from.component != c.to.component {
+            pending[c.to.component] += 1;
+        }
+    }
+    let mut done = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    while order.len() < n {
+        let next =
+            (0..n).find(|&i| !done[i] && pending[i] == 0).or_else(|| (0..n).find(|&i| !done[i])).expect("one left");
+        done[next] = true;
+        order.push(next);
+        for c in &system.connections {
+            if c.from.component == next && c.to.component != next && !done[c.to.component] {
+                pending[c.to.component] = pending[c.to.component].saturating_sub(1);
+            }
+        }
+    }
+    order
+}

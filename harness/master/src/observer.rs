@@ -1,0 +1,80 @@
+//! Observers: what watches a run, as in libcosim. The master calls every observer at the point
+//! a run starts from and after every step; any of them can end the run there. Traces, stop
+//! conditions, progress bars and the acquisition timeline are all observers, so there is one
+//! step loop ([`crate::Master::run_until`]) whatever watches it.
+
+use crate::master::Master;
+use crate::system::Variable;
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// What an observer wants after seeing a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    Continue,
+    Stop,
+}
+
+pub trait Observer {
+    /// Sees the system at the master's current communication point.
+    fn observe(&mut self, master: &mut Master) -> Result<Flow>;
+
+    /// Sees the last point of the run, once, however the run ended.
+    fn finish(&mut self, _master: &mut Master) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Ends the run at the first point at which every one of these Boolean outputs is true (none:
+/// never).
+pub struct StopWhen(pub Vec<Variable>);
+
+impl Observer for StopWhen {
+    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+        if self.0.is_empty() {
+            return Ok(Flow::Continue);
+        }
+        for c in &self.0 {
+            if !m.boolean(c)? {
+                return Ok(Flow::Continue);
+            }
+        }
+        Ok(Flow::Stop)
+    }
+}
+
+/// A progress bar in simulated seconds, drawn on a terminal only (indicatif hides it otherwise),
+/// redrawn about a thousand times per run so that it costs nothing next to the steps.
+pub struct Progress {
+    bar: ProgressBar,
+    every: u64,
+}
+
+impl Progress {
+    /// A bar for a run from `start` to `stop` seconds in steps of `step`.
+    pub fn new(start: f64, stop: f64, step: f64) -> Progress {
+        let steps = ((stop - start) / step).max(1.0) as u64;
+        let bar = ProgressBar::new(steps);
+        bar.set_style(
+            ProgressStyle::with_template(&format!("{{bar:40}} {{msg}} of {stop} s  ETA {{eta}}"))
+                .expect("valid template"),
+        );
+        bar.set_message(format!("t = {start} s"));
+        Progress { bar, every: (steps / 1000).max(1) }
+    }
+}
+
+impl Observer for Progress {
+    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+        if m.steps().is_multiple_of(self.every) {
+            self.bar.set_position(m.steps());
+            self.bar.set_message(format!("t = {:.3} s", m.time()));
+        }
+        Ok(Flow::Continue)
+    }
+
+    fn finish(&mut self, _m: &mut Master) -> Result<()> {
+        self.bar.finish_and_clear();
+        Ok(())
+    }
+}
