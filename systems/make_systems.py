@@ -12,6 +12,10 @@ URAD = 1e-6
 HERE = pathlib.Path(__file__).resolve().parent
 STEP = 0.0025  # half the camera's 5 ms window
 STOP = 300.0
+# The one name every component's parameter set carries. SSP 1.0 applies every ParameterBinding of a
+# component whatever its name (lisa-acq, libcosim); Ecos applies only the sets whose name is given
+# to its init, so one shared name lets it apply them all: sim.init(parameter_set="initialValues").
+PARAMETER_SET = "initialValues"
 
 # True directions (x, y) [urad] of SC j seen from SC i relative to SC i's nominal pointing:
 # one draw per direction, inside the 3-sigma scan region; lisa-acq run --seed draws new ones.
@@ -44,7 +48,7 @@ def component(name, fmu, connectors, parameters):
         lines.append("        <ssd:ParameterBindings>")
         lines.append("          <ssd:ParameterBinding>")
         lines.append("            <ssd:ParameterValues>")
-        lines.append(f'              <ssv:ParameterSet version="1.0" name="{name}">')
+        lines.append(f'              <ssv:ParameterSet version="1.0" name="{PARAMETER_SET}">')
         lines.append("                <ssv:Parameters>")
         for pname, typ, value in parameters:
             text = repr(value) if typ == "Real" else str(value)

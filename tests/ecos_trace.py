@@ -3,7 +3,7 @@ every output of every component after each step as CSV (columns component.variab
 comparison with lisa-acq's trace. The outputs are those the FMUs' model descriptions declare,
 read with fmpy; values are read through Ecos at full precision (its own CSV writer rounds to six
 digits). Ecos applies an SSP parameter set only when its name is given to init, so the name the
-system's sets share is the last argument. Run as a subprocess: Ecos logs to the process's
+system's sets share is the last argument (arguments: ssp steps out step parameter_set). Run as a subprocess: Ecos logs to the process's
 output."""
 
 import csv
@@ -16,7 +16,7 @@ from pathlib import Path
 from ecospy import EcosSimulation
 from fmpy import read_model_description
 
-ssp, step, steps, out, parameter_set = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), sys.argv[4], sys.argv[5]
+ssp, steps, out, step, parameter_set = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4]), sys.argv[5]
 SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
 
 columns = []  # (header, identifier, type)

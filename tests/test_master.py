@@ -1,5 +1,5 @@
-"""The lisa-acq master against other masters: the same .ssp in libcosim, fmpy's simulate_fmu
-replaying one FMU's recorded inputs, and complete arm acquisitions for many seeds."""
+"""The lisa-acq master against fmpy's simulate_fmu replaying one FMU's recorded inputs, and
+complete arm acquisitions for many seeds (the three-master comparison is test_three_masters)."""
 
 import csv
 import json
@@ -33,32 +33,6 @@ def arm_trace(tmp_path_factory):
     path = tmp_path_factory.mktemp("arm") / "lisa.csv"
     lisa_acq("simulate", str(FMU_DIR / "arm.ssp"), "--stop", "40", "--trace", str(path))
     return read_trace(path)
-
-
-def test_libcosim_gives_the_same_trace(arm_trace, tmp_path):
-    header, ours = arm_trace
-    steps = len(ours) - 1
-    theirs_path = tmp_path / "libcosim.csv"
-    run = subprocess.run(
-        [sys.executable, str(ROOT / "tests" / "cosim_trace.py"), str(FMU_DIR / "arm.ssp"), str(steps), str(theirs_path)],
-        capture_output=True, text=True, timeout=600,
-    )
-    assert run.returncode == 0 and "LIBCOSIM" in run.stdout, run.stdout + run.stderr
-    assert run.stderr.strip() == "", run.stderr
-    their_header, theirs = read_trace(theirs_path)
-    assert np.allclose(theirs[:, 0], ours[1:, 0], rtol=0, atol=1e-9)
-    columns = {name: i for i, name in enumerate(header)}
-    assert set(their_header[1:]) == set(header[1:])
-    worst = 0.0
-    for j, name in enumerate(their_header[1:], start=1):
-        a, b = ours[1:, columns[name]], theirs[:, j]
-        scale = max(np.max(np.abs(a)), np.max(np.abs(b))) or 1.0
-        difference = float(np.max(np.abs(a - b))) / scale
-        worst = max(worst, difference)
-        assert difference <= 1e-12, (name, difference)
-    # Something happened in these 40 s: the receiver was found and re-pointed.
-    assert ours[-1, columns["m21.pointed"]] == 1.0
-    print(f"largest relative difference lisa-acq vs libcosim: {worst:.3g}")
 
 
 def test_fmpy_replaying_recorded_inputs_gives_the_same_outputs(arm_trace):

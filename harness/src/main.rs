@@ -95,6 +95,11 @@ enum Command {
         /// Interval between trace rows [s] [default: every step]
         #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         trace_interval: Option<f64>,
+        /// Read each trace row after the inputs of its point are set, as Ecos does, so that outputs
+        /// with direct feedthrough show their value for those inputs [default: as the step left
+        /// them, as libcosim and fmpy do]
+        #[arg(long)]
+        trace_after_inputs: bool,
         /// Stop once this Boolean output is true (repeat: once all are)
         #[arg(long, value_name = "COMPONENT.VARIABLE")]
         stop_when: Vec<String>,
@@ -412,7 +417,7 @@ fn cli() -> Result<()> {
                 summary,
             })?;
         }
-        Command::Simulate { path, sets, master, trace, trace_interval, stop_when } => {
+        Command::Simulate { path, sets, master, trace, trace_interval, trace_after_inputs, stop_when } => {
             distinct(&[("--trace", &trace)], &[&path])?;
             simulate::simulate(&simulate::Options {
                 path,
@@ -423,6 +428,7 @@ fn cli() -> Result<()> {
                 stop: master.stop,
                 trace,
                 trace_interval,
+                trace_after_inputs,
                 stop_when,
             })?
         }

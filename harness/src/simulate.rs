@@ -14,6 +14,8 @@ pub struct Options {
     pub stop: Option<f64>,
     pub trace: PathBuf,
     pub trace_interval: Option<f64>,
+    /// Read each trace row after the inputs of its point are set (see [`Trace::after_inputs`]).
+    pub trace_after_inputs: bool,
     /// Boolean outputs `component.variable`: the run ends at the first step after which all are true.
     pub stop_when: Vec<String>,
 }
@@ -34,6 +36,9 @@ pub fn simulate(o: &Options) -> Result<()> {
     let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
     let mut trace = Trace::create(&o.trace, &system, every)?;
+    if o.trace_after_inputs {
+        trace = trace.after_inputs();
+    }
     let mut condition = StopWhen(o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?);
     let mut m = Master::new(&mut system, (o.algorithm)(), step)?;
     m.stop_at(stop)?;

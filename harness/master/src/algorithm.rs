@@ -29,6 +29,12 @@ pub trait Algorithm {
     /// those the step produced. Returns the component that asked to end the simulation, if one
     /// did; components after it in the step are then not stepped.
     fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>>;
+
+    /// Sets, now, the inputs the next step would set at its beginning, if the algorithm can do
+    /// so without changing what any component receives; returns whether it did.
+    fn pass_ahead(&mut self, _system: &mut System) -> Result<bool> {
+        Ok(false)
+    }
 }
 
 /// The convention of libcosim and fmpy: all outputs at t_k are passed to the inputs, then every
@@ -36,6 +42,9 @@ pub trait Algorithm {
 #[derive(Default)]
 pub struct Jacobi {
     connections: Vec<usize>,
+    /// The inputs of the next step are set already (by [`Algorithm::pass_ahead`]). Passing
+    /// them again would read outputs with direct feedthrough after those inputs changed.
+    passed: bool,
 }
 
 impl Jacobi {
@@ -55,13 +64,23 @@ impl Algorithm for Jacobi {
     }
 
     fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>> {
-        transfer(system, &self.connections)?;
+        if !std::mem::take(&mut self.passed) {
+            transfer(system, &self.connections)?;
+        }
         for i in 0..system.components.len() {
             if let Some(e) = step_component(system, i, t, h)? {
                 return Ok(Some(e));
             }
         }
         Ok(None)
+    }
+
+    fn pass_ahead(&mut self, system: &mut System) -> Result<bool> {
+        if !self.passed {
+            transfer(system, &self.connections)?;
+            self.passed = true;
+        }
+        Ok(true)
     }
 }
 

@@ -120,6 +120,16 @@ impl<'s> Master<'s> {
         Ok(())
     }
 
+    /// Sets, now, the inputs the next step would set, for observers that want outputs with
+    /// direct feedthrough consistent with the inputs of the current point. What the components
+    /// receive does not change; an algorithm that cannot promise that refuses.
+    pub fn pass_inputs_ahead(&mut self) -> Result<()> {
+        if !self.algorithm.pass_ahead(self.system)? {
+            bail!("the {} algorithm cannot set a step's inputs before the step", self.algorithm.name());
+        }
+        Ok(())
+    }
+
     /// Advances the whole system by one step with the algorithm. When a component asks to end
     /// the simulation the step stops there, [`Master::ended`] says so, and no further step is
     /// taken.

@@ -16,6 +16,8 @@ pub struct Trace {
     every: u64,
     /// The time of the last row written.
     written: Option<f64>,
+    /// Whether each row is read after the inputs of its point are set.
+    after_inputs: bool,
 }
 
 /// Every output of every component, in component and description order.
@@ -39,10 +41,22 @@ impl Trace {
         let mut header = vec!["time".to_string()];
         header.extend(variables.iter().map(|v| system.name_of(v)));
         writer.write_record(&header)?;
-        Ok(Trace { writer, variables, every: every.max(1), written: None })
+        Ok(Trace { writer, variables, every: every.max(1), written: None, after_inputs: false })
+    }
+
+    /// Reads each row after the inputs of its point are set (without changing what the
+    /// components receive; Jacobi only), as Ecos traces: an output with direct feedthrough then
+    /// shows its value for the inputs at that point. By default rows are read as the step left
+    /// them (libcosim's and fmpy's traces), so such an output still reflects the inputs of the
+    /// point before.
+    pub fn after_inputs(self) -> Trace {
+        Trace { after_inputs: true, ..self }
     }
 
     fn write_row(&mut self, master: &mut Master) -> Result<()> {
+        if self.after_inputs {
+            master.pass_inputs_ahead()?;
+        }
         self.written = Some(master.time());
         let mut row = Vec::with_capacity(self.variables.len() + 1);
         row.push(master.time().to_string());
