@@ -17,13 +17,15 @@ MODELS = ["FarFieldLink", "AttitudeControl", "IfpMirror", "AcquisitionCamera"]
 FOREIGN = ROOT / "tests" / "foreign"
 
 
-def foreign_fmu(directory: pathlib.Path, identifier: str, source: str, description: str, resources=None) -> pathlib.Path:
-    """Compiles tests/foreign/<source> against the standard headers fmpy ships and packs it with
-    tests/foreign/<description> (and `resources`, name to bytes) into <directory>/<identifier>.fmu:
-    an FMU this project's export layer did not produce."""
+def foreign_fmu(directory: pathlib.Path, identifier: str, source: str, description: str, resources=None,
+                defines=()) -> pathlib.Path:
+    """Compiles tests/foreign/<source> (with the preprocessor `defines`) against the standard
+    headers fmpy ships and packs it with tests/foreign/<description> (or a path given) and
+    `resources` (name to bytes) into <directory>/<identifier>.fmu: an FMU this project's export
+    layer did not produce."""
     headers = pathlib.Path(fmpy.__file__).parent / "c-code"
     so = directory / f"{identifier}.so"
-    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", f"-I{headers}", str(FOREIGN / source),
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", f"-I{headers}", *(f"-D{d}" for d in defines), str(FOREIGN / source),
                     "-o", str(so), "-lm"], check=True)
     fmu = directory / f"{identifier}.fmu"
     with zipfile.ZipFile(fmu, "w") as z:

@@ -10,7 +10,7 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import foreign_fmu
+from conftest import FOREIGN, foreign_fmu
 from test_import import lisa_acq
 
 
@@ -41,6 +41,25 @@ def test_a_simulation_the_fmu_ends_stops_cleanly_where_fmpy_stops(features, tmp_
         assert [int(r[f"Features.{name}"]) for r in ours] == list(theirs[name]), name
     # Strings are traced: the prefix set, the counter with the resources/ offset.
     assert ours[-1]["Features.label"] == "k103"
+
+
+def test_an_asynchronous_step_is_refused_naming_fmi2pending(tmp_path):
+    fmu = foreign_fmu(tmp_path, "Features", "features.c", "features.xml", resources={"offset.txt": "0\n"},
+                      defines=["FEATURES_PENDING"])
+    run = lisa_acq("simulate", str(fmu), "--step", "0.25", "--stop", "1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1, run.stderr
+    assert "answered fmi2DoStep from t = 0 with fmi2Pending" in run.stderr, run.stderr
+    assert "panicked" not in run.stderr
+
+
+def test_an_fmu_that_needs_an_execution_tool_is_refused_before_loading(tmp_path):
+    xml = tmp_path / "needs_tool.xml"
+    text = (FOREIGN / "features.xml").read_text()
+    xml.write_text(text.replace('<CoSimulation modelIdentifier="Features"',
+                                '<CoSimulation modelIdentifier="Features" needsExecutionTool="true"'))
+    fmu = foreign_fmu(tmp_path, "Features", "features.c", xml, resources={"offset.txt": "0\n"})
+    run = lisa_acq("simulate", str(fmu), "--step", "0.25", "--stop", "1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1 and "needs an execution tool, which this master cannot provide" in run.stderr, run.stderr
 
 
 def test_without_a_default_experiment_the_step_and_stop_must_be_given(features, tmp_path):

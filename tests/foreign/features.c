@@ -6,7 +6,8 @@
  *
  * Model: counter = floor(time) + offset (offset read from resources/offset.txt), label =
  * prefix + text_in + counter, mode_out = mode (an Enumeration), x' = rate with x(0) = 0. When
- * a step would pass stop_at, the FMU ends at stop_at and asks to terminate. */
+ * a step would pass stop_at, the FMU ends at stop_at and asks to terminate. Built with
+ * -DFEATURES_PENDING it answers every step with fmi2Pending, as an FMU stepping asynchronously. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -177,6 +178,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_pr
     Model *m = c;
     if (m->terminated) { say(m, fmi2Error, "already terminated"); return fmi2Error; }
     if (fabs(t - m->time) > 1e-9 * fmax(1.0, fabs(t))) { say(m, fmi2Error, "time mismatch"); return fmi2Error; }
+#ifdef FEATURES_PENDING
+    return fmi2Pending;
+#endif
     double end = t + h;
     if (end > m->stop_at + 1e-12) {
         m->x += m->rate * (m->stop_at - t);

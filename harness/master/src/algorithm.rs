@@ -141,12 +141,20 @@ pub fn transfer(system: &mut System, connections: &[usize]) -> Result<()> {
 
 /// Steps one component from t to t + h. A component that discards the step must ask to
 /// terminate (this master cannot repeat a step with a smaller size); its
-/// fmi2LastSuccessfulTime is then the time the simulation ended at.
+/// fmi2LastSuccessfulTime is then the time the simulation ended at. fmi2Pending is refused:
+/// the master passes no stepFinished callback, which tells an FMU to step synchronously.
 pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<Option<Ended>> {
     use fmi2_import::ffi::{status, status_kind};
     let c = &mut system.components[i];
     let what = || format!("component '{}' at t = {t}", c.name);
-    let s = c.instance.do_step(t, h).with_context(what)?;
+    let s = match c.instance.do_step(t, h) {
+        Err(e) if e.status == status::PENDING => bail!(
+            "component '{}' answered fmi2DoStep from t = {t} with fmi2Pending (an asynchronous step); this master \
+             steps synchronously and gives no stepFinished callback, so it cannot wait for the step to finish",
+            c.name
+        ),
+        other => other.with_context(what)?,
+    };
     if s != status::DISCARD {
         return Ok(None);
     }
