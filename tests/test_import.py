@@ -89,7 +89,6 @@ def test_a_chain_of_foreign_fmus_runs(integrator, tmp_path):
         (dict(out="y"), "Integrator has no variable 'y'"),
         (dict(out="x", out_type="Integer"), "connector a.x is declared Integer, but the FMU's variable is Real"),
         (dict(out="steps", out_type="Integer"), "type mismatch, Integer to Real"),
-        (dict(connect=False), "input connectors without a connection: b.u"),
         (dict(dst="c"), "no component 'c'"),
         (dict(source="resources/Missing.fmu"), "FMU 'resources/Missing.fmu' is not in the system"),
     ],
@@ -98,6 +97,16 @@ def test_broken_systems_are_refused_with_the_reason(integrator, tmp_path, change
     run = lisa_acq("simulate", str(system(tmp_path, integrator, **change)), "--step", "0.1", "--trace", str(tmp_path / "t.csv"))
     assert run.returncode != 0
     assert message in run.stderr, run.stderr
+
+
+def test_an_unconnected_input_keeps_its_start_value_and_is_said(integrator, tmp_path):
+    """SSP 1.0 does not require an input connector to be connected."""
+    trace = tmp_path / "t.csv"
+    run = lisa_acq("simulate", str(system(tmp_path, integrator, connect=False)), "--step", "0.1", "--trace", str(trace))
+    assert run.returncode == 0, run.stderr
+    assert "input connectors without a connection keep their start values: b.u" in run.stderr, run.stderr
+    row = last_row(trace)
+    assert float(row["a.x"]) == pytest.approx(2.0) and float(row["b.x"]) == pytest.approx(float(row["a.x"]))
 
 
 def test_values_for_outputs_and_unknown_variables_are_refused(integrator, tmp_path):

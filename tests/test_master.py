@@ -95,3 +95,14 @@ def test_simulation_stops_when_a_boolean_output_turns_true(tmp_path):
     header, rows = read_trace(trace)
     pointed = rows[:, header.index("m21.pointed")]
     assert pointed[-1] == 1.0 and pointed[-2] == 0.0
+
+
+def test_the_master_bench_steps_one_chain_in_three_masters():
+    """A smoke run of `lisa-acq bench master` (timings are for the bench, not for tests): the
+    chain of pass-through C FMUs builds and each master reports a cost per FMU step."""
+    out = lisa_acq("bench", "master", "--seconds", "2", "--master-rounds", "1", "--components", "3",
+                   "--python", sys.executable)
+    rows = [line.split("|")[1:-1] for line in out.splitlines() if line.startswith("| ") and "---" not in line]
+    assert [r[0].split()[0] for r in rows[1:]] == ["lisa-acq", "libcosim", "fmpy"], out
+    for r in rows[1:]:
+        assert float(r[2]) > 0, out

@@ -4,6 +4,7 @@ mod analytic_report;
 mod bench;
 mod jitter_report;
 mod link_report;
+mod master_bench;
 mod mc;
 mod package;
 mod plot;
@@ -205,9 +206,28 @@ enum Command {
     },
     /// Speed comparisons run side by side (ratios): jitter output, light-time wait, HSM vs exact
     Bench {
-        /// Alternating rounds per comparison
+        /// models: the model comparisons; master: the master's cost per FMU step beside libcosim
+        /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy)
+        #[arg(value_enum, default_value_t = BenchChoice::All)]
+        what: BenchChoice,
+        /// Alternating rounds per model comparison
         #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u64).range(1..=10_000))]
         rounds: u64,
+        /// Alternating rounds of the master comparison
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        master_rounds: u64,
+        /// Pass-through FMUs in the master comparison's chain
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(2..=1000))]
+        components: u64,
+        /// Simulated time of the master comparison [s] (fmpy's Python loop runs a tenth of it)
+        #[arg(long, default_value_t = 200.0, value_parser = seconds)]
+        seconds: f64,
+        /// Communication step of the master comparison [s]
+        #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_negative_numbers = true)]
+        step: f64,
+        /// Python with fmpy and libcosimpy for the master comparison
+        #[arg(long, default_value = "target/test-venv/bin/python")]
+        python: PathBuf,
     },
     /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
     Link {
@@ -257,6 +277,15 @@ fn duration(text: &str) -> Result<f64, String> {
     Ok(x)
 }
 
+/// The simulated time of the master comparison: at least a second, at most a day.
+fn seconds(text: &str) -> Result<f64, String> {
+    let x = positive(text)?;
+    if !(1.0..=86_400.0).contains(&x) {
+        return Err(format!("{x} s lies outside [1, 86400] s"));
+    }
+    Ok(x)
+}
+
 /// The figures `reproduce` makes: 2 to 7, and 8 for the constellation times.
 fn figure(text: &str) -> Result<u32, String> {
     match text.parse::<u32>() {
@@ -291,6 +320,13 @@ struct MasterArgs {
     /// and each use is reported)
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum BenchChoice {
+    All,
+    Models,
+    Master,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -507,7 +543,20 @@ fn cli() -> Result<()> {
         Command::Rd { sigma, window_path, at, out } => {
             rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?
         }
-        Command::Bench { rounds } => bench::run(&target_dir("fmu")?, rounds as usize)?,
+        Command::Bench { what, rounds, master_rounds, components, seconds, step, python } => {
+            if matches!(what, BenchChoice::All | BenchChoice::Models) {
+                bench::run(&target_dir("fmu")?, rounds as usize)?;
+            }
+            if matches!(what, BenchChoice::All | BenchChoice::Master) {
+                master_bench::run(&master_bench::Options {
+                    components: components as usize,
+                    seconds,
+                    step,
+                    rounds: master_rounds as usize,
+                    python,
+                })?;
+            }
+        }
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }
     Ok(())

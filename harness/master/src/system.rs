@@ -274,9 +274,15 @@ impl System {
             .filter(|(_, &n)| n == 0)
             .map(|((ci, name), _)| format!("{}.{name}", planned[*ci].name))
             .collect();
+        // SSP 1.0 lets an input connector stay unconnected (it keeps its start value); said, since
+        // it is more often a wiring slip than meant.
         if !unconnected.is_empty() {
             unconnected.sort();
-            bail!("{}: input connectors without a connection: {}", path.display(), unconnected.join(", "));
+            eprintln!(
+                "note: {}: input connectors without a connection keep their start values: {}",
+                path.display(),
+                unconnected.join(", ")
+            );
         }
 
         for (ci, c) in d.system.elements.components.iter().enumerate() {
