@@ -1,8 +1,9 @@
 //! `lisa-acq bench master`: what a master itself costs per FMU step. A chain of pass-through C
 //! FMUs (`tests/foreign/passthrough.c`, y = u, so the FMUs cost next to nothing) in one `.ssp`
-//! is stepped with Jacobi by lisa-acq (in process), by libcosim (its own `simulate_until`, through
-//! libcosimpy) and by the loop a Python user writes with fmpy, in alternating rounds. Loading is
-//! not timed; the medians are printed as nanoseconds per FMU step and as ratios to lisa-acq.
+//! is stepped with Jacobi by lisa-acq (in process, and as the whole `simulate` command), by
+//! libcosim (its own `simulate_until`, through libcosimpy) and by the loop a Python user writes
+//! with fmpy, in alternating rounds. Only the whole command's time includes loading; the medians
+//! are printed as nanoseconds per FMU step and as ratios to lisa-acq's.
 
 use anyhow::{bail, Context, Result};
 use master::{Jacobi, Master, System};
@@ -40,15 +41,16 @@ pub fn run(o: &Options) -> Result<()> {
     let fmpy_seconds = o.seconds / 10.0;
     let per_fmu_step = |elapsed: f64, seconds: f64| elapsed / ((seconds / o.step).round() * o.components as f64) * 1e9;
 
-    let (mut ours, mut cosim, mut fmpy) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut ours, mut process, mut cosim, mut fmpy) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..o.rounds {
         ours.push(per_fmu_step(lisa_acq(&ssp, o.seconds)?, o.seconds));
+        process.push(per_fmu_step(lisa_acq_process(&ssp, o.seconds, dir.path())?, o.seconds));
         let args = [ssp.display().to_string(), o.seconds.to_string()];
         cosim.push(per_fmu_step(python(&o.python, LIBCOSIM_PEER, &args)?, o.seconds));
         let args = [fmu.display().to_string(), o.components.to_string(), fmpy_seconds.to_string(), o.step.to_string()];
         fmpy.push(per_fmu_step(python(&o.python, FMPY_PEER, &args)?, fmpy_seconds));
     }
-    let (ours, cosim, fmpy) = (median(ours), median(cosim), median(fmpy));
+    let (ours, process, cosim, fmpy) = (median(ours), median(process), median(cosim), median(fmpy));
     println!(
         "Master overhead: a chain of {} pass-through C FMUs (tests/foreign/passthrough.c), Jacobi, {} ms steps, \
          median of {} rounds\n",
@@ -60,6 +62,7 @@ pub fn run(o: &Options) -> Result<()> {
     println!("| --- | --- | --- | --- |");
     for (who, seconds, ns) in [
         ("lisa-acq (in process, Master::run_until)", o.seconds, ours),
+        ("lisa-acq simulate (the whole command: start, unpack, load, trace)", o.seconds, process),
         ("libcosim (libcosimpy, simulate_until)", o.seconds, cosim),
         ("fmpy (FMU2Slave, a Python loop)", fmpy_seconds, fmpy),
     ] {
@@ -153,6 +156,23 @@ fn lisa_acq(ssp: &Path, seconds: f64) -> Result<f64> {
     m.initialize()?;
     let started = Instant::now();
     m.run_until(Some(seconds), &mut [])?;
+    Ok(started.elapsed().as_secs_f64())
+}
+
+/// Seconds the whole `lisa-acq simulate` command takes over the chain, with a trace of its
+/// first and last point.
+fn lisa_acq_process(ssp: &Path, seconds: f64, dir: &Path) -> Result<f64> {
+    let started = Instant::now();
+    let out = Command::new(std::env::current_exe()?)
+        .arg("simulate")
+        .arg(ssp)
+        .arg("--trace")
+        .arg(dir.join("trace.csv"))
+        .args(["--trace-interval", &seconds.to_string()])
+        .output()?;
+    if !out.status.success() {
+        bail!("lisa-acq simulate failed on the chain: {}", String::from_utf8_lossy(&out.stderr).trim());
+    }
     Ok(started.elapsed().as_secs_f64())
 }
 
