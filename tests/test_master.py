@@ -103,6 +103,6 @@ def test_the_master_bench_steps_one_chain_in_three_masters():
     out = lisa_acq("bench", "master", "--seconds", "2", "--master-rounds", "1", "--components", "3",
                    "--python", sys.executable)
     rows = [line.split("|")[1:-1] for line in out.splitlines() if line.startswith("| ") and "---" not in line]
-    assert [r[0].split()[0] for r in rows[1:]] == ["lisa-acq", "libcosim", "fmpy"], out
+    assert [r[0].split()[0] for r in rows[1:]] == ["lisa-acq", "lisa-acq", "libcosim", "fmpy"], out
     for r in rows[1:]:
         assert float(r[2]) > 0, out
