@@ -37,6 +37,7 @@
 
   <LogCategories>
     <Category name="logStatusError" description="Errors: illegal calls, invalid arguments, model failures"/>
+    <Category name="logStatusWarning" description="Warnings: a step beyond what the result holds for"/>
     <Category name="logCalls" description="Every FMI function call (debug)"/>
   </LogCategories>
 
@@ -193,6 +194,21 @@
                     description="Signal photons per window that reach snr_threshold">
       <Real unit="1"/>
     </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="spot_time" valueReference="30" causality="input" variability="continuous"
+                    description="The time spot_x/spot_y refer to (the link's spot_time); -1: unknown">
+      <Real unit="s" min="-1" max="1e9" start="-1"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="centroid_time" valueReference="31" causality="output" variability="discrete"
+                    description="The time of the line of sight the centroid is measured against: the energy-weighted spot_time of its window (latched with the detection); -1 if unknown">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="max_step" valueReference="32" causality="calculatedParameter" variability="fixed"
+                    description="Longest communication step for which the result does not depend on the step: half the integration window (a longer step warns once)">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -205,6 +221,7 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="32"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="19"/>
@@ -219,6 +236,8 @@
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

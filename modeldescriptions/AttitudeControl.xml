@@ -36,6 +36,7 @@
 
   <LogCategories>
     <Category name="logStatusError" description="Errors: illegal calls, invalid arguments, model failures"/>
+    <Category name="logStatusWarning" description="Warnings: a step beyond what the result holds for"/>
     <Category name="logCalls" description="Every FMI function call (debug)"/>
   </LogCategories>
 

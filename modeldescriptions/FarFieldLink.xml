@@ -33,6 +33,7 @@
 
   <LogCategories>
     <Category name="logStatusError" description="Errors: illegal calls, invalid arguments, model failures"/>
+    <Category name="logStatusWarning" description="Warnings: a step beyond what the result holds for"/>
     <Category name="logCalls" description="Every FMI function call (debug)"/>
   </LogCategories>
 
@@ -189,6 +190,16 @@
                     description="Delay the far field by the light time (false: it reaches the receiver at emission, for open-loop studies such as single-scan campaigns, where only the pattern matters)">
       <Boolean start="true"/>
     </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="rx_point_time" valueReference="30" causality="input" variability="continuous"
+                    description="The time rx_point refers to (the receiving mirror's point_time); -1: unknown">
+      <Real unit="s" min="-1" max="1e9" start="-1"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="spot_time" valueReference="31" causality="output" variability="continuous"
+                    description="The time spot_x/spot_y refer to: rx_point_time passed on">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -197,6 +208,7 @@
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
+      <Unknown index="32"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>
@@ -209,6 +221,7 @@
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

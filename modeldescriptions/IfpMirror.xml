@@ -33,6 +33,7 @@
 
   <LogCategories>
     <Category name="logStatusError" description="Errors: illegal calls, invalid arguments, model failures"/>
+    <Category name="logStatusWarning" description="Warnings: a step beyond what the result holds for"/>
     <Category name="logCalls" description="Every FMI function call (debug)"/>
   </LogCategories>
 
@@ -184,6 +185,21 @@
                     description="Turns of the spiral in one scan">
       <Real unit="1"/>
     </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="target_time" valueReference="29" causality="input" variability="discrete"
+                    description="Time of the line of sight the target was measured against (camera centroid_time); -1: unknown, the deflection when the detection arrives is used">
+      <Real unit="s" min="-1" max="1e9" start="-1"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="detection_time" valueReference="30" causality="input" variability="discrete"
+                    description="When the own camera detected (its detection_time): the re-orientation starts then; -1: unknown, when the detection arrives">
+      <Real unit="s" min="-1" max="1e9" start="-1"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="point_time" valueReference="31" causality="output" variability="continuous"
+                    description="The time point_x/point_y refer to (the mirror's time), so that a measurement made against this line of sight can carry it">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -198,6 +214,7 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="32"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="17"/>
@@ -213,6 +230,7 @@
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
+      <Unknown index="32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -80,19 +80,23 @@ def system(name, description, spacecraft, arms):
         parts.append(component(f"m{i}{j}", "IfpMirror",
                                [("att_x", "input", "Real"), ("att_y", "input", "Real"),
                                 ("detected", "input", "Boolean"), ("target_x", "input", "Real"), ("target_y", "input", "Real"),
-                                ("point_x", "output", "Real"), ("point_y", "output", "Real"),
+                                ("target_time", "input", "Real"), ("detection_time", "input", "Real"),
+                                ("point_x", "output", "Real"), ("point_y", "output", "Real"), ("point_time", "output", "Real"),
                                 ("pointed", "output", "Boolean"), ("scanning", "output", "Boolean")],
                                [("role", "Integer", role), ("seed", "Integer", 10 * i + j)]))
         parts.append(component(f"c{i}{j}", "AcquisitionCamera",
                                [("sensor_power", "input", "Real"), ("spot_x", "input", "Real"), ("spot_y", "input", "Real"),
+                                ("spot_time", "input", "Real"),
                                 ("detected", "output", "Boolean"), ("centroid_x", "output", "Real"),
-                                ("centroid_y", "output", "Real"), ("locked", "output", "Boolean")],
+                                ("centroid_y", "output", "Real"), ("centroid_time", "output", "Real"),
+                                ("detection_time", "output", "Real"), ("locked", "output", "Boolean")],
                                [("seed", "Integer", 200 + 10 * i + j)]))
         rx, tx = DIRECTIONS[(i, j)], DIRECTIONS[(j, i)]
         parts.append(component(f"l{i}{j}", "FarFieldLink",
                                [("tx_point_x", "input", "Real"), ("tx_point_y", "input", "Real"),
-                                ("rx_point_x", "input", "Real"), ("rx_point_y", "input", "Real"),
-                                ("sensor_power", "output", "Real"), ("spot_x", "output", "Real"), ("spot_y", "output", "Real")],
+                                ("rx_point_x", "input", "Real"), ("rx_point_y", "input", "Real"), ("rx_point_time", "input", "Real"),
+                                ("sensor_power", "output", "Real"), ("spot_x", "output", "Real"), ("spot_y", "output", "Real"),
+                                ("spot_time", "output", "Real")],
                                [("rx_dir_x", "Real", rx[0] * URAD), ("rx_dir_y", "Real", rx[1] * URAD),
                                 ("tx_dir_x", "Real", tx[0] * URAD), ("tx_dir_y", "Real", tx[1] * URAD)]))
         for axis in "xy":
@@ -103,6 +107,12 @@ def system(name, description, spacecraft, arms):
             connect(f"c{i}{j}", f"centroid_{axis}", f"m{i}{j}", f"target_{axis}")
         connect(f"l{i}{j}", "sensor_power", f"c{j}{i}", "sensor_power")
         connect(f"c{i}{j}", "detected", f"m{i}{j}", "detected")
+        # Each measurement carries the time of the line of sight it was made against, and the
+        # detection its time, so the re-pointing does not depend on the step or stepping order.
+        connect(f"m{j}{i}", "point_time", f"l{i}{j}", "rx_point_time")
+        connect(f"l{i}{j}", "spot_time", f"c{j}{i}", "spot_time")
+        connect(f"c{i}{j}", "centroid_time", f"m{i}{j}", "target_time")
+        connect(f"c{i}{j}", "detection_time", f"m{i}{j}", "detection_time")
 
     return finish(name, description, parts, connections)
 

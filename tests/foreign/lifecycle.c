@@ -5,7 +5,7 @@
  * Usage: lifecycle BINARY.so GUID STEPS [INPUT_VR ...]
  * Every Real variable with value reference below 64 is read after each step; the Real inputs
  * given are set to a changing value before each step. Exits non-zero on any status other than
- * fmi2OK. */
+ * fmi2OK or fmi2Warning (which a step longer than the model's max_step returns once). */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -38,10 +38,12 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     }
 
 #define CHECK(call)                                                       \
-    if ((call) != fmi2OK) {                                               \
+    if (!ok(call)) {                                                      \
         fprintf(stderr, "%s failed at line %d\n", #call, __LINE__);       \
         return 3;                                                         \
     }
+
+static int ok(fmi2Status s) { return s == fmi2OK || s == fmi2Warning; }
 
 int main(int argc, char **argv) {
     if (argc < 4 || argc - 4 > 16) {

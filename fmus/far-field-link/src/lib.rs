@@ -73,6 +73,8 @@ impl Model for FarFieldLink {
             self.emitted.delayed(time, now).map_or(0.0, |p| self.sensor_peak_power * ff.intensity(miss(p)));
         v.spot_x = v.tx_dir_x - v.rx_point_x;
         v.spot_y = v.tx_dir_y - v.rx_point_y;
+        // The spot is seen against the receiver's line of sight of that time.
+        v.spot_time = v.rx_point_time;
     }
 
     fn do_step(&mut self, v: &mut Variables, time: f64, _step: f64) -> Result<StepOutcome, String> {

@@ -500,10 +500,22 @@ pub unsafe fn do_step<M: Model>(
         core.time = current + step;
         model.calculate_values(&mut core.vars, core.time);
         core.dirty = false;
+        let beyond = model.max_step().filter(|(max, _)| step > max * (1.0 + TIME_MATCH));
         match outcome {
             StepOutcome::Continue => {
                 core.last_step_status = status::OK;
-                Ok(status::OK)
+                match beyond {
+                    Some((max, approximation)) if !inst.step_warned => {
+                        inst.step_warned = true;
+                        let message = format!(
+                            "fmi2DoStep: communication step {step} s is longer than max_step {max} s: {approximation} \
+                             (said once per instance)"
+                        );
+                        inst.log(status::WARNING, crate::instance::CATEGORY_WARNING, &message);
+                        Ok(status::WARNING)
+                    }
+                    _ => Ok(status::OK),
+                }
             }
             StepOutcome::Terminate(why) => {
                 core.terminated = true;

@@ -202,6 +202,7 @@ const MAGIC: u64 = 0x4c49_5341_2d41_4351; // "LISA-ACQ"
 /// Categories the layer itself logs in; model descriptions must declare them.
 pub const CATEGORY_ERROR: &str = "logStatusError";
 pub const CATEGORY_CALLS: &str = "logCalls";
+pub const CATEGORY_WARNING: &str = "logStatusWarning";
 
 /// Where an instance's messages go: the importer's logger with its environment and the
 /// instance name. Fixed at instantiation, so it can be used without entering the instance.
@@ -302,6 +303,8 @@ pub struct Instance<M: Model> {
     /// The FMU states this instance handed out and has not freed: a pointer the importer passes
     /// back is used only if it is one of these.
     pub states: HashSet<usize>,
+    /// A step longer than the model's `max_step` was warned about (once per instance).
+    pub step_warned: bool,
 }
 
 impl<M: Model> Instance<M> {
@@ -312,6 +315,7 @@ impl<M: Model> Instance<M> {
             core: Core::new(),
             returned_strings: Vec::new(),
             states: HashSet::new(),
+            step_warned: false,
         }
     }
 

@@ -93,6 +93,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
 
     /// Advances the model from `time` to `time + step` with the inputs held constant.
     fn do_step(&mut self, v: &mut Self::Variables, time: f64, step: f64) -> Result<StepOutcome, String>;
+
+    /// The longest communication step whose result does not depend on the step, and what a
+    /// longer one approximates (for the warning); `None` if the result never depends on it. The
+    /// first doStep of an instance beyond it returns fmi2Warning with that message logged.
+    fn max_step(&self) -> Option<(f64, &'static str)> {
+        None
+    }
 }
 
 /// Emits the FMI 2.0 common and Co-Simulation C functions for one [`Model`] type; use it once in

@@ -3,8 +3,9 @@
 //! A scanner traces the Archimedean spiral of `scan::Spiral` from the centre out to R_uc at
 //! constant speed, restarting from the centre after each scan without detection, up to
 //! `max_scans`. A waiter holds its nominal pointing. On the rising edge of `detected` (its own
-//! camera) the mirror freezes, and `reorient_time` later moves its deflection by the measured
-//! direction `target` and holds it there (`pointed`). The inertial line of sight is the
+//! camera) the mirror freezes, and `reorient_time` after the detection (`detection_time`) moves
+//! its deflection to the measured direction `target` added to the deflection of the line of
+//! sight it was measured against (`target_time`), and holds it there (`pointed`). The inertial line of sight is the
 //! deflection plus the platform attitude plus the mirror's own jitter:
 //!
 //!   point = deflect + att + n_mirror.
@@ -86,6 +87,18 @@ pub struct IfpMirror {
 }
 
 impl IfpMirror {
+    /// The deflection at an earlier `time` of the current phase, or of the scan before it when a
+    /// new scan has begun since (the scan law is known, so no history needs keeping).
+    fn deflection_at(&self, time: f64) -> [f64; 2] {
+        match self.phase {
+            Phase::Scanning { since } if time < since && self.scans > 0 => {
+                self.spiral.position((time - since + self.scan_duration).max(0.0)).0
+            }
+            Phase::Scanning { since } => self.spiral.position((time - since).max(0.0)).0,
+            _ => self.deflection(time),
+        }
+    }
+
     fn deflection(&self, time: f64) -> [f64; 2] {
         match self.phase {
             Phase::Waiting | Phase::GaveUp => [0.0; 2],
@@ -152,6 +165,7 @@ impl Model for IfpMirror {
         let j = self.jitter.value;
         v.point_x = d[0] + v.att_x + j[0];
         v.point_y = d[1] + v.att_y + j[1];
+        v.point_time = time;
         v.scanning = matches!(self.phase, Phase::Scanning { .. });
         v.scan_complete = self.scan_complete;
         v.scans = self.scans as i32;
@@ -173,9 +187,15 @@ impl Model for IfpMirror {
         let rising = v.detected && !self.last_detected;
         self.last_detected = v.detected;
         if rising && matches!(self.phase, Phase::Waiting | Phase::Scanning { .. } | Phase::GaveUp) {
-            let from = self.deflection(time);
-            let to = [from[0] + v.target_x, from[1] + v.target_y];
-            self.phase = Phase::Reorienting { since: time, from, to };
+            // The target was measured against the line of sight of target_time, which the
+            // detection reaches a few communication steps later: applied to the deflection of
+            // that time, the new direction does not depend on the step or the master's order.
+            let known = |t: f64| (0.0..=time).contains(&t);
+            let measured_against =
+                if known(v.target_time) { self.deflection_at(v.target_time) } else { self.deflection(time) };
+            let to = [measured_against[0] + v.target_x, measured_against[1] + v.target_y];
+            let since = if known(v.detection_time) { v.detection_time } else { time };
+            self.phase = Phase::Reorienting { since, from: self.deflection(time), to };
         }
         while let Phase::Scanning { since } = self.phase {
             let finished = since + self.scan_duration;
@@ -198,3 +218,52 @@ impl Model for IfpMirror {
 }
 
 fmi2_export::export_fmi2!(IfpMirror);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scanner told at `detect_at` (the first communication point after it) of a detection made
+    /// at 5.3 s against its line of sight of 5.2 s (inside the first scan): the direction it re-points to.
+    fn repointed(step: f64) -> [f64; 2] {
+        let mut v = Variables::default();
+        let mut mirror = IfpMirror::initialize(&v, 0.0).unwrap();
+        let (mut t, mut k) = (0.0, 0u64);
+        while !matches!(mirror.phase, Phase::Pointed { .. }) {
+            if t >= 5.3 {
+                (v.detected, v.target_x, v.target_y, v.target_time, v.detection_time) = (true, 3e-6, -2e-6, 5.2, 5.3);
+            }
+            mirror.do_step(&mut v, t, step).unwrap();
+            k += 1;
+            t = k as f64 * step;
+        }
+        mirror.calculate_values(&mut v, t);
+        assert!((v.pointed_time - (5.3 + v.reorient_time)).abs() < 1e-12, "re-orientation counted from the detection");
+        [v.deflect_x, v.deflect_y]
+    }
+
+    #[test]
+    fn the_repointed_direction_does_not_depend_on_the_step() {
+        let reference = repointed(0.0025);
+        let v = Variables::default();
+        let mirror = IfpMirror::initialize(&v, 0.0).unwrap();
+        let at = mirror.spiral.position(5.2).0;
+        assert!((reference[0] - (at[0] + 3e-6)).abs() < 1e-15 && (reference[1] - (at[1] - 2e-6)).abs() < 1e-15);
+        for step in [0.005, 0.01, 0.02, 0.05, 0.2, 0.35] {
+            let d = repointed(step);
+            assert!((d[0] - reference[0]).abs() < 1e-12 && (d[1] - reference[1]).abs() < 1e-12, "{step}: {d:?}");
+        }
+    }
+
+    #[test]
+    fn a_measurement_from_the_scan_before_uses_that_scan() {
+        let v = Variables { max_scans: 3, ..Variables::default() };
+        let mut mirror = IfpMirror::initialize(&v, 0.0).unwrap();
+        let mut w = v.clone();
+        let d = mirror.scan_duration;
+        mirror.do_step(&mut w, 0.0, d + 0.01).unwrap();
+        assert_eq!(mirror.scans, 1);
+        let before = mirror.deflection_at(d - 0.5);
+        assert_eq!(before, mirror.spiral.position(d - 0.5).0);
+    }
+}

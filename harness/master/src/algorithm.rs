@@ -155,6 +155,12 @@ pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<O
         ),
         other => other.with_context(what)?,
     };
+    if s == status::WARNING {
+        // A warning does not stop the run, but the user must see it.
+        for m in c.instance.take_log() {
+            eprintln!("warning: component '{}' at t = {t} s: {}", c.name, m.message);
+        }
+    }
     if s != status::DISCARD {
         return Ok(None);
     }

@@ -1,0 +1,73 @@
+"""The acquisition at the communication steps a user's system simulator picks: the scanner's
+re-pointing applies the camera's centroid to the deflection of the line of sight it was measured
+against (centroid_time), not to the deflection when the detection reaches the mirror, so the
+link closes at every step up to 50 ms; the camera warns once when a step exceeds its max_step."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import FMU_DIR, ROOT
+
+LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
+STEPS = [0.0025, 0.005, 0.01, 0.02, 0.05]
+EVENTS = ["receiver_hit", "receiver_pointed", "scanner_detects", "scanner_pointed", "established"]
+
+
+def run(tmp_path, step):
+    summary = tmp_path / f"s{step}.json"
+    out = subprocess.run([LISA_ACQ, "run", str(FMU_DIR / "arm.ssp"), "--step", str(step), "--summary", str(summary),
+                          "--trace", str(tmp_path / "t.csv"), "--trace-interval", "1", "--plot", str(tmp_path / "p.svg")],
+                         capture_output=True, text=True, check=True)
+    (arm,) = json.loads(summary.read_text())["arms"]
+    return arm["timeline"], out.stderr
+
+
+@pytest.fixture(scope="module")
+def timelines(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("steps")
+    return {step: run(tmp, step) for step in STEPS}
+
+
+@pytest.mark.parametrize("step", STEPS)
+def test_the_arm_is_established_at_every_step_each_phase_close_to_the_fine_one(timelines, step):
+    (timeline, _), (reference, _) = timelines[step], timelines[STEPS[0]]
+    assert all(timeline[e] is not None for e in EVENTS), timeline
+    phase = lambda t: [t[EVENTS[0]]] + [t[b] - t[a] for a, b in zip(EVENTS, EVENTS[1:])]  # noqa: E731
+    for name, ours, fine in zip(EVENTS, phase(timeline), phase(reference)):
+        # Every phase within two steps, but the last: the re-pointing lands between communication
+        # points, so the new beam leaves at the next one, and the lock is seen at the point after
+        # the window that locks.
+        allowed = (3 if name == "established" else 2) * step + 1e-9
+        assert abs(ours - fine) <= allowed, (name, ours, fine, step)
+    # Re-orientation takes T_rd from the detection exactly, at any step.
+    assert timeline["receiver_pointed"] - timeline["receiver_hit"] == pytest.approx(1.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("step", STEPS)
+def test_the_camera_warns_exactly_when_the_step_exceeds_its_max_step(timelines, step):
+    _, stderr = timelines[step]
+    warnings = [line for line in stderr.splitlines() if "is longer than max_step" in line]
+    max_step = 0.0025  # half the 5 ms window of the systems' cameras
+    if step > max_step:
+        # Once per camera instance: c12 and c21.
+        assert sorted(w.split("'")[1] for w in warnings) == ["c12", "c21"], stderr
+        for w in warnings:
+            # Numbers as the FMU sees them: t_(k+1) - t_k, and half the window `run` configured.
+            said_step = float(w.split("communication step ")[1].split(" s ")[0])
+            said_max = float(w.split("max_step ")[1].split(" s")[0])
+            assert said_step == pytest.approx(step, rel=1e-9) and said_max == pytest.approx(max_step, rel=1e-9), w
+    else:
+        assert warnings == [], stderr
+
+
+def test_an_fmpy_loop_closes_the_link_too(tmp_path):
+    """A master that is not ours, stepping the system as written at 20 ms (four times the safe
+    step): the time tags travel through ordinary connections, so it re-points as ours does."""
+    out = subprocess.run([sys.executable, str(ROOT / "tests" / "fmpy_system.py"), str(FMU_DIR / "arm.ssp"), "0.02", "120"],
+                         capture_output=True, text=True, check=True, timeout=600)
+    theirs = json.loads(out.stdout.splitlines()[-1])
+    assert theirs["established"] is not None, out.stdout
+    assert theirs["established"] - theirs["scanner_pointed"] - theirs["light_time"] < 3 * 0.02 + 1e-9
