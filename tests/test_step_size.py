@@ -71,3 +71,20 @@ def test_an_fmpy_loop_closes_the_link_too(tmp_path):
     theirs = json.loads(out.stdout.splitlines()[-1])
     assert theirs["established"] is not None, out.stdout
     assert theirs["established"] - theirs["scanner_pointed"] - theirs["light_time"] < 3 * 0.02 + 1e-9
+
+
+def test_the_step_study_writes_its_report(tmp_path):
+    """`lisa-acq steps` at the smallest sizes: every step and algorithm in the tables, the plot."""
+    subprocess.run([LISA_ACQ, "steps", "--out", str(tmp_path), "--campaigns", str(tmp_path / "c"), "--arm-runs", "1",
+                    "--constellation-runs", "1", "--scan-runs", "3"], capture_output=True, text=True, check=True,
+                   timeout=900)
+    report = (tmp_path / "step-size.md").read_text()
+    data = json.loads((tmp_path / "step-size.json").read_text())
+    assert len(data["sequences"]) == 2 * 2 * 8 and len(data["scans"]) >= 12
+    for ms in ["1", "2.5", "5", "10", "20", "50", "100", "200"]:
+        assert f"| arm | {ms} |" in report and f"| constellation | {ms} |" in report, ms
+    assert "(the camera's own)" in report
+    assert (tmp_path / "step-size.svg").read_text().startswith("<svg")
+    # At the systems' own step every acquisition closes.
+    own = [p for p in data["sequences"] if p["step"] == 0.0025]
+    assert all(p["established"]["successes"] == p["established"]["trials"] for p in own), own

@@ -12,6 +12,7 @@ mod rd_report;
 mod reproduce;
 mod run;
 mod simulate;
+mod step_study;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -229,12 +230,41 @@ enum Command {
         #[arg(long, default_value = "target/test-venv/bin/python")]
         python: PathBuf,
     },
+    /// The acquisition against the communication step (1 to 200 ms, Jacobi and Gauss-Seidel):
+    /// docs/step-size.md, its plot and data
+    Steps {
+        /// Directory for step-size.md, .svg and .json
+        #[arg(long, default_value = "docs")]
+        out: PathBuf,
+        /// Directory for the resumable campaign results
+        #[arg(long, default_value = "target/step-study")]
+        campaigns: PathBuf,
+        /// Full arm acquisitions per step and algorithm
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        arm_runs: u64,
+        /// Full constellation acquisitions per step and algorithm
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        constellation_runs: u64,
+        /// Single scans per speed and step
+        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        scan_runs: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+    },
     /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
     Link {
         /// Directory holding the built lib*.so files [default: the directory of this executable]
         #[arg(long)]
         lib_dir: Option<PathBuf>,
     },
+}
+
+/// The default number of worker threads: one per core.
+fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// A finite number.
@@ -523,8 +553,7 @@ fn cli() -> Result<()> {
                 jitter,
                 runs,
                 seed,
-                threads: threads
-                    .map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize),
+                threads: threads.map_or_else(all_cores, |t| t as usize),
                 results,
                 system,
                 fmu_dirs: Vec::new(),
@@ -535,8 +564,7 @@ fn cli() -> Result<()> {
             quick,
             runs,
             figures,
-            threads: threads
-                .map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()), |t| t as usize),
+            threads: threads.map_or_else(all_cores, |t| t as usize),
             seed,
             fmu_dir: target_dir("fmu")?,
         })?,
@@ -556,6 +584,22 @@ fn cli() -> Result<()> {
                     python,
                 })?;
             }
+        }
+        Command::Steps { out, campaigns, arm_runs, constellation_runs, scan_runs, seed, threads } => {
+            let command = std::env::args().collect::<Vec<_>>().join(" ");
+            step_study::run(
+                &step_study::Options {
+                    fmu_dir: target_dir("fmu")?,
+                    out,
+                    campaigns,
+                    arm_runs,
+                    constellation_runs,
+                    scan_runs,
+                    seed,
+                    threads: threads.map_or_else(all_cores, |t| t as usize),
+                },
+                &command,
+            )?
         }
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }

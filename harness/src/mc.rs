@@ -196,6 +196,9 @@ pub struct Exact {
     pub setup: ScanSetup,
     pub system: PathBuf,
     pub fmu_dirs: Vec<PathBuf>,
+    /// Communication step [s]; `None`: half the camera window (`ScanSetup::camera_step`), the
+    /// longest step the camera's result does not depend on.
+    pub step: Option<f64>,
 }
 
 pub struct ExactWorker {
@@ -215,7 +218,12 @@ impl Experiment for Exact {
     }
 
     fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": "exact", "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())})
+        let mut d = serde_json::json!({"model": "exact", "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
+        // Only a step other than the camera's own is named, so that earlier results still resume.
+        if let Some(step) = self.step {
+            d["step"] = step.into();
+        }
+        d
     }
 
     fn worker(&self) -> Result<ExactWorker> {
@@ -233,7 +241,7 @@ impl Experiment for Exact {
             w.system.reset()?;
         }
         w.fresh = false;
-        let step = s.camera_step();
+        let step = self.step.unwrap_or_else(|| s.camera_step());
         let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
         let quiet = s.jitter == "none";
         let sets = [
@@ -338,7 +346,7 @@ pub fn run(o: &Options) -> Result<Summary> {
             if jitter == "frozen" {
                 bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
             }
-            let e = Exact { setup, system: o.system.clone(), fmu_dirs: o.fmu_dirs.clone() };
+            let e = Exact { setup, system: o.system.clone(), fmu_dirs: o.fmu_dirs.clone(), step: None };
             campaign::execute(&e, o.runs, o.seed, &o.results, o.threads)?
         }
         other => bail!("model must be hsm, hsm-camera or exact, got {other}"),

@@ -156,7 +156,12 @@ impl Reproduction<'_> {
             "hsm" => campaign::execute(&Hsm(s), runs, self.o.seed, &path, self.o.threads)?,
             "hsm-camera" => campaign::execute(&HsmCamera(s), runs, self.o.seed, &path, self.o.threads)?,
             _ => {
-                let e = Exact { setup: s, system: self.o.fmu_dir.join("single_scan.ssp"), fmu_dirs: Vec::new() };
+                let e = Exact {
+                    setup: s,
+                    system: self.o.fmu_dir.join("single_scan.ssp"),
+                    fmu_dirs: Vec::new(),
+                    step: None,
+                };
                 campaign::execute(&e, runs, self.o.seed, &path, self.o.threads)?
             }
         };
@@ -835,6 +840,8 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
             system: c.o.fmu_dir.join(format!("{name}.ssp")),
             fmu_dirs: Vec::new(),
             sigma_n: 0.7 * URAD,
+            step: None,
+            gauss_seidel: false,
         };
         let path = c.o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", c.o.seed));
         let records = campaign::execute(&e, runs, c.o.seed, &path, c.o.threads)?;

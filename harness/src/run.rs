@@ -481,6 +481,9 @@ pub struct FullSequence {
     pub system: PathBuf,
     pub fmu_dirs: Vec<PathBuf>,
     pub sigma_n: f64,
+    /// Communication step [s] and algorithm other than the file's step and Jacobi.
+    pub step: Option<f64>,
+    pub gauss_seidel: bool,
 }
 
 pub struct SequenceWorker {
@@ -494,11 +497,19 @@ impl campaign::Experiment for FullSequence {
     type Record = Vec<Timeline>;
 
     fn describe(&self) -> serde_json::Value {
-        serde_json::json!({
+        let mut d = serde_json::json!({
             "model": "full-sequence",
             "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
             "sigma_n": self.sigma_n,
-        })
+        });
+        // Named only when not the defaults, so that earlier results still resume.
+        if let Some(step) = self.step {
+            d["step"] = step.into();
+        }
+        if self.gauss_seidel {
+            d["algorithm"] = "gauss-seidel".into();
+        }
+        d
     }
 
     fn check(&self, _seed: u64, record: &Vec<Timeline>) -> Result<(), String> {
@@ -526,9 +537,10 @@ impl campaign::Experiment for FullSequence {
         }
         w.fresh = false;
         configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
-        let step = w.system.step_size.context("the system file gives no step size")?;
+        let step = self.step.or(w.system.step_size).context("the system file gives no step size")?;
         let stop = w.system.stop_time.unwrap_or(300.0);
-        let (rec, _) = acquire(&mut w.system, &w.arms, master::Jacobi::boxed(), step, stop, &mut [])?;
+        let algorithm = if self.gauss_seidel { master::GaussSeidel::boxed() } else { master::Jacobi::boxed() };
+        let (rec, _) = acquire(&mut w.system, &w.arms, algorithm, step, stop, &mut [])?;
         Ok(rec.timelines)
     }
 }

@@ -156,9 +156,16 @@ pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<O
         other => other.with_context(what)?,
     };
     if s == status::WARNING {
-        // A warning does not stop the run, but the user must see it.
+        // A warning does not stop the run, but the user must see it: once per process for each
+        // component and message, since campaigns run the same system many times.
+        static SAID: std::sync::Mutex<Vec<(String, String)>> = std::sync::Mutex::new(Vec::new());
         for m in c.instance.take_log() {
-            eprintln!("warning: component '{}' at t = {t} s: {}", c.name, m.message);
+            let mut said = SAID.lock().unwrap_or_else(|e| e.into_inner());
+            let key = (c.name.clone(), m.message);
+            if !said.contains(&key) {
+                eprintln!("warning: component '{}' at t = {t} s: {}", key.0, key.1);
+                said.push(key);
+            }
         }
     }
     if s != status::DISCARD {
