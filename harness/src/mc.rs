@@ -98,14 +98,14 @@ impl ScanSetup {
     }
 
     /// Whether `r` is what a run with `seed` can have produced: the record of the receiver that
-    /// seed draws, found at a time within the scan (or not found).
+    /// seed draws, found at a time within the scan and its last window (or not found).
     pub fn check_record(&self, seed: u64, r: &ScanRecord) -> Result<(), String> {
         let receiver = self.receiver(seed).map_err(|e| e.to_string())?;
         if *r != self.record(receiver, r.time) {
             return Err(format!("{r:?} is not the record of the receiver seed {seed} draws, {receiver:?}"));
         }
         match r.time {
-            Some(t) if !(t >= 0.0 && t <= self.spiral().duration()) => {
+            Some(t) if !(t >= 0.0 && t <= self.spiral().duration() + self.camera_window()) => {
                 Err(format!("detection time {t} s lies outside the scan"))
             }
             _ => Ok(()),
@@ -275,11 +275,14 @@ impl Experiment for Exact {
         let mut m = Master::new(&mut w.system, Jacobi::boxed(), step)?;
         m.initialize()?;
         let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
-        // Four steps past the spiral's end (and the light time) for the last window to close.
-        let until = s.spiral().duration() + delay + 5.0 * step;
+        // Past the spiral's end (and the light time) by the last window, which may straddle the
+        // end, and the steps its detection takes to be seen (at the camera's own step, five).
+        let (duration, window) = (s.spiral().duration(), s.camera_window());
+        let until = duration + delay + window + 3.0 * step;
         let detected = m.run_until(Some(until), &mut [&mut StopWhen(vec![w.detected])])? == Outcome::Observer(0);
         let time = if detected { Some(m.real(&w.detection_time)? - delay) } else { None };
-        Ok(s.record(receiver, time))
+        // A window that ends later saw only light sent after the scan, from the mirror at rest.
+        Ok(s.record(receiver, time.filter(|&t| t <= duration + window)))
     }
 }
 

@@ -18,6 +18,9 @@ use std::path::{Path, PathBuf};
 const URAD: f64 = 1e-6;
 /// The communication steps of the study [s].
 pub const STEPS: [f64; 8] = [0.001, 0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
+/// The scan speeds of the single-scan campaigns: Fig. 4's two design points' slow end and the
+/// constellation's speed [rad/s].
+pub const SPEEDS: [f64; 2] = [6.0 * URAD, 200.0 * URAD];
 
 pub struct Options {
     pub fmu_dir: PathBuf,
@@ -55,6 +58,45 @@ pub struct ScanPoint {
 pub struct Study {
     pub sequences: Vec<SequencePoint>,
     pub scans: Vec<ScanPoint>,
+    pub advice: Advice,
+}
+
+/// What the study tells a user choosing a step.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Advice {
+    /// The longest step at which every acquisition of both systems closed with both algorithms,
+    /// its mean time within `TIME_TOLERANCE` of the 1 ms one [s].
+    pub sequence_step: f64,
+    /// Per speed: the longest step whose P_fail interval overlaps the camera's own step's [s].
+    pub scan_steps: Vec<(f64, f64)>,
+}
+
+/// How far a mean acquisition time may move from the 1 ms one and still count as the same [s].
+pub const TIME_TOLERANCE: f64 = 0.5;
+
+fn advise(sequences: &[SequencePoint], scans: &[ScanPoint]) -> Advice {
+    let fine = |p: &SequencePoint| {
+        sequences
+            .iter()
+            .find(|q| q.system == p.system && q.gauss_seidel == p.gauss_seidel && q.step == STEPS[0])
+            .map_or(f64::NAN, |q| q.mean_time)
+    };
+    let good = |step: f64| {
+        sequences
+            .iter()
+            .filter(|p| p.step == step)
+            .all(|p| p.established.successes == p.established.trials && (p.mean_time - fine(p)).abs() <= TIME_TOLERANCE)
+    };
+    let sequence_step = STEPS.iter().copied().take_while(|&h| good(h)).last().unwrap_or(STEPS[0]);
+    let mut scan_steps = Vec::new();
+    for speed in SPEEDS {
+        let at: Vec<&ScanPoint> = scans.iter().filter(|p| p.speed == speed).collect();
+        let Some(own) = at.iter().find(|p| p.camera_step) else { continue };
+        let overlaps = |p: &&&ScanPoint| p.p_fail.low <= own.p_fail.high && p.p_fail.high >= own.p_fail.low;
+        let longest = at.iter().take_while(|p| overlaps(p)).last().map_or(own.step, |p| p.step);
+        scan_steps.push((speed, longest));
+    }
+    Advice { sequence_step, scan_steps }
 }
 
 pub fn compute(o: &Options) -> Result<Study> {
@@ -88,7 +130,7 @@ pub fn compute(o: &Options) -> Result<Study> {
         }
     }
     let mut scans = Vec::new();
-    for speed in [6.0 * URAD, 200.0 * URAD] {
+    for speed in SPEEDS {
         let setup = ScanSetup::design(0, speed)?;
         let own = setup.camera_step();
         // Steps the scan can take in a reasonable time: at 6 urad/s a scan lasts minutes.
@@ -113,7 +155,8 @@ pub fn compute(o: &Options) -> Result<Study> {
             scans.push(ScanPoint { speed, step, camera_step: step == own, p_fail: summarise(&records).p_fail });
         }
     }
-    Ok(Study { sequences, scans })
+    let advice = advise(&sequences, &scans);
+    Ok(Study { sequences, scans, advice })
 }
 
 /// docs/step-size.md: the tables and what they tell a user choosing a step.
@@ -132,6 +175,28 @@ pub fn markdown(study: &Study, o: &Options, command: &str) -> String {
         o.arm_runs, o.constellation_runs, o.scan_runs, o.seed
     );
     let _ = writeln!(m, "![step study](step-size.svg)\n");
+    let a = &study.advice;
+    let _ = writeln!(
+        m,
+        "## Which step to choose\n\n\
+         - Full acquisitions: up to **{} ms** every run of both systems closed, with Jacobi and \
+         Gauss-Seidel, its mean time within {TIME_TOLERANCE} s of the 1 ms one.",
+        a.sequence_step * 1e3
+    );
+    for (speed, step) in &a.scan_steps {
+        let _ = writeln!(
+            m,
+            "- Single scans at {} urad/s: up to **{} ms** P_fail stays within the statistics of the camera's own \
+             step (the 95 % intervals overlap).",
+            speed / URAD,
+            step * 1e3
+        );
+    }
+    let _ = writeln!(
+        m,
+        "- Beyond that the camera, not the master, sets the limit: a scanning beam crosses the \
+         receiver in a few milliseconds, and a held input sees it at one instant per step or not at all.\n"
+    );
     let _ = writeln!(
         m,
         "## Full acquisitions (drawn positions and seeds, designed track width, 300 s)\n\n\
@@ -157,6 +222,8 @@ pub fn markdown(study: &Study, o: &Options, command: &str) -> String {
     let _ = writeln!(
         m,
         "\n## Single-scan P_fail of the exact model (design track width, 50 mHz controller)\n\n\
+         The camera integrates while the scan moves 1 urad (gamma t_int, as the paper's R_d): 167 ms at \
+         6 urad/s, 5 ms at 200 urad/s; its own step is half that.\n\n\
          | speed [urad/s] | step [ms] | P_fail | 95 % interval |\n|---|---|---|---|"
     );
     for p in &study.scans {
@@ -217,7 +284,7 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
             .y_label_area_size(55)
             .build_cartesian_2d((0.0008f64..0.25f64).log_scale(), (1e-4f64..1.0f64).log_scale())?;
         chart.configure_mesh().x_desc("communication step [s]").y_desc("P_fail").draw()?;
-        for (speed, colour) in [(6.0 * URAD, BLUE), (200.0 * URAD, RED)] {
+        for (speed, colour) in SPEEDS.into_iter().zip([BLUE, RED]) {
             let points: Vec<(f64, Proportion)> =
                 study.scans.iter().filter(|p| p.speed == speed).map(|p| (p.step, p.p_fail)).collect();
             crate::plot::proportions(&mut chart, &points, colour, &format!("{} urad/s", speed / URAD))?;
