@@ -63,14 +63,20 @@ def test_the_camera_warns_exactly_when_the_step_exceeds_its_max_step(timelines, 
         assert warnings == [], stderr
 
 
-def test_an_fmpy_loop_closes_the_link_too(tmp_path):
-    """A master that is not ours, stepping the system as written at 20 ms (four times the safe
-    step): the time tags travel through ordinary connections, so it re-points as ours does."""
-    out = subprocess.run([sys.executable, str(ROOT / "tests" / "fmpy_system.py"), str(FMU_DIR / "arm.ssp"), "0.02", "120"],
+def test_an_fmpy_loop_at_50_ms_closes_the_link_as_our_master_does(timelines, tmp_path):
+    """A master that is not ours (a Jacobi loop over fmpy's FMU2Slave, knowing nothing of the
+    time tags but the connections) steps the system `run` configures for seed 1, written out
+    with --write-system, at 50 ms: it re-points and closes the link at the same times."""
+    system = tmp_path / "arm-seed1.ssp"
+    subprocess.run([LISA_ACQ, "run", str(FMU_DIR / "arm.ssp"), "--write-system", str(system), "--trace",
+                    str(tmp_path / "t.csv"), "--plot", str(tmp_path / "p.svg")], capture_output=True, text=True,
+                   check=True)
+    out = subprocess.run([sys.executable, str(ROOT / "tests" / "fmpy_system.py"), str(system), "0.05", "120"],
                          capture_output=True, text=True, check=True, timeout=600)
     theirs = json.loads(out.stdout.splitlines()[-1])
-    assert theirs["established"] is not None, out.stdout
-    assert theirs["established"] - theirs["scanner_pointed"] - theirs["light_time"] < 3 * 0.02 + 1e-9
+    ours, _ = timelines[0.05]
+    assert theirs["established"] == pytest.approx(ours["established"], abs=1e-9), (theirs, ours)
+    assert theirs["scanner_pointed"] == pytest.approx(ours["scanner_pointed"], abs=1e-9), (theirs, ours)
 
 
 def test_the_step_study_writes_its_report(tmp_path):

@@ -81,6 +81,10 @@ enum Command {
         /// JSON summary of the geometry and timeline of every arm
         #[arg(long)]
         summary: Option<PathBuf>,
+        /// The system as this run configures it (drawn positions and seeds, designed track width,
+        /// the --set values, the step), as an .ssp that any SSP master runs the same way
+        #[arg(long, value_name = "FILE.ssp")]
+        write_system: Option<PathBuf>,
     },
     /// Simulate any FMI 2.0 CS FMU or SSP system with the fixed-step master and trace its outputs
     Simulate {
@@ -454,13 +458,26 @@ fn cli() -> Result<()> {
             let fmu = target_dir("fmu")?.join("AttitudeControl.fmu");
             jitter_report::run(&fmu, &controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
         }
-        Command::Run { system, sets, seed, as_written, sigma_n, master, trace, trace_interval, plot, summary } => {
+        Command::Run {
+            system,
+            sets,
+            seed,
+            as_written,
+            sigma_n,
+            master,
+            trace,
+            trace_interval,
+            plot,
+            summary,
+            write_system,
+        } => {
             let fmu_dir = master.fmu_dir.clone().map_or_else(|| target_dir("fmu"), Ok)?;
             let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
             let system = system.unwrap_or_else(|| fmu_dir.join("constellation.ssp"));
             let mut outputs = vec![("--trace", trace.as_path()), ("--plot", plot.as_path())];
             outputs.extend(summary.as_deref().map(|s| ("--summary", s)));
+            outputs.extend(write_system.as_deref().map(|s| ("--write-system", s)));
             distinct(&outputs, &[&system])?;
             for file in [&trace, &plot] {
                 if let Some(dir) = file.parent() {
@@ -481,6 +498,7 @@ fn cli() -> Result<()> {
                 trace_interval,
                 plot: Some(plot),
                 summary,
+                write_system,
             })?;
         }
         Command::Simulate { path, sets, master, trace, trace_interval, trace_after_inputs, stop_when } => {

@@ -36,6 +36,8 @@ pub struct Options {
     pub trace_interval: f64,
     pub plot: Option<PathBuf>,
     pub summary: Option<PathBuf>,
+    /// Where to write the configured system as an .ssp.
+    pub write_system: Option<PathBuf>,
 }
 
 /// One arm: SC i scans, SC j waits.
@@ -301,6 +303,11 @@ pub fn run(o: &Options) -> Result<Summary> {
         o.step.or(system.step_size).context("no step size: give --step or an OSP FixedStepAlgorithm annotation")?;
     let stop = o.stop.or(system.stop_time).unwrap_or(300.0);
     let (light_time, reorient_time) = delays(&system, &arms)?;
+    if let Some(path) = &o.write_system {
+        system.stop_time = Some(stop);
+        system.write_ssp(path, step)?;
+        println!("wrote {} (the system as this run configures it)", path.display());
+    }
 
     println!(
         "system '{}' ({} components), {} step {} ms, seed {}",

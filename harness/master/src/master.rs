@@ -217,6 +217,7 @@ mod tests {
             start_time,
             stop_time: None,
             step_size: None,
+            _archive: None,
         }
     }
 
