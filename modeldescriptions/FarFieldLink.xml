@@ -200,6 +200,11 @@
                     description="The time spot_x/spot_y refer to: rx_point_time passed on">
       <Real unit="s"/>
     </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="tx_point_time" valueReference="32" causality="input" variability="continuous"
+                    description="The time tx_point refers to (the transmitting mirror's point_time): the emitted direction is recorded from then on; -1: unknown, from the step's start">
+      <Real unit="s" min="-1" max="1e9" start="-1"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

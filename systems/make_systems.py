@@ -93,7 +93,7 @@ def system(name, description, spacecraft, arms):
                                [("seed", "Integer", 200 + 10 * i + j)]))
         rx, tx = DIRECTIONS[(i, j)], DIRECTIONS[(j, i)]
         parts.append(component(f"l{i}{j}", "FarFieldLink",
-                               [("tx_point_x", "input", "Real"), ("tx_point_y", "input", "Real"),
+                               [("tx_point_x", "input", "Real"), ("tx_point_y", "input", "Real"), ("tx_point_time", "input", "Real"),
                                 ("rx_point_x", "input", "Real"), ("rx_point_y", "input", "Real"), ("rx_point_time", "input", "Real"),
                                 ("sensor_power", "output", "Real"), ("spot_x", "output", "Real"), ("spot_y", "output", "Real"),
                                 ("spot_time", "output", "Real")],
@@ -109,6 +109,7 @@ def system(name, description, spacecraft, arms):
         connect(f"c{i}{j}", "detected", f"m{i}{j}", "detected")
         # Each measurement carries the time of the line of sight it was made against, and the
         # detection its time, so the re-pointing does not depend on the step or stepping order.
+        connect(f"m{i}{j}", "point_time", f"l{i}{j}", "tx_point_time")
         connect(f"m{j}{i}", "point_time", f"l{i}{j}", "rx_point_time")
         connect(f"l{i}{j}", "spot_time", f"c{j}{i}", "spot_time")
         connect(f"c{i}{j}", "centroid_time", f"m{i}{j}", "target_time")

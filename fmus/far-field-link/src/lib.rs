@@ -77,8 +77,11 @@ impl Model for FarFieldLink {
         v.spot_time = v.rx_point_time;
     }
 
-    fn do_step(&mut self, v: &mut Variables, time: f64, _step: f64) -> Result<StepOutcome, String> {
-        self.emitted.record(time, [v.tx_point_x, v.tx_point_y]);
+    fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
+        // The pointing holds from the time it refers to: the step's start with a Jacobi master,
+        // its end when the transmitter was stepped first (Gauss-Seidel).
+        let from = if (time..=time + step).contains(&v.tx_point_time) { v.tx_point_time } else { time };
+        self.emitted.record(from, [v.tx_point_x, v.tx_point_y]);
         Ok(StepOutcome::Continue)
     }
 }

@@ -190,7 +190,9 @@ impl Model for IfpMirror {
             // The target was measured against the line of sight of target_time, which the
             // detection reaches a few communication steps later: applied to the deflection of
             // that time, the new direction does not depend on the step or the master's order.
-            let known = |t: f64| (0.0..=time).contains(&t);
+            // Up to the step's end: a master that stepped the camera first (Gauss-Seidel) hands
+            // over a detection made during this very step.
+            let known = |t: f64| (0.0..=end).contains(&t);
             let measured_against =
                 if known(v.target_time) { self.deflection_at(v.target_time) } else { self.deflection(time) };
             let to = [measured_against[0] + v.target_x, measured_against[1] + v.target_y];
@@ -253,6 +255,17 @@ mod tests {
             let d = repointed(step);
             assert!((d[0] - reference[0]).abs() < 1e-12 && (d[1] - reference[1]).abs() < 1e-12, "{step}: {d:?}");
         }
+    }
+
+    #[test]
+    fn a_detection_made_during_the_step_counts_from_its_own_time() {
+        // As a Gauss-Seidel master hands it over: the camera already stepped to the step's end.
+        let mut v = Variables::default();
+        let mut mirror = IfpMirror::initialize(&v, 0.0).unwrap();
+        mirror.do_step(&mut v, 0.0, 5.0).unwrap();
+        (v.detected, v.target_time, v.detection_time) = (true, 5.002, 5.0025);
+        mirror.do_step(&mut v, 5.0, 0.0025).unwrap();
+        assert!(matches!(mirror.phase, Phase::Reorienting { since, .. } if since == 5.0025));
     }
 
     #[test]
