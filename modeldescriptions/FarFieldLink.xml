@@ -209,11 +209,11 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="32"/>
+      <Unknown index="20" dependencies="16 17"/>
+      <Unknown index="21" dependencies="18"/>
+      <Unknown index="22" dependencies="19"/>
+      <Unknown index="23" dependencies="16 17"/>
+      <Unknown index="32" dependencies="31"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="20"/>

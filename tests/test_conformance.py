@@ -87,3 +87,48 @@ def test_libcosim_check_hears_a_broken_description(tmp_path):
             dst.writestr(item, data)
     _, noisy = libcosim_run(broken)
     assert any("Start attribute is not allowed" in line for line in noisy), noisy
+
+
+def test_declared_dependencies_hold(fmu, tmp_path):
+    """ModelStructure/Outputs says which inputs each output depends on directly (FMI 2.0 section
+    2.2.8): after a step, changing one input at a time moves only the outputs that list it."""
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu))
+    variables = md.modelVariables
+    index = {v.name: i + 1 for i, v in enumerate(variables)}
+    outputs = [u.variable for u in md.outputs]
+    inputs = [v for v in variables if v.causality == "input"]
+    # No `dependencies` attribute means: may depend on every input.
+    listed = {u.variable.name: {index[d.name] for d in u.dependencies} if u.dependencies is not None
+              else {index[v.name] for v in inputs} for u in md.outputs}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu), str(tmp_path / "x")),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="deps")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.doStep(0.0, float(md.defaultExperiment.stepSize))
+
+    def read():
+        values = {}
+        for v in outputs:
+            get = {"Real": s.getReal, "Integer": s.getInteger, "Boolean": s.getBoolean}[v.type]
+            values[v.name] = get([v.valueReference])[0]
+        return values
+
+    before = read()
+    for u in inputs:
+        if u.type == "Real":
+            old = s.getReal([u.valueReference])[0]
+            s.setReal([u.valueReference], [old + 1e-6])
+        else:
+            old = s.getBoolean([u.valueReference])[0]
+            s.setBoolean([u.valueReference], [not old])
+        moved = {name for name, value in read().items() if value != before[name]}
+        for name in moved:
+            assert index[u.name] in listed[name], f"{name} moved with {u.name} but does not list it"
+        (s.setReal if u.type == "Real" else s.setBoolean)([u.valueReference], [old])
+    s.terminate()
+    s.freeInstance()
