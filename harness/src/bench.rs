@@ -20,7 +20,8 @@ struct Way<'a> {
     work: Box<dyn FnMut() -> Result<()> + 'a>,
 }
 
-fn median(mut x: Vec<f64>) -> f64 {
+/// The median of `x` (the upper one of an even count).
+pub(crate) fn median(mut x: Vec<f64>) -> f64 {
     x.sort_by(f64::total_cmp);
     x[x.len() / 2]
 }

@@ -5,6 +5,7 @@
 //! with fmpy, in alternating rounds. Only the whole command's time includes loading; the medians
 //! are printed as nanoseconds per FMU step and as ratios to lisa-acq's.
 
+use crate::bench::median;
 use anyhow::{bail, Context, Result};
 use master::{Jacobi, Master, System};
 use std::io::Write;
@@ -69,11 +70,6 @@ pub fn run(o: &Options) -> Result<()> {
         println!("| {who} | {seconds} s | {ns:.0} | {:.1} |", ns / ours);
     }
     Ok(())
-}
-
-fn median(mut x: Vec<f64>) -> f64 {
-    x.sort_by(f64::total_cmp);
-    x[x.len() / 2]
 }
 
 /// Compiles the pass-through FMU against the FMI 2.0 headers fmpy ships and packs it.

@@ -845,12 +845,7 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
         };
         let path = c.o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", c.o.seed));
         let records = campaign::execute(&e, runs, c.o.seed, &path, c.o.threads)?;
-        // A run counts when every arm was established; its time is the slowest arm's.
-        let times: Vec<f64> = records
-            .iter()
-            .filter_map(|arms| arms.iter().map(|t| t.established).collect::<Option<Vec<f64>>>())
-            .map(|t| t.into_iter().fold(0.0, f64::max))
-            .collect();
+        let times = crate::run::established_times(&records);
         let n = times.len() as f64;
         let mean = times.iter().sum::<f64>() / n;
         let sd = (times.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();

@@ -482,6 +482,16 @@ fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, 
     })
 }
 
+/// For the runs of a full-sequence campaign in which every arm was established, the time the
+/// last one was.
+pub fn established_times(records: &[Vec<Timeline>]) -> Vec<f64> {
+    records
+        .iter()
+        .filter_map(|arms| arms.iter().map(|t| t.established).collect::<Option<Vec<f64>>>())
+        .map(|t| t.into_iter().fold(0.0, f64::max))
+        .collect()
+}
+
 /// Full-sequence Monte Carlo: each run draws the geometry and every seed from its own seed and
 /// acquires every arm of the system, instances reused with fmi2Reset.
 pub struct FullSequence {

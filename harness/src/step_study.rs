@@ -114,11 +114,7 @@ pub fn compute(o: &Options) -> Result<Study> {
                 let algorithm = if gauss_seidel { "gs" } else { "jacobi" };
                 let path = o.campaigns.join(format!("{system}-{algorithm}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let records = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
-                let times: Vec<f64> = records
-                    .iter()
-                    .filter_map(|arms| arms.iter().map(|t| t.established).collect::<Option<Vec<f64>>>())
-                    .map(|t| t.into_iter().fold(0.0, f64::max))
-                    .collect();
+                let times = crate::run::established_times(&records);
                 sequences.push(SequencePoint {
                     system,
                     gauss_seidel,
