@@ -43,6 +43,12 @@
 
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
 
+  <VendorAnnotations>
+    <Tool name="lisa-acq">
+      <Platform binaries="linux64" floor="manylinux2014" glibc="2.17" description="loads on x86-64 Linux with glibc 2.17 or newer: RHEL and CentOS 7 or later, Debian 8 or later, Ubuntu 14.04 or later, SLES 12 or later"/>
+    </Tool>
+  </VendorAnnotations>
+
   <ModelVariables>
     <!-- 1 -->
     <ScalarVariable name="wavelength" valueReference="0" causality="parameter" variability="fixed"

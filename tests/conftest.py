@@ -11,6 +11,7 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
+LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 MODELS = ["FarFieldLink", "AttitudeControl", "IfpMirror", "AcquisitionCamera"]
 
 

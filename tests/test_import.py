@@ -10,9 +10,8 @@ import zipfile
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT, foreign_fmu
+from conftest import LISA_ACQ, foreign_fmu
 
-LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 
 
 @pytest.fixture(scope="module")

@@ -10,12 +10,11 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import FMU_DIR, ROOT, fmu_path
+from conftest import FMU_DIR, LISA_ACQ, ROOT, fmu_path
 
 sys.path.insert(0, str(ROOT / "systems"))
 import make_systems  # noqa: E402
 
-LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 
 
 def lisa_acq(*args):

@@ -8,9 +8,8 @@ import zipfile
 
 import pytest
 
-from conftest import FMU_DIR, ROOT
+from conftest import FMU_DIR, LISA_ACQ
 
-LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 URAD = 1e-6
 
 

@@ -3,9 +3,7 @@ report sets our numbers beside the paper's, and a second run resumes from the st
 
 import subprocess
 
-from conftest import ROOT
-
-LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
+from conftest import LISA_ACQ
 
 
 def test_quick_reproduction_writes_every_figure_and_the_report(tmp_path):

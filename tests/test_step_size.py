@@ -9,9 +9,8 @@ import sys
 
 import pytest
 
-from conftest import FMU_DIR, ROOT
+from conftest import FMU_DIR, LISA_ACQ, ROOT
 
-LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 STEPS = [0.0025, 0.005, 0.01, 0.02, 0.05]
 EVENTS = ["receiver_hit", "receiver_pointed", "scanner_detects", "scanner_pointed", "established"]
 

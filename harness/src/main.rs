@@ -8,6 +8,7 @@ mod master_bench;
 mod mc;
 mod package;
 mod plot;
+mod portable;
 mod rd_report;
 mod reproduce;
 mod run;
@@ -27,14 +28,18 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Pack the release cdylibs into FMI 2.0 .fmu archives
+    /// Build the model cdylibs for the manylinux2014 floor and pack them into FMI 2.0 .fmu archives
     Package {
         /// Directory to write the .fmu files to [default: target/fmu]
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Directory holding the built lib*.so files [default: the directory of this executable]
-        #[arg(long)]
+        /// Pack the lib*.so files of this directory as they are, instead of building the
+        /// portable (manylinux2014, glibc 2.17) libraries in target/portable
+        #[arg(long, conflicts_with = "native")]
         lib_dir: Option<PathBuf>,
+        /// Pack the native libraries next to this executable (they need this machine's glibc)
+        #[arg(long)]
+        native: bool,
     },
     /// Platform jitter of the attitude controllers: RMS, PSD, auto-correlation widths, Fig. 2
     Jitter {
@@ -440,13 +445,39 @@ fn cli() -> Result<()> {
     })
     .context("cannot install the signal handler")?;
     match Cli::parse().command {
-        Command::Package { out, lib_dir } => {
+        Command::Package { out, lib_dir, native } => {
             let exe_dir = exe_dir()?;
-            let lib_dir = lib_dir.unwrap_or_else(|| exe_dir.clone());
             // target/release/lisa-acq -> target/fmu
-            let out = out.unwrap_or_else(|| exe_dir.parent().map(|t| t.join("fmu")).unwrap_or_else(|| "fmu".into()));
-            for fmu in package::package_all(&lib_dir, &out)? {
-                println!("wrote {}", fmu.display());
+            let target = exe_dir.parent().context("the executable is not inside a cargo target directory")?;
+            let out = out.unwrap_or_else(|| target.join("fmu"));
+            let lib_dir = match lib_dir {
+                Some(dir) => dir,
+                None if native => exe_dir.clone(),
+                None => {
+                    match target.parent().context("no workspace above the target directory").and_then(portable::build) {
+                        Ok(dir) => dir,
+                        Err(e) => {
+                            eprintln!(
+                            "warning: the portable build failed: {e:#}\nwarning: packing the native libraries of {} instead; \
+                             each FMU's line below says which glibc it needs",
+                            exe_dir.display()
+                        );
+                            exe_dir.clone()
+                        }
+                    }
+                }
+            };
+            for packed in package::package_all(&lib_dir, &out)? {
+                match packed.needs {
+                    None => println!("wrote {}", packed.path.display()),
+                    Some(needs) => {
+                        let beyond = needs.beyond_floor();
+                        println!("wrote {}: {}", packed.path.display(), needs.summary());
+                        if !beyond.is_empty() {
+                            eprintln!("warning: {} is not portable: {}", packed.path.display(), beyond.join(", "));
+                        }
+                    }
+                }
             }
         }
         Command::Jitter { controller, duration, seed, out } => {

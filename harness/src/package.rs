@@ -1,9 +1,11 @@
 //! `lisa-acq package`: packs each model's release cdylib into a standard FMI 2.0 `.fmu`.
 //!
-//! An archive holds `modelDescription.xml` (the file in `modeldescriptions/`, verbatim),
-//! `binaries/linux64/<modelIdentifier>.so` and `documentation/index.html`, generated from the
-//! description and the model's documentation fragment.
+//! An archive holds `modelDescription.xml` (the file in `modeldescriptions/`, verbatim, when the
+//! binary keeps to the platform floor the file states), `binaries/linux64/<modelIdentifier>.so`
+//! and `documentation/index.html`, generated from the description, the model's documentation
+//! fragment and what the binary was measured to need of its host.
 
+use crate::portable::{platform_element, Needs};
 use anyhow::{bail, Context, Result};
 use fmu_variables::ModelFiles;
 use model_description::{ModelDescription, ScalarVariable};
@@ -11,13 +13,19 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
-/// Packs every model of the project; returns the archives written.
-pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<PathBuf>> {
+/// An archive written, with what its binary needs of the host (none for a system).
+pub struct Packed {
+    pub path: PathBuf,
+    pub needs: Option<Needs>,
+}
+
+/// Packs every model of the project, then the systems; returns the archives written.
+pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<Packed>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut written: Vec<PathBuf> =
+    let mut written: Vec<Packed> =
         fmu_variables::MODELS.iter().map(|m| package_one(m, lib_dir, out)).collect::<Result<_>>()?;
     for (name, ssd) in SYSTEMS {
-        written.push(package_system(name, ssd, out)?);
+        written.push(Packed { path: package_system(name, ssd, out)?, needs: None });
     }
     Ok(written)
 }
@@ -55,14 +63,24 @@ fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
-fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
-    let (id, xml) = (m.model_identifier, m.model_description);
-    let md = ModelDescription::parse_checked(xml).with_context(|| format!("modeldescriptions/{id}.xml"))?;
+fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<Packed> {
+    let id = m.model_identifier;
+    let md =
+        ModelDescription::parse_checked(m.model_description).with_context(|| format!("modeldescriptions/{id}.xml"))?;
     let lib = lib_dir.join(m.library);
     if !lib.is_file() {
         bail!("{} not found: build the FMU libraries first (cargo build --release)", lib.display());
     }
     let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
+    let needs = Needs::read(&binary).with_context(|| format!("{}", lib.display()))?;
+    // A binary that misses the floor is still packed (a native build where the portable one
+    // could not be made), but its description says what it really needs.
+    let xml = if needs.beyond_floor().is_empty() {
+        m.model_description.to_owned()
+    } else {
+        m.model_description.replace(&platform_element(None), &platform_element(Some(&needs)))
+    };
+    let platform = platform_sentence(&needs);
     let path = out.join(format!("{id}.fmu"));
     write_atomically(&path, |file| {
         let mut zip = zip::ZipWriter::new(file);
@@ -71,7 +89,7 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
         for (name, bytes, options) in [
             ("modelDescription.xml", xml.as_bytes().to_vec(), deflate),
             (&format!("binaries/linux64/{id}.so") as &str, binary, executable),
-            ("documentation/index.html", documentation(&md, m.documentation).into_bytes(), deflate),
+            ("documentation/index.html", documentation(&md, m.documentation, &platform).into_bytes(), deflate),
         ] {
             zip.start_file(name, options)?;
             zip.write_all(&bytes)?;
@@ -79,7 +97,22 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<PathBuf> {
         zip.finish()?;
         Ok(())
     })?;
-    Ok(path)
+    Ok(Packed { path, needs: Some(needs) })
+}
+
+/// Where the archive's binary loads, for its documentation.
+fn platform_sentence(needs: &Needs) -> String {
+    let beyond = needs.beyond_floor();
+    let floor = if beyond.is_empty() {
+        format!("within the {} floor, so it loads on x86-64 Linux with glibc 2.17 or newer (RHEL and CentOS 7 or later, Debian 8 or later, Ubuntu 14.04 or later, SLES 12 or later)", crate::portable::FLOOR)
+    } else {
+        format!(
+            "a native build beyond the {} floor ({}): it loads only where glibc is at least as new",
+            crate::portable::FLOOR,
+            beyond.join(", ")
+        )
+    };
+    format!("<code>binaries/linux64</code> {}: {floor}.", escape(&needs.summary()))
 }
 
 fn escape(s: &str) -> String {
@@ -100,7 +133,7 @@ fn start_text(v: &ScalarVariable) -> String {
 /// `documentation/index.html`: the model's own text, then every variable with its unit,
 /// causality, start value, the range the FMU accepts, and description (which names where the
 /// default comes from).
-pub fn documentation(md: &ModelDescription, fragment: &str) -> String {
+pub fn documentation(md: &ModelDescription, fragment: &str, platform: &str) -> String {
     let mut rows = String::new();
     for v in md.variables() {
         rows.push_str(&format!(
@@ -122,7 +155,7 @@ pub fn documentation(md: &ModelDescription, fragment: &str) -> String {
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style>\n\
-</head><body>\n<h1>{name}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, built by lisa-acq.</p>\n{fragment}\n\
+</head><body>\n<h1>{name}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, built by lisa-acq.</p>\n<p>{platform}</p>\n{fragment}\n\
 <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>accepted range</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         escape(md.description.as_deref().unwrap_or("")),
         escape(&md.guid),
@@ -152,7 +185,7 @@ mod tests {
     fn documentation_lists_every_variable() {
         for m in fmu_variables::MODELS {
             let md = ModelDescription::parse_checked(m.model_description).unwrap();
-            let html = documentation(&md, m.documentation);
+            let html = documentation(&md, m.documentation, "");
             for v in md.variables() {
                 assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}: {}", m.model_identifier, v.name);
             }
