@@ -199,6 +199,8 @@ fn generate(md: &ModelDescription) -> String {
     writeln!(s, "    const MODEL_IDENTIFIER: &'static str = {:?};", cs.model_identifier).unwrap();
     writeln!(s, "    const GUID: &'static str = {:?};", md.guid).unwrap();
     writeln!(s, "    const LOG_CATEGORIES: &'static [&'static str] = &[{}];", categories.join(", ")).unwrap();
+    writeln!(s, "    const CAN_INTERPOLATE_INPUTS: bool = {};", cs.can_interpolate_inputs).unwrap();
+    writeln!(s, "    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = {};", cs.max_output_derivative_order).unwrap();
     writeln!(s, "    const TABLE: &'static [::fmi2_export::VariableInfo] = &[").unwrap();
     for (v, t) in &typed {
         let (min, max) = match t {

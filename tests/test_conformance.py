@@ -40,8 +40,12 @@ def test_capabilities_are_what_the_layer_implements(fmu):
     assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert cs.canHandleVariableCommunicationStepSize
     assert not cs.canBeInstantiatedOnlyOncePerProcess
-    assert not cs.providesDirectionalDerivative and not cs.canInterpolateInputs
-    assert cs.maxOutputDerivativeOrder == 0
+    assert not cs.providesDirectionalDerivative
+    # Derivatives where the motion within a step matters: the mirror's pointing into the link,
+    # the link's power and spot into the camera (tests/test_derivatives.py).
+    assert (cs.canInterpolateInputs, cs.maxOutputDerivativeOrder) == {
+        "AttitudeControl": (False, 0), "IfpMirror": (False, 1), "FarFieldLink": (True, 1),
+        "AcquisitionCamera": (True, 0)}[cs.modelIdentifier]
 
 
 def test_default_experiment_simulates(fmu):

@@ -15,11 +15,12 @@ STEPS = [0.0025, 0.005, 0.01, 0.02, 0.05]
 EVENTS = ["receiver_hit", "receiver_pointed", "scanner_detects", "scanner_pointed", "established"]
 
 
-def run(tmp_path, step):
-    summary = tmp_path / f"s{step}.json"
+def run(tmp_path, step, *options):
+    """The arm's timeline at `step` (with `options` for the master) and what lisa-acq said."""
+    summary = tmp_path / f"s{step}{''.join(options)}.json"
     out = subprocess.run([LISA_ACQ, "run", str(FMU_DIR / "arm.ssp"), "--step", str(step), "--summary", str(summary),
-                          "--trace", str(tmp_path / "t.csv"), "--trace-interval", "1", "--plot", str(tmp_path / "p.svg")],
-                         capture_output=True, text=True, check=True)
+                          "--trace", str(tmp_path / "t.csv"), "--trace-interval", "1", "--plot", str(tmp_path / "p.svg"),
+                          *options], capture_output=True, text=True, check=True)
     (arm,) = json.loads(summary.read_text())["arms"]
     return arm["timeline"], out.stderr
 
@@ -85,7 +86,7 @@ def test_the_step_study_writes_its_report(tmp_path):
                    timeout=900)
     report = (tmp_path / "step-size.md").read_text()
     data = json.loads((tmp_path / "step-size.json").read_text())
-    assert len(data["sequences"]) == 2 * 2 * 8 and len(data["scans"]) >= 12
+    assert len(data["sequences"]) == 2 * 4 * 8 and len(data["scans"]) >= 2 * 12
     for ms in ["1", "2.5", "5", "10", "20", "50", "100", "200"]:
         assert f"| arm | {ms} |" in report and f"| constellation | {ms} |" in report, ms
     assert "(the camera's own)" in report

@@ -85,8 +85,13 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
 
     // 2. An exact single-scan run with and without the light-time wait, at the constellation's
     //    200 urad/s, where the wait is longest in steps.
-    let exact =
-        |s: ScanSetup| Exact { setup: s, system: fmu_dir.join("single_scan.ssp"), fmu_dirs: Vec::new(), step: None };
+    let exact = |s: ScanSetup| Exact {
+        setup: s,
+        system: fmu_dir.join("single_scan.ssp"),
+        fmu_dirs: Vec::new(),
+        step: None,
+        coupling: crate::run::Coupling::default(),
+    };
     let runs = 20u64;
     let fast = exact(ScanSetup::design(0, 200.0 * URAD)?);
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);

@@ -349,6 +349,11 @@ struct MasterArgs {
     /// Master algorithm
     #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
     algorithm: AlgorithmChoice,
+    /// Pass first time derivatives along the connections whose FMUs take them
+    /// (fmi2GetRealOutputDerivatives into fmi2SetRealInputDerivatives); off, as in libcosim and
+    /// Ecos, so that the same file gives the same answer there
+    #[arg(long)]
+    input_derivatives: bool,
     /// Communication step [s] [default: the file's]
     #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     step: Option<f64>,
@@ -523,6 +528,7 @@ fn cli() -> Result<()> {
                 as_written,
                 sigma_n: sigma_n * 1e-6,
                 algorithm: master.algorithm.build(),
+                input_derivatives: master.input_derivatives,
                 step: master.step,
                 stop: master.stop,
                 trace: Some(trace),
@@ -539,6 +545,7 @@ fn cli() -> Result<()> {
                 fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
                 algorithm: master.algorithm.build(),
+                input_derivatives: master.input_derivatives,
                 step: master.step,
                 stop: master.stop,
                 trace,

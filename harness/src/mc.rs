@@ -12,7 +12,7 @@ use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
 use campaign::{clopper_pearson, Experiment, Proportion};
 use fmu_variables::attitude_control;
-use master::{Jacobi, Master, Outcome, StopWhen, System, Variable};
+use master::{Master, Outcome, StopWhen, System, Variable};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -199,6 +199,7 @@ pub struct Exact {
     /// Communication step [s]; `None`: half the camera window (`ScanSetup::camera_step`), the
     /// longest step the camera's result does not depend on.
     pub step: Option<f64>,
+    pub coupling: crate::run::Coupling,
 }
 
 pub struct ExactWorker {
@@ -223,6 +224,7 @@ impl Experiment for Exact {
         if let Some(step) = self.step {
             d["step"] = step.into();
         }
+        self.coupling.describe_into(&mut d);
         d
     }
 
@@ -272,7 +274,8 @@ impl Experiment for Exact {
         let delayed = !matches!(w.system.parameter("l12.propagation_delay")?, Some(master::Value::Boolean(false)));
         // The scan decides how long a run lasts, not the system file's stop time.
         w.system.stop_time = None;
-        let mut m = Master::new(&mut w.system, Jacobi::boxed(), step)?;
+        self.coupling.apply(&mut w.system);
+        let mut m = Master::new(&mut w.system, self.coupling.algorithm(), step)?;
         m.initialize()?;
         let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
         // Past the spiral's end (and the light time) by the last window, which may straddle the
@@ -349,7 +352,13 @@ pub fn run(o: &Options) -> Result<Summary> {
             if jitter == "frozen" {
                 bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
             }
-            let e = Exact { setup, system: o.system.clone(), fmu_dirs: o.fmu_dirs.clone(), step: None };
+            let e = Exact {
+                setup,
+                system: o.system.clone(),
+                fmu_dirs: o.fmu_dirs.clone(),
+                step: None,
+                coupling: crate::run::Coupling::default(),
+            };
             campaign::execute(&e, o.runs, o.seed, &o.results, o.threads)?
         }
         other => bail!("model must be hsm, hsm-camera or exact, got {other}"),

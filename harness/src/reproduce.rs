@@ -161,6 +161,7 @@ impl Reproduction<'_> {
                     system: self.o.fmu_dir.join("single_scan.ssp"),
                     fmu_dirs: Vec::new(),
                     step: None,
+                    coupling: crate::run::Coupling::default(),
                 };
                 campaign::execute(&e, runs, self.o.seed, &path, self.o.threads)?
             }
@@ -841,7 +842,7 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
             fmu_dirs: Vec::new(),
             sigma_n: 0.7 * URAD,
             step: None,
-            gauss_seidel: false,
+            coupling: crate::run::Coupling::default(),
         };
         let path = c.o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", c.o.seed));
         let records = campaign::execute(&e, runs, c.o.seed, &path, c.o.threads)?;

@@ -30,6 +30,8 @@ pub struct Options {
     pub as_written: bool,
     pub sigma_n: f64,
     pub algorithm: fn() -> Box<dyn Algorithm>,
+    /// Pass input derivatives where both ends of a connection take them.
+    pub input_derivatives: bool,
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub trace: Option<PathBuf>,
@@ -297,6 +299,7 @@ fn acquire<'a>(
 
 pub fn run(o: &Options) -> Result<Summary> {
     let mut system = System::load(&o.system, &o.fmu_dirs, &o.sets)?;
+    system.input_derivatives = o.input_derivatives;
     let arms = arms(&system)?;
     let chosen = configure(&mut system, &arms, o.seed, o.as_written, o.sigma_n, &o.sets)?;
     let step =
@@ -492,15 +495,72 @@ pub fn established_times(records: &[Vec<Timeline>]) -> Vec<f64> {
         .collect()
 }
 
+/// How the master couples the FMUs of a campaign: its algorithm and whether it passes input
+/// derivatives. The default, Jacobi with held inputs, is what libcosim, Ecos and fmpy do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Coupling {
+    pub gauss_seidel: bool,
+    pub input_derivatives: bool,
+}
+
+impl Coupling {
+    /// Every combination, the default first.
+    pub const ALL: [Coupling; 4] = [
+        Coupling { gauss_seidel: false, input_derivatives: false },
+        Coupling { gauss_seidel: true, input_derivatives: false },
+        Coupling { gauss_seidel: false, input_derivatives: true },
+        Coupling { gauss_seidel: true, input_derivatives: true },
+    ];
+
+    pub fn algorithm(self) -> Box<dyn Algorithm> {
+        if self.gauss_seidel {
+            master::GaussSeidel::boxed()
+        } else {
+            master::Jacobi::boxed()
+        }
+    }
+
+    /// For reports: "Jacobi", "Gauss-Seidel + derivatives".
+    pub fn name(self) -> String {
+        let algorithm = if self.gauss_seidel { "Gauss-Seidel" } else { "Jacobi" };
+        if self.input_derivatives {
+            format!("{algorithm} + derivatives")
+        } else {
+            algorithm.to_string()
+        }
+    }
+
+    /// For file names: "jacobi", "gs-d".
+    pub fn tag(self) -> String {
+        format!("{}{}", if self.gauss_seidel { "gs" } else { "jacobi" }, if self.input_derivatives { "-d" } else { "" })
+    }
+
+    /// Adds what differs from the default to a campaign's description, so that campaigns with
+    /// the default coupling still resume from results written before it could be chosen.
+    pub fn describe_into(self, d: &mut serde_json::Value) {
+        if self.gauss_seidel {
+            d["algorithm"] = "gauss-seidel".into();
+        }
+        if self.input_derivatives {
+            d["input_derivatives"] = true.into();
+        }
+    }
+
+    /// Prepares `system` for a run: derivatives passed or not.
+    pub fn apply(self, system: &mut System) {
+        system.input_derivatives = self.input_derivatives;
+    }
+}
+
 /// Full-sequence Monte Carlo: each run draws the geometry and every seed from its own seed and
 /// acquires every arm of the system, instances reused with fmi2Reset.
 pub struct FullSequence {
     pub system: PathBuf,
     pub fmu_dirs: Vec<PathBuf>,
     pub sigma_n: f64,
-    /// Communication step [s] and algorithm other than the file's step and Jacobi.
+    /// Communication step [s] other than the file's.
     pub step: Option<f64>,
-    pub gauss_seidel: bool,
+    pub coupling: Coupling,
 }
 
 pub struct SequenceWorker {
@@ -523,9 +583,7 @@ impl campaign::Experiment for FullSequence {
         if let Some(step) = self.step {
             d["step"] = step.into();
         }
-        if self.gauss_seidel {
-            d["algorithm"] = "gauss-seidel".into();
-        }
+        self.coupling.describe_into(&mut d);
         d
     }
 
@@ -556,8 +614,8 @@ impl campaign::Experiment for FullSequence {
         configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
         let step = self.step.or(w.system.step_size).context("the system file gives no step size")?;
         let stop = w.system.stop_time.unwrap_or(300.0);
-        let algorithm = if self.gauss_seidel { master::GaussSeidel::boxed() } else { master::Jacobi::boxed() };
-        let (rec, _) = acquire(&mut w.system, &w.arms, algorithm, step, stop, &mut [])?;
+        self.coupling.apply(&mut w.system);
+        let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, &mut [])?;
         Ok(rec.timelines)
     }
 }

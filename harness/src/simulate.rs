@@ -10,6 +10,8 @@ pub struct Options {
     pub fmu_dirs: Vec<PathBuf>,
     pub sets: Vec<String>,
     pub algorithm: fn() -> Box<dyn Algorithm>,
+    /// Pass input derivatives where both ends of a connection take them.
+    pub input_derivatives: bool,
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub trace: PathBuf,
@@ -32,6 +34,7 @@ pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String]) -> Result<System
 
 pub fn simulate(o: &Options) -> Result<()> {
     let mut system = load(&o.path, &o.fmu_dirs, &o.sets)?;
+    system.input_derivatives = o.input_derivatives;
     let step = o.step.or(system.step_size).context("no step size: give --step")?;
     let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);

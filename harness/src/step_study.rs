@@ -1,14 +1,15 @@
 //! `lisa-acq steps`: how the acquisition depends on the communication step a user's system
 //! simulator picks (docs/step-size.md). For steps from 1 ms to 200 ms, with Jacobi and
-//! Gauss-Seidel: the full acquisition of the arm and of the constellation (fraction of runs
-//! established within 300 s and the mean time of the last arm), and single-scan P_fail of the
-//! exact model at 6 and 200 urad/s. Campaigns are the usual resumable ones (under
-//! `--campaigns`); compute, then a typed result, then the Markdown and the SVG.
+//! Gauss-Seidel, each with held inputs and with input derivatives: the full acquisition of the
+//! arm and of the constellation (fraction of runs established within 300 s and the mean time of
+//! the last arm), and single-scan P_fail of the exact model at 6 and 200 urad/s (Jacobi, held
+//! and with derivatives). Campaigns are the usual resumable ones (under `--campaigns`); compute,
+//! then a typed result, then the Markdown and the SVG.
 //!
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
 use crate::mc::{summarise, Exact, ScanSetup};
-use crate::run::FullSequence;
+use crate::run::{Coupling, FullSequence};
 use anyhow::Result;
 use campaign::Proportion;
 use plotters::prelude::*;
@@ -33,11 +34,11 @@ pub struct Options {
     pub threads: usize,
 }
 
-/// One system at one step with one algorithm.
+/// One system at one step with one coupling.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct SequencePoint {
     pub system: &'static str,
-    pub gauss_seidel: bool,
+    pub coupling: Coupling,
     pub step: f64,
     pub established: Proportion,
     /// Mean over the established runs of the time the last arm was established [s].
@@ -51,6 +52,7 @@ pub struct ScanPoint {
     pub step: f64,
     /// Whether this is the camera's own step (half its window).
     pub camera_step: bool,
+    pub input_derivatives: bool,
     pub p_fail: Proportion,
 }
 
@@ -58,66 +60,77 @@ pub struct ScanPoint {
 pub struct Study {
     pub sequences: Vec<SequencePoint>,
     pub scans: Vec<ScanPoint>,
-    pub advice: Advice,
+    /// Held inputs first, then input derivatives.
+    pub advice: [Advice; 2],
 }
 
-/// What the study tells a user choosing a step.
+/// What the study tells a user choosing a step, with or without input derivatives.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Advice {
+    pub input_derivatives: bool,
     /// The longest step at which every acquisition of both systems closed with both algorithms,
-    /// its mean time within `TIME_TOLERANCE` of the 1 ms one [s].
+    /// its mean time within `TIME_TOLERANCE` of the 1 ms one with held inputs [s].
     pub sequence_step: f64,
-    /// Per speed: the longest step whose P_fail interval overlaps the camera's own step's [s].
+    /// Per speed: the longest step whose P_fail interval overlaps that of the camera's own step
+    /// with held inputs [s].
     pub scan_steps: Vec<(f64, f64)>,
 }
 
 /// How far a mean acquisition time may move from the 1 ms one and still count as the same [s].
 pub const TIME_TOLERANCE: f64 = 0.5;
 
-fn advise(sequences: &[SequencePoint], scans: &[ScanPoint]) -> Advice {
+fn advise(sequences: &[SequencePoint], scans: &[ScanPoint], input_derivatives: bool) -> Advice {
+    // The reference is the finest step with held inputs, the answer every master gives.
     let fine = |p: &SequencePoint| {
         sequences
             .iter()
-            .find(|q| q.system == p.system && q.gauss_seidel == p.gauss_seidel && q.step == STEPS[0])
+            .find(|q| {
+                q.system == p.system
+                    && q.coupling == Coupling { input_derivatives: false, ..p.coupling }
+                    && q.step == STEPS[0]
+            })
             .map_or(f64::NAN, |q| q.mean_time)
     };
     let good = |step: f64| {
         sequences
             .iter()
-            .filter(|p| p.step == step)
+            .filter(|p| p.step == step && p.coupling.input_derivatives == input_derivatives)
             .all(|p| p.established.successes == p.established.trials && (p.mean_time - fine(p)).abs() <= TIME_TOLERANCE)
     };
     let sequence_step = STEPS.iter().copied().take_while(|&h| good(h)).last().unwrap_or(STEPS[0]);
     let mut scan_steps = Vec::new();
     for speed in SPEEDS {
-        let at: Vec<&ScanPoint> = scans.iter().filter(|p| p.speed == speed).collect();
-        let Some(own) = at.iter().find(|p| p.camera_step) else { continue };
+        let at: Vec<&ScanPoint> =
+            scans.iter().filter(|p| p.speed == speed && p.input_derivatives == input_derivatives).collect();
+        let Some(own) = scans.iter().find(|p| p.speed == speed && p.camera_step && !p.input_derivatives) else {
+            continue;
+        };
         let overlaps = |p: &&&ScanPoint| p.p_fail.low <= own.p_fail.high && p.p_fail.high >= own.p_fail.low;
         let longest = at.iter().take_while(|p| overlaps(p)).last().map_or(own.step, |p| p.step);
         scan_steps.push((speed, longest));
     }
-    Advice { sequence_step, scan_steps }
+    Advice { input_derivatives, sequence_step, scan_steps }
 }
 
 pub fn compute(o: &Options) -> Result<Study> {
     let mut sequences = Vec::new();
     for (system, runs) in [("arm", o.arm_runs), ("constellation", o.constellation_runs)] {
-        for gauss_seidel in [false, true] {
+        for coupling in Coupling::ALL {
             for step in STEPS {
                 let e = FullSequence {
                     system: o.fmu_dir.join(format!("{system}.ssp")),
                     fmu_dirs: Vec::new(),
                     sigma_n: 0.7 * URAD,
                     step: Some(step),
-                    gauss_seidel,
+                    coupling,
                 };
-                let algorithm = if gauss_seidel { "gs" } else { "jacobi" };
-                let path = o.campaigns.join(format!("{system}-{algorithm}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
+                let tag = coupling.tag();
+                let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let records = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
                 let times = crate::run::established_times(&records);
                 sequences.push(SequencePoint {
                     system,
-                    gauss_seidel,
+                    coupling,
                     step,
                     established: campaign::clopper_pearson(times.len() as u64, records.len() as u64),
                     mean_time: times.iter().sum::<f64>() / times.len().max(1) as f64,
@@ -133,25 +146,31 @@ pub fn compute(o: &Options) -> Result<Study> {
         let mut steps: Vec<f64> = STEPS.iter().copied().filter(|&h| h >= own / 10.0).chain([own]).collect();
         steps.sort_by(f64::total_cmp);
         steps.dedup();
-        for step in steps {
-            let e = Exact {
-                setup,
-                system: o.fmu_dir.join("single_scan.ssp"),
-                fmu_dirs: Vec::new(),
-                step: (step != own).then_some(step),
-            };
-            let path = o.campaigns.join(format!(
-                "scan-{}urad-{}us-n{}-s{}.jsonl",
-                speed / URAD,
-                (step * 1e6).round(),
-                o.scan_runs,
-                o.seed
-            ));
-            let records = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
-            scans.push(ScanPoint { speed, step, camera_step: step == own, p_fail: summarise(&records).p_fail });
+        for input_derivatives in [false, true] {
+            for &step in &steps {
+                let coupling = Coupling { gauss_seidel: false, input_derivatives };
+                let e = Exact {
+                    setup,
+                    system: o.fmu_dir.join("single_scan.ssp"),
+                    fmu_dirs: Vec::new(),
+                    step: (step != own).then_some(step),
+                    coupling,
+                };
+                let path = o.campaigns.join(format!(
+                    "scan-{}urad-{}us-{}-n{}-s{}.jsonl",
+                    speed / URAD,
+                    (step * 1e6).round(),
+                    coupling.tag(),
+                    o.scan_runs,
+                    o.seed
+                ));
+                let records = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
+                let p_fail = summarise(&records).p_fail;
+                scans.push(ScanPoint { speed, step, camera_step: step == own, input_derivatives, p_fail });
+            }
         }
     }
-    let advice = advise(&sequences, &scans);
+    let advice = [false, true].map(|d| advise(&sequences, &scans, d));
     Ok(Study { sequences, scans, advice })
 }
 
@@ -163,76 +182,90 @@ pub fn markdown(study: &Study, o: &Options, command: &str) -> String {
         "# Communication step and the acquisition\n\n\
          What a system simulator's fixed communication step does to the acquisition with the four FMUs, \
          made by `{command}` ({} arm and {} constellation acquisitions, {} single scans per point, seed {}). \
-         The FMUs hold their inputs over a step (zero-order hold; no input derivatives are passed). \
+         By default the FMUs hold their inputs over a step (zero-order hold), as every master does that \
+         passes no input derivatives; with `--input-derivatives` our master passes the first derivatives \
+         FMI 2.0 offers (IfpMirror's pointing into FarFieldLink, FarFieldLink's sensor power and spot \
+         into AcquisitionCamera), and the inputs follow a straight line over each step. \
          The re-pointing uses the time tags of `systems/README.md`, so it does not depend on the step; \
          what does is the camera: beyond its `max_step`, half its integration window (2.5 ms at the \
-         systems' 200 urad/s), it sees one held power and spot for a whole window or more, and it \
-         says so with an fmi2Warning.\n",
+         systems' 200 urad/s), it sees one held power and spot (or one straight piece of them) for a \
+         whole window or more, and it says so with an fmi2Warning.\n",
         o.arm_runs, o.constellation_runs, o.scan_runs, o.seed
     );
     let _ = writeln!(m, "![step study](step-size.svg)\n");
-    let a = &study.advice;
-    let _ = writeln!(
-        m,
-        "## Which step to choose\n\n\
-         - Full acquisitions: up to **{} ms** every run of both systems closed, with Jacobi and \
-         Gauss-Seidel, its mean time within {TIME_TOLERANCE} s of the 1 ms one.",
-        a.sequence_step * 1e3
-    );
-    for (speed, step) in &a.scan_steps {
+    let _ = writeln!(m, "## Which step to choose\n");
+    for a in &study.advice {
+        let how = if a.input_derivatives { "With input derivatives" } else { "With held inputs (any master)" };
         let _ = writeln!(
             m,
-            "- Single scans at {} urad/s: up to **{} ms** P_fail stays within the statistics of the camera's own \
-             step (the 95 % intervals overlap).",
-            speed / URAD,
-            step * 1e3
+            "- {how}, full acquisitions: up to **{} ms** every run of both systems closed, with Jacobi and \
+             Gauss-Seidel, its mean time within {TIME_TOLERANCE} s of the 1 ms one.",
+            a.sequence_step * 1e3
         );
-    }
-    let _ = writeln!(
-        m,
-        "- Beyond that the camera, not the master, sets the limit: a scanning beam crosses the \
-         receiver in a few milliseconds, and a held input sees it at one instant per step or not at all.\n"
-    );
-    let _ = writeln!(
-        m,
-        "## Full acquisitions (drawn positions and seeds, designed track width, 300 s)\n\n\
-         | system | step [ms] | Jacobi: established | Jacobi: mean time [s] | Gauss-Seidel: established | Gauss-Seidel: mean time [s] |\n\
-         |---|---|---|---|---|---|"
-    );
-    for system in ["arm", "constellation"] {
-        for step in STEPS {
-            let at = |gs: bool| {
-                study.sequences.iter().find(|p| p.system == system && p.step == step && p.gauss_seidel == gs)
-            };
-            let (Some(j), Some(g)) = (at(false), at(true)) else { continue };
-            let cell = |p: &SequencePoint| {
-                (
-                    format!("{}/{}", p.established.successes, p.established.trials),
-                    if p.established.successes > 0 { format!("{:.3}", p.mean_time) } else { "-".into() },
-                )
-            };
-            let ((je, jt), (ge, gt)) = (cell(j), cell(g));
-            let _ = writeln!(m, "| {system} | {} | {je} | {jt} | {ge} | {gt} |", step * 1e3);
+        for (speed, step) in &a.scan_steps {
+            let _ = writeln!(
+                m,
+                "- {how}, single scans at {} urad/s: up to **{} ms** P_fail stays within the statistics of the \
+                 camera's own step (the 95 % intervals overlap).",
+                speed / URAD,
+                step * 1e3
+            );
         }
     }
     let _ = writeln!(
         m,
-        "\n## Single-scan P_fail of the exact model (design track width, 50 mHz controller)\n\n\
+        "- Beyond that the camera, not the master, sets the limit: a beam scanning at 200 urad/s crosses \
+         the receiver in a few tens of milliseconds, and a held input sees it at one instant per step or \
+         not at all. Input derivatives let the camera follow the power on a straight line through its \
+         value and slope at the start of each step: that follows the pass while the step is shorter than \
+         the pass (compare the columns below), and misses it, overshooting on its rising flank and cut \
+         to zero on its falling one, when the step is longer. They move the limit out; they cannot \
+         replace a step shorter than the pass.\n"
+    );
+    let _ = writeln!(
+        m,
+        "## Full acquisitions (drawn positions and seeds, designed track width, 300 s)\n\n\
+         Each cell: runs established / runs, mean time of the last arm [s].\n"
+    );
+    let header: Vec<String> = Coupling::ALL.iter().map(|c| c.name()).collect();
+    let _ = writeln!(m, "| system | step [ms] | {} |\n|---|---|{}", header.join(" | "), "---|".repeat(header.len()));
+    for system in ["arm", "constellation"] {
+        for step in STEPS {
+            let cells: Vec<String> = Coupling::ALL
+                .iter()
+                .filter_map(|&c| {
+                    study.sequences.iter().find(|p| p.system == system && p.step == step && p.coupling == c)
+                })
+                .map(|p| {
+                    let time = if p.established.successes > 0 { format!("{:.3}", p.mean_time) } else { "-".into() };
+                    format!("{}/{}, {time}", p.established.successes, p.established.trials)
+                })
+                .collect();
+            if cells.len() == Coupling::ALL.len() {
+                let _ = writeln!(m, "| {system} | {} | {} |", step * 1e3, cells.join(" | "));
+            }
+        }
+    }
+    let _ = writeln!(
+        m,
+        "\n## Single-scan P_fail of the exact model (design track width, 50 mHz controller, Jacobi)\n\n\
          The camera integrates while the scan moves 1 urad (gamma t_int, as the paper's R_d): 167 ms at \
          6 urad/s, 5 ms at 200 urad/s; its own step is half that.\n\n\
-         | speed [urad/s] | step [ms] | P_fail | 95 % interval |\n|---|---|---|---|"
+         | speed [urad/s] | step [ms] | held: P_fail | held: 95 % interval | derivatives: P_fail | derivatives: 95 % interval |\n\
+         |---|---|---|---|---|---|"
     );
-    for p in &study.scans {
-        let own = if p.camera_step { " (the camera's own)" } else { "" };
-        let _ = writeln!(
-            m,
-            "| {} | {:.3}{own} | {:.2} % | [{:.2}, {:.2}] % |",
-            p.speed / URAD,
-            p.step * 1e3,
-            100.0 * p.p_fail.value,
-            100.0 * p.p_fail.low,
-            100.0 * p.p_fail.high
-        );
+    let percent = |p: &Proportion| {
+        (format!("{:.2} %", 100.0 * p.value), format!("[{:.2}, {:.2}] %", 100.0 * p.low, 100.0 * p.high))
+    };
+    for held in study.scans.iter().filter(|p| !p.input_derivatives) {
+        let Some(derived) =
+            study.scans.iter().find(|p| p.input_derivatives && p.speed == held.speed && p.step == held.step)
+        else {
+            continue;
+        };
+        let own = if held.camera_step { " (the camera's own)" } else { "" };
+        let ((hp, hi), (dp, di)) = (percent(&held.p_fail), percent(&derived.p_fail));
+        let _ = writeln!(m, "| {} | {:.3}{own} | {hp} | {hi} | {dp} | {di} |", held.speed / URAD, held.step * 1e3);
     }
     m
 }
@@ -251,27 +284,30 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
             .y_label_area_size(55)
             .build_cartesian_2d((0.0008f64..0.25f64).log_scale(), (lo - 1.0)..(hi + 1.0))?;
         chart.configure_mesh().x_desc("communication step [s]").y_desc("time [s]").draw()?;
-        let styles = [
-            ("arm", false, BLUE),
-            ("arm", true, CYAN),
-            ("constellation", false, RED),
-            ("constellation", true, MAGENTA),
-        ];
-        for (system, gs, colour) in styles {
+        let palette = [[BLUE, CYAN, GREEN, BLACK], [RED, MAGENTA, RGBColor(230, 140, 0), RGBColor(120, 60, 0)]];
+        let styles = ["arm", "constellation"].into_iter().zip(palette).flat_map(|(system, colours)| {
+            Coupling::ALL.into_iter().zip(colours).map(move |(c, colour)| (system, c, colour))
+        });
+        for (system, coupling, colour) in styles {
             let points: Vec<(f64, f64)> = study
                 .sequences
                 .iter()
-                .filter(|p| p.system == system && p.gauss_seidel == gs && p.established.successes > 0)
+                .filter(|p| p.system == system && p.coupling == coupling && p.established.successes > 0)
                 .map(|p| (p.step, p.mean_time))
                 .collect();
-            let label = format!("{system}, {}", if gs { "Gauss-Seidel" } else { "Jacobi" });
+            let label = format!("{system}, {}", coupling.name());
             chart
                 .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
                 .label(label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
             chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
         }
-        chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.85))
+            .draw()?;
 
         let mut chart = ChartBuilder::on(&right)
             .caption("Single scan, exact model: P_fail", ("sans-serif", 18))
@@ -280,12 +316,24 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
             .y_label_area_size(55)
             .build_cartesian_2d((0.0008f64..0.25f64).log_scale(), (1e-4f64..1.0f64).log_scale())?;
         chart.configure_mesh().x_desc("communication step [s]").y_desc("P_fail").draw()?;
-        for (speed, colour) in SPEEDS.into_iter().zip([BLUE, RED]) {
-            let points: Vec<(f64, Proportion)> =
-                study.scans.iter().filter(|p| p.speed == speed).map(|p| (p.step, p.p_fail)).collect();
-            crate::plot::proportions(&mut chart, &points, colour, &format!("{} urad/s", speed / URAD))?;
+        for (speed, colours) in SPEEDS.into_iter().zip([[BLUE, CYAN], [RED, MAGENTA]]) {
+            for (input_derivatives, colour) in [false, true].into_iter().zip(colours) {
+                let points: Vec<(f64, Proportion)> = study
+                    .scans
+                    .iter()
+                    .filter(|p| p.speed == speed && p.input_derivatives == input_derivatives)
+                    .map(|p| (p.step, p.p_fail))
+                    .collect();
+                let how = if input_derivatives { "derivatives" } else { "held" };
+                crate::plot::proportions(&mut chart, &points, colour, &format!("{} urad/s, {how}", speed / URAD))?;
+            }
         }
-        chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.85))
+            .draw()?;
         Ok(())
     })
 }

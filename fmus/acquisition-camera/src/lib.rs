@@ -10,10 +10,14 @@
 //! view is not seen. `centroid_time` says against which line of sight the centroid was measured
 //! (the energy-weighted `spot_time` of the window), so that the mirror can apply it to its
 //! pointing of that time whatever the communication step and the master's order.
+//!
+//! The light is held over each step, or, when the master passes input derivatives
+//! (`canInterpolateInputs`), follows them: P(t) = max(0, P_k + dP/dt (t - t_k)), the spot and its
+//! time likewise, integrated exactly over each window's share of the step.
 
 use detector::{Detector, Measurement};
-use fmi2_export::{Model, StepOutcome};
-use fmu_variables::acquisition_camera::Variables;
+use fmi2_export::{input_rate as rate, Model, StepOutcome};
+use fmu_variables::acquisition_camera::{vr, Variables};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -27,6 +31,21 @@ enum NoiseModel {
 /// Below this expected SNR a sampled frame cannot reach any sensible threshold (a 35-sigma
 /// excursion at the default of 40), so the frame is not drawn and the expected values stand.
 const NEGLIGIBLE_SNR: f64 = 5.0;
+
+/// The light on the sensor over one step, as a value and a rate from the step's start: power
+/// [W], spot direction [rad] and the time of the line of sight the spot is seen against [s].
+struct Light {
+    power: (f64, f64),
+    spot: ([f64; 2], [f64; 2]),
+    spot_time: (f64, f64),
+}
+
+/// The integral over [a, b] of (p0 + p1 (t - t0)) (q0 + q1 (t - t0)); with both rates zero it is
+/// exactly p0 (b - a) q0, the held value's.
+fn integral_of_product((p0, p1): (f64, f64), (q0, q1): (f64, f64), t0: f64, a: f64, b: f64) -> f64 {
+    let (ta, tb) = (a - t0, b - t0);
+    p0 * (b - a) * q0 + (p0 * q1 + p1 * q0) * (tb * tb - ta * ta) / 2.0 + p1 * q1 * (tb * tb * tb - ta * ta * ta) / 3.0
+}
 
 #[derive(Clone, Serialize, Deserialize)]
 pub struct AcquisitionCamera {
@@ -76,15 +95,31 @@ impl AcquisitionCamera {
         self.time_known = true;
     }
 
-    /// Adds the light of `dt` seconds at `power` on `spot`, a direction measured against the line
-    /// of sight of time `spot_time` (negative: unknown).
-    fn accumulate(&mut self, power: f64, spot: [f64; 2], spot_time: f64, dt: f64) {
-        let e = power * dt.max(0.0);
+    /// Adds the light of the step that began at `t0` between the times `a` and `b`: the energy
+    /// where the power is positive and the spot in the field of view, and its moments. A spot
+    /// time below zero means unknown.
+    fn accumulate(&mut self, light: &Light, t0: f64, a: f64, b: f64) {
+        let (p0, p1) = light.power;
+        // The part of [a, b] where the (linear) power is positive.
+        let (a, b) = if p1 > 0.0 {
+            (a.max(t0 - p0 / p1), b)
+        } else if p1 < 0.0 {
+            (a, b.min(t0 - p0 / p1))
+        } else {
+            (a, if p0 > 0.0 { b } else { a })
+        };
+        let mid = (a + b) / 2.0 - t0;
+        let (s, ds) = light.spot;
+        if b <= a || !self.detector.in_field([s[0] + ds[0] * mid, s[1] + ds[1] * mid]) {
+            return;
+        }
+        let integral = |q: (f64, f64)| integral_of_product(light.power, q, t0, a, b);
+        let e = integral((1.0, 0.0));
         self.energy += e;
-        self.moment[0] += e * spot[0];
-        self.moment[1] += e * spot[1];
-        self.time_moment += e * spot_time;
-        self.time_known &= e == 0.0 || spot_time >= 0.0;
+        self.moment[0] += integral((s[0], ds[0]));
+        self.moment[1] += integral((s[1], ds[1]));
+        self.time_moment += integral(light.spot_time);
+        self.time_known &= e == 0.0 || light.spot_time.0 >= 0.0;
     }
 }
 
@@ -143,30 +178,35 @@ impl Model for AcquisitionCamera {
         v.centroid_time = seen_at;
     }
 
-    fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
-        let (spot, spot_time) = ([v.spot_x, v.spot_y], v.spot_time);
-        let power = if self.detector.in_field(spot) { v.sensor_power } else { 0.0 };
+    fn do_step(&mut self, v: &mut Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
+        let light = Light {
+            power: (v.sensor_power, rate(rates, vr::SENSOR_POWER)),
+            spot: ([v.spot_x, v.spot_y], [rate(rates, vr::SPOT_X), rate(rates, vr::SPOT_Y)]),
+            spot_time: (v.spot_time, rate(rates, vr::SPOT_TIME)),
+        };
         let end = time + step;
         let mut at = time;
         loop {
             let boundary = self.start + (self.window + 1) as f64 * self.integration_time;
             if boundary > end + 1e-9 * self.integration_time {
-                self.accumulate(power, spot, spot_time, end - at);
+                self.accumulate(&light, time, at, end);
                 break;
             }
-            self.accumulate(power, spot, spot_time, boundary - at);
+            self.accumulate(&light, time, at, boundary);
             self.finish_window(boundary);
             at = boundary;
         }
         Ok(StepOutcome::Continue)
     }
 
-    /// Half a window: the inputs are held over each step, so a longer step sees one power and
-    /// spot for a whole window or more.
+    /// Half a window: the inputs are held (or, with derivatives, extrapolated on a straight
+    /// line) over each step, so a longer step sees one power and spot, or one straight piece of
+    /// them, for a whole window or more.
     fn max_step(&self) -> Option<(f64, &'static str)> {
         Some((
             self.integration_time / 2.0,
-            "the sensor power and spot are held over each step, so every window inside it sees the same light \
+            "the sensor power and spot are held (or, with input derivatives, extrapolated on a straight line) \
+             over each step, so every window inside it sees the same light (or one straight piece of it) \
              and detections, centroids and their times depend on the step",
         ))
     }

@@ -42,7 +42,7 @@ impl Model for AttitudeControl {
         v.phase_margin = self.phase_margin;
     }
 
-    fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Variables, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
         self.jitter.set_external_acceleration(time, [v.torque_x / self.inertia, v.torque_y / self.inertia]);
         self.jitter.advance_to(time + step);
         Ok(StepOutcome::Continue)

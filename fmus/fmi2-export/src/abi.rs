@@ -496,7 +496,9 @@ pub unsafe fn do_step<M: Model>(
             }
         }
         let model = core.model.as_mut().ok_or("model not initialized")?;
-        let outcome = model.do_step(&mut core.vars, current, step)?;
+        let outcome = model.do_step(&mut core.vars, &inst.input_rates, current, step);
+        inst.input_rates.fill(0.0);
+        let outcome = outcome?;
         core.time = current + step;
         model.calculate_values(&mut core.vars, core.time);
         core.dirty = false;
@@ -714,7 +716,89 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     })
 }
 
-/// The functions whose capability flags are false in every lisa-acq model description.
+/// A continuous Real variable of the given causality, and a derivative order the call accepts.
+fn derivative_of<V: Variables>(
+    vr: u32,
+    order: i32,
+    causality: Causality,
+    max_order: i32,
+) -> Result<&'static VariableInfo, String> {
+    let info = variable::<V>(vr, BaseType::Real)?;
+    if info.causality != causality || info.variability != Variability::Continuous {
+        return Err(format!(
+            "'{}' is not a continuous Real {}: only those have time derivatives here",
+            info.name,
+            if causality == Causality::Input { "input" } else { "output" }
+        ));
+    }
+    if !(1..=max_order).contains(&order) {
+        return Err(format!("derivative order {order} for '{}' is not between 1 and {max_order}", info.name));
+    }
+    Ok(info)
+}
+
+/// Input derivatives for the next step. First derivatives are used; higher orders, which a
+/// master may pass when the connected output provides them, are checked and left unused
+/// (linear interpolation), as the standard allows.
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    order: *const Fmi2Integer,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
+    if !M::Variables::CAN_INTERPOLATE_INPUTS {
+        return unsupported::<M>(c, Call::SetRealInputDerivatives);
+    }
+    guarded::<M>(c, Call::SetRealInputDerivatives, |inst| {
+        let n = count::<M::Variables>(n)?;
+        let (vrs, orders, values) = (slice(vr, n, "vr")?, slice(order, n, "order")?, slice(value, n, "value")?);
+        // Check all before changing any.
+        for ((&r, &k), &x) in vrs.iter().zip(orders).zip(values) {
+            let info = derivative_of::<M::Variables>(r, k, Causality::Input, i32::MAX)?;
+            if !x.is_finite() {
+                return Err(format!("derivative {x} for '{}' is not a finite number", info.name));
+            }
+        }
+        for ((&r, &k), &x) in vrs.iter().zip(orders).zip(values) {
+            if k == 1 {
+                inst.input_rates[r as usize] = x;
+            }
+        }
+        Ok(status::OK)
+    })
+}
+
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: usize,
+    order: *const Fmi2Integer,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
+    if M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER < 1 {
+        return unsupported::<M>(c, Call::GetRealOutputDerivatives);
+    }
+    guarded::<M>(c, Call::GetRealOutputDerivatives, |inst| {
+        let n = count::<M::Variables>(n)?;
+        let (vrs, orders, out) = (slice(vr, n, "vr")?, slice(order, n, "order")?, slice_mut(value, n, "value")?);
+        for (&r, &k) in vrs.iter().zip(orders) {
+            derivative_of::<M::Variables>(r, k, Causality::Output, M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER)?;
+        }
+        inst.core.refresh()?;
+        let core = &inst.core;
+        let model = core.model.as_ref().ok_or("model not initialized")?;
+        for ((o, &r), &k) in out.iter_mut().zip(vrs).zip(orders) {
+            *o = model.output_derivative(&core.vars, r, k, core.time).ok_or_else(|| {
+                format!("the derivative of order {k} of '{}' is not known", M::Variables::TABLE[r as usize].name)
+            })?;
+        }
+        Ok(status::OK)
+    })
+}
+
+/// The functions whose capability flags are false in every lisa-acq model description (or, for
+/// the derivative functions, in this one).
 pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call) -> Fmi2Status {
     guarded::<M>(c, call, |_| {
         Err(match call {

@@ -305,6 +305,11 @@ pub struct Instance<M: Model> {
     pub states: HashSet<usize>,
     /// A step longer than the model's `max_step` was warned about (once per instance).
     pub step_warned: bool,
+    /// First time derivatives of the Real inputs at the current communication point, by value
+    /// reference, as fmi2SetRealInputDerivatives set them for the next step (zero elsewhere).
+    /// They are consumed by that step, so a master that stops setting them gets the zero-order
+    /// hold, and are not part of the FMU state, which is taken at a communication point.
+    pub input_rates: Vec<f64>,
 }
 
 impl<M: Model> Instance<M> {
@@ -316,6 +321,7 @@ impl<M: Model> Instance<M> {
             returned_strings: Vec::new(),
             states: HashSet::new(),
             step_warned: false,
+            input_rates: vec![0.0; M::Variables::TABLE.len()],
         }
     }
 

@@ -55,6 +55,10 @@ pub trait Variables: Default + Clone + Serialize + DeserializeOwned + Send + 'st
     const GUID: &'static str;
     const TABLE: &'static [VariableInfo];
     const LOG_CATEGORIES: &'static [&'static str];
+    /// `canInterpolateInputs` of the description: fmi2SetRealInputDerivatives is accepted.
+    const CAN_INTERPOLATE_INPUTS: bool;
+    /// `maxOutputDerivativeOrder` of the description: fmi2GetRealOutputDerivatives answers up to it.
+    const MAX_OUTPUT_DERIVATIVE_ORDER: i32;
 
     fn get_real(&self, vr: u32) -> f64;
     fn set_real(&mut self, vr: u32, value: f64);
@@ -64,6 +68,12 @@ pub trait Variables: Default + Clone + Serialize + DeserializeOwned + Send + 'st
     fn set_boolean(&mut self, vr: u32, value: bool);
     fn get_string(&self, vr: u32) -> &str;
     fn set_string(&mut self, vr: u32, value: String);
+}
+
+/// The rate `do_step` got for input `vr`: zero where the master set none (or for a direct call
+/// with no rates at all).
+pub fn input_rate(rates: &[f64], vr: u32) -> f64 {
+    rates.get(vr as usize).copied().unwrap_or(0.0)
 }
 
 /// How a communication step ended.
@@ -91,8 +101,17 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// model's state. Called after every step and whenever an input changed before a get.
     fn calculate_values(&self, v: &mut Self::Variables, time: f64);
 
-    /// Advances the model from `time` to `time + step` with the inputs held constant.
-    fn do_step(&mut self, v: &mut Self::Variables, time: f64, step: f64) -> Result<StepOutcome, String>;
+    /// Advances the model from `time` to `time + step`. Each Real input u holds its value, or,
+    /// in a model with `canInterpolateInputs`, follows u + rates[vr] (t - time), with `rates` (by
+    /// value reference) as the master set them for this step and zero where it did not.
+    fn do_step(&mut self, v: &mut Self::Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String>;
+
+    /// The `order`-th time derivative of the continuous Real output `vr` at `time`, for models
+    /// whose description declares `maxOutputDerivativeOrder` of at least `order`; `None` where the
+    /// model does not know it (the call then fails naming the variable).
+    fn output_derivative(&self, _v: &Self::Variables, _vr: u32, _order: i32, _time: f64) -> Option<f64> {
+        None
+    }
 
     /// The longest communication step whose result does not depend on the step, and what a
     /// longer one approximates (for the warning); `None` if the result never depends on it. The
@@ -299,22 +318,22 @@ macro_rules! export_fmi2 {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: Fmi2Component,
-                _vr: *const Fmi2ValueReference,
-                _n: usize,
-                _order: *const Fmi2Integer,
-                _value: *const Fmi2Real,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                order: *const Fmi2Integer,
+                value: *const Fmi2Real,
             ) -> Fmi2Status {
-                abi::unsupported::<M>(c, abi::Call::SetRealInputDerivatives)
+                abi::set_real_input_derivatives::<M>(c, vr, n, order, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
                 c: Fmi2Component,
-                _vr: *const Fmi2ValueReference,
-                _n: usize,
-                _order: *const Fmi2Integer,
-                _value: *mut Fmi2Real,
+                vr: *const Fmi2ValueReference,
+                n: usize,
+                order: *const Fmi2Integer,
+                value: *mut Fmi2Real,
             ) -> Fmi2Status {
-                abi::unsupported::<M>(c, abi::Call::GetRealOutputDerivatives)
+                abi::get_real_output_derivatives::<M>(c, vr, n, order, value)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(

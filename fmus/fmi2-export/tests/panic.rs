@@ -26,6 +26,8 @@ impl Variables for Vars {
         max: f64::INFINITY,
     }];
     const LOG_CATEGORIES: &'static [&'static str] = &["logStatusError", "logCalls"];
+    const CAN_INTERPOLATE_INPUTS: bool = false;
+    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 0;
     fn get_real(&self, _: u32) -> f64 {
         self.y
     }
@@ -57,7 +59,7 @@ impl Model for Panicky {
     fn calculate_values(&self, v: &mut Vars, time: f64) {
         v.y = time;
     }
-    fn do_step(&mut self, _: &mut Vars, time: f64, _: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, _: &mut Vars, _: &[f64], time: f64, _: f64) -> Result<StepOutcome, String> {
         if time >= 1.0 {
             panic!("model bug at t = {time}");
         }

@@ -99,6 +99,14 @@ impl IfpMirror {
         }
     }
 
+    /// The deflection's rate of change between the jumps of re-pointing: the scan's velocity.
+    fn deflection_rate(&self, time: f64) -> [f64; 2] {
+        match self.phase {
+            Phase::Scanning { since } => self.spiral.velocity(time - since),
+            _ => [0.0; 2],
+        }
+    }
+
     fn deflection(&self, time: f64) -> [f64; 2] {
         match self.phase {
             Phase::Waiting | Phase::GaveUp => [0.0; 2],
@@ -182,7 +190,7 @@ impl Model for IfpMirror {
         v.revolutions = self.spiral.revolutions();
     }
 
-    fn do_step(&mut self, v: &mut Variables, time: f64, step: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Variables, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
         let end = time + step;
         let rising = v.detected && !self.last_detected;
         self.last_detected = v.detected;
@@ -217,6 +225,31 @@ impl Model for IfpMirror {
         self.jitter.advance_to(end);
         Ok(StepOutcome::Continue)
     }
+
+    /// The pointing's first derivative as the mirror moves it: the scan's velocity (the attitude
+    /// is an input and the mirror jitter is held between its draws), so a master can pass the
+    /// beam's motion within the next step to the link.
+    fn output_derivative(&self, _v: &Variables, vr: u32, order: i32, time: f64) -> Option<f64> {
+        use fmu_variables::ifp_mirror::vr;
+        let rate = self.deflection_rate(time);
+        match (vr, order) {
+            (vr::POINT_X | vr::DEFLECT_X, 1) => Some(rate[0]),
+            (vr::POINT_Y | vr::DEFLECT_Y, 1) => Some(rate[1]),
+            (vr::POINT_TIME, 1) => Some(1.0),
+            (vr::SCAN_RADIUS_NOW, 1) => Some(match self.phase {
+                Phase::Scanning { since } => {
+                    let (d, r) = self.spiral.position(time - since);
+                    if r > 0.0 {
+                        (d[0] * rate[0] + d[1] * rate[1]) / r
+                    } else {
+                        self.spiral.speed
+                    }
+                }
+                _ => 0.0,
+            }),
+            _ => None,
+        }
+    }
 }
 
 fmi2_export::export_fmi2!(IfpMirror);
@@ -235,7 +268,7 @@ mod tests {
             if t >= 5.3 {
                 (v.detected, v.target_x, v.target_y, v.target_time, v.detection_time) = (true, 3e-6, -2e-6, 5.2, 5.3);
             }
-            mirror.do_step(&mut v, t, step).unwrap();
+            mirror.do_step(&mut v, &[], t, step).unwrap();
             k += 1;
             t = k as f64 * step;
         }
@@ -262,9 +295,9 @@ mod tests {
         // As a Gauss-Seidel master hands it over: the camera already stepped to the step's end.
         let mut v = Variables::default();
         let mut mirror = IfpMirror::initialize(&v, 0.0).unwrap();
-        mirror.do_step(&mut v, 0.0, 5.0).unwrap();
+        mirror.do_step(&mut v, &[], 0.0, 5.0).unwrap();
         (v.detected, v.target_time, v.detection_time) = (true, 5.002, 5.0025);
-        mirror.do_step(&mut v, 5.0, 0.0025).unwrap();
+        mirror.do_step(&mut v, &[], 5.0, 0.0025).unwrap();
         assert!(matches!(mirror.phase, Phase::Reorienting { since, .. } if since == 5.0025));
     }
 
@@ -274,7 +307,7 @@ mod tests {
         let mut mirror = IfpMirror::initialize(&v, 0.0).unwrap();
         let mut w = v.clone();
         let d = mirror.scan_duration;
-        mirror.do_step(&mut w, 0.0, d + 0.01).unwrap();
+        mirror.do_step(&mut w, &[], 0.0, d + 0.01).unwrap();
         assert_eq!(mirror.scans, 1);
         let before = mirror.deflection_at(d - 0.5);
         assert_eq!(before, mirror.spiral.position(d - 0.5).0);

@@ -354,6 +354,38 @@ impl Instance {
         self.check("fmi2SetReal", s).map(drop)
     }
 
+    /// The `order[i]`-th time derivatives of the Real outputs `vr[i]` at the current time.
+    pub fn get_real_output_derivatives(&mut self, vr: &[u32], order: &[i32], out: &mut [f64]) -> Result<(), CallError> {
+        assert!(vr.len() == order.len() && vr.len() == out.len(), "one order and value per reference");
+        // SAFETY: all three arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.get_real_output_derivatives)(
+                self.component,
+                vr.as_ptr(),
+                vr.len(),
+                order.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        self.check("fmi2GetRealOutputDerivatives", s).map(drop)
+    }
+
+    /// Sets the `order[i]`-th time derivatives of the Real inputs `vr[i]` for the next step.
+    pub fn set_real_input_derivatives(&mut self, vr: &[u32], order: &[i32], values: &[f64]) -> Result<(), CallError> {
+        assert!(vr.len() == order.len() && vr.len() == values.len(), "one order and value per reference");
+        // SAFETY: all three arrays hold vr.len() elements.
+        let s = unsafe {
+            (self.lib.functions.set_real_input_derivatives)(
+                self.component,
+                vr.as_ptr(),
+                vr.len(),
+                order.as_ptr(),
+                values.as_ptr(),
+            )
+        };
+        self.check("fmi2SetRealInputDerivatives", s).map(drop)
+    }
+
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.

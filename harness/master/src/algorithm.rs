@@ -122,19 +122,24 @@ impl Algorithm for GaussSeidel {
     }
 }
 
-/// Passes the values of the given connections: every source is read before any target is set,
-/// so that an output with direct feedthrough is never read with half-updated inputs.
+/// Passes the values of the given connections, and with [`System::input_derivatives`] the first
+/// derivatives where both ends take them: every source is read before any target is set, so that
+/// an output with direct feedthrough is never read with half-updated inputs.
 pub fn transfer(system: &mut System, connections: &[usize]) -> Result<()> {
     let values = connections
         .iter()
         .map(|&i| {
-            let from = system.connections[i].from;
-            system.read(&from)
+            let c = system.connections[i];
+            let rate = if system.input_derivatives && c.derivatives { Some(system.read_rate(&c.from)?) } else { None };
+            Ok((system.read(&c.from)?, rate))
         })
         .collect::<Result<Vec<_>>>()?;
-    for (&i, value) in connections.iter().zip(values) {
+    for (&i, (value, rate)) in connections.iter().zip(values) {
         let to = system.connections[i].to;
         system.write(&to, &value)?;
+        if let Some(rate) = rate {
+            system.write_rate(&to, rate)?;
+        }
     }
     Ok(())
 }

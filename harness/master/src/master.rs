@@ -111,9 +111,13 @@ impl<'s> Master<'s> {
             c.instance.enter_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
         }
         let all: Vec<usize> = (0..self.system.connections.len()).collect();
+        // Output derivatives exist only once a step can be taken (FMI 2.0 section 4.2.4): the
+        // initial values pass alone.
+        let derivatives = std::mem::replace(&mut self.system.input_derivatives, false);
         for _ in 0..self.system.components.len() {
             transfer(self.system, &all)?;
         }
+        self.system.input_derivatives = derivatives;
         for c in &mut self.system.components {
             c.instance.exit_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
         }
@@ -217,6 +221,7 @@ mod tests {
             start_time,
             stop_time: None,
             step_size: None,
+            input_derivatives: false,
             _archive: None,
         }
     }

@@ -22,6 +22,10 @@ pub struct Variable {
 pub struct Connection {
     pub from: Variable,
     pub to: Variable,
+    /// Both ends can carry a first time derivative (FMI 2.0 section 4.2.1): a continuous Real
+    /// output of an FMU with `maxOutputDerivativeOrder` >= 1 into a continuous Real input of one
+    /// that `canInterpolateInputs`. Passed only when [`System::input_derivatives`] is on.
+    pub derivatives: bool,
 }
 
 pub struct Component {
@@ -39,6 +43,9 @@ pub struct System {
     pub start_time: f64,
     pub stop_time: Option<f64>,
     pub step_size: Option<f64>,
+    /// Pass first derivatives along the connections that can carry them. Off by default: masters
+    /// that do not (libcosim, Ecos, fmpy's) then get the very same answer from the same file.
+    pub input_derivatives: bool,
     /// The unpacked `.ssp` the FMUs were read from, kept so that [`System::write_ssp`] can pack
     /// them again.
     pub(crate) _archive: Option<crate::archive::Unpacked>,
@@ -267,9 +274,18 @@ impl System {
             if *count > 1 {
                 bail!("{what}: input {}.{} is connected twice", conn.end_element, conn.end_connector);
             }
+            let capability = |ci: usize| planned[ci].fmu.description.co_simulation.as_ref();
+            let continuous_real = |v: &ScalarVariable, t| {
+                t == BaseType::Real && v.variability == model_description::Variability::Continuous
+            };
+            let derivatives = continuous_real(fv, ft)
+                && continuous_real(tv, tt)
+                && capability(fi).is_some_and(|c| c.max_output_derivative_order >= 1)
+                && capability(ti).is_some_and(|c| c.can_interpolate_inputs);
             connections.push(Connection {
                 from: Variable { component: fi, value_reference: fv.value_reference, base_type: ft },
                 to: Variable { component: ti, value_reference: tv.value_reference, base_type: tt },
+                derivatives,
             });
         }
         let mut unconnected: Vec<String> = inputs
@@ -304,6 +320,7 @@ impl System {
             start_time: experiment.and_then(|e| e.start_time).unwrap_or(0.0),
             stop_time: experiment.and_then(|e| e.stop_time),
             step_size: experiment.and_then(|e| e.step_size()),
+            input_derivatives: false,
             _archive: file.unpacked,
         })
     }
@@ -323,6 +340,7 @@ impl System {
             start_time: experiment.start_time.unwrap_or(0.0),
             stop_time: experiment.stop_time,
             step_size: experiment.step_size,
+            input_derivatives: false,
             _archive: None,
         })
     }
@@ -402,6 +420,24 @@ impl System {
     }
 
     /// Sets a variable of its instance.
+    /// The first time derivative of a Real output now (fmi2GetRealOutputDerivatives).
+    pub fn read_rate(&mut self, v: &Variable) -> Result<f64> {
+        let c = &mut self.components[v.component];
+        let mut x = [0.0];
+        c.instance
+            .get_real_output_derivatives(&[v.value_reference], &[1], &mut x)
+            .with_context(|| format!("component '{}'", c.name))?;
+        Ok(x[0])
+    }
+
+    /// Sets the first time derivative of a Real input for the next step.
+    pub fn write_rate(&mut self, v: &Variable, rate: f64) -> Result<()> {
+        let c = &mut self.components[v.component];
+        c.instance
+            .set_real_input_derivatives(&[v.value_reference], &[1], &[rate])
+            .with_context(|| format!("component '{}'", c.name))
+    }
+
     pub fn write(&mut self, v: &Variable, value: &Value) -> Result<()> {
         let c = &mut self.components[v.component];
         write(&mut c.instance, v.value_reference, value).with_context(|| format!("component '{}'", c.name))

@@ -82,6 +82,16 @@ impl Spiral {
         let r = self.b() * phi;
         ([r * phi.cos(), r * phi.sin()], r)
     }
+
+    /// Velocity (dx/dt, dy/dt) [rad/s] a time t after the scan started: with ds/dphi =
+    /// b sqrt(1 + phi^2) and ds/dt = gamma, dphi/dt = gamma / (b sqrt(1 + phi^2)), and
+    /// d(b phi cos phi, b phi sin phi)/dphi = b (cos phi - phi sin phi, sin phi + phi cos phi).
+    pub fn velocity(&self, t: f64) -> [f64; 2] {
+        let phi = self.angle_at_arc_length(self.speed * t);
+        let (sin, cos) = phi.sin_cos();
+        let per_angle = self.speed / (1.0 + phi * phi).sqrt();
+        [per_angle * (cos - phi * sin), per_angle * (sin + phi * cos)]
+    }
 }
 
 #[cfg(test)]
@@ -103,6 +113,21 @@ mod tests {
             let (b, _) = s.position(t + dt);
             let v = (b[0] - a[0]).hypot(b[1] - a[1]) / dt;
             assert!((v / s.speed - 1.0).abs() < 1e-4, "t={t}: {v}");
+        }
+    }
+
+    #[test]
+    fn velocity_is_the_derivative_of_the_position() {
+        let s = spiral();
+        for t in [1e-3, 0.05, 0.3, 2.0, 100.0, 1000.0f64] {
+            let h = 1e-6 * t.max(1.0);
+            let (a, _) = s.position(t - h);
+            let (b, _) = s.position(t + h);
+            let v = s.velocity(t);
+            for i in 0..2 {
+                assert!((v[i] - (b[i] - a[i]) / (2.0 * h)).abs() < 1e-6 * s.speed, "t={t}: {v:?}");
+            }
+            assert!((v[0].hypot(v[1]) / s.speed - 1.0).abs() < 1e-12);
         }
     }
 
