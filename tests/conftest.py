@@ -1,6 +1,7 @@
 """Shared fixtures: the packaged FMUs under target/fmu, built by tests/run before pytest."""
 
 import pathlib
+import re
 import subprocess
 import zipfile
 
@@ -16,6 +17,23 @@ MODELS = ["FarFieldLink", "AttitudeControl", "IfpMirror", "AcquisitionCamera"]
 
 
 FOREIGN = ROOT / "tests" / "foreign"
+
+
+class SystemFile:
+    """What a test needs to know of a committed system description (systems/<name>.ssd, written
+    by `lisa-acq systems`): its step, its parameter sets' name and its components' parameters."""
+
+    def __init__(self, name: str):
+        text = (ROOT / "systems" / f"{name}.ssd").read_text()
+        self.step = float(re.search(r'baseStepSize="([^"]+)"', text).group(1))
+        self.parameter_set = re.search(r'<ssv:ParameterSet version="1.0" name="([^"]+)"', text).group(1)
+        self.parameters = {}
+        for component, body in re.findall(r'<ssd:Component name="([^"]+)"(.*?)</ssd:Component>', text, re.S):
+            for name, value in re.findall(r'<ssv:Parameter name="([^"]+)"><ssv:\w+ value="([^"]+)"/>', body):
+                self.parameters[f"{component}.{name}"] = value
+
+    def real(self, path: str) -> float:
+        return float(self.parameters[path])
 
 
 def foreign_fmu(directory: pathlib.Path, identifier: str, source: str, description: str, resources=None,

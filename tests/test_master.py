@@ -10,10 +10,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import FMU_DIR, LISA_ACQ, ROOT, fmu_path
-
-sys.path.insert(0, str(ROOT / "systems"))
-import make_systems  # noqa: E402
+from conftest import FMU_DIR, LISA_ACQ, SystemFile, fmu_path
 
 
 
@@ -47,9 +44,8 @@ def test_fmpy_replaying_recorded_inputs_gives_the_same_outputs(arm_trace):
                           ("rx_point_x", "m21.point_x"), ("rx_point_y", "m21.point_y")]:
         inputs[field] = ours[: n + 1, col[source]]
     # The link's parameters as the system file gives them.
-    (rx_x, rx_y), (tx_x, tx_y) = make_systems.DIRECTIONS[(1, 2)], make_systems.DIRECTIONS[(2, 1)]
-    u = make_systems.URAD
-    start = {"rx_dir_x": rx_x * u, "rx_dir_y": rx_y * u, "tx_dir_x": tx_x * u, "tx_dir_y": tx_y * u}
+    arm = SystemFile("arm")
+    start = {name: arm.real(f"l12.{name}") for name in ["rx_dir_x", "rx_dir_y", "tx_dir_x", "tx_dir_y"]}
     result = simulate_fmu(str(fmu_path("FarFieldLink")), start_values=start, input=inputs,
                           step_size=h, output_interval=h, stop_time=ours[n, 0],
                           output=["sensor_power", "spot_x", "spot_y"])
@@ -81,10 +77,6 @@ def test_arm_acquisition_completes_in_order(tmp_path, seed):
     # The scanner's re-pointed beam reaches the receiver one light time later.
     assert light <= t["established"] - t["scanner_pointed"] < light + 0.02
 
-
-def test_committed_systems_are_what_the_generator_writes():
-    for name, text in make_systems.FILES.items():
-        assert (ROOT / "systems" / name).read_text() == text, f"systems/{name} is stale: run python3 systems/make_systems.py"
 
 
 def test_simulation_stops_when_a_boolean_output_turns_true(tmp_path):

@@ -8,7 +8,7 @@ What the three read differently, and how the comparison deals with it:
   sets whose name is given to its init. Our systems once named each set after its component, so
   Ecos applied none: the waiter's `role` stayed 0 (m21.scanning was 1 at t = 0 there), seeds and
   directions kept their defaults (c21.signal_e differed in single_scan). Every set now carries
-  one name, make_systems.PARAMETER_SET, and Ecos is started with init(parameter_set=that name).
+  one name (`studies::systems::PARAMETER_SET`), and Ecos is started with init(parameter_set=that name).
 - Time. lisa-acq and libcosim keep time in integer nanoseconds (t_k = k h exactly); Ecos adds h
   to a floating-point time, so at the files' 2.5 ms its communication points drift from k h
   (about 7e-12 s after 40 s) and an event timed to land on a grid point (a re-pointing) is seen
@@ -28,12 +28,8 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import FMU_DIR, ROOT
+from conftest import FMU_DIR, LISA_ACQ, ROOT, SystemFile
 
-sys.path.insert(0, str(ROOT / "systems"))
-import make_systems  # noqa: E402
-
-LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 BINARY_STEP = 2.0**-9  # 1.953125 ms, a whole number of nanoseconds and exact in binary
 SYSTEMS = {"arm": 40.0, "single_scan": 20.0}  # stop times [s]; both see detections before them
 
@@ -68,7 +64,7 @@ def libcosim(system, steps, tmp_path, step=None):
 
 def ecos(system, steps, step, tmp_path):
     return other("ecos_trace.py", "ecos", tmp_path, str(FMU_DIR / f"{system}.ssp"), str(steps), repr(step),
-                 make_systems.PARAMETER_SET)
+                 SystemFile(system).parameter_set)
 
 
 def assert_equal_traces(ours, theirs, who):
@@ -109,7 +105,7 @@ def test_three_masters_give_the_same_trace_at_a_binary_step(system, tmp_path):
 
 
 def test_ecos_at_the_files_step_drifts_in_time_but_sees_the_same_acquisition(tmp_path):
-    system, stop, step = "arm", SYSTEMS["arm"], make_systems.STEP
+    system, stop, step = "arm", SYSTEMS["arm"], SystemFile("arm").step
     header, ours = lisa_acq(system, stop, tmp_path, "--trace-after-inputs")
     their_header, theirs = ecos(system, len(ours), step, tmp_path)
     drift = np.abs(theirs[:, 0] - ours[:, 0])

@@ -95,7 +95,9 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     let runs = 20u64;
     let fast = exact(ScanSetup::design(0, 200.0 * URAD)?);
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
-    delayed.system.set("l12.propagation_delay", "true")?;
+    delayed
+        .system
+        .set(&studies::naming::variable(&studies::systems::SingleScan::names().link, "propagation_delay"), "true")?;
     compare(
         &format!("{runs} exact single scans through the FMUs, 200 urad/s"),
         Way {

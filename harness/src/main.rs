@@ -263,6 +263,12 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: Option<u64>,
     },
+    /// Write the SSP system descriptions of systems/ (arm, constellation, single scan)
+    Systems {
+        /// Directory to write the .ssd files to
+        #[arg(long, default_value = "systems")]
+        out: PathBuf,
+    },
     /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
     Link {
         /// Directory holding the built lib*.so files [default: the directory of this executable]
@@ -656,6 +662,14 @@ fn cli() -> Result<()> {
                 },
                 &command,
             )?
+        }
+        Command::Systems { out } => {
+            std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+            for (file, text) in studies::systems::all() {
+                let path = out.join(file);
+                std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+                println!("wrote {}", path.display());
+            }
         }
         Command::Link { lib_dir } => link_report::print(&lib_dir.map_or_else(exe_dir, Ok)?)?,
     }

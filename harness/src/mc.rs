@@ -18,6 +18,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+use studies::naming::variable;
+use studies::systems::SingleScan;
 
 const URAD: f64 = 1e-6;
 
@@ -230,9 +232,10 @@ impl Experiment for Exact {
 
     fn worker(&self) -> Result<ExactWorker> {
         let system = System::load(&self.system, &self.fmu_dirs, &[])?;
-        let detected = system.variable("c21.detected")?;
-        let detection_time = system.variable("c21.detection_time")?;
-        let light_time = system.variable("l12.light_time")?;
+        let n = SingleScan::names();
+        let detected = system.variable(&variable(&n.camera, "detected"))?;
+        let detection_time = system.variable(&variable(&n.camera, "detection_time"))?;
+        let light_time = system.variable(&variable(&n.link, "light_time"))?;
         Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time })
     }
 
@@ -246,32 +249,38 @@ impl Experiment for Exact {
         let step = self.step.unwrap_or_else(|| s.camera_step());
         let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
         let quiet = s.jitter == "none";
+        let n = SingleScan::names();
         let sets = [
-            ("a1.controller", s.controller.to_string()),
-            ("a1.seed", seeds[0].to_string()),
+            (&n.attitude, "controller", s.controller.to_string()),
+            (&n.attitude, "seed", seeds[0].to_string()),
             (
-                "a1.str_noise",
+                &n.attitude,
+                "str_noise",
                 if quiet { "0".into() } else { attitude_control::Variables::default().str_noise.to_string() },
             ),
             (
-                "a1.torque_noise_asd",
+                &n.attitude,
+                "torque_noise_asd",
                 if quiet { "0".into() } else { attitude_control::Variables::default().torque_noise_asd.to_string() },
             ),
-            ("m12.scan_speed", s.speed.to_string()),
-            ("m12.track_width", s.track_width.to_string()),
-            ("m12.sigma_uc", s.sigma_uc.to_string()),
-            ("m12.scan_confidence", s.confidence.to_string()),
-            ("c21.integration_time", s.camera_window().to_string()),
-            ("c21.seed", seeds[1].to_string()),
-            ("l12.rx_dir_x", receiver[0].to_string()),
-            ("l12.rx_dir_y", receiver[1].to_string()),
+            (&n.mirror, "scan_speed", s.speed.to_string()),
+            (&n.mirror, "track_width", s.track_width.to_string()),
+            (&n.mirror, "sigma_uc", s.sigma_uc.to_string()),
+            (&n.mirror, "scan_confidence", s.confidence.to_string()),
+            (&n.camera, "integration_time", s.camera_window().to_string()),
+            (&n.camera, "seed", seeds[1].to_string()),
+            (&n.link, "rx_dir_x", receiver[0].to_string()),
+            (&n.link, "rx_dir_y", receiver[1].to_string()),
         ];
-        for (path, value) in &sets {
-            w.system.set(path, value)?;
+        for (component, name, value) in &sets {
+            w.system.set(&variable(component, name), value)?;
         }
         // single_scan.ssd turns the light-time delay off (open loop); a system that keeps it
         // makes each run wait one light time longer and gives the same answer.
-        let delayed = !matches!(w.system.parameter("l12.propagation_delay")?, Some(master::Value::Boolean(false)));
+        let delayed = !matches!(
+            w.system.parameter(&variable(&n.link, "propagation_delay"))?,
+            Some(master::Value::Boolean(false))
+        );
         // The scan decides how long a run lasts, not the system file's stop time.
         w.system.stop_time = None;
         self.coupling.apply(&mut w.system);

@@ -1,10 +1,10 @@
 //! `lisa-acq run`: a complete two-way acquisition of every arm of a system (by default the
 //! three-arm constellation) on the paper's LISA defaults, with its timeline, trace and plot.
 //!
-//! Systems follow the naming of `systems/make_systems.py`: a<i> is SC i's AttitudeControl,
-//! m<i><j>, c<i><j> the IfpMirror and AcquisitionCamera of its transceiver facing SC j, l<i><j>
-//! the FarFieldLink of SC i's beam to SC j. An arm is a scanning mirror m<i><j> (role 0) with
-//! its counterpart m<j><i>.
+//! Systems follow the naming of `studies::naming` (which also writes `systems/`): a<i> is SC i's
+//! AttitudeControl, m<i><j>, c<i><j> the IfpMirror and AcquisitionCamera of its transceiver
+//! facing SC j, l<i><j> the FarFieldLink of SC i's beam to SC j. An arm is a scanning mirror
+//! m<i><j> (role 0) with its counterpart m<j><i>.
 
 use crate::rd_report::Setup;
 use acquisition::track_width_for;
@@ -44,8 +44,8 @@ pub struct Options {
 
 /// One arm: SC i scans, SC j waits.
 pub struct Arm {
-    pub scanner: usize,
-    pub waiter: usize,
+    pub scanner: u8,
+    pub waiter: u8,
     names: ArmNames,
     vars: ArmVariables,
 }
@@ -78,35 +78,27 @@ pub struct Timeline {
 }
 
 pub fn arms(system: &System) -> Result<Vec<Arm>> {
+    use studies::naming::{camera, link, mirror, parse_mirror, variable};
     let mut arms = Vec::new();
     for c in &system.components {
-        let name = &c.name;
-        let digits: Vec<char> = name.chars().skip(1).collect();
-        if !(name.starts_with('m') && digits.len() == 2 && digits.iter().all(char::is_ascii_digit)) {
+        let Some((i, j)) = parse_mirror(&c.name) else { continue };
+        if system.parameter(&variable(&c.name, "role"))? != Some(Value::Integer(0)) {
             continue;
         }
-        if system.parameter(&format!("{name}.role"))? != Some(Value::Integer(0)) {
-            continue;
-        }
-        let (i, j) = (digits[0], digits[1]);
-        let v = |s: String| system.variable(&s);
+        let v = |component: String, name: &str| system.variable(&variable(&component, name));
         arms.push(Arm {
-            scanner: i.to_digit(10).unwrap_or(0) as usize,
-            waiter: j.to_digit(10).unwrap_or(0) as usize,
-            names: ArmNames {
-                scanner_mirror: format!("m{i}{j}"),
-                waiter_mirror: format!("m{j}{i}"),
-                link_out: format!("l{i}{j}"),
-            },
+            scanner: i,
+            waiter: j,
+            names: ArmNames { scanner_mirror: mirror(i, j), waiter_mirror: mirror(j, i), link_out: link(i, j) },
             vars: ArmVariables {
-                receiver_camera_detected: v(format!("c{j}{i}.detected"))?,
-                receiver_camera_time: v(format!("c{j}{i}.detection_time"))?,
-                receiver_camera_locked: v(format!("c{j}{i}.locked"))?,
-                receiver_mirror_pointed_time: v(format!("m{j}{i}.pointed_time"))?,
-                scanner_camera_time: v(format!("c{i}{j}.detection_time"))?,
-                scanner_mirror_pointed_time: v(format!("m{i}{j}.pointed_time"))?,
-                scanner_deflect: [v(format!("m{i}{j}.deflect_x"))?, v(format!("m{i}{j}.deflect_y"))?],
-                scanner_scanning: v(format!("m{i}{j}.scanning"))?,
+                receiver_camera_detected: v(camera(j, i), "detected")?,
+                receiver_camera_time: v(camera(j, i), "detection_time")?,
+                receiver_camera_locked: v(camera(j, i), "locked")?,
+                receiver_mirror_pointed_time: v(mirror(j, i), "pointed_time")?,
+                scanner_camera_time: v(camera(i, j), "detection_time")?,
+                scanner_mirror_pointed_time: v(mirror(i, j), "pointed_time")?,
+                scanner_deflect: [v(mirror(i, j), "deflect_x")?, v(mirror(i, j), "deflect_y")?],
+                scanner_scanning: v(mirror(i, j), "scanning")?,
             },
         });
     }
@@ -133,7 +125,8 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
         let (i, j) = (arm.scanner, arm.waiter);
         let j_from_i = [normal.sample(&mut rng), normal.sample(&mut rng)];
         let i_from_j = [normal.sample(&mut rng), normal.sample(&mut rng)];
-        for (link, rx, tx) in [(format!("l{i}{j}"), j_from_i, i_from_j), (format!("l{j}{i}"), i_from_j, j_from_i)] {
+        use studies::naming::link;
+        for (link, rx, tx) in [(link(i, j), j_from_i, i_from_j), (link(j, i), i_from_j, j_from_i)] {
             system.set(&format!("{link}.rx_dir_x"), &rx[0].to_string())?;
             system.set(&format!("{link}.rx_dir_y"), &rx[1].to_string())?;
             system.set(&format!("{link}.tx_dir_x"), &tx[0].to_string())?;
@@ -169,7 +162,8 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> R
             system.set(&format!("{m}.track_width"), &width.to_string())?;
             chosen.push((format!("{m}.track_width"), width));
         }
-        for camera in [format!("c{}{}", arm.scanner, arm.waiter), format!("c{}{}", arm.waiter, arm.scanner)] {
+        use studies::naming::camera;
+        for camera in [camera(arm.scanner, arm.waiter), camera(arm.waiter, arm.scanner)] {
             let path = format!("{camera}.integration_time");
             if !given(&path) {
                 system.set(&path, &(1.0 * URAD / speed).to_string())?;
@@ -229,8 +223,8 @@ pub struct Summary {
 
 #[derive(serde::Serialize)]
 pub struct ArmSummary {
-    pub scanner: usize,
-    pub waiter: usize,
+    pub scanner: u8,
+    pub waiter: u8,
     /// Waiter seen from the scanner, relative to the scanner's nominal pointing [rad].
     pub receiver: [f64; 2],
     /// Scanner seen from the waiter, relative to the waiter's nominal pointing [rad].
@@ -331,7 +325,7 @@ pub fn run(o: &Options) -> Result<Summary> {
         Ok([real(&system, &format!("{link}.rx_dir_x"))?, real(&system, &format!("{link}.rx_dir_y"))?])
     };
     let scanners_from_receivers: Vec<[f64; 2]> =
-        arms.iter().map(|a| seen_from(&format!("l{}{}", a.waiter, a.scanner))).collect::<Result<_>>()?;
+        arms.iter().map(|a| seen_from(&studies::naming::link(a.waiter, a.scanner))).collect::<Result<_>>()?;
     let receivers: Vec<[f64; 2]> = arms.iter().map(|a| seen_from(&a.names.link_out)).collect::<Result<_>>()?;
 
     let every = (o.trace_interval / step).round() as u64;

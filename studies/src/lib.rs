@@ -1,0 +1,10 @@
+//! The studies of LISA link acquisition that `lisa-acq` runs, as a library: how the acquisition
+//! systems are wired and named ([`naming`], [`systems`]). The command line is argument parsing
+//! and printing over this crate.
+#![warn(missing_docs)]
+
+pub mod naming;
+pub mod systems;
+
+/// One micro-radian [rad]: angles are SI inside, micro-radians only at the edges.
+pub const URAD: f64 = 1e-6;
