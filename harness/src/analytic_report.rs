@@ -12,7 +12,7 @@ use acquisition::{track_width_for, Configuration};
 use anyhow::{Context, Result};
 use fmu_variables::{far_field_link, ifp_mirror};
 
-const URAD: f64 = 1e-6;
+use units::URAD;
 
 pub struct Options {
     /// 0 = 50 mHz design, 1 = 250 mHz design.
@@ -33,7 +33,8 @@ pub fn run(o: &Options) -> Result<()> {
         Some(r) => r,
         None => Setup::defaults()?.rd(o.speed, 1.0 * URAD)?,
     };
-    let paper_sigma = jitter_report::PAPER[o.controller as usize].1.rms;
+    let paper = &studies::paper::JITTER[o.controller as usize];
+    let paper_sigma = paper.rms;
     let sigma_n = o.sigma_n.unwrap_or(paper_sigma);
     let c = Configuration { rd, sigma_n, sigma_uc: o.sigma_uc, speed: o.speed, confidence: o.confidence, pairs: 3 };
     let width = match o.track_width {
@@ -50,7 +51,7 @@ pub fn run(o: &Options) -> Result<()> {
     let t_const = 3.0 * light_time + 2.0 * ifp_mirror::Variables::default().reorient_time;
     let t_nps = parallel_search_time(o.arms, t_1s);
 
-    let name = jitter_report::PAPER[o.controller as usize].0;
+    let name = paper.controller;
     println!("Analytical acquisition model, controller {name}; angles in urad, speeds in urad/s");
     println!("  scan speed gamma                {:>10.3}", o.speed / URAD);
     println!("  radius of detection R_d         {:>10.3}", rd / URAD);
@@ -70,7 +71,6 @@ pub fn run(o: &Options) -> Result<()> {
         jitter.tau_0,
         regime(o.speed, g_minus, g_plus)
     );
-    let paper = &jitter_report::PAPER[o.controller as usize].1;
     println!(
         "  with the paper's widths (tau_1/2 {} s, tau_0 {} s): gamma_- {:.3}, gamma_+ {:.3}",
         paper.tau_half,
@@ -78,7 +78,7 @@ pub fn run(o: &Options) -> Result<()> {
         gamma_minus(rd, paper.tau_half) / URAD,
         gamma_plus(o.sigma_uc, paper.tau_0) / URAD
     );
-    println!("  T_const = 3 T_light + 2 T_rd    {:>10.3} s (paper 52.1 s)", t_const);
+    println!("  T_const = 3 T_light + 2 T_rd    {:>10.3} s (paper {} s)", t_const, studies::paper::CONSTELLATION_TIME);
     println!("  T_1arm = T_const + T_ms         {:>10.3} s", t_const + t_ms);
     println!(
         "  T_{}arm = T_const + H({}) T_1s    {:>10.3} s (H = {:.3})",

@@ -13,7 +13,7 @@ use nalgebra::SVector;
 use std::path::Path;
 use std::time::Instant;
 
-const URAD: f64 = 1e-6;
+use units::URAD;
 
 struct Way<'a> {
     label: &'a str,

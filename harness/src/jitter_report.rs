@@ -10,17 +10,7 @@ use master::{Flow, Jacobi, Master, Observer, System, Variable};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// The paper's figures for one controller (section "Spacecraft control").
-pub struct PaperFigures {
-    pub rms: f64,
-    pub tau_0: f64,
-    pub tau_half: f64,
-}
-
-pub const PAPER: [(&str, PaperFigures); 2] = [
-    ("low (50 mHz design)", PaperFigures { rms: 0.7e-6, tau_0: 13.2, tau_half: 5.5 }),
-    ("mid (250 mHz design)", PaperFigures { rms: 1.4e-6, tau_0: 2.4, tau_half: 0.9 }),
-];
+use studies::paper::JITTER as PAPER;
 
 /// Measured statistics of one controller's jitter.
 #[derive(Clone)]
@@ -117,7 +107,8 @@ pub fn show(all: &[(i32, Statistics)], fmu: &Path, duration: f64, seed: i32, out
         "BW mHz"
     );
     for (c, s) in all {
-        let (name, paper) = (&PAPER[*c as usize].0, &PAPER[*c as usize].1);
+        let paper = &PAPER[*c as usize];
+        let name = paper.controller;
         println!(
             "{:<22} {:>9.3} {:>9.3} {:>7.2} {:>9.2} {:>7.1} {:>9.2} {:>7.1} {:>9.4} {:>8.1} {:>8.1}",
             name,
@@ -158,7 +149,7 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
         psd.configure_secondary_axes().y_desc("cumulative RMS [urad]").draw()?;
         for (c, s) in all {
             let colour = COLOURS[*c as usize];
-            let name = PAPER[*c as usize].0;
+            let name = PAPER[*c as usize].controller;
             let points: Vec<(f64, f64)> =
                 s.psd.frequency.iter().zip(&s.psd.density).skip(1).map(|(&f, &d)| (f, d.sqrt() * 1e6)).collect();
             psd.draw_series(LineSeries::new(points, colour.stroke_width(2)))?
@@ -180,7 +171,10 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
         for (c, s) in all {
             let colour = COLOURS[*c as usize];
             acf.draw_series(LineSeries::new(s.acf.iter().copied(), colour.stroke_width(2)))?
-                .label(format!("{}: tau_0 {:.1} s, tau_1/2 {:.1} s", PAPER[*c as usize].0, s.tau_0, s.tau_half))
+                .label(format!(
+                    "{}: tau_0 {:.1} s, tau_1/2 {:.1} s",
+                    PAPER[*c as usize].controller, s.tau_0, s.tau_half
+                ))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
         }
         acf.draw_series(LineSeries::new([(0.0, 0.0), (60.0, 0.0)], BLACK.stroke_width(1)))?;

@@ -21,7 +21,7 @@ use std::path::PathBuf;
 use studies::naming::variable;
 use studies::systems::SingleScan;
 
-const URAD: f64 = 1e-6;
+use units::URAD;
 
 /// What one run found.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -53,7 +53,7 @@ impl ScanSetup {
     /// urad, F = 3.44 and the platform jitter.
     pub fn design(controller: i32, speed: f64) -> Result<ScanSetup> {
         let rd = Setup::defaults()?.rd(speed, 1.0 * URAD)?;
-        let sigma_n = crate::jitter_report::PAPER[controller as usize].1.rms;
+        let sigma_n = studies::paper::JITTER[controller as usize].rms;
         let track_width =
             track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
         Ok(ScanSetup {
@@ -377,7 +377,7 @@ pub fn run(o: &Options) -> Result<Summary> {
     println!(
         "{} model, controller {}, jitter {jitter}: gamma {} urad/s, D_t {:.3} urad, R_d {:.3} urad, sigma_uc {} urad, F {}",
         o.model,
-        crate::jitter_report::PAPER[o.controller as usize].0,
+        studies::paper::JITTER[o.controller as usize].controller,
         o.speed / URAD,
         track_width / URAD,
         rd / URAD,

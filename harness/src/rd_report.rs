@@ -11,15 +11,14 @@ use fmu_variables::{acquisition_camera, far_field_link};
 use plotters::prelude::*;
 use std::path::Path;
 
-const URAD: f64 = 1e-6;
+use units::URAD;
 
 /// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
 pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
 /// Number of track pairs in Eq. P_tot, as in the paper.
 pub const PAIRS: i32 = 3;
 
-/// The paper's R_d at the scan speeds it quotes (gamma [urad/s], R_d [urad]).
-const PAPER_RD: [(f64, f64); 4] = [(1.0, 3.3), (6.0, 3.0), (30.0, 2.7), (500.0, 1.8)];
+use studies::paper::RADIUS_OF_DETECTION as PAPER_RD;
 
 /// Everything R_d depends on, from the FMUs' defaults.
 pub struct Setup {
@@ -85,7 +84,8 @@ pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<(
     );
     println!("{:>12} {:>10} {:>10} {:>8}", "gamma urad/s", "R_d urad", "paper", "dev %");
     for (g, paper) in PAPER_RD {
-        let rd = setup.rd(g * URAD, window_path)? / URAD;
+        let rd = setup.rd(g, window_path)? / URAD;
+        let (g, paper) = (g / URAD, paper / URAD);
         println!("{g:>12.1} {rd:>10.3} {paper:>10.1} {:>8.1}", 100.0 * (rd / paper - 1.0));
     }
 
@@ -177,7 +177,7 @@ fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
             }
         }
         for (g, r) in PAPER_RD {
-            chart.draw_series(std::iter::once(Circle::new((g, r), 5, BLACK.filled())))?;
+            chart.draw_series(std::iter::once(Circle::new((g / URAD, r / URAD), 5, BLACK.filled())))?;
         }
         chart
             .configure_series_labels()

@@ -18,7 +18,7 @@ use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-const URAD: f64 = 1e-6;
+use units::URAD;
 const DESIGN: f64 = acquisition::DESIGN_P_FAIL;
 
 pub struct Options {
@@ -31,8 +31,7 @@ pub struct Options {
     pub fmu_dir: PathBuf,
 }
 
-/// The two operating points of Fig. 4: (controller, speed, paper's R_d, paper's D_t for 4.55 %).
-const FIG4: [(i32, f64, f64, f64); 2] = [(1, 30.0, 2.7, 3.5), (0, 6.0, 3.0, 5.7)];
+use studies::paper::JITTER as PAPER_JITTER;
 
 struct Reproduction<'a> {
     o: &'a Options,
@@ -135,7 +134,7 @@ impl Reproduction<'_> {
             confidence,
             rd,
             jitter: "platform",
-            sigma_n: jitter_report::PAPER[controller as usize].1.rms,
+            sigma_n: PAPER_JITTER[controller as usize].rms,
         }
     }
 
@@ -214,28 +213,28 @@ pub fn run(o: &Options) -> Result<()> {
             "| controller | sigma_n | paper | tau_0 s | paper | tau_1/2 s | paper |\n|---|---|---|---|---|---|---|"
         )?;
         for (k, s) in all {
-            let p = &jitter_report::PAPER[k as usize];
+            let p = &PAPER_JITTER[k as usize];
             const JITTER: &str = "the paper's time series are unpublished; ours match the physics notes' \
                                   independent evaluation of the printed controllers";
             c.compare(
-                format!("Fig. 2, {}: sigma_n [urad]", p.0),
-                p.1.rms / URAD,
+                format!("Fig. 2, {}: sigma_n [urad]", p.controller),
+                p.rms / URAD,
                 0.5 * (s.rms[0] + s.rms[1]) / URAD,
                 3,
                 JITTER,
             );
-            c.compare(format!("Fig. 2, {}: tau_0 [s]", p.0), p.1.tau_0, s.tau_0, 2, JITTER);
-            c.compare(format!("Fig. 2, {}: tau_1/2 [s]", p.0), p.1.tau_half, s.tau_half, 2, JITTER);
+            c.compare(format!("Fig. 2, {}: tau_0 [s]", p.controller), p.tau_0, s.tau_0, 2, JITTER);
+            c.compare(format!("Fig. 2, {}: tau_1/2 [s]", p.controller), p.tau_half, s.tau_half, 2, JITTER);
             writeln!(
                 c.report,
                 "| {} | {:.3} | {} | {:.2} | {} | {:.2} | {} |",
-                p.0,
+                p.controller,
                 0.5 * (s.rms[0] + s.rms[1]) / URAD,
-                p.1.rms / URAD,
+                p.rms / URAD,
                 s.tau_0,
-                p.1.tau_0,
+                p.tau_0,
                 s.tau_half,
-                p.1.tau_half
+                p.tau_half
             )?;
         }
         writeln!(c.report, "\nPlot: `fig2_jitter.svg`.\n")?;
@@ -243,8 +242,9 @@ pub fn run(o: &Options) -> Result<()> {
     if want(3) {
         rd_report::run(&[0.7, 1.4], 1.0 * URAD, &[], &o.out)?;
         writeln!(c.report, "## Fig. 3: radius of detection\n\n| gamma | R_d | paper |\n|---|---|---|")?;
-        for (g, paper) in [(1.0, 3.3), (6.0, 3.0), (30.0, 2.7), (500.0, 1.8)] {
-            let rd = c.setup.rd(g * URAD, 1.0 * URAD)? / URAD;
+        for (g, paper) in studies::paper::RADIUS_OF_DETECTION {
+            let rd = c.setup.rd(g, 1.0 * URAD)? / URAD;
+            let (g, paper) = (speed_text(g), paper / URAD);
             writeln!(c.report, "| {g} | {rd:.3} | {paper} |")?;
             c.compare(
                 format!("Fig. 3: R_d at {g} urad/s [urad]"),
@@ -298,10 +298,11 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
     if report {
         writeln!(c.report, "## Fig. 4: P_fail against track width ({runs} runs per point)\n")?;
     }
-    for (controller, speed, paper_rd, paper_dt) in FIG4 {
-        let speed = speed * URAD;
+    for point in studies::paper::FIG4 {
+        let (controller, speed) = (point.controller, point.speed);
+        let (paper_rd, paper_dt) = (point.rd / URAD, point.track_width / URAD);
         let rd = c.setup.rd(speed, 1.0 * URAD)?;
-        let sigma = jitter_report::PAPER[controller as usize].1.rms;
+        let sigma = PAPER_JITTER[controller as usize].rms;
         let design = track_width_for(DESIGN, rd, sigma, 3).context("design width")?;
         let grid: Vec<f64> = if c.o.quick {
             vec![design - 0.8 * URAD, design]
@@ -325,7 +326,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
             camera.push((d, c.campaign("hsm-camera", setup, runs)?));
         }
         if report {
-            let name = jitter_report::PAPER[controller as usize].0;
+            let name = PAPER_JITTER[controller as usize].controller;
             writeln!(
                 c.report,
                 "### {name}, gamma {} urad/s, R_d {:.3} (paper {paper_rd}), sigma_n {}\n\n\
@@ -336,7 +337,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 rd / URAD,
                 sigma / URAD,
                 design / URAD,
-                track_width_for(DESIGN, paper_rd * URAD, sigma, 3).unwrap_or(f64::NAN) / URAD,
+                track_width_for(DESIGN, point.rd, sigma, 3).unwrap_or(f64::NAN) / URAD,
                 our_sigma / URAD
             )?;
             for (i, &d) in grid.iter().enumerate() {
@@ -368,7 +369,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
             )?;
         }
         if report {
-            let name = jitter_report::PAPER[controller as usize].0;
+            let name = PAPER_JITTER[controller as usize].controller;
             c.compare(
                 format!("Fig. 4, {name}: D_t for an analytical 4.55 % [urad]"),
                 paper_dt,
@@ -447,7 +448,7 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
                 (hsm.first().map_or(2.0, |p| p.0 / URAD) - 0.3, hsm.last().map_or(6.0, |p| p.0 / URAD) + 0.3);
             let mut chart = ChartBuilder::on(area)
                 .caption(
-                    format!("{}, {} urad/s", jitter_report::PAPER[*controller as usize].0, speed / URAD),
+                    format!("{}, {} urad/s", PAPER_JITTER[*controller as usize].controller, speed / URAD),
                     ("sans-serif", 18),
                 )
                 .margin(10)
@@ -535,7 +536,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
     let mut curves = Vec::new();
     let mut regimes = Vec::new();
     for controller in [0, 1] {
-        let sigma = jitter_report::PAPER[controller as usize].1.rms;
+        let sigma = PAPER_JITTER[controller as usize].rms;
         let (acf, tau_0, tau_half) = measured_acf(c, controller)?;
         // gamma_- = 2 R_d / tau_1/2 with R_d at gamma_- itself (R_d falls with the speed).
         let mut g_minus = 2.0 * 3.0 * URAD / tau_half;
@@ -543,8 +544,9 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             g_minus = acquisition::analytic::gamma_minus(c.setup.rd(g_minus, 1.0 * URAD)?, tau_half);
         }
         let g_plus = acquisition::analytic::gamma_plus(14.5 * URAD, tau_0);
-        let name = jitter_report::PAPER[controller as usize].0;
-        let (paper_minus, paper_plus) = [(1.1, 8.65), (7.4, 47.6)][controller as usize];
+        let name = PAPER_JITTER[controller as usize].controller;
+        let (paper_minus, paper_plus) = studies::paper::REGIME_LIMITS[controller as usize];
+        let (paper_minus, paper_plus) = (paper_minus / URAD, paper_plus / URAD);
         regimes.push(format!(
             "{name}: gamma_- {:.2} urad/s (paper {paper_minus}), gamma_+ {:.2} urad/s (paper {paper_plus}), \
              from our tau_1/2 {tau_half:.2} s and tau_0 {tau_0:.2} s",
@@ -569,7 +571,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             writeln!(
                 c.report,
                 "| {} | {g} | {:.3} | {:.3} | {} | {} | {} | {} |",
-                jitter_report::PAPER[controller as usize].0,
+                PAPER_JITTER[controller as usize].controller,
                 rd / URAD,
                 track_width / URAD,
                 pct(point.correlated),
@@ -581,7 +583,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
         }
     }
     for controller in [0, 1] {
-        let name = jitter_report::PAPER[controller as usize].0;
+        let name = PAPER_JITTER[controller as usize].controller;
         let mine: Vec<&SpeedPoint> = out.iter().filter(|p| p.controller == controller).collect();
         let Some(peak) = mine.iter().max_by(|a, b| a.summary.p_fail.value.total_cmp(&b.summary.p_fail.value)) else {
             continue;
@@ -648,7 +650,7 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
             .label("P_lim = 4.55 %")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
         for (controller, curve) in curves.iter().enumerate() {
-            let name = jitter_report::PAPER[controller].0;
+            let name = PAPER_JITTER[controller].controller;
             chart
                 .draw_series(DashedLineSeries::new(
                     curve.iter().map(|&(g, p)| (g, p.max(1e-6))),
@@ -692,15 +694,16 @@ fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
         writeln!(
             c.report,
             "| {} | {} | {:.2} | {:.2} |",
-            jitter_report::PAPER[p.controller as usize].0,
+            PAPER_JITTER[p.controller as usize].controller,
             speed_text(p.speed),
             t_ms(p, 3.44),
             analytic
         )?;
     }
     writeln!(c.report, "\nThe paper (50 mHz): about 240 s at 1 urad/s down to about 1.8 s at 200 urad/s.\n\nPlot: `fig6_search_time_speed.svg`.\n")?;
-    for (g, paper) in [(1.0, 240.0), (200.0, 1.8)] {
-        if let Some(p) = points.iter().find(|p| p.controller == 0 && (p.speed / URAD - g).abs() < 1e-9) {
+    for (speed, paper) in studies::paper::SEARCH_TIMES {
+        let g = speed_text(speed);
+        if let Some(p) = points.iter().find(|p| p.controller == 0 && (p.speed - speed).abs() < 1e-9 * URAD) {
             c.compare(
                 format!("Fig. 6, low: T_ms at {g} urad/s [s]"),
                 paper,
@@ -772,7 +775,7 @@ fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
         chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("T_ms [s]").draw()?;
         for controller in [0, 1] {
             let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller as usize];
-            let name = jitter_report::PAPER[controller as usize].0;
+            let name = PAPER_JITTER[controller as usize].controller;
             let mine: Vec<&SpeedPoint> = points.iter().filter(|p| p.controller == controller).collect();
             let series: Vec<(f64, f64)> = mine.iter().map(|p| (p.speed / URAD, t_ms(p, 3.44))).collect();
             chart

@@ -16,9 +16,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use std::path::{Path, PathBuf};
 
-const URAD: f64 = 1e-6;
-/// The paper's constellation time T_const = 3 T_light + 2 T_rd [s] (section "Acquisition time").
-const PAPER_T_CONST: f64 = 52.1;
+use studies::paper::CONSTELLATION_TIME as PAPER_T_CONST;
+use units::URAD;
 
 pub struct Options {
     pub system: PathBuf,

@@ -16,7 +16,7 @@ use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-const URAD: f64 = 1e-6;
+use units::URAD;
 /// The communication steps of the study [s].
 pub const STEPS: [f64; 8] = [0.001, 0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
 /// The scan speeds of the single-scan campaigns: Fig. 4's two design points' slow end and the

@@ -4,7 +4,7 @@
 #![warn(missing_docs)]
 
 pub mod naming;
+pub mod paper;
 pub mod systems;
 
-/// One micro-radian [rad]: angles are SI inside, micro-radians only at the edges.
-pub const URAD: f64 = 1e-6;
+pub use units::URAD;

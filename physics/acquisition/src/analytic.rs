@@ -170,7 +170,7 @@ pub fn parallel_search_time(arms: u32, single_scan_time: f64) -> f64 {
 mod tests {
     use super::*;
 
-    const URAD: f64 = 1e-6;
+    use units::URAD;
 
     #[test]
     fn track_widths_match_the_physics_notes() {

@@ -190,7 +190,7 @@ pub fn frozen_p_fail(spiral: &Spiral, rd: f64, sigma: f64, sigma_uc: f64, radii:
 mod tests {
     use super::*;
 
-    const URAD: f64 = 1e-6;
+    use units::URAD;
 
     fn sphere(rd: f64, dt: f64) -> Detection<'static> {
         Detection::Sphere { rd: rd * URAD, dt }

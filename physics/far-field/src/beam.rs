@@ -292,7 +292,7 @@ impl FarField {
 mod tests {
     use super::*;
 
-    const URAD: f64 = 1e-6;
+    use units::URAD;
 
     #[test]
     fn every_accepted_truncation_ratio_has_a_central_lobe_found_in_bounded_time() {

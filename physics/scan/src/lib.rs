@@ -98,7 +98,7 @@ impl Spiral {
 mod tests {
     use super::*;
 
-    const URAD: f64 = 1e-6;
+    use units::URAD;
 
     fn spiral() -> Spiral {
         Spiral { track_width: 5.7 * URAD, speed: 6.0 * URAD, radius: 3.44 * 14.5 * URAD }
