@@ -8,7 +8,7 @@ use acquisition::analytic::{
     gamma_minus, gamma_plus, harmonic, p_fail_two_track, parallel_search_time, regime, scan_region_time,
     single_scan_time,
 };
-use acquisition::{track_width_for, Configuration};
+use acquisition::{design_track_width, Configuration};
 use anyhow::{Context, Result};
 use fmu_variables::{far_field_link, ifp_mirror};
 
@@ -36,10 +36,17 @@ pub fn run(o: &Options) -> Result<()> {
     let paper = &studies::paper::JITTER[o.controller as usize];
     let paper_sigma = paper.rms;
     let sigma_n = o.sigma_n.unwrap_or(paper_sigma);
-    let c = Configuration { rd, sigma_n, sigma_uc: o.sigma_uc, speed: o.speed, confidence: o.confidence, pairs: 3 };
+    let c = Configuration {
+        rd,
+        sigma_n,
+        sigma_uc: o.sigma_uc,
+        speed: o.speed,
+        confidence: o.confidence,
+        pairs: studies::design::DESIGN_PAIRS,
+    };
     let width = match o.track_width {
         Some(d) => d,
-        None => track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?,
+        None => design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?,
     };
     let (p, t_ms) = c.at(width);
     let t_1s = single_scan_time(o.sigma_uc, width, o.speed);

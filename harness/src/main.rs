@@ -133,10 +133,10 @@ enum Command {
         #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         rd: Option<f64>,
         /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = 14.5, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
         sigma_uc: f64,
         /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = 3.44, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
         confidence: f64,
         /// Arms acquired in parallel
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
@@ -157,10 +157,10 @@ enum Command {
         #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         track_width: Option<f64>,
         /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = 14.5, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
         sigma_uc: f64,
         /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = 3.44, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
         confidence: f64,
         /// platform (AttitudeControl jitter), frozen (constant per pass, HSM only) or none
         #[arg(long, default_value = "platform", value_parser = ["platform", "frozen", "none"])]

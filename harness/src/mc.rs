@@ -7,7 +7,7 @@
 
 use crate::rd_report::Setup;
 use acquisition::hsm::{frozen_p_fail, scan_once, Detection, RadialJitter};
-use acquisition::{p_tot, track_width_for};
+use acquisition::{design_track_width, p_tot};
 use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
 use campaign::{clopper_pearson, Experiment, Proportion};
@@ -54,14 +54,13 @@ impl ScanSetup {
     pub fn design(controller: i32, speed: f64) -> Result<ScanSetup> {
         let rd = Setup::defaults()?.rd(speed, 1.0 * URAD)?;
         let sigma_n = studies::paper::JITTER[controller as usize].rms;
-        let track_width =
-            track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
+        let track_width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
         Ok(ScanSetup {
             controller,
             speed,
             track_width,
-            sigma_uc: 14.5 * URAD,
-            confidence: 3.44,
+            sigma_uc: studies::design::sigma_uc(),
+            confidence: studies::design::confidence(),
             rd,
             jitter: "platform",
             sigma_n,
@@ -416,9 +415,9 @@ mod tests {
         ScanSetup {
             controller: 1,
             speed: 30.0 * URAD,
-            track_width: track_width_for(acquisition::DESIGN_P_FAIL, rd, 1.4 * URAD, 3).unwrap(),
-            sigma_uc: 14.5 * URAD,
-            confidence: 3.44,
+            track_width: design_track_width(rd, 1.4 * URAD).unwrap(),
+            sigma_uc: studies::design::sigma_uc(),
+            confidence: studies::design::confidence(),
             rd,
             jitter,
             sigma_n: 1.4 * URAD,

@@ -15,8 +15,8 @@ use units::URAD;
 
 /// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
 pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
-/// Number of track pairs in Eq. P_tot, as in the paper.
-pub const PAIRS: i32 = 3;
+/// Number of track pairs in Eq. P_tot, as in the paper's design.
+pub const PAIRS: i32 = studies::design::DESIGN_PAIRS;
 
 use studies::paper::RADIUS_OF_DETECTION as PAPER_RD;
 

@@ -12,7 +12,7 @@ use crate::rd_report::Setup;
 use crate::{jitter_report, rd_report};
 use acquisition::analytic::{multi_scan_time, single_scan_time};
 use acquisition::hsm::frozen_p_fail;
-use acquisition::{p_fail_two_track, p_tot, track_width_for, Configuration};
+use acquisition::{design_track_width, p_fail_two_track, p_tot, Configuration};
 use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 
 use units::URAD;
 const DESIGN: f64 = acquisition::DESIGN_P_FAIL;
+/// The wider scan region of Fig. 7's second curve, R_uc = 4.40 sigma_uc.
+const WIDER_CONFIDENCE: f64 = 4.40;
 
 pub struct Options {
     pub out: PathBuf,
@@ -31,6 +33,7 @@ pub struct Options {
     pub fmu_dir: PathBuf,
 }
 
+use studies::design;
 use studies::paper::JITTER as PAPER_JITTER;
 
 struct Reproduction<'a> {
@@ -130,7 +133,7 @@ impl Reproduction<'_> {
             controller,
             speed,
             track_width,
-            sigma_uc: 14.5 * URAD,
+            sigma_uc: design::sigma_uc(),
             confidence,
             rd,
             jitter: "platform",
@@ -303,7 +306,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         let (paper_rd, paper_dt) = (point.rd / URAD, point.track_width / URAD);
         let rd = c.setup.rd(speed, 1.0 * URAD)?;
         let sigma = PAPER_JITTER[controller as usize].rms;
-        let design = track_width_for(DESIGN, rd, sigma, 3).context("design width")?;
+        let design = design_track_width(rd, sigma).context("design width")?;
         let grid: Vec<f64> = if c.o.quick {
             vec![design - 0.8 * URAD, design]
         } else {
@@ -319,7 +322,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         let mut exact = Vec::new();
         let mut camera = Vec::new();
         for &d in &grid {
-            let setup = c.scan(controller, speed, d, rd, 3.44);
+            let setup = c.scan(controller, speed, d, rd, design::confidence());
             hsm.push((d, c.campaign("hsm", setup, runs)?));
             frozen.push((d, c.campaign("hsm", ScanSetup { jitter: "frozen", sigma_n: our_sigma, ..setup }, runs)?));
             exact.push((d, c.campaign("exact", setup, runs)?));
@@ -337,11 +340,11 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 rd / URAD,
                 sigma / URAD,
                 design / URAD,
-                track_width_for(DESIGN, point.rd, sigma, 3).unwrap_or(f64::NAN) / URAD,
+                design_track_width(point.rd, sigma).unwrap_or(f64::NAN) / URAD,
                 our_sigma / URAD
             )?;
             for (i, &d) in grid.iter().enumerate() {
-                let spiral = c.scan(controller, speed, d, rd, 3.44).spiral();
+                let spiral = c.scan(controller, speed, d, rd, design::confidence()).spiral();
                 writeln!(
                     c.report,
                     "| {:.3} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -349,7 +352,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                     pct(p_tot(d, rd, sigma, 3)),
                     pct(p_fail_two_track(d, rd, sigma)),
                     pct(p_tot(d, rd, our_sigma, 3)),
-                    pct(frozen_p_fail(&spiral, rd, our_sigma, 14.5 * URAD, 200, 64)),
+                    pct(frozen_p_fail(&spiral, rd, our_sigma, design::sigma_uc(), 200, 64)),
                     interval(&frozen[i].1),
                     interval(&hsm[i].1),
                     interval(&camera[i].1),
@@ -365,7 +368,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 first.trials,
                 first.successes,
                 pct(first.value),
-                pct((-0.5f64 * 3.44 * 3.44).exp())
+                pct((-0.5 * design::confidence().powi(2)).exp())
             )?;
         }
         if report {
@@ -543,7 +546,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
         for _ in 0..8 {
             g_minus = acquisition::analytic::gamma_minus(c.setup.rd(g_minus, 1.0 * URAD)?, tau_half);
         }
-        let g_plus = acquisition::analytic::gamma_plus(14.5 * URAD, tau_0);
+        let g_plus = acquisition::analytic::gamma_plus(design::sigma_uc(), tau_0);
         let name = PAPER_JITTER[controller as usize].controller;
         let (paper_minus, paper_plus) = studies::paper::REGIME_LIMITS[controller as usize];
         let (paper_minus, paper_plus) = (paper_minus / URAD, paper_plus / URAD);
@@ -556,13 +559,13 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
         const REGIME: &str = "from our jitter's tau_1/2 and tau_0 (Fig. 2)";
         c.compare(format!("Fig. 5, {name}: gamma_- [urad/s]"), paper_minus, g_minus / URAD, 2, REGIME);
         c.compare(format!("Fig. 5, {name}: gamma_+ [urad/s]"), paper_plus, g_plus / URAD, 2, REGIME);
-        let correlated = |speed: f64| acquisition::analytic::correlated_p_fail(DESIGN, &acf, 14.5 * URAD, speed);
+        let correlated = |speed: f64| acquisition::analytic::correlated_p_fail(DESIGN, &acf, design::sigma_uc(), speed);
         curves.push((0..=60).map(|k| 0.2 * 2500f64.powf(k as f64 / 60.0)).map(|g| (g, correlated(g * URAD))).collect());
         for &g in &speeds {
             let speed = g * URAD;
             let rd = c.setup.rd(speed, 1.0 * URAD)?;
-            let track_width = track_width_for(DESIGN, rd, sigma, 3).context("design width")?;
-            let setup = c.scan(controller, speed, track_width, rd, 3.44);
+            let track_width = design_track_width(rd, sigma).context("design width")?;
+            let setup = c.scan(controller, speed, track_width, rd, design::confidence());
             let summary = c.campaign("exact", setup, runs)?;
             let hsm = c.campaign("hsm", setup, runs)?;
             let camera = c.campaign("hsm-camera", setup, runs)?;
@@ -684,19 +687,20 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
 }
 
 fn t_ms(p: &SpeedPoint, confidence: f64) -> f64 {
-    multi_scan_time(single_scan_time(14.5 * URAD, p.track_width, p.speed), confidence, p.summary.p_fail.value)
+    multi_scan_time(single_scan_time(design::sigma_uc(), p.track_width, p.speed), confidence, p.summary.p_fail.value)
 }
 
 fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
     writeln!(c.report, "## Fig. 6: mean search time T_ms against scan speed (Eq. multi_scan with the exact P_fail)\n\n| controller | gamma | T_ms [s] | analytic (4.55 %) [s] |\n|---|---|---|---|")?;
     for p in points {
-        let analytic = multi_scan_time(single_scan_time(14.5 * URAD, p.track_width, p.speed), 3.44, DESIGN);
+        let analytic =
+            multi_scan_time(single_scan_time(design::sigma_uc(), p.track_width, p.speed), design::confidence(), DESIGN);
         writeln!(
             c.report,
             "| {} | {} | {:.2} | {:.2} |",
             PAPER_JITTER[p.controller as usize].controller,
             speed_text(p.speed),
-            t_ms(p, 3.44),
+            t_ms(p, design::confidence()),
             analytic
         )?;
     }
@@ -707,7 +711,7 @@ fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
             c.compare(
                 format!("Fig. 6, low: T_ms at {g} urad/s [s]"),
                 paper,
-                t_ms(p, 3.44),
+                t_ms(p, design::confidence()),
                 2,
                 "read off the paper's plot; our P_fail and D_t as in Fig. 5",
             );
@@ -720,15 +724,28 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
     let speed = 6.0 * URAD;
     let rd = c.setup.rd(speed, 1.0 * URAD)?;
     writeln!(c.report, "## Fig. 7: T_ms against track width (50 mHz, 6 urad/s)\n")?;
-    for (f, r, whose) in [(3.44, rd, "our"), (4.40, rd, "our"), (3.44, 3.0 * URAD, "the paper's")] {
-        let cfg = Configuration { rd: r, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: f, pairs: 3 };
+    let (paper, f_design) = (studies::paper::FIG7, design::confidence());
+    let paper_rd = studies::paper::FIG4[1].rd;
+    let base = Configuration {
+        rd,
+        sigma_n: PAPER_JITTER[0].rms,
+        sigma_uc: design::sigma_uc(),
+        speed,
+        confidence: f_design,
+        pairs: design::DESIGN_PAIRS,
+    };
+    for (f, r, whose) in [(f_design, rd, "our"), (WIDER_CONFIDENCE, rd, "our"), (f_design, paper_rd, "the paper's")] {
+        let cfg = Configuration { rd: r, confidence: f, ..base };
         let (d, p, t) = cfg.optimum();
-        if f == 3.44 {
+        if f == f_design {
             let why = if whose == "our" { "our R_d at 6 urad/s is larger (Fig. 3)" } else { "" };
-            c.compare(format!("Fig. 7: optimum T_ms, {whose} R_d [s]"), 48.0, t, 2, why);
-            c.compare(format!("Fig. 7: optimum D_t, {whose} R_d [urad]"), 5.2, d / URAD, 3, why);
-            c.compare(format!("Fig. 7: P_fail at the optimum, {whose} R_d [%]"), 2.16, 100.0 * p, 3, why);
-            c.compare(format!("Fig. 7: T_ms at D_t 5.7, {whose} R_d [s]"), 49.5, cfg.at(5.7 * URAD).1, 2, why);
+            let at_design = cfg.at(paper.design_track_width).1;
+            c.compare(format!("Fig. 7: optimum T_ms, {whose} R_d [s]"), paper.optimum_time, t, 2, why);
+            let paper_d = paper.optimum_track_width / URAD;
+            c.compare(format!("Fig. 7: optimum D_t, {whose} R_d [urad]"), paper_d, d / URAD, 3, why);
+            let paper_p = 100.0 * paper.optimum_p_fail;
+            c.compare(format!("Fig. 7: P_fail at the optimum, {whose} R_d [%]"), paper_p, 100.0 * p, 3, why);
+            c.compare(format!("Fig. 7: T_ms at D_t 5.7, {whose} R_d [s]"), paper.design_time, at_design, 2, why);
         }
         writeln!(
             c.report,
@@ -739,12 +756,20 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
             cfg.at(5.7 * URAD).1
         )?;
     }
-    writeln!(c.report, "- paper: optimum 48.0 s at D_t 5.2 (P_fail 2.16 %), 49.5 s at D_t 5.7 (F = 3.44)\n")?;
     writeln!(
         c.report,
-        "| D_t | T_ms, Eq. P_tot, F = 3.44 [s] | from exact P_fail [s] | F = 4.40 [s] | from exact P_fail [s] |\n|---|---|---|---|---|"
+        "- paper: optimum {:.1} s at D_t {} (P_fail {} %), {} s at D_t {} (F = {f_design})\n",
+        paper.optimum_time,
+        paper.optimum_track_width / URAD,
+        100.0 * paper.optimum_p_fail,
+        paper.design_time,
+        paper.design_track_width / URAD
     )?;
-    let cfg = Configuration { rd, sigma_n: 0.7 * URAD, sigma_uc: 14.5 * URAD, speed, confidence: 3.44, pairs: 3 };
+    writeln!(
+        c.report,
+        "| D_t | T_ms, Eq. P_tot, F = {f_design} [s] | from exact P_fail [s] | F = {WIDER_CONFIDENCE:.2} [s] | from exact P_fail [s] |\n|---|---|---|---|---|"
+    )?;
+    let cfg = base;
     for (d, s) in low {
         let exact = |f: f64| multi_scan_time(single_scan_time(cfg.sigma_uc, *d, speed), f, s.p_fail.value);
         let analytic = |f: f64| Configuration { confidence: f, ..cfg }.at(*d).1;
@@ -752,10 +777,10 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
             c.report,
             "| {:.3} | {:.2} | {:.2} | {:.2} | {:.2} |",
             d / URAD,
-            analytic(3.44),
-            exact(3.44),
-            analytic(4.40),
-            exact(4.40)
+            analytic(f_design),
+            exact(f_design),
+            analytic(WIDER_CONFIDENCE),
+            exact(WIDER_CONFIDENCE)
         )?;
     }
     writeln!(c.report, "\nPlot: `fig7_search_time_track_width.svg`.\n")?;
@@ -764,8 +789,9 @@ fn fig7(c: &mut Reproduction, low: &[Point]) -> Result<()> {
 
 /// Fig. 6: T_ms from the exact P_fail (markers) and at the design's 4.55 % (dashed), per controller.
 fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
-    let analytic =
-        |p: &SpeedPoint| multi_scan_time(single_scan_time(14.5 * URAD, p.track_width, p.speed), 3.44, DESIGN);
+    let analytic = |p: &SpeedPoint| {
+        multi_scan_time(single_scan_time(design::sigma_uc(), p.track_width, p.speed), design::confidence(), DESIGN)
+    };
     crate::plot::svg(path, (800, 520), |root| {
         let mut chart = ChartBuilder::on(root)
             .margin(10)
@@ -777,7 +803,8 @@ fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
             let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller as usize];
             let name = PAPER_JITTER[controller as usize].controller;
             let mine: Vec<&SpeedPoint> = points.iter().filter(|p| p.controller == controller).collect();
-            let series: Vec<(f64, f64)> = mine.iter().map(|p| (p.speed / URAD, t_ms(p, 3.44))).collect();
+            let series: Vec<(f64, f64)> =
+                mine.iter().map(|p| (p.speed / URAD, t_ms(p, design::confidence()))).collect();
             chart
                 .draw_series(LineSeries::new(series.clone(), colour.stroke_width(2)))?
                 .label(format!("exact P_fail, {name}"))
@@ -808,7 +835,7 @@ fn plot_fig7(cfg: &Configuration, low: &[Point], path: &Path) -> Result<()> {
             .y_label_area_size(60)
             .build_cartesian_2d(3.0f64..8.0f64, 40.0f64..120.0f64)?;
         chart.configure_mesh().x_desc("track width D_t [urad]").y_desc("T_ms [s]").draw()?;
-        for (f, colour) in [(3.44, RGBColor(200, 30, 30)), (4.40, RGBColor(30, 60, 200))] {
+        for (f, colour) in [(design::confidence(), RGBColor(200, 30, 30)), (WIDER_CONFIDENCE, RGBColor(30, 60, 200))] {
             let c = Configuration { confidence: f, ..*cfg };
             let curve = (0..=100).map(|k| 3.0 + 5.0 * k as f64 / 100.0).map(|d| (d, c.at(d * URAD).1));
             chart
@@ -843,7 +870,7 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
         let e = crate::run::FullSequence {
             system: c.o.fmu_dir.join(format!("{name}.ssp")),
             fmu_dirs: Vec::new(),
-            sigma_n: 0.7 * URAD,
+            sigma_n: PAPER_JITTER[0].rms,
             step: None,
             coupling: crate::run::Coupling::default(),
         };

@@ -7,7 +7,7 @@
 //! m<i><j> (role 0) with its counterpart m<j><i>.
 
 use crate::rd_report::Setup;
-use acquisition::track_width_for;
+use acquisition::design_track_width;
 use anyhow::{bail, Context, Result};
 use master::{Algorithm, Flow, Master, System, Value, Variable};
 use plotters::prelude::*;
@@ -155,8 +155,7 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> R
         let m = &arm.names.scanner_mirror;
         let speed = real(system, &format!("{m}.scan_speed"))?;
         let rd = setup.rd(speed, 1.0 * URAD)?;
-        let width =
-            track_width_for(acquisition::DESIGN_P_FAIL, rd, sigma_n, 3).context("no track width gives 4.55 %")?;
+        let width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
         if !given(&format!("{m}.track_width")) {
             system.set(&format!("{m}.track_width"), &width.to_string())?;
             chosen.push((format!("{m}.track_width"), width));

@@ -120,7 +120,7 @@ pub fn compute(o: &Options) -> Result<Study> {
                 let e = FullSequence {
                     system: o.fmu_dir.join(format!("{system}.ssp")),
                     fmu_dirs: Vec::new(),
-                    sigma_n: 0.7 * URAD,
+                    sigma_n: studies::paper::JITTER[0].rms,
                     step: Some(step),
                     coupling,
                 };

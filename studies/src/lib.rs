@@ -1,8 +1,10 @@
 //! The studies of LISA link acquisition that `lisa-acq` runs, as a library: how the acquisition
-//! systems are wired and named ([`naming`], [`systems`]). The command line is argument parsing
+//! systems are wired and named ([`naming`], [`systems`]), the design a study starts from
+//! ([`design`]) and the numbers the paper states ([`paper`]). The command line is argument parsing
 //! and printing over this crate.
 #![warn(missing_docs)]
 
+pub mod design;
 pub mod naming;
 pub mod paper;
 pub mod systems;

@@ -4,7 +4,7 @@
 //! compare against them. No code path that computes one of these quantities reads it.
 //!
 //! The design inputs the paper chooses (sigma_uc, F, the 4.55 % design failure rate) are what a
-//! study starts from, not what it finds, and stay with the code that uses them.
+//! study starts from, not what it finds: they are in [`crate::design`].
 
 use crate::URAD;
 
@@ -62,3 +62,28 @@ pub const SEARCH_TIMES: [(f64, f64); 2] = [(1.0 * URAD, 240.0), (200.0 * URAD, 1
 /// The constellation's acquisition time T_const = 3 T_light + 2 T_rd (section "Acquisition
 /// time") [s]; the paper rounds T_light to 16.7 s.
 pub const CONSTELLATION_TIME: f64 = 52.1;
+
+/// Fig. 7: the mean multi-scan search time of the 50 mHz design at 6 urad/s against the track
+/// width, its optimum and the design point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchTimeOptimum {
+    /// The shortest T_ms [s] ...
+    pub optimum_time: f64,
+    /// ... at this track width [rad] ...
+    pub optimum_track_width: f64,
+    /// ... where P_fail is this.
+    pub optimum_p_fail: f64,
+    /// T_ms at the design track width [s].
+    pub design_time: f64,
+    /// The design track width (F = 3.44) [rad].
+    pub design_track_width: f64,
+}
+
+/// Fig. 7's numbers.
+pub const FIG7: SearchTimeOptimum = SearchTimeOptimum {
+    optimum_time: 48.0,
+    optimum_track_width: 5.2 * URAD,
+    optimum_p_fail: 0.0216,
+    design_time: 49.5,
+    design_track_width: 5.7 * URAD,
+};

@@ -44,6 +44,15 @@ pub fn p_tot(track_width: f64, rd: f64, sigma: f64, pairs: i32) -> f64 {
     2.0 / track_width * simpson(p_x, 0.0, 0.5 * track_width, PANELS)
 }
 
+/// The number of track pairs the paper's design sums Eq. P_tot over.
+pub const DESIGN_PAIRS: i32 = 3;
+
+/// The paper's design rule: the track width D_t for which Eq. P_tot over `DESIGN_PAIRS` pairs
+/// gives `DESIGN_P_FAIL` at radius of detection `rd` and jitter `sigma_n`.
+pub fn design_track_width(rd: f64, sigma_n: f64) -> Option<f64> {
+    track_width_for(DESIGN_P_FAIL, rd, sigma_n, DESIGN_PAIRS)
+}
+
 /// The track width D_t at which Eq. P_tot (N pairs) gives `target`; P_tot grows with D_t.
 pub fn track_width_for(target: f64, rd: f64, sigma: f64, pairs: i32) -> Option<f64> {
     let (mut lo, mut hi) = (1e-3 * rd, 2.0 * rd + 12.0 * sigma);

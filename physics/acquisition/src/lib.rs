@@ -5,5 +5,5 @@ pub mod analytic;
 pub mod detection;
 pub mod hsm;
 
-pub use analytic::{p_fail_two_track, p_tot, track_width_for, Configuration, DESIGN_P_FAIL};
+pub use analytic::{design_track_width, p_fail_two_track, p_tot, track_width_for, Configuration, DESIGN_P_FAIL};
 pub use detection::{radius_of_detection, swept_signal, Sweep};
