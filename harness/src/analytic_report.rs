@@ -16,7 +16,7 @@ use units::URAD;
 
 pub struct Options {
     /// 0 = 50 mHz design, 1 = 250 mHz design.
-    pub controller: i32,
+    pub controller: studies::design::Controller,
     pub speed: f64,
     pub sigma_n: Option<f64>,
     pub track_width: Option<f64>,
@@ -33,7 +33,7 @@ pub fn run(o: &Options) -> Result<()> {
         Some(r) => r,
         None => Setup::defaults()?.rd(o.speed, 1.0 * URAD)?,
     };
-    let paper = &studies::paper::JITTER[o.controller as usize];
+    let paper = o.controller.paper();
     let paper_sigma = paper.rms;
     let sigma_n = o.sigma_n.unwrap_or(paper_sigma);
     let c = Configuration {

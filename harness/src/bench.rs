@@ -13,6 +13,7 @@ use nalgebra::SVector;
 use std::path::Path;
 use std::time::Instant;
 
+use studies::design::Controller;
 use units::URAD;
 
 struct Way<'a> {
@@ -93,7 +94,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
         coupling: crate::run::Coupling::default(),
     };
     let runs = 20u64;
-    let fast = exact(ScanSetup::design(0, 200.0 * URAD)?);
+    let fast = exact(ScanSetup::design(Controller::Low, 200.0 * URAD)?);
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
     delayed
         .system
@@ -112,7 +113,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     )?;
 
     // 3. The exact model against the HSM on the same receivers, at Fig. 4's 50 mHz point.
-    let s = ScanSetup::design(0, 6.0 * URAD)?;
+    let s = ScanSetup::design(Controller::Low, 6.0 * URAD)?;
     let (e, h) = (exact(s), Hsm(s));
     let mut worker = e.worker()?;
     compare(

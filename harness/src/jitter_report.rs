@@ -10,7 +10,7 @@ use master::{Flow, Jacobi, Master, Observer, System, Variable};
 use plotters::prelude::*;
 use std::path::Path;
 
-use studies::paper::JITTER as PAPER;
+use studies::design::Controller;
 
 /// Measured statistics of one controller's jitter.
 #[derive(Clone)]
@@ -46,12 +46,15 @@ impl Observer for Series {
     }
 }
 
-/// Runs the jitter of `controller` (0 = low, 1 = mid) for `duration` seconds.
-pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<Statistics> {
-    let sets = [format!("AttitudeControl.controller={controller}"), format!("AttitudeControl.seed={seed}")];
+/// Runs the jitter of `controller` for `duration` seconds.
+pub fn measure(fmu: &Path, controller: Controller, duration: f64, seed: i32) -> Result<Statistics> {
+    let sets =
+        [format!("AttitudeControl.controller={}", controller.fmu_value()), format!("AttitudeControl.seed={seed}")];
     let mut system = System::single(fmu, &sets)?;
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
-    let config = Variables { controller, ..Variables::default() }.jitter_config().map_err(anyhow::Error::msg)?;
+    let config = Variables { controller: controller.fmu_value(), ..Variables::default() }
+        .jitter_config()
+        .map_err(anyhow::Error::msg)?;
     let mut m = Master::new(&mut system, Jacobi::boxed(), 1.0 / SAMPLE_RATE)?;
     let n = m.stop_at(duration)? as usize;
     m.initialize()?;
@@ -81,13 +84,13 @@ pub fn measure(fmu: &Path, controller: i32, duration: f64, seed: i32) -> Result<
     })
 }
 
-pub fn run(fmu: &Path, controllers: &[i32], duration: f64, seed: i32, out: &Path) -> Result<()> {
+pub fn run(fmu: &Path, controllers: &[Controller], duration: f64, seed: i32, out: &Path) -> Result<()> {
     let all = controllers.iter().map(|&c| Ok((c, measure(fmu, c, duration, seed)?))).collect::<Result<Vec<_>>>()?;
     show(&all, fmu, duration, seed, out)
 }
 
 /// Prints the statistics of each controller beside the paper's and draws Fig. 2.
-pub fn show(all: &[(i32, Statistics)], fmu: &Path, duration: f64, seed: i32, out: &Path) -> Result<()> {
+pub fn show(all: &[(Controller, Statistics)], fmu: &Path, duration: f64, seed: i32, out: &Path) -> Result<()> {
     println!(
         "Platform jitter per axis over {duration} s (seed {seed}), AttitudeControl FMU {}; angles in urad",
         fmu.display()
@@ -107,7 +110,7 @@ pub fn show(all: &[(i32, Statistics)], fmu: &Path, duration: f64, seed: i32, out
         "BW mHz"
     );
     for (c, s) in all {
-        let paper = &PAPER[*c as usize];
+        let paper = c.paper();
         let name = paper.controller;
         println!(
             "{:<22} {:>9.3} {:>9.3} {:>7.2} {:>9.2} {:>7.1} {:>9.2} {:>7.1} {:>9.4} {:>8.1} {:>8.1}",
@@ -134,7 +137,7 @@ pub fn show(all: &[(i32, Statistics)], fmu: &Path, duration: f64, seed: i32, out
 const COLOURS: [RGBColor; 2] = [RGBColor(200, 30, 30), RGBColor(30, 60, 200)];
 
 /// Fig. 2: PSD (ASD) with the cumulative RMS on top, the auto-correlation below.
-fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
+fn plot(all: &[(Controller, Statistics)], path: &Path) -> Result<()> {
     crate::plot::svg(path, (900, 900), |root| {
         let (top, bottom) = root.split_vertically(470);
         let mut psd = ChartBuilder::on(&top)
@@ -149,7 +152,7 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
         psd.configure_secondary_axes().y_desc("cumulative RMS [urad]").draw()?;
         for (c, s) in all {
             let colour = COLOURS[*c as usize];
-            let name = PAPER[*c as usize].controller;
+            let name = c.name();
             let points: Vec<(f64, f64)> =
                 s.psd.frequency.iter().zip(&s.psd.density).skip(1).map(|(&f, &d)| (f, d.sqrt() * 1e6)).collect();
             psd.draw_series(LineSeries::new(points, colour.stroke_width(2)))?
@@ -171,10 +174,7 @@ fn plot(all: &[(i32, Statistics)], path: &Path) -> Result<()> {
         for (c, s) in all {
             let colour = COLOURS[*c as usize];
             acf.draw_series(LineSeries::new(s.acf.iter().copied(), colour.stroke_width(2)))?
-                .label(format!(
-                    "{}: tau_0 {:.1} s, tau_1/2 {:.1} s",
-                    PAPER[*c as usize].controller, s.tau_0, s.tau_half
-                ))
+                .label(format!("{}: tau_0 {:.1} s, tau_1/2 {:.1} s", c.name(), s.tau_0, s.tau_half))
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
         }
         acf.draw_series(LineSeries::new([(0.0, 0.0), (60.0, 0.0)], BLACK.stroke_width(1)))?;

@@ -15,6 +15,8 @@ mod run;
 mod simulate;
 mod step_study;
 
+use studies::design::{Controller, Jitter, Model};
+
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -144,10 +146,9 @@ enum Command {
     },
     /// Single-scan Monte Carlo campaign of the failure probability (Hard Sphere Model or exact, through the FMUs)
     Mc {
-        /// hsm (hard sphere of radius R_d), hsm-camera (the HSM seen through the camera's window
-        /// integration) or exact
-        #[arg(value_parser = ["hsm", "hsm-camera", "exact"])]
-        model: String,
+        /// The model of the scan
+        #[arg(value_enum)]
+        model: ModelChoice,
         #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
         controller: ControllerChoice,
         /// Scan speed gamma [urad/s]
@@ -162,9 +163,9 @@ enum Command {
         /// Scan region R_uc = F sigma_uc
         #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
         confidence: f64,
-        /// platform (AttitudeControl jitter), frozen (constant per pass, HSM only) or none
-        #[arg(long, default_value = "platform", value_parser = ["platform", "frozen", "none"])]
-        jitter: String,
+        /// How the platform jitter enters
+        #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
+        jitter: JitterChoice,
         #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
         runs: u64,
         #[arg(long, default_value_t = 1)]
@@ -400,6 +401,37 @@ enum ControllerChoice {
     Mid,
 }
 
+impl ControllerChoice {
+    fn controller(self) -> Controller {
+        match self {
+            ControllerChoice::Low => Controller::Low,
+            ControllerChoice::Mid => Controller::Mid,
+        }
+    }
+}
+
+/// The single-scan models, as the CLI spells them.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ModelChoice {
+    /// hard sphere of radius R_d
+    Hsm,
+    /// the HSM seen through the camera's window integration
+    HsmCamera,
+    /// through the FMUs
+    Exact,
+}
+
+/// How the jitter enters a single scan, as the CLI spells it.
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum JitterChoice {
+    /// the AttitudeControl jitter
+    Platform,
+    /// constant per pass, HSM only
+    Frozen,
+    /// no jitter
+    None,
+}
+
 /// A directory beside target/release: target/<name>.
 fn target_dir(name: &str) -> Result<PathBuf> {
     let exe = exe_dir()?;
@@ -492,10 +524,9 @@ fn cli() -> Result<()> {
             }
         }
         Command::Jitter { controller, duration, seed, out } => {
-            let controllers: Vec<i32> = match controller {
-                None => vec![0, 1],
-                Some(ControllerChoice::Low) => vec![0],
-                Some(ControllerChoice::Mid) => vec![1],
+            let controllers: Vec<Controller> = match controller {
+                None => Controller::ALL.to_vec(),
+                Some(c) => vec![c.controller()],
             };
             let fmu = target_dir("fmu")?.join("AttitudeControl.fmu");
             jitter_report::run(&fmu, &controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
@@ -563,10 +594,7 @@ fn cli() -> Result<()> {
         Command::Analytic { controller, speed, sigma_n, track_width, rd, sigma_uc, confidence, arms } => {
             let urad = |x: f64| x * 1e-6;
             analytic_report::run(&analytic_report::Options {
-                controller: match controller {
-                    ControllerChoice::Low => 0,
-                    ControllerChoice::Mid => 1,
-                },
+                controller: controller.controller(),
                 speed: urad(speed),
                 sigma_n: sigma_n.map(urad),
                 track_width: track_width.map(urad),
@@ -592,9 +620,16 @@ fn cli() -> Result<()> {
             system,
         } => {
             let fmu_dir = target_dir("fmu")?;
-            let controller = match controller {
-                ControllerChoice::Low => 0,
-                ControllerChoice::Mid => 1,
+            let controller = controller.controller();
+            let model = match model {
+                ModelChoice::Hsm => Model::Hsm,
+                ModelChoice::HsmCamera => Model::HsmCamera,
+                ModelChoice::Exact => Model::Exact,
+            };
+            let jitter = match jitter {
+                JitterChoice::Platform => Jitter::Platform,
+                JitterChoice::Frozen => Jitter::Frozen,
+                JitterChoice::None => Jitter::Off,
             };
             let results = match results {
                 Some(r) => r,

@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+use studies::design::{Controller, Jitter, Model};
 use studies::naming::variable;
 use studies::systems::SingleScan;
 
@@ -36,14 +37,13 @@ pub struct ScanRecord {
 /// The configuration of a single-scan campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ScanSetup {
-    pub controller: i32,
+    pub controller: Controller,
     pub speed: f64,
     pub track_width: f64,
     pub sigma_uc: f64,
     pub confidence: f64,
     pub rd: f64,
-    /// "platform", "frozen" or "none".
-    pub jitter: &'static str,
+    pub jitter: Jitter,
     pub sigma_n: f64,
 }
 
@@ -51,9 +51,9 @@ impl ScanSetup {
     /// The paper's design at one speed: R_d from the camera, the paper's sigma_n of the
     /// controller, the track width for an analytical 4.55 % (Eq. P_tot, N = 3), sigma_uc 14.5
     /// urad, F = 3.44 and the platform jitter.
-    pub fn design(controller: i32, speed: f64) -> Result<ScanSetup> {
+    pub fn design(controller: Controller, speed: f64) -> Result<ScanSetup> {
         let rd = Setup::defaults()?.rd(speed, 1.0 * URAD)?;
-        let sigma_n = studies::paper::JITTER[controller as usize].rms;
+        let sigma_n = controller.paper().rms;
         let track_width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
         Ok(ScanSetup {
             controller,
@@ -62,7 +62,7 @@ impl ScanSetup {
             sigma_uc: studies::design::sigma_uc(),
             confidence: studies::design::confidence(),
             rd,
-            jitter: "platform",
+            jitter: Jitter::Platform,
             sigma_n,
         })
     }
@@ -120,7 +120,7 @@ impl ScanSetup {
     }
 
     fn jitter_config(&self) -> Result<JitterConfig> {
-        let v = attitude_control::Variables { controller: self.controller, ..Default::default() };
+        let v = attitude_control::Variables { controller: self.controller.fmu_value(), ..Default::default() };
         v.jitter_config().map_err(anyhow::Error::msg)
     }
 }
@@ -137,7 +137,7 @@ impl Experiment for Hsm {
     }
 
     fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": "hsm", "setup": self.0})
+        serde_json::json!({"model": Model::Hsm.name(), "setup": self.0})
     }
 
     fn worker(&self) -> Result<()> {
@@ -148,9 +148,9 @@ impl Experiment for Hsm {
         let s = &self.0;
         let receiver = s.receiver(seed)?;
         let jitter = match s.jitter {
-            "platform" => RadialJitter::Platform(s.jitter_config()?),
-            "frozen" => RadialJitter::FrozenPerPass { sigma: s.sigma_n },
-            _ => RadialJitter::None,
+            Jitter::Platform => RadialJitter::Platform(s.jitter_config()?),
+            Jitter::Frozen => RadialJitter::FrozenPerPass { sigma: s.sigma_n },
+            Jitter::Off => RadialJitter::None,
         };
         // Ten samples while the beam crosses the detection radius.
         let detection = Detection::Sphere { rd: s.rd, dt: s.rd / s.speed / 10.0 };
@@ -173,7 +173,7 @@ impl Experiment for HsmCamera {
     }
 
     fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": "hsm-camera", "setup": self.0})
+        serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0})
     }
 
     fn worker(&self) -> Result<Setup> {
@@ -220,7 +220,7 @@ impl Experiment for Exact {
     }
 
     fn describe(&self) -> serde_json::Value {
-        let mut d = serde_json::json!({"model": "exact", "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
+        let mut d = serde_json::json!({"model": Model::Exact.name(), "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
         // Only a step other than the camera's own is named, so that earlier results still resume.
         if let Some(step) = self.step {
             d["step"] = step.into();
@@ -247,10 +247,10 @@ impl Experiment for Exact {
         w.fresh = false;
         let step = self.step.unwrap_or_else(|| s.camera_step());
         let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
-        let quiet = s.jitter == "none";
+        let quiet = s.jitter == Jitter::Off;
         let n = SingleScan::names();
         let sets = [
-            (&n.attitude, "controller", s.controller.to_string()),
+            (&n.attitude, "controller", s.controller.fmu_value().to_string()),
             (&n.attitude, "seed", seeds[0].to_string()),
             (
                 &n.attitude,
@@ -317,13 +317,13 @@ pub fn summarise(records: &[ScanRecord]) -> Summary {
 }
 
 pub struct Options {
-    pub model: String,
-    pub controller: i32,
+    pub model: Model,
+    pub controller: Controller,
     pub speed: f64,
     pub track_width: Option<f64>,
     pub sigma_uc: f64,
     pub confidence: f64,
-    pub jitter: String,
+    pub jitter: Jitter,
     pub runs: u64,
     pub seed: u64,
     pub threads: usize,
@@ -333,12 +333,7 @@ pub struct Options {
 }
 
 pub fn run(o: &Options) -> Result<Summary> {
-    let jitter: &'static str = match o.jitter.as_str() {
-        "platform" => "platform",
-        "frozen" => "frozen",
-        "none" => "none",
-        other => bail!("--jitter must be platform, frozen or none, got {other}"),
-    };
+    let jitter = o.jitter;
     let design = ScanSetup::design(o.controller, o.speed)?;
     let setup = ScanSetup {
         track_width: o.track_width.unwrap_or(design.track_width),
@@ -348,16 +343,16 @@ pub fn run(o: &Options) -> Result<Summary> {
         ..design
     };
     let (rd, sigma_n, track_width) = (setup.rd, setup.sigma_n, setup.track_width);
-    let records = match o.model.as_str() {
-        "hsm" => campaign::execute(&Hsm(setup), o.runs, o.seed, &o.results, o.threads)?,
-        "hsm-camera" => {
-            if jitter != "platform" {
+    let records = match o.model {
+        Model::Hsm => campaign::execute(&Hsm(setup), o.runs, o.seed, &o.results, o.threads)?,
+        Model::HsmCamera => {
+            if jitter != Jitter::Platform {
                 bail!("hsm-camera runs the platform jitter only");
             }
             campaign::execute(&HsmCamera(setup), o.runs, o.seed, &o.results, o.threads)?
         }
-        "exact" => {
-            if jitter == "frozen" {
+        Model::Exact => {
+            if jitter == Jitter::Frozen {
                 bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
             }
             let e = Exact {
@@ -369,14 +364,13 @@ pub fn run(o: &Options) -> Result<Summary> {
             };
             campaign::execute(&e, o.runs, o.seed, &o.results, o.threads)?
         }
-        other => bail!("model must be hsm, hsm-camera or exact, got {other}"),
     };
     let s = summarise(&records);
     let analytic = p_tot(track_width, rd, sigma_n, 3);
     println!(
         "{} model, controller {}, jitter {jitter}: gamma {} urad/s, D_t {:.3} urad, R_d {:.3} urad, sigma_uc {} urad, F {}",
         o.model,
-        studies::paper::JITTER[o.controller as usize].controller,
+        o.controller.name(),
         o.speed / URAD,
         track_width / URAD,
         rd / URAD,
@@ -392,7 +386,7 @@ pub fn run(o: &Options) -> Result<Summary> {
         s.p_fail.trials
     );
     println!("  analytical (Eq. P_tot, N = 3, sigma_n {} urad): {:.4} %", sigma_n / URAD, 100.0 * analytic);
-    if jitter == "frozen" {
+    if jitter == Jitter::Frozen {
         let geometric = frozen_p_fail(&setup.spiral(), rd, sigma_n, o.sigma_uc, 200, 64);
         println!("  expected with frozen passes on this spiral (integrated, not sampled): {:.4} %", 100.0 * geometric);
     }
@@ -410,10 +404,10 @@ pub fn run(o: &Options) -> Result<Summary> {
 mod tests {
     use super::*;
 
-    fn setup(jitter: &'static str) -> ScanSetup {
+    fn setup(jitter: Jitter) -> ScanSetup {
         let rd = 2.7 * URAD;
         ScanSetup {
-            controller: 1,
+            controller: Controller::Mid,
             speed: 30.0 * URAD,
             track_width: design_track_width(rd, 1.4 * URAD).unwrap(),
             sigma_uc: studies::design::sigma_uc(),
@@ -427,7 +421,7 @@ mod tests {
     #[test]
     fn hsm_with_frozen_jitter_reproduces_the_analytical_model() {
         let dir = tempfile::tempdir().unwrap();
-        let s = setup("frozen");
+        let s = setup(Jitter::Frozen);
         let records = campaign::execute(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap();
         let summary = summarise(&records);
         // Eq. P_tot, and the same assumption on the true spiral.
@@ -446,7 +440,7 @@ mod tests {
     #[test]
     fn hsm_without_jitter_finds_every_receiver_inside_when_tracks_overlap() {
         let dir = tempfile::tempdir().unwrap();
-        let records = campaign::execute(&Hsm(setup("none")), 300, 5, &dir.path().join("r.jsonl"), 2).unwrap();
+        let records = campaign::execute(&Hsm(setup(Jitter::Off)), 300, 5, &dir.path().join("r.jsonl"), 2).unwrap();
         let s = summarise(&records);
         assert_eq!(s.p_fail.successes, 0);
         assert!(s.p_fail.trials > 290);

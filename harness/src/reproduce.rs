@@ -33,7 +33,7 @@ pub struct Options {
     pub fmu_dir: PathBuf,
 }
 
-use studies::design;
+use studies::design::{self, Controller, Jitter, Model};
 use studies::paper::JITTER as PAPER_JITTER;
 
 struct Reproduction<'a> {
@@ -65,8 +65,8 @@ impl Reproduction<'_> {
         }
     }
 
-    fn jitter(&mut self, controller: i32) -> Result<jitter_report::Statistics> {
-        let slot = controller as usize;
+    fn jitter(&mut self, controller: Controller) -> Result<jitter_report::Statistics> {
+        let slot = controller.fmu_value() as usize;
         if self.jitter[slot].is_none() {
             let fmu = self.o.fmu_dir.join("AttitudeControl.fmu");
             self.jitter[slot] = Some(jitter_report::measure(&fmu, controller, self.jitter_duration(), 1)?);
@@ -128,7 +128,7 @@ impl Reproduction<'_> {
         self.o.runs.unwrap_or(if self.o.quick { (full / 150).max(200) } else { full })
     }
 
-    fn scan(&self, controller: i32, speed: f64, track_width: f64, rd: f64, confidence: f64) -> ScanSetup {
+    fn scan(&self, controller: Controller, speed: f64, track_width: f64, rd: f64, confidence: f64) -> ScanSetup {
         ScanSetup {
             controller,
             speed,
@@ -136,13 +136,13 @@ impl Reproduction<'_> {
             sigma_uc: design::sigma_uc(),
             confidence,
             rd,
-            jitter: "platform",
-            sigma_n: PAPER_JITTER[controller as usize].rms,
+            jitter: Jitter::Platform,
+            sigma_n: controller.paper().rms,
         }
     }
 
     /// P_fail of one configuration by one model, resumable under campaigns/.
-    fn campaign(&self, model: &str, s: ScanSetup, runs: u64) -> Result<Summary> {
+    fn campaign(&self, model: Model, s: ScanSetup, runs: u64) -> Result<Summary> {
         let name = format!(
             "{model}-c{}-g{:.4}-d{:.4}-f{}-j{}{:.4}-n{runs}-s{}.jsonl",
             s.controller,
@@ -155,9 +155,9 @@ impl Reproduction<'_> {
         );
         let path = self.o.out.join("campaigns").join(name);
         let records = match model {
-            "hsm" => campaign::execute(&Hsm(s), runs, self.o.seed, &path, self.o.threads)?,
-            "hsm-camera" => campaign::execute(&HsmCamera(s), runs, self.o.seed, &path, self.o.threads)?,
-            _ => {
+            Model::Hsm => campaign::execute(&Hsm(s), runs, self.o.seed, &path, self.o.threads)?,
+            Model::HsmCamera => campaign::execute(&HsmCamera(s), runs, self.o.seed, &path, self.o.threads)?,
+            Model::Exact => {
                 let e = Exact {
                     setup: s,
                     system: self.o.fmu_dir.join("single_scan.ssp"),
@@ -208,7 +208,7 @@ pub fn run(o: &Options) -> Result<()> {
         o.threads
     )?;
     if want(2) {
-        let all = [(0, c.jitter(0)?), (1, c.jitter(1)?)];
+        let all = [(Controller::Low, c.jitter(Controller::Low)?), (Controller::Mid, c.jitter(Controller::Mid)?)];
         jitter_report::show(&all, &o.fmu_dir.join("AttitudeControl.fmu"), c.jitter_duration(), 1, &o.out)?;
         writeln!(c.report, "## Fig. 2: platform jitter\n")?;
         writeln!(
@@ -305,7 +305,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         let (controller, speed) = (point.controller, point.speed);
         let (paper_rd, paper_dt) = (point.rd / URAD, point.track_width / URAD);
         let rd = c.setup.rd(speed, 1.0 * URAD)?;
-        let sigma = PAPER_JITTER[controller as usize].rms;
+        let sigma = controller.paper().rms;
         let design = design_track_width(rd, sigma).context("design width")?;
         let grid: Vec<f64> = if c.o.quick {
             vec![design - 0.8 * URAD, design]
@@ -323,13 +323,16 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
         let mut camera = Vec::new();
         for &d in &grid {
             let setup = c.scan(controller, speed, d, rd, design::confidence());
-            hsm.push((d, c.campaign("hsm", setup, runs)?));
-            frozen.push((d, c.campaign("hsm", ScanSetup { jitter: "frozen", sigma_n: our_sigma, ..setup }, runs)?));
-            exact.push((d, c.campaign("exact", setup, runs)?));
-            camera.push((d, c.campaign("hsm-camera", setup, runs)?));
+            hsm.push((d, c.campaign(Model::Hsm, setup, runs)?));
+            frozen.push((
+                d,
+                c.campaign(Model::Hsm, ScanSetup { jitter: Jitter::Frozen, sigma_n: our_sigma, ..setup }, runs)?,
+            ));
+            exact.push((d, c.campaign(Model::Exact, setup, runs)?));
+            camera.push((d, c.campaign(Model::HsmCamera, setup, runs)?));
         }
         if report {
-            let name = PAPER_JITTER[controller as usize].controller;
+            let name = controller.name();
             writeln!(
                 c.report,
                 "### {name}, gamma {} urad/s, R_d {:.3} (paper {paper_rd}), sigma_n {}\n\n\
@@ -372,7 +375,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
             )?;
         }
         if report {
-            let name = PAPER_JITTER[controller as usize].controller;
+            let name = controller.name();
             c.compare(
                 format!("Fig. 4, {name}: D_t for an analytical 4.55 % [urad]"),
                 paper_dt,
@@ -408,7 +411,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
                 );
             }
         }
-        if controller == 0 {
+        if controller == Controller::Low {
             low = exact.clone();
         }
         panels.push((controller, speed, rd, sigma, our_sigma, hsm, camera, exact));
@@ -440,7 +443,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
 }
 
 /// controller, speed, R_d, the paper's sigma_n, ours, HSM, HSM with camera windows and exact points.
-type Panel = (i32, f64, f64, f64, f64, Vec<Point>, Vec<Point>, Vec<Point>);
+type Panel = (Controller, f64, f64, f64, f64, Vec<Point>, Vec<Point>, Vec<Point>);
 
 fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
     crate::plot::svg(path, (1100, 500), |root| {
@@ -450,10 +453,7 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
             let (lo, hi) =
                 (hsm.first().map_or(2.0, |p| p.0 / URAD) - 0.3, hsm.last().map_or(6.0, |p| p.0 / URAD) + 0.3);
             let mut chart = ChartBuilder::on(area)
-                .caption(
-                    format!("{}, {} urad/s", PAPER_JITTER[*controller as usize].controller, speed / URAD),
-                    ("sans-serif", 18),
-                )
+                .caption(format!("{}, {} urad/s", controller.name(), speed / URAD), ("sans-serif", 18))
                 .margin(10)
                 .x_label_area_size(40)
                 .y_label_area_size(60)
@@ -496,7 +496,7 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
 
 /// One Fig. 5 point.
 struct SpeedPoint {
-    controller: i32,
+    controller: Controller,
     speed: f64,
     track_width: f64,
     summary: Summary,
@@ -509,7 +509,7 @@ struct SpeedPoint {
 
 /// The jitter measured on our AttitudeControl FMU: its normalised auto-correlation as a function
 /// of the lag [s] (zero beyond the measured lags), tau_0 and tau_1/2 [s].
-fn measured_acf(c: &mut Reproduction, controller: i32) -> Result<(impl Fn(f64) -> f64, f64, f64)> {
+fn measured_acf(c: &mut Reproduction, controller: Controller) -> Result<(impl Fn(f64) -> f64, f64, f64)> {
     let stats = c.jitter(controller)?;
     let acf: Vec<f64> = stats.acf.into_iter().map(|(_, r)| r).collect();
     let at = move |lag: f64| {
@@ -538,8 +538,8 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
     let mut out = Vec::new();
     let mut curves = Vec::new();
     let mut regimes = Vec::new();
-    for controller in [0, 1] {
-        let sigma = PAPER_JITTER[controller as usize].rms;
+    for controller in Controller::ALL {
+        let sigma = controller.paper().rms;
         let (acf, tau_0, tau_half) = measured_acf(c, controller)?;
         // gamma_- = 2 R_d / tau_1/2 with R_d at gamma_- itself (R_d falls with the speed).
         let mut g_minus = 2.0 * 3.0 * URAD / tau_half;
@@ -547,7 +547,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             g_minus = acquisition::analytic::gamma_minus(c.setup.rd(g_minus, 1.0 * URAD)?, tau_half);
         }
         let g_plus = acquisition::analytic::gamma_plus(design::sigma_uc(), tau_0);
-        let name = PAPER_JITTER[controller as usize].controller;
+        let name = controller.name();
         let (paper_minus, paper_plus) = studies::paper::REGIME_LIMITS[controller as usize];
         let (paper_minus, paper_plus) = (paper_minus / URAD, paper_plus / URAD);
         regimes.push(format!(
@@ -566,15 +566,15 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             let rd = c.setup.rd(speed, 1.0 * URAD)?;
             let track_width = design_track_width(rd, sigma).context("design width")?;
             let setup = c.scan(controller, speed, track_width, rd, design::confidence());
-            let summary = c.campaign("exact", setup, runs)?;
-            let hsm = c.campaign("hsm", setup, runs)?;
-            let camera = c.campaign("hsm-camera", setup, runs)?;
+            let summary = c.campaign(Model::Exact, setup, runs)?;
+            let hsm = c.campaign(Model::Hsm, setup, runs)?;
+            let camera = c.campaign(Model::HsmCamera, setup, runs)?;
             let point =
                 SpeedPoint { controller, speed, track_width, summary, hsm, camera, correlated: correlated(speed) };
             writeln!(
                 c.report,
                 "| {} | {g} | {:.3} | {:.3} | {} | {} | {} | {} |",
-                PAPER_JITTER[controller as usize].controller,
+                controller.name(),
                 rd / URAD,
                 track_width / URAD,
                 pct(point.correlated),
@@ -585,8 +585,8 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
             out.push(point);
         }
     }
-    for controller in [0, 1] {
-        let name = PAPER_JITTER[controller as usize].controller;
+    for controller in Controller::ALL {
+        let name = controller.name();
         let mine: Vec<&SpeedPoint> = out.iter().filter(|p| p.controller == controller).collect();
         let Some(peak) = mine.iter().max_by(|a, b| a.summary.p_fail.value.total_cmp(&b.summary.p_fail.value)) else {
             continue;
@@ -653,7 +653,7 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
             .label("P_lim = 4.55 %")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
         for (controller, curve) in curves.iter().enumerate() {
-            let name = PAPER_JITTER[controller].controller;
+            let name = Controller::ALL[controller].name();
             chart
                 .draw_series(DashedLineSeries::new(
                     curve.iter().map(|&(g, p)| (g, p.max(1e-6))),
@@ -669,7 +669,7 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
             let of = |f: fn(&SpeedPoint) -> &Summary| -> Vec<(f64, campaign::Proportion)> {
                 points
                     .iter()
-                    .filter(|p| p.controller as usize == controller)
+                    .filter(|p| p.controller == Controller::ALL[controller])
                     .map(|p| (p.speed / URAD, f(p).p_fail))
                     .collect()
             };
@@ -698,7 +698,7 @@ fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
         writeln!(
             c.report,
             "| {} | {} | {:.2} | {:.2} |",
-            PAPER_JITTER[p.controller as usize].controller,
+            p.controller.name(),
             speed_text(p.speed),
             t_ms(p, design::confidence()),
             analytic
@@ -707,7 +707,9 @@ fn fig6(c: &mut Reproduction, points: &[SpeedPoint]) -> Result<()> {
     writeln!(c.report, "\nThe paper (50 mHz): about 240 s at 1 urad/s down to about 1.8 s at 200 urad/s.\n\nPlot: `fig6_search_time_speed.svg`.\n")?;
     for (speed, paper) in studies::paper::SEARCH_TIMES {
         let g = speed_text(speed);
-        if let Some(p) = points.iter().find(|p| p.controller == 0 && (p.speed - speed).abs() < 1e-9 * URAD) {
+        if let Some(p) =
+            points.iter().find(|p| p.controller == Controller::Low && (p.speed - speed).abs() < 1e-9 * URAD)
+        {
             c.compare(
                 format!("Fig. 6, low: T_ms at {g} urad/s [s]"),
                 paper,
@@ -799,9 +801,9 @@ fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
             .y_label_area_size(60)
             .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), (0.5f64..3000.0f64).log_scale())?;
         chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("T_ms [s]").draw()?;
-        for controller in [0, 1] {
+        for controller in Controller::ALL {
             let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller as usize];
-            let name = PAPER_JITTER[controller as usize].controller;
+            let name = controller.name();
             let mine: Vec<&SpeedPoint> = points.iter().filter(|p| p.controller == controller).collect();
             let series: Vec<(f64, f64)> =
                 mine.iter().map(|p| (p.speed / URAD, t_ms(p, design::confidence()))).collect();

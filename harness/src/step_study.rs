@@ -140,7 +140,7 @@ pub fn compute(o: &Options) -> Result<Study> {
     }
     let mut scans = Vec::new();
     for speed in SPEEDS {
-        let setup = ScanSetup::design(0, speed)?;
+        let setup = ScanSetup::design(studies::design::Controller::Low, speed)?;
         let own = setup.camera_step();
         // Steps the scan can take in a reasonable time: at 6 urad/s a scan lasts minutes.
         let mut steps: Vec<f64> = STEPS.iter().copied().filter(|&h| h >= own / 10.0).chain([own]).collect();

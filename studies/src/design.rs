@@ -5,6 +5,112 @@
 
 pub use acquisition::analytic::{design_track_width, DESIGN_PAIRS, DESIGN_P_FAIL};
 use fmu_variables::ifp_mirror::Variables;
+use std::fmt;
+
+/// The paper's two attitude controllers (section "Spacecraft control").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Controller {
+    /// The 50 mHz design.
+    Low,
+    /// The 250 mHz design.
+    Mid,
+}
+
+impl Controller {
+    /// Both, in the order of the FMU's parameter.
+    pub const ALL: [Controller; 2] = [Controller::Low, Controller::Mid];
+
+    /// The AttitudeControl FMU's `controller` parameter.
+    pub fn fmu_value(self) -> i32 {
+        match self {
+            Controller::Low => 0,
+            Controller::Mid => 1,
+        }
+    }
+
+    /// What the paper states of its jitter.
+    pub fn paper(self) -> &'static crate::paper::Jitter {
+        &crate::paper::JITTER[self.fmu_value() as usize]
+    }
+
+    /// How the paper names it.
+    pub fn name(self) -> &'static str {
+        self.paper().controller
+    }
+}
+
+/// Written as the FMU's parameter, as campaign descriptions always have been.
+impl serde::Serialize for Controller {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_i32(self.fmu_value())
+    }
+}
+
+/// The FMU's parameter, as campaign file names carry it.
+impl fmt::Display for Controller {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{}", self.fmu_value())
+    }
+}
+
+/// How the platform jitter enters a single-scan campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Jitter {
+    /// The AttitudeControl jitter, continuous in time.
+    #[serde(rename = "platform")]
+    Platform,
+    /// Constant during each pass, redrawn for the next (HSM only).
+    #[serde(rename = "frozen")]
+    Frozen,
+    /// No jitter.
+    #[serde(rename = "none")]
+    Off,
+}
+
+impl Jitter {
+    /// As campaign descriptions, file names and the CLI spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Jitter::Platform => "platform",
+            Jitter::Frozen => "frozen",
+            Jitter::Off => "none",
+        }
+    }
+}
+
+impl fmt::Display for Jitter {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The three models of a single scan's failure probability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// The Hard Sphere Model: detection within R_d of the receiver.
+    Hsm,
+    /// The HSM seen through the camera's window integration.
+    HsmCamera,
+    /// The four FMUs stepped by the master.
+    Exact,
+}
+
+impl Model {
+    /// As campaign descriptions, file names and the CLI spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Hsm => "hsm",
+            Model::HsmCamera => "hsm-camera",
+            Model::Exact => "exact",
+        }
+    }
+}
+
+impl fmt::Display for Model {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// The pointing uncertainty sigma_uc per axis [rad] (14.5 urad).
 pub fn sigma_uc() -> f64 {
@@ -20,6 +126,17 @@ pub fn confidence() -> f64 {
 mod tests {
     use super::*;
     use crate::URAD;
+
+    #[test]
+    fn choices_keep_the_spelling_of_earlier_campaigns() {
+        assert_eq!(serde_json::to_string(&Controller::Mid).unwrap(), "1");
+        assert_eq!(serde_json::to_string(&Jitter::Off).unwrap(), "\"none\"");
+        assert_eq!(serde_json::to_string(&Jitter::Platform).unwrap(), "\"platform\"");
+        assert_eq!(Controller::Low.to_string(), "0");
+        assert_eq!(Jitter::Off.to_string(), "none");
+        assert_eq!(Model::HsmCamera.to_string(), "hsm-camera");
+        assert_eq!(Controller::Mid.paper().rms, 1.4 * URAD);
+    }
 
     #[test]
     fn the_design_is_the_papers() {

@@ -6,6 +6,7 @@
 //! The design inputs the paper chooses (sigma_uc, F, the 4.55 % design failure rate) are what a
 //! study starts from, not what it finds: they are in [`crate::design`].
 
+use crate::design::Controller;
 use crate::URAD;
 
 /// The platform jitter of one attitude controller (section "Spacecraft control", Fig. 2).
@@ -35,8 +36,8 @@ pub const RADIUS_OF_DETECTION: [(f64, f64); 4] =
 /// One of the two operating points of Fig. 4.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
-    /// The FMU's `controller` (0 low, 1 mid).
-    pub controller: i32,
+    /// The attitude controller.
+    pub controller: Controller,
     /// Scan speed gamma [rad/s].
     pub speed: f64,
     /// R_d at that speed (Fig. 3) [rad].
@@ -48,8 +49,8 @@ pub struct OperatingPoint {
 
 /// Fig. 4: the mid controller at 30 urad/s and the low one at 6 urad/s.
 pub const FIG4: [OperatingPoint; 2] = [
-    OperatingPoint { controller: 1, speed: 30.0 * URAD, rd: 2.7 * URAD, track_width: 3.5 * URAD },
-    OperatingPoint { controller: 0, speed: 6.0 * URAD, rd: 3.0 * URAD, track_width: 5.7 * URAD },
+    OperatingPoint { controller: Controller::Mid, speed: 30.0 * URAD, rd: 2.7 * URAD, track_width: 3.5 * URAD },
+    OperatingPoint { controller: Controller::Low, speed: 6.0 * URAD, rd: 3.0 * URAD, track_width: 5.7 * URAD },
 ];
 
 /// Fig. 5: the speeds gamma_- and gamma_+ that bound the regime where jitter decorrelates from
