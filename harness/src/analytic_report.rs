@@ -3,7 +3,6 @@
 //! the critical speeds gamma_-/gamma_+ with the regime, and the times of one and of n arms.
 
 use crate::jitter_report;
-use crate::rd_report::Setup;
 use acquisition::analytic::{
     gamma_minus, gamma_plus, harmonic, p_fail_two_track, parallel_search_time, regime, scan_region_time,
     single_scan_time,
@@ -11,6 +10,7 @@ use acquisition::analytic::{
 use acquisition::{design_track_width, Configuration};
 use anyhow::{Context, Result};
 use fmu_variables::{far_field_link, ifp_mirror};
+use studies::radius::Sensor;
 
 use units::URAD;
 
@@ -31,7 +31,7 @@ pub struct Options {
 pub fn run(o: &Options) -> Result<()> {
     let rd = match o.rd {
         Some(r) => r,
-        None => Setup::defaults()?.rd(o.speed, 1.0 * URAD)?,
+        None => Sensor::defaults()?.rd(o.speed, 1.0 * URAD)?,
     };
     let paper = o.controller.paper();
     let paper_sigma = paper.rms;

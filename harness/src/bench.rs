@@ -4,7 +4,6 @@
 //! (after one unmeasured round each), so that whatever else the machine does affects both alike;
 //! it reports the median time of each and the median, lowest and highest ratio over the rounds.
 
-use crate::mc::{Exact, Hsm, ScanSetup};
 use anyhow::Result;
 use attitude::{AxisDynamics, Jitter};
 use campaign::Experiment;
@@ -12,6 +11,7 @@ use fmu_variables::attitude_control;
 use nalgebra::SVector;
 use std::path::Path;
 use std::time::Instant;
+use studies::single_scan::{Exact, Hsm, ScanSetup};
 
 use studies::design::Controller;
 use units::URAD;
@@ -91,7 +91,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
         system: fmu_dir.join("single_scan.ssp"),
         fmu_dirs: Vec::new(),
         step: None,
-        coupling: crate::run::Coupling::default(),
+        coupling: studies::coupling::Coupling::default(),
     };
     let runs = 20u64;
     let fast = exact(ScanSetup::design(Controller::Low, 200.0 * URAD)?);

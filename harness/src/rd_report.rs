@@ -1,13 +1,10 @@
 //! `lisa-acq rd`: radius of detection R_d(gamma) and the track widths D_t(gamma) that give an
 //! analytical P_fail of 4.55 % and 0.27 % (paper Fig. 3).
 //!
-//! R_d comes from the same `detector::Detector::snr` the AcquisitionCamera FMU evaluates, fed by
-//! the FarFieldLink far field and power chain, all on the FMUs' own default parameters.
+//! R_d comes from `studies::radius::Sensor`, on the FMUs' own default parameters.
 
-use acquisition::{radius_of_detection, track_width_for, Sweep};
+use acquisition::track_width_for;
 use anyhow::{Context, Result};
-use far_field::FarField;
-use fmu_variables::{acquisition_camera, far_field_link};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -19,41 +16,7 @@ pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
 pub const PAIRS: i32 = studies::design::DESIGN_PAIRS;
 
 use studies::paper::RADIUS_OF_DETECTION as PAPER_RD;
-
-/// Everything R_d depends on, from the FMUs' defaults.
-pub struct Setup {
-    pub far_field: FarField,
-    pub detector: detector::Detector,
-    pub peak_power: f64,
-    pub snr_threshold: f64,
-}
-
-impl Setup {
-    pub fn defaults() -> Result<Setup> {
-        let link = far_field_link::Variables::default();
-        let camera = acquisition_camera::Variables::default();
-        let geometry = link.geometry();
-        Ok(Setup {
-            far_field: FarField::new(geometry),
-            detector: camera.detector().map_err(anyhow::Error::msg)?,
-            peak_power: link.power_chain().sensor_peak_power(&geometry),
-            snr_threshold: camera.snr_threshold,
-        })
-    }
-
-    /// R_d [rad] at scan speed `speed` [rad/s] with the window path gamma t_int = `window_path`.
-    pub fn rd(&self, speed: f64, window_path: f64) -> Result<f64> {
-        let sweep = Sweep {
-            far_field: &self.far_field,
-            detector: &self.detector,
-            peak_power: self.peak_power,
-            speed,
-            integration_time: window_path / speed,
-        };
-        radius_of_detection(&sweep, self.snr_threshold)
-            .with_context(|| format!("no detection at all at {} urad/s", speed / URAD))
-    }
-}
+use studies::radius::Sensor;
 
 /// One row of the Fig. 3 table: gamma, R_d, then D_t for each (sigma_n, target).
 pub struct Row {
@@ -62,7 +25,7 @@ pub struct Row {
     pub track_widths: Vec<Option<f64>>,
 }
 
-pub fn table(setup: &Setup, speeds: &[f64], sigmas: &[f64], window_path: f64) -> Result<Vec<Row>> {
+pub fn table(setup: &Sensor, speeds: &[f64], sigmas: &[f64], window_path: f64) -> Result<Vec<Row>> {
     speeds
         .iter()
         .map(|&speed| {
@@ -75,7 +38,7 @@ pub fn table(setup: &Setup, speeds: &[f64], sigmas: &[f64], window_path: f64) ->
 }
 
 pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<()> {
-    let setup = Setup::defaults()?;
+    let setup = Sensor::defaults()?;
     println!(
         "Radius of detection: P_max {:.2} pW, SNR > {}, gamma t_int = {} urad, window centred on closest approach",
         setup.peak_power * 1e12,

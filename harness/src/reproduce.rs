@@ -7,8 +7,6 @@
 //! sample sizes so that the whole reproduction fits a CI run; the default uses the paper's sample
 //! sizes.
 
-use crate::mc::{summarise, Exact, Hsm, HsmCamera, ScanSetup, Summary};
-use crate::rd_report::Setup;
 use crate::{jitter_report, rd_report};
 use acquisition::analytic::{multi_scan_time, single_scan_time};
 use acquisition::hsm::frozen_p_fail;
@@ -17,6 +15,8 @@ use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use studies::radius::Sensor;
+use studies::single_scan::{summarise, Exact, Hsm, HsmCamera, ScanSetup, Summary};
 
 use units::URAD;
 const DESIGN: f64 = acquisition::DESIGN_P_FAIL;
@@ -38,7 +38,7 @@ use studies::paper::JITTER as PAPER_JITTER;
 
 struct Reproduction<'a> {
     o: &'a Options,
-    setup: Setup,
+    setup: Sensor,
     report: String,
     /// The paper's numbers beside ours, for the table at the top of the report.
     summary: Vec<Row>,
@@ -163,7 +163,7 @@ impl Reproduction<'_> {
                     system: self.o.fmu_dir.join("single_scan.ssp"),
                     fmu_dirs: Vec::new(),
                     step: None,
-                    coupling: crate::run::Coupling::default(),
+                    coupling: studies::coupling::Coupling::default(),
                 };
                 campaign::execute(&e, runs, self.o.seed, &path, self.o.threads)?
             }
@@ -195,8 +195,13 @@ fn interval(s: &Summary) -> String {
 pub fn run(o: &Options) -> Result<()> {
     let started = std::time::Instant::now();
     std::fs::create_dir_all(&o.out).with_context(|| format!("cannot create {}", o.out.display()))?;
-    let mut c =
-        Reproduction { o, setup: Setup::defaults()?, report: String::new(), summary: Vec::new(), jitter: [None, None] };
+    let mut c = Reproduction {
+        o,
+        setup: Sensor::defaults()?,
+        report: String::new(),
+        summary: Vec::new(),
+        jitter: [None, None],
+    };
     let want = |n: u32| o.figures.is_empty() || o.figures.contains(&n);
     let mut header = String::new();
     writeln!(
@@ -869,16 +874,16 @@ fn constellation(c: &mut Reproduction) -> Result<()> {
         "| system | runs | established | mean time [s] | standard error [s] | paper [s] |\n|---|---|---|---|---|---|"
     )?;
     for (name, runs, paper) in [("arm", arm_runs, 53.9), ("constellation", constellation_runs, 55.4)] {
-        let e = crate::run::FullSequence {
+        let e = studies::sequence::FullSequence {
             system: c.o.fmu_dir.join(format!("{name}.ssp")),
             fmu_dirs: Vec::new(),
             sigma_n: PAPER_JITTER[0].rms,
             step: None,
-            coupling: crate::run::Coupling::default(),
+            coupling: studies::coupling::Coupling::default(),
         };
         let path = c.o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", c.o.seed));
         let records = campaign::execute(&e, runs, c.o.seed, &path, c.o.threads)?;
-        let times = crate::run::established_times(&records);
+        let times = studies::sequence::established_times(&records);
         let n = times.len() as f64;
         let mean = times.iter().sum::<f64>() / n;
         let sd = (times.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();

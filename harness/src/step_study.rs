@@ -8,13 +8,14 @@
 //!
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
-use crate::mc::{summarise, Exact, ScanSetup};
-use crate::run::{Coupling, FullSequence};
 use anyhow::Result;
 use campaign::Proportion;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use studies::coupling::Coupling;
+use studies::sequence::FullSequence;
+use studies::single_scan::{summarise, Exact, ScanSetup};
 
 use units::URAD;
 /// The communication steps of the study [s].
@@ -127,7 +128,7 @@ pub fn compute(o: &Options) -> Result<Study> {
                 let tag = coupling.tag();
                 let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let records = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
-                let times = crate::run::established_times(&records);
+                let times = studies::sequence::established_times(&records);
                 sequences.push(SequencePoint {
                     system,
                     coupling,

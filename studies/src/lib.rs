@@ -4,9 +4,13 @@
 //! and printing over this crate.
 #![warn(missing_docs)]
 
+pub mod coupling;
 pub mod design;
 pub mod naming;
 pub mod paper;
+pub mod radius;
+pub mod sequence;
+pub mod single_scan;
 pub mod systems;
 
 pub use units::URAD;

@@ -1,0 +1,341 @@
+//! The acquisition of every arm of a system (the arm, the constellation): the arms found by
+//! the naming of [`crate::naming`] (an arm is a scanning mirror m<i><j>, role 0, with its
+//! counterpart m<j><i>), their configuration (drawn true directions and seeds, the design track
+//! width), the run with its timeline, and the full-sequence Monte Carlo campaign.
+
+use crate::coupling::Coupling;
+use crate::design::design_track_width;
+use crate::radius::Sensor;
+use anyhow::{bail, Context, Result};
+use master::{Algorithm, Flow, Master, System, Value, Variable};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use std::path::PathBuf;
+use units::URAD;
+
+/// One arm: SC i scans, SC j waits.
+pub struct Arm {
+    /// The scanning spacecraft i.
+    pub scanner: u8,
+    /// The waiting spacecraft j.
+    pub waiter: u8,
+    /// Its components' names.
+    pub names: ArmNames,
+    vars: ArmVariables,
+}
+
+/// The components of an arm that its configuration addresses by name.
+pub struct ArmNames {
+    /// SC i's scanning IfpMirror m<i><j>.
+    pub scanner_mirror: String,
+    /// SC j's waiting IfpMirror m<j><i>.
+    pub waiter_mirror: String,
+    /// The FarFieldLink l<i><j> of SC i's beam to SC j.
+    pub link_out: String,
+}
+
+struct ArmVariables {
+    receiver_camera_detected: Variable,
+    receiver_camera_time: Variable,
+    receiver_camera_locked: Variable,
+    receiver_mirror_pointed_time: Variable,
+    scanner_camera_time: Variable,
+    scanner_mirror_pointed_time: Variable,
+    scanner_deflect: [Variable; 2],
+    scanner_scanning: Variable,
+}
+
+/// Event times of one arm's acquisition [s].
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Timeline {
+    /// The receiver's camera detects the scanning beam.
+    pub receiver_hit: Option<f64>,
+    /// The receiver's mirror points at the scanner, T_rd after its detection.
+    pub receiver_pointed: Option<f64>,
+    /// The scanner's camera detects the receiver's beam.
+    pub scanner_detects: Option<f64>,
+    /// The scanner's mirror points at the receiver.
+    pub scanner_pointed: Option<f64>,
+    /// The receiver sees the beam the scanner sent after re-pointing, and locks: the link.
+    pub established: Option<f64>,
+}
+
+/// The arms of a system: every scanning mirror m<i><j> (role 0) with its counterpart.
+pub fn arms(system: &System) -> Result<Vec<Arm>> {
+    use crate::naming::{camera, link, mirror, parse_mirror, variable};
+    let mut arms = Vec::new();
+    for c in &system.components {
+        let Some((i, j)) = parse_mirror(&c.name) else { continue };
+        if system.parameter(&variable(&c.name, "role"))? != Some(Value::Integer(0)) {
+            continue;
+        }
+        let v = |component: String, name: &str| system.variable(&variable(&component, name));
+        arms.push(Arm {
+            scanner: i,
+            waiter: j,
+            names: ArmNames { scanner_mirror: mirror(i, j), waiter_mirror: mirror(j, i), link_out: link(i, j) },
+            vars: ArmVariables {
+                receiver_camera_detected: v(camera(j, i), "detected")?,
+                receiver_camera_time: v(camera(j, i), "detection_time")?,
+                receiver_camera_locked: v(camera(j, i), "locked")?,
+                receiver_mirror_pointed_time: v(mirror(j, i), "pointed_time")?,
+                scanner_camera_time: v(camera(i, j), "detection_time")?,
+                scanner_mirror_pointed_time: v(mirror(i, j), "pointed_time")?,
+                scanner_deflect: [v(mirror(i, j), "deflect_x")?, v(mirror(i, j), "deflect_y")?],
+                scanner_scanning: v(mirror(i, j), "scanning")?,
+            },
+        });
+    }
+    if arms.is_empty() {
+        bail!("system '{}' has no scanning mirror m<i><j> with role 0", system.name);
+    }
+    Ok(arms)
+}
+
+/// The Real value a system gives the variable `component.variable`.
+pub fn real(system: &System, path: &str) -> Result<f64> {
+    match system.parameter(path)? {
+        Some(Value::Real(x)) => Ok(x),
+        other => bail!("{path} has no Real value ({other:?})"),
+    }
+}
+
+/// Draws the true directions of every arm from the pointing uncertainty, N(0, sigma_uc^2) per
+/// axis, and fresh seeds for every component with a `seed` parameter.
+pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for arm in arms {
+        let sigma = real(system, &format!("{}.sigma_uc", arm.names.scanner_mirror))?;
+        let normal = Normal::new(0.0, sigma)?;
+        let (i, j) = (arm.scanner, arm.waiter);
+        let j_from_i = [normal.sample(&mut rng), normal.sample(&mut rng)];
+        let i_from_j = [normal.sample(&mut rng), normal.sample(&mut rng)];
+        use crate::naming::link;
+        for (link, rx, tx) in [(link(i, j), j_from_i, i_from_j), (link(j, i), i_from_j, j_from_i)] {
+            system.set(&format!("{link}.rx_dir_x"), &rx[0].to_string())?;
+            system.set(&format!("{link}.rx_dir_y"), &rx[1].to_string())?;
+            system.set(&format!("{link}.tx_dir_x"), &tx[0].to_string())?;
+            system.set(&format!("{link}.tx_dir_y"), &tx[1].to_string())?;
+        }
+    }
+    let mut seeds = ChaCha8Rng::seed_from_u64(seed);
+    seeds.set_stream(1);
+    let names: Vec<String> = system.components.iter().map(|c| c.name.clone()).collect();
+    for name in names {
+        let path = format!("{name}.seed");
+        if system.variable(&path).is_ok() {
+            system.set(&path, &seeds.random_range(0..i32::MAX).to_string())?;
+        }
+    }
+    Ok(())
+}
+
+/// The paper's design rule for each scanner: the track width that gives an analytical P_fail
+/// of 4.55 % (Eq. P_tot, N = 3) at the scan speed's R_d, and the window gamma t_int = 1 urad.
+/// Values already given with --set are kept.
+fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> Result<Vec<(String, f64)>> {
+    let setup = Sensor::defaults()?;
+    let given = |path: &str| sets.iter().any(|s| s.split('=').next() == Some(path));
+    let mut chosen = Vec::new();
+    for arm in arms {
+        let m = &arm.names.scanner_mirror;
+        let speed = real(system, &format!("{m}.scan_speed"))?;
+        let rd = setup.rd(speed, 1.0 * URAD)?;
+        let width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
+        if !given(&format!("{m}.track_width")) {
+            system.set(&format!("{m}.track_width"), &width.to_string())?;
+            chosen.push((format!("{m}.track_width"), width));
+        }
+        use crate::naming::camera;
+        for camera in [camera(arm.scanner, arm.waiter), camera(arm.waiter, arm.scanner)] {
+            let path = format!("{camera}.integration_time");
+            if !given(&path) {
+                system.set(&path, &(1.0 * URAD / speed).to_string())?;
+            }
+        }
+    }
+    Ok(chosen)
+}
+
+/// Watches a run: the spiral of each scanner and the timeline of each arm; ends the run once
+/// every arm is established.
+pub struct Recording<'a> {
+    arms: &'a [Arm],
+    light_time: f64,
+    /// Per arm, the scanner's deflection (t, x, y) [s, rad, rad] while it scans.
+    pub spirals: Vec<Vec<(f64, f64, f64)>>,
+    /// Per arm, its timeline.
+    pub timelines: Vec<Timeline>,
+}
+
+impl master::Observer for Recording<'_> {
+    /// Reads the event outputs. The link counts as established once the receiver sees the beam
+    /// the scanner sent after re-pointing, one light time after it.
+    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+        let t = m.time();
+        for (k, arm) in self.arms.iter().enumerate() {
+            let v = &arm.vars;
+            if m.boolean(&v.scanner_scanning)? {
+                let (x, y) = (m.real(&v.scanner_deflect[0])?, m.real(&v.scanner_deflect[1])?);
+                self.spirals[k].push((t, x, y));
+            }
+            let tl = &mut self.timelines[k];
+            let when = |x: f64| (x >= 0.0).then_some(x);
+            if tl.receiver_hit.is_none() && m.boolean(&v.receiver_camera_detected)? {
+                tl.receiver_hit = when(m.real(&v.receiver_camera_time)?);
+            }
+            tl.receiver_pointed = tl.receiver_pointed.or(when(m.real(&v.receiver_mirror_pointed_time)?));
+            tl.scanner_detects = tl.scanner_detects.or(when(m.real(&v.scanner_camera_time)?));
+            tl.scanner_pointed = tl.scanner_pointed.or(when(m.real(&v.scanner_mirror_pointed_time)?));
+            let arrived = tl.scanner_pointed.is_some_and(|p| t >= p + self.light_time);
+            if tl.established.is_none() && arrived && m.boolean(&v.receiver_camera_locked)? {
+                tl.established = Some(t);
+            }
+        }
+        let done = self.timelines.iter().all(|t| t.established.is_some());
+        Ok(if done { Flow::Stop } else { Flow::Continue })
+    }
+}
+
+/// Draws positions and seeds, designs the track width (both unless `as_written`), then applies
+/// the `--set` overrides; returns the track widths it chose.
+pub fn configure(
+    system: &mut System,
+    arms: &[Arm],
+    seed: u64,
+    as_written: bool,
+    sigma_n: f64,
+    sets: &[String],
+) -> Result<Vec<(String, f64)>> {
+    let chosen = if as_written {
+        Vec::new()
+    } else {
+        draw(system, arms, seed)?;
+        design(system, arms, sigma_n, sets)?
+    };
+    for s in sets {
+        let (path, value) =
+            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
+        system.set(path, value)?;
+    }
+    Ok(chosen)
+}
+
+/// One light time of the system's arms and the mirrors' reorientation time [s].
+pub fn delays(system: &System, arms: &[Arm]) -> Result<(f64, f64)> {
+    let light_time = real(system, &format!("{}.distance", arms[0].names.link_out))? / far_field::SPEED_OF_LIGHT;
+    let reorient_time = real(system, &format!("{}.reorient_time", arms[0].names.waiter_mirror))?;
+    Ok((light_time, reorient_time))
+}
+
+/// Steps the system until every arm is established or `stop`, shown to `watchers` too; returns
+/// what was recorded and the time reached.
+pub fn acquire<'a>(
+    system: &mut System,
+    arms: &'a [Arm],
+    algorithm: Box<dyn Algorithm>,
+    step: f64,
+    stop: f64,
+    watchers: &mut [&mut dyn master::Observer],
+) -> Result<(Recording<'a>, f64)> {
+    let (light_time, _) = delays(system, arms)?;
+    let mut rec = Recording {
+        arms,
+        light_time,
+        spirals: vec![Vec::new(); arms.len()],
+        timelines: vec![Timeline::default(); arms.len()],
+    };
+    let mut master = Master::new(system, algorithm, step)?;
+    master.stop_at(stop)?;
+    master.initialize()?;
+    let mut observers: Vec<&mut dyn master::Observer> = vec![&mut rec];
+    observers.extend(watchers.iter_mut().map(|w| &mut **w as &mut dyn master::Observer));
+    master.run_until(Some(stop), &mut observers)?;
+    let end = master.time();
+    drop(observers);
+    Ok((rec, end))
+}
+
+/// For the runs of a full-sequence campaign in which every arm was established, the time the
+/// last one was.
+pub fn established_times(records: &[Vec<Timeline>]) -> Vec<f64> {
+    records
+        .iter()
+        .filter_map(|arms| arms.iter().map(|t| t.established).collect::<Option<Vec<f64>>>())
+        .map(|t| t.into_iter().fold(0.0, f64::max))
+        .collect()
+}
+
+/// Full-sequence Monte Carlo: each run draws the geometry and every seed from its own seed and
+/// acquires every arm of the system, instances reused with fmi2Reset.
+pub struct FullSequence {
+    /// The system file.
+    pub system: PathBuf,
+    /// Where FMUs the system names but does not hold are taken from.
+    pub fmu_dirs: Vec<PathBuf>,
+    /// The jitter sigma_n the track widths are designed for [rad].
+    pub sigma_n: f64,
+    /// Communication step [s] other than the file's.
+    pub step: Option<f64>,
+    /// How the master couples the FMUs.
+    pub coupling: Coupling,
+}
+
+/// A loaded system and its arms, reset between runs.
+pub struct SequenceWorker {
+    system: System,
+    arms: Vec<Arm>,
+    fresh: bool,
+}
+
+impl campaign::Experiment for FullSequence {
+    type Worker = SequenceWorker;
+    type Record = Vec<Timeline>;
+
+    fn describe(&self) -> serde_json::Value {
+        let mut d = serde_json::json!({
+            "model": "full-sequence",
+            "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
+            "sigma_n": self.sigma_n,
+        });
+        // Named only when not the defaults, so that earlier results still resume.
+        if let Some(step) = self.step {
+            d["step"] = step.into();
+        }
+        self.coupling.describe_into(&mut d);
+        d
+    }
+
+    fn check(&self, _seed: u64, record: &Vec<Timeline>) -> Result<(), String> {
+        let times = record
+            .iter()
+            .flat_map(|t| [t.receiver_hit, t.receiver_pointed, t.scanner_detects, t.scanner_pointed, t.established]);
+        if record.is_empty() {
+            return Err("no arm recorded".to_string());
+        }
+        match times.flatten().find(|t| !(t.is_finite() && *t >= 0.0)) {
+            Some(t) => Err(format!("time {t} s is not a finite time after the start")),
+            None => Ok(()),
+        }
+    }
+
+    fn worker(&self) -> Result<SequenceWorker> {
+        let system = System::load(&self.system, &self.fmu_dirs, &[])?;
+        let arms = arms(&system)?;
+        Ok(SequenceWorker { system, arms, fresh: true })
+    }
+
+    fn run(&self, w: &mut SequenceWorker, seed: u64) -> Result<Vec<Timeline>> {
+        if !w.fresh {
+            w.system.reset()?;
+        }
+        w.fresh = false;
+        configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
+        let step = self.step.or(w.system.step_size).context("the system file gives no step size")?;
+        let stop = w.system.stop_time.unwrap_or(300.0);
+        self.coupling.apply(&mut w.system);
+        let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, &mut [])?;
+        Ok(rec.timelines)
+    }
+}

@@ -1,0 +1,391 @@
+//! Single-scan Monte Carlo campaigns of the acquisition failure probability, with the Hard
+//! Sphere Model, the HSM seen through the camera's windows, or exactly, through the FMUs stepped
+//! by the master.
+//!
+//! Every run draws the receiver from the pointing uncertainty (N(0, sigma_uc^2) per axis) and
+//! scans once. P_fail counts misses among receivers inside R_uc; the share outside is reported
+//! separately.
+
+use crate::design::{Controller, Jitter, Model};
+use crate::naming::variable;
+use crate::radius::Sensor;
+use crate::systems::SingleScan;
+use acquisition::design_track_width;
+use acquisition::hsm::{scan_once, Detection, RadialJitter};
+use anyhow::{Context, Result};
+use attitude::JitterConfig;
+use campaign::{clopper_pearson, Experiment, Proportion};
+use fmu_variables::attitude_control;
+use master::{Master, Outcome, StopWhen, System, Variable};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+use units::URAD;
+
+/// What one run found.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ScanRecord {
+    /// The receiver's true direction seen from the scanner (x, y) [rad].
+    pub receiver: [f64; 2],
+    /// Whether it lies inside the scan region R_uc.
+    pub inside: bool,
+    /// Whether the scan found it.
+    pub detected: bool,
+    /// Time into the scan when the light that found the receiver left the scanner [s].
+    pub time: Option<f64>,
+}
+
+/// The configuration of a single-scan campaign.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ScanSetup {
+    /// The attitude controller whose jitter the platform has.
+    pub controller: Controller,
+    /// Scan speed gamma [rad/s].
+    pub speed: f64,
+    /// Track width D_t [rad].
+    pub track_width: f64,
+    /// Pointing uncertainty sigma_uc per axis [rad].
+    pub sigma_uc: f64,
+    /// Confidence factor F: the scan region is R_uc = F sigma_uc.
+    pub confidence: f64,
+    /// Radius of detection R_d of the HSM [rad].
+    pub rd: f64,
+    /// How the jitter enters.
+    pub jitter: Jitter,
+    /// Jitter sigma_n of the frozen-per-pass HSM and the analytical model [rad].
+    pub sigma_n: f64,
+}
+
+impl ScanSetup {
+    /// The paper's design at one speed: R_d from the camera, the paper's sigma_n of the
+    /// controller, the track width for an analytical 4.55 % (Eq. P_tot, N = 3), sigma_uc 14.5
+    /// urad, F = 3.44 and the platform jitter.
+    pub fn design(controller: Controller, speed: f64) -> Result<ScanSetup> {
+        let rd = Sensor::defaults()?.rd(speed, 1.0 * URAD)?;
+        let sigma_n = controller.paper().rms;
+        let track_width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
+        Ok(ScanSetup {
+            controller,
+            speed,
+            track_width,
+            sigma_uc: crate::design::sigma_uc(),
+            confidence: crate::design::confidence(),
+            rd,
+            jitter: Jitter::Platform,
+            sigma_n,
+        })
+    }
+
+    /// The scan region's radius R_uc = F sigma_uc [rad].
+    pub fn scan_radius(&self) -> f64 {
+        self.confidence * self.sigma_uc
+    }
+
+    /// The receiver run `seed` draws: N(0, sigma_uc^2) per axis, from its own stream.
+    pub fn receiver(&self, seed: u64) -> Result<[f64; 2]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(7);
+        let n = Normal::new(0.0, self.sigma_uc)?;
+        Ok([n.sample(&mut rng), n.sample(&mut rng)])
+    }
+
+    /// The scan's spiral.
+    pub fn spiral(&self) -> scan::Spiral {
+        scan::Spiral { track_width: self.track_width, speed: self.speed, radius: self.scan_radius() }
+    }
+
+    /// The exact model's master step: half the camera window gamma t_int = 1 urad, on whole
+    /// nanoseconds.
+    pub fn camera_step(&self) -> f64 {
+        (0.5e-6 / self.speed * 1e9).round() / 1e9
+    }
+
+    /// The camera window gamma t_int = 1 urad: two master steps.
+    pub fn camera_window(&self) -> f64 {
+        2.0 * self.camera_step()
+    }
+
+    fn scan(&self, detection: Detection, receiver: [f64; 2], jitter: &RadialJitter, seed: u64) -> Result<ScanRecord> {
+        let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed).map_err(anyhow::Error::msg)?;
+        Ok(self.record(receiver, pass.time))
+    }
+
+    /// Whether `r` is what a run with `seed` can have produced: the record of the receiver that
+    /// seed draws, found at a time within the scan and its last window (or not found).
+    pub fn check_record(&self, seed: u64, r: &ScanRecord) -> Result<(), String> {
+        let receiver = self.receiver(seed).map_err(|e| e.to_string())?;
+        if *r != self.record(receiver, r.time) {
+            return Err(format!("{r:?} is not the record of the receiver seed {seed} draws, {receiver:?}"));
+        }
+        match r.time {
+            Some(t) if !(t >= 0.0 && t <= self.spiral().duration() + self.camera_window()) => {
+                Err(format!("detection time {t} s lies outside the scan"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// What a run found: the receiver, whether it lies inside R_uc, and when it was found.
+    fn record(&self, receiver: [f64; 2], time: Option<f64>) -> ScanRecord {
+        let inside = receiver[0].hypot(receiver[1]) <= self.scan_radius();
+        ScanRecord { receiver, inside, detected: time.is_some(), time }
+    }
+
+    fn jitter_config(&self) -> Result<JitterConfig> {
+        let v = attitude_control::Variables { controller: self.controller.fmu_value(), ..Default::default() };
+        v.jitter_config().map_err(anyhow::Error::msg)
+    }
+}
+
+/// The Hard Sphere Model with the AttitudeControl jitter generator (or frozen / no jitter).
+pub struct Hsm(pub ScanSetup);
+
+impl Experiment for Hsm {
+    type Worker = ();
+    type Record = ScanRecord;
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.0.check_record(seed, record)
+    }
+
+    fn describe(&self) -> serde_json::Value {
+        serde_json::json!({"model": Model::Hsm.name(), "setup": self.0})
+    }
+
+    fn worker(&self) -> Result<()> {
+        Ok(())
+    }
+
+    fn run(&self, _: &mut (), seed: u64) -> Result<ScanRecord> {
+        let s = &self.0;
+        let receiver = s.receiver(seed)?;
+        let jitter = match s.jitter {
+            Jitter::Platform => RadialJitter::Platform(s.jitter_config()?),
+            Jitter::Frozen => RadialJitter::FrozenPerPass { sigma: s.sigma_n },
+            Jitter::Off => RadialJitter::None,
+        };
+        // Ten samples while the beam crosses the detection radius.
+        let detection = Detection::Sphere { rd: s.rd, dt: s.rd / s.speed / 10.0 };
+        s.scan(detection, receiver, &jitter, seed)
+    }
+}
+
+/// The HSM with the exact model's detection instead of the hard sphere: the receiver sees the
+/// far field's power, held over each master step, and detects when one camera window collects
+/// the energy of the SNR threshold. It separates what the camera's integration does from what
+/// the FMUs and the master do.
+pub struct HsmCamera(pub ScanSetup);
+
+impl Experiment for HsmCamera {
+    type Worker = Sensor;
+    type Record = ScanRecord;
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.0.check_record(seed, record)
+    }
+
+    fn describe(&self) -> serde_json::Value {
+        serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0})
+    }
+
+    fn worker(&self) -> Result<Sensor> {
+        Sensor::defaults()
+    }
+
+    fn run(&self, camera: &mut Sensor, seed: u64) -> Result<ScanRecord> {
+        let s = &self.0;
+        let receiver = s.receiver(seed)?;
+        let jitter = RadialJitter::Platform(s.jitter_config()?);
+        let window = s.camera_window();
+        let energy = camera.detector.photons_for_snr(camera.snr_threshold, window) * camera.detector.photon_energy();
+        let power = |d: f64| camera.peak_power * camera.far_field.intensity(d);
+        s.scan(Detection::Window { power: &power, energy, window, samples: 2 }, receiver, &jitter, seed)
+    }
+}
+
+/// The exact model: AttitudeControl, IfpMirror (one scan), FarFieldLink and the receiver's
+/// AcquisitionCamera from `systems/single_scan.ssd`, stepped by the master.
+pub struct Exact {
+    /// The scan.
+    pub setup: ScanSetup,
+    /// The single-scan system file.
+    pub system: PathBuf,
+    /// Where FMUs the system names but does not hold are taken from.
+    pub fmu_dirs: Vec<PathBuf>,
+    /// Communication step [s]; `None`: half the camera window (`ScanSetup::camera_step`), the
+    /// longest step the camera's result does not depend on.
+    pub step: Option<f64>,
+    /// How the master couples the FMUs.
+    pub coupling: crate::coupling::Coupling,
+}
+
+/// The loaded system of an exact campaign's worker, reset between runs.
+pub struct ExactWorker {
+    /// The system, for a caller that changes what all its runs share.
+    pub system: System,
+    fresh: bool,
+    detected: Variable,
+    detection_time: Variable,
+    light_time: Variable,
+}
+
+impl Experiment for Exact {
+    type Worker = ExactWorker;
+    type Record = ScanRecord;
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.setup.check_record(seed, record)
+    }
+
+    fn describe(&self) -> serde_json::Value {
+        let mut d = serde_json::json!({"model": Model::Exact.name(), "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
+        // Only a step other than the camera's own is named, so that earlier results still resume.
+        if let Some(step) = self.step {
+            d["step"] = step.into();
+        }
+        self.coupling.describe_into(&mut d);
+        d
+    }
+
+    fn worker(&self) -> Result<ExactWorker> {
+        let system = System::load(&self.system, &self.fmu_dirs, &[])?;
+        let n = SingleScan::names();
+        let detected = system.variable(&variable(&n.camera, "detected"))?;
+        let detection_time = system.variable(&variable(&n.camera, "detection_time"))?;
+        let light_time = system.variable(&variable(&n.link, "light_time"))?;
+        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time })
+    }
+
+    fn run(&self, w: &mut ExactWorker, seed: u64) -> Result<ScanRecord> {
+        let s = &self.setup;
+        let receiver = s.receiver(seed)?;
+        if !w.fresh {
+            w.system.reset()?;
+        }
+        w.fresh = false;
+        let step = self.step.unwrap_or_else(|| s.camera_step());
+        let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
+        let quiet = s.jitter == Jitter::Off;
+        let n = SingleScan::names();
+        let sets = [
+            (&n.attitude, "controller", s.controller.fmu_value().to_string()),
+            (&n.attitude, "seed", seeds[0].to_string()),
+            (
+                &n.attitude,
+                "str_noise",
+                if quiet { "0".into() } else { attitude_control::Variables::default().str_noise.to_string() },
+            ),
+            (
+                &n.attitude,
+                "torque_noise_asd",
+                if quiet { "0".into() } else { attitude_control::Variables::default().torque_noise_asd.to_string() },
+            ),
+            (&n.mirror, "scan_speed", s.speed.to_string()),
+            (&n.mirror, "track_width", s.track_width.to_string()),
+            (&n.mirror, "sigma_uc", s.sigma_uc.to_string()),
+            (&n.mirror, "scan_confidence", s.confidence.to_string()),
+            (&n.camera, "integration_time", s.camera_window().to_string()),
+            (&n.camera, "seed", seeds[1].to_string()),
+            (&n.link, "rx_dir_x", receiver[0].to_string()),
+            (&n.link, "rx_dir_y", receiver[1].to_string()),
+        ];
+        for (component, name, value) in &sets {
+            w.system.set(&variable(component, name), value)?;
+        }
+        // single_scan.ssd turns the light-time delay off (open loop); a system that keeps it
+        // makes each run wait one light time longer and gives the same answer.
+        let delayed = !matches!(
+            w.system.parameter(&variable(&n.link, "propagation_delay"))?,
+            Some(master::Value::Boolean(false))
+        );
+        // The scan decides how long a run lasts, not the system file's stop time.
+        w.system.stop_time = None;
+        self.coupling.apply(&mut w.system);
+        let mut m = Master::new(&mut w.system, self.coupling.algorithm(), step)?;
+        m.initialize()?;
+        let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
+        // Past the spiral's end (and the light time) by the last window, which may straddle the
+        // end, and the steps its detection takes to be seen (at the camera's own step, five).
+        let (duration, window) = (s.spiral().duration(), s.camera_window());
+        let until = duration + delay + window + 3.0 * step;
+        let detected = m.run_until(Some(until), &mut [&mut StopWhen(vec![w.detected])])? == Outcome::Observer(0);
+        let time = if detected { Some(m.real(&w.detection_time)? - delay) } else { None };
+        // A window that ends later saw only light sent after the scan, from the mirror at rest.
+        Ok(s.record(receiver, time.filter(|&t| t <= duration + window)))
+    }
+}
+
+/// The statistics of a finished campaign.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    /// P_fail: the misses among the receivers inside R_uc, with its 95 % interval.
+    pub p_fail: Proportion,
+    /// The share of receivers outside R_uc.
+    pub outside: Proportion,
+    /// The mean time into the scan at which the receivers found were found [s].
+    pub mean_time: f64,
+}
+
+/// The statistics of a campaign's records.
+pub fn summarise(records: &[ScanRecord]) -> Summary {
+    let inside: Vec<&ScanRecord> = records.iter().filter(|r| r.inside).collect();
+    let misses = inside.iter().filter(|r| !r.detected).count() as u64;
+    let found: Vec<f64> = records.iter().filter_map(|r| r.time).collect();
+    Summary {
+        p_fail: clopper_pearson(misses, inside.len() as u64),
+        outside: clopper_pearson((records.len() - inside.len()) as u64, records.len() as u64),
+        mean_time: found.iter().sum::<f64>() / found.len().max(1) as f64,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use acquisition::hsm::frozen_p_fail;
+    use acquisition::p_tot;
+
+    fn setup(jitter: Jitter) -> ScanSetup {
+        let rd = 2.7 * URAD;
+        ScanSetup {
+            controller: Controller::Mid,
+            speed: 30.0 * URAD,
+            track_width: design_track_width(rd, 1.4 * URAD).unwrap(),
+            sigma_uc: crate::design::sigma_uc(),
+            confidence: crate::design::confidence(),
+            rd,
+            jitter,
+            sigma_n: 1.4 * URAD,
+        }
+    }
+
+    #[test]
+    fn hsm_with_frozen_jitter_reproduces_the_analytical_model() {
+        let dir = tempfile::tempdir().unwrap();
+        let s = setup(Jitter::Frozen);
+        let records = campaign::execute(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap();
+        let summary = summarise(&records);
+        // Eq. P_tot, and the same assumption on the true spiral.
+        let geometric = frozen_p_fail(&s.spiral(), s.rd, s.sigma_n, s.sigma_uc, 100, 32);
+        for expected in [p_tot(s.track_width, s.rd, s.sigma_n, 3), geometric] {
+            let n = summary.p_fail.trials as f64;
+            let sigma = (expected * (1.0 - expected) / n).sqrt();
+            assert!(
+                (summary.p_fail.value - expected).abs() < 3.0 * sigma,
+                "{} vs {expected} (sigma {sigma})",
+                summary.p_fail.value
+            );
+        }
+    }
+
+    #[test]
+    fn hsm_without_jitter_finds_every_receiver_inside_when_tracks_overlap() {
+        let dir = tempfile::tempdir().unwrap();
+        let records = campaign::execute(&Hsm(setup(Jitter::Off)), 300, 5, &dir.path().join("r.jsonl"), 2).unwrap();
+        let s = summarise(&records);
+        assert_eq!(s.p_fail.successes, 0);
+        assert!(s.p_fail.trials > 290);
+    }
+}
