@@ -11,7 +11,11 @@ use std::path::{Path, PathBuf};
 const REQUIRED_CATEGORIES: [&str; 2] = ["logStatusError", "logCalls"];
 
 fn main() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modeldescriptions");
+    // The descriptions live at the workspace root, beside the FMUs' documentation fragments.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../modeldescriptions")
+        .canonicalize()
+        .expect("modeldescriptions/ at the workspace root");
     println!("cargo:rerun-if-changed={}", dir.display());
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
