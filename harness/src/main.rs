@@ -7,13 +7,11 @@ mod link_report;
 mod master_bench;
 mod mc;
 mod package;
-mod plot;
 mod portable;
 mod rd_report;
 mod reproduce;
 mod run;
 mod simulate;
-mod step_study;
 
 use studies::design::{Controller, Jitter, Model};
 
@@ -684,8 +682,8 @@ fn cli() -> Result<()> {
         }
         Command::Steps { out, campaigns, arm_runs, constellation_runs, scan_runs, seed, threads } => {
             let command = std::env::args().collect::<Vec<_>>().join(" ");
-            step_study::run(
-                &step_study::Options {
+            let report = studies::step_study::run(
+                &studies::step_study::Options {
                     fmu_dir: target_dir("fmu")?,
                     out,
                     campaigns,
@@ -696,7 +694,8 @@ fn cli() -> Result<()> {
                     threads: threads.map_or_else(all_cores, |t| t as usize),
                 },
                 &command,
-            )?
+            )?;
+            println!("wrote {}", report.display());
         }
         Command::Systems { out } => {
             std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;

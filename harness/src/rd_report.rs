@@ -104,7 +104,7 @@ pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<(
 }
 
 fn plot(rows: &[Row], sigmas: &[f64], path: &Path) -> Result<()> {
-    crate::plot::svg(path, (900, 600), |root| {
+    studies::plot::svg(path, (900, 600), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption("Fig. 3: radius of detection and track widths", ("sans-serif", 20))
             .margin(10)

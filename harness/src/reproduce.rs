@@ -451,7 +451,7 @@ fn fig4(c: &mut Reproduction, report: bool) -> Result<Vec<Point>> {
 type Panel = (Controller, f64, f64, f64, f64, Vec<Point>, Vec<Point>, Vec<Point>);
 
 fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
-    crate::plot::svg(path, (1100, 500), |root| {
+    studies::plot::svg(path, (1100, 500), |root| {
         for ((controller, speed, rd, sigma, our_sigma, hsm, camera, exact), area) in
             panels.iter().zip(root.split_evenly((1, 2)).iter())
         {
@@ -486,7 +486,7 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
                 (exact, RGBColor(200, 30, 30), "exact (FMUs)", 0.04),
             ] {
                 let shifted: Vec<_> = points.iter().map(|(d, s)| (d / URAD + dx, s.p_fail)).collect();
-                crate::plot::proportions(&mut chart, &shifted, colour, label)?;
+                studies::plot::proportions(&mut chart, &shifted, colour, label)?;
             }
             chart
                 .configure_series_labels()
@@ -646,7 +646,7 @@ fn fig5(c: &mut Reproduction) -> Result<Vec<SpeedPoint>> {
 }
 
 fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> Result<()> {
-    crate::plot::svg(path, (900, 560), |root| {
+    studies::plot::svg(path, (900, 560), |root| {
         let mut chart = ChartBuilder::on(root)
             .margin(10)
             .x_label_area_size(40)
@@ -678,8 +678,13 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
                     .map(|p| (p.speed / URAD, f(p).p_fail))
                     .collect()
             };
-            crate::plot::proportions(&mut chart, &of(|p| &p.hsm), hsm_colour, &format!("HSM, {name}"))?;
-            crate::plot::proportions(&mut chart, &of(|p| &p.summary), exact_colour, &format!("exact (FMUs), {name}"))?;
+            studies::plot::proportions(&mut chart, &of(|p| &p.hsm), hsm_colour, &format!("HSM, {name}"))?;
+            studies::plot::proportions(
+                &mut chart,
+                &of(|p| &p.summary),
+                exact_colour,
+                &format!("exact (FMUs), {name}"),
+            )?;
         }
         chart
             .configure_series_labels()
@@ -799,7 +804,7 @@ fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
     let analytic = |p: &SpeedPoint| {
         multi_scan_time(single_scan_time(design::sigma_uc(), p.track_width, p.speed), design::confidence(), DESIGN)
     };
-    crate::plot::svg(path, (800, 520), |root| {
+    studies::plot::svg(path, (800, 520), |root| {
         let mut chart = ChartBuilder::on(root)
             .margin(10)
             .x_label_area_size(40)
@@ -835,7 +840,7 @@ fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
 /// Fig. 7: T_ms against D_t from Eq. P_tot (lines) and from the exact P_fail (markers), F = 3.44
 /// and 4.40.
 fn plot_fig7(cfg: &Configuration, low: &[Point], path: &Path) -> Result<()> {
-    crate::plot::svg(path, (800, 520), |root| {
+    studies::plot::svg(path, (800, 520), |root| {
         let mut chart = ChartBuilder::on(root)
             .margin(10)
             .x_label_area_size(40)

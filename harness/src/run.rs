@@ -187,7 +187,7 @@ fn print_timeline(arm: &Arm, receiver: &[f64; 2], t: &Timeline, light_time: f64,
 
 fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, path: &Path) -> Result<()> {
     let width = 520 * arms.len() as u32;
-    crate::plot::svg(path, (width, 560), |root| {
+    studies::plot::svg(path, (width, 560), |root| {
         let panels = root.split_evenly((1, arms.len()));
         for (k, (arm, panel)) in arms.iter().zip(panels.iter()).enumerate() {
             let points: Vec<(f64, f64)> = rec.spirals[k].iter().map(|&(_, x, y)| (x / URAD, y / URAD)).collect();

@@ -6,11 +6,14 @@
 
 pub mod coupling;
 pub mod design;
+pub mod jitter;
 pub mod naming;
 pub mod paper;
+pub mod plot;
 pub mod radius;
 pub mod sequence;
 pub mod single_scan;
+pub mod step_study;
 pub mod systems;
 
 pub use units::URAD;

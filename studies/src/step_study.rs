@@ -8,14 +8,14 @@
 //!
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
+use crate::coupling::Coupling;
+use crate::sequence::FullSequence;
+use crate::single_scan::{summarise, Exact, ScanSetup};
 use anyhow::Result;
 use campaign::Proportion;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use studies::coupling::Coupling;
-use studies::sequence::FullSequence;
-use studies::single_scan::{summarise, Exact, ScanSetup};
 
 use units::URAD;
 /// The communication steps of the study [s].
@@ -24,23 +24,36 @@ pub const STEPS: [f64; 8] = [0.001, 0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
 /// constellation's speed [rad/s].
 pub const SPEEDS: [f64; 2] = [6.0 * URAD, 200.0 * URAD];
 
+/// What the study runs and where it writes.
 pub struct Options {
+    /// The packaged FMUs and systems.
     pub fmu_dir: PathBuf,
+    /// Where step-size.md, .svg and .json go.
     pub out: PathBuf,
+    /// Where the resumable campaigns go.
     pub campaigns: PathBuf,
+    /// Full arm acquisitions per step and coupling.
     pub arm_runs: u64,
+    /// Full constellation acquisitions per step and coupling.
     pub constellation_runs: u64,
+    /// Single scans per speed, step and coupling.
     pub scan_runs: u64,
+    /// The campaigns' seed.
     pub seed: u64,
+    /// Worker threads.
     pub threads: usize,
 }
 
 /// One system at one step with one coupling.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct SequencePoint {
+    /// "arm" or "constellation".
     pub system: &'static str,
+    /// How the master coupled the FMUs.
     pub coupling: Coupling,
+    /// The communication step [s].
     pub step: f64,
+    /// The share of runs in which every arm was established within the stop time.
     pub established: Proportion,
     /// Mean over the established runs of the time the last arm was established [s].
     pub mean_time: f64,
@@ -49,17 +62,24 @@ pub struct SequencePoint {
 /// Single-scan P_fail of the exact model at one speed and step.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ScanPoint {
+    /// Scan speed gamma [rad/s].
     pub speed: f64,
+    /// The communication step [s].
     pub step: f64,
     /// Whether this is the camera's own step (half its window).
     pub camera_step: bool,
+    /// Whether the master passed input derivatives.
     pub input_derivatives: bool,
+    /// The exact model's P_fail.
     pub p_fail: Proportion,
 }
 
+/// The study's result: what docs/step-size.md and its plot show.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Study {
+    /// Full acquisitions at every step and coupling.
     pub sequences: Vec<SequencePoint>,
+    /// Single scans at every speed, step and coupling.
     pub scans: Vec<ScanPoint>,
     /// Held inputs first, then input derivatives.
     pub advice: [Advice; 2],
@@ -68,6 +88,7 @@ pub struct Study {
 /// What the study tells a user choosing a step, with or without input derivatives.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Advice {
+    /// With input derivatives or with held inputs.
     pub input_derivatives: bool,
     /// The longest step at which every acquisition of both systems closed with both algorithms,
     /// its mean time within `TIME_TOLERANCE` of the 1 ms one with held inputs [s].
@@ -113,6 +134,7 @@ fn advise(sequences: &[SequencePoint], scans: &[ScanPoint], input_derivatives: b
     Advice { input_derivatives, sequence_step, scan_steps }
 }
 
+/// Runs (or resumes) every campaign of the study.
 pub fn compute(o: &Options) -> Result<Study> {
     let mut sequences = Vec::new();
     for (system, runs) in [("arm", o.arm_runs), ("constellation", o.constellation_runs)] {
@@ -121,14 +143,14 @@ pub fn compute(o: &Options) -> Result<Study> {
                 let e = FullSequence {
                     system: o.fmu_dir.join(format!("{system}.ssp")),
                     fmu_dirs: Vec::new(),
-                    sigma_n: studies::paper::JITTER[0].rms,
+                    sigma_n: crate::paper::JITTER[0].rms,
                     step: Some(step),
                     coupling,
                 };
                 let tag = coupling.tag();
                 let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let records = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
-                let times = studies::sequence::established_times(&records);
+                let times = crate::sequence::established_times(&records);
                 sequences.push(SequencePoint {
                     system,
                     coupling,
@@ -141,7 +163,7 @@ pub fn compute(o: &Options) -> Result<Study> {
     }
     let mut scans = Vec::new();
     for speed in SPEEDS {
-        let setup = ScanSetup::design(studies::design::Controller::Low, speed)?;
+        let setup = ScanSetup::design(crate::design::Controller::Low, speed)?;
         let own = setup.camera_step();
         // Steps the scan can take in a reasonable time: at 6 urad/s a scan lasts minutes.
         let mut steps: Vec<f64> = STEPS.iter().copied().filter(|&h| h >= own / 10.0).chain([own]).collect();
@@ -303,12 +325,7 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
             chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, colour.filled())))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .draw()?;
+        crate::plot::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
 
         let mut chart = ChartBuilder::on(&right)
             .caption("Single scan, exact model: P_fail", ("sans-serif", 18))
@@ -316,7 +333,12 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
             .x_label_area_size(40)
             .y_label_area_size(55)
             .build_cartesian_2d((0.0008f64..0.25f64).log_scale(), (1e-4f64..1.0f64).log_scale())?;
-        chart.configure_mesh().x_desc("communication step [s]").y_desc("P_fail").draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("communication step [s]")
+            .y_desc("P_fail [%]")
+            .y_label_formatter(&crate::plot::percent)
+            .draw()?;
         for (speed, colours) in SPEEDS.into_iter().zip([[BLUE, CYAN], [RED, MAGENTA]]) {
             for (input_derivatives, colour) in [false, true].into_iter().zip(colours) {
                 let points: Vec<(f64, Proportion)> = study
@@ -329,24 +351,19 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
                 crate::plot::proportions(&mut chart, &points, colour, &format!("{} urad/s, {how}", speed / URAD))?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.85))
-            .draw()?;
+        crate::plot::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         Ok(())
     })
 }
 
-/// Computes the study and writes docs/step-size.md and its plot into `o.out`.
-pub fn run(o: &Options, command: &str) -> Result<()> {
+/// Computes the study and writes docs/step-size.md, its plot and data into `o.out`; returns the
+/// report's path.
+pub fn run(o: &Options, command: &str) -> Result<PathBuf> {
     let study = compute(o)?;
     std::fs::create_dir_all(&o.out)?;
     let md = o.out.join("step-size.md");
     std::fs::write(&md, markdown(&study, o, command))?;
     plot(&study, &o.out.join("step-size.svg"))?;
     std::fs::write(o.out.join("step-size.json"), serde_json::to_string_pretty(&study)?)?;
-    println!("wrote {}", md.display());
-    Ok(())
+    Ok(md)
 }
