@@ -1,16 +1,59 @@
 """`lisa-acq reproduce --quick`, as CI runs it: every figure and the report are written, the
-report sets our numbers beside the paper's, and a second run resumes from the stored campaigns."""
+report sets our numbers beside the paper's, a second run resumes from the stored campaigns, and
+report.html shows every figure in a real browser (Debian's chromium, driven by playwright)."""
 
+import shutil
 import subprocess
 
-from conftest import LISA_ACQ
+import pytest
+from playwright.sync_api import sync_playwright
+
+from conftest import LISA_ACQ, ROOT
+
+FIGURES = ["fig2_jitter.svg", "fig3_rd_track_width.svg", "fig4_p_fail_track_width.svg", "fig5_p_fail_speed.svg",
+           "fig6_search_time_speed.svg", "fig7_search_time_track_width.svg"]
 
 
-def test_quick_reproduction_writes_every_figure_and_the_report(tmp_path):
-    out = tmp_path / "reproduce"
+@pytest.fixture(scope="module")
+def reproduction(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce")
     subprocess.run([LISA_ACQ, "reproduce", "--quick", "--out", str(out)], check=True, capture_output=True)
-    for name in ["fig2_jitter.svg", "fig3_rd_track_width.svg", "fig4_p_fail_track_width.svg",
-                 "fig5_p_fail_speed.svg", "fig6_search_time_speed.svg", "fig7_search_time_track_width.svg", "report.md"]:
+    return out
+
+
+def test_the_html_report_shows_every_figure_in_a_browser(reproduction):
+    chromium = shutil.which("chromium")
+    assert chromium, "tests/run installs Debian's chromium"
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=chromium, args=["--no-sandbox"])
+        page = browser.new_page(viewport={"width": 1366, "height": 768})  # a laptop screen
+        problems = []
+        page.on("console", lambda m: problems.append(m.text) if m.type == "error" else None)
+        page.on("pageerror", lambda e: problems.append(str(e)))
+        page.goto((reproduction / "report.html").as_uri())
+        figures = page.eval_on_selector_all("figure", """fs => fs.map(f => {
+            const svg = f.querySelector('svg'), box = svg ? svg.getBoundingClientRect() : null;
+            return {name: f.querySelector('figcaption').textContent, width: box ? box.width : 0,
+                    height: box ? box.height : 0, lines: svg ? svg.querySelectorAll('polyline, line').length : 0,
+                    marks: svg ? svg.querySelectorAll('circle, rect, polygon').length : 0,
+                    texts: svg ? svg.querySelectorAll('text').length : 0}; })""")
+        overflow = page.evaluate("document.documentElement.scrollWidth > window.innerWidth + 1")
+        target = ROOT / "target" / "report"
+        target.mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(target / "report.png"), full_page=True)
+        browser.close()
+    assert [f["name"] for f in figures] == FIGURES
+    for f in figures:
+        # Drawn, scaled into the column, with axes (lines and tick labels) and data on them.
+        assert 300 < f["width"] <= 1366 and f["height"] > 150, f
+        assert f["lines"] >= 4 and f["texts"] >= 6 and f["marks"] + f["lines"] > 10, f
+    assert not overflow, "the page scrolls sideways on a laptop screen"
+    assert problems == []
+
+
+def test_quick_reproduction_writes_every_figure_and_the_report(reproduction):
+    out = reproduction
+    for name in FIGURES + ["report.md", "report.html"]:
         assert (out / name).stat().st_size > 500, name
     report = (out / "report.md").read_text()
     for heading in ["## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5", "## Fig. 6", "## Fig. 7", "## Constellation"]:

@@ -17,7 +17,7 @@ use studies::design::{Controller, Jitter, Model};
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(name = "lisa-acq", version, about = "Spatial acquisition of LISA's optical links with in-field pointing")]
@@ -261,6 +261,14 @@ enum Command {
         /// Worker threads [default: all cores]
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: Option<u64>,
+    },
+    /// Render a report's Markdown (report.md of reproduce) as one HTML page with its SVG figures inline
+    Html {
+        /// The Markdown file; the figures it names are read beside it
+        report: PathBuf,
+        /// The page to write [default: the report's name with .html]
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Write the SSP system descriptions of systems/ (arm, constellation, single scan)
     Systems {
@@ -696,6 +704,16 @@ fn cli() -> Result<()> {
                 &command,
             )?;
             println!("wrote {}", report.display());
+        }
+        Command::Html { report, out } => {
+            let out = out.unwrap_or_else(|| report.with_extension("html"));
+            distinct(&[("--out", &out)], &[&report])?;
+            let markdown =
+                std::fs::read_to_string(&report).with_context(|| format!("cannot read {}", report.display()))?;
+            let dir = report.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            let page = studies::report_html::render(&markdown, "lisa-acq reproduction", dir)?;
+            std::fs::write(&out, page).with_context(|| format!("cannot write {}", out.display()))?;
+            println!("wrote {}", out.display());
         }
         Command::Systems { out } => {
             std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;

@@ -289,9 +289,13 @@ pub fn run(o: &Options) -> Result<()> {
         writeln!(header, "| {} | {} | {} | {} | {} |", r.quantity, r.paper, r.ours, r.deviation, r.why)?;
     }
     writeln!(header)?;
+    let markdown = header + &c.report;
     let path = o.out.join("report.md");
-    std::fs::write(&path, header + &c.report)?;
+    std::fs::write(&path, &markdown)?;
     println!("wrote {}", path.display());
+    let page = o.out.join("report.html");
+    std::fs::write(&page, studies::report_html::render(&markdown, "lisa-acq reproduction", &o.out)?)?;
+    println!("wrote {}", page.display());
     Ok(())
 }
 

@@ -11,6 +11,7 @@ pub mod naming;
 pub mod paper;
 pub mod plot;
 pub mod radius;
+pub mod report_html;
 pub mod sequence;
 pub mod single_scan;
 pub mod step_study;
