@@ -13,6 +13,7 @@
 //! - Workers each own their simulator (FMU instances are reused with fmi2Reset) and pull run
 //!   indices from a shared counter; results are reported in run order.
 
+#![warn(missing_docs)]
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
@@ -27,12 +28,15 @@ use std::sync::mpsc;
 pub trait Experiment: Sync {
     /// What a worker keeps between runs (a loaded system, buffers).
     type Worker;
+    /// What one run produces and the results file keeps, one JSON line per run.
     type Record: Serialize + DeserializeOwned + Send;
 
     /// Everything that defines the campaign's results; a results file with another description
     /// belongs to another campaign.
     fn describe(&self) -> serde_json::Value;
+    /// A fresh worker, one per thread.
     fn worker(&self) -> Result<Self::Worker>;
+    /// The run of `seed`, which alone determines its record (whatever the thread or order).
     fn run(&self, worker: &mut Self::Worker, seed: u64) -> Result<Self::Record>;
     /// Whether `record` is what a run with `seed` can have produced: every field finite and in
     /// its range, and everything the seed determines (drawn positions) equal to its draw. A
@@ -226,10 +230,15 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
 /// A proportion with its 95 % Clopper-Pearson interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Proportion {
+    /// The runs that counted.
     pub successes: u64,
+    /// The runs.
     pub trials: u64,
+    /// successes / trials (0 without trials).
     pub value: f64,
+    /// The interval's lower bound.
     pub low: f64,
+    /// The interval's upper bound.
     pub high: f64,
 }
 

@@ -104,11 +104,17 @@ pub fn correlated_p_fail(p_lim: f64, acf: impl Fn(f64) -> f64, sigma_uc: f64, sp
 /// The acquisition problem of one configuration, everything Eq. P_tot and Eq. multi_scan need.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Configuration {
+    /// Radius of detection R_d [rad].
     pub rd: f64,
+    /// Jitter sigma_n [rad].
     pub sigma_n: f64,
+    /// Pointing uncertainty sigma_uc [rad].
     pub sigma_uc: f64,
+    /// Scan speed gamma [rad/s].
     pub speed: f64,
+    /// Confidence factor F of the scan region R_uc = F sigma_uc.
     pub confidence: f64,
+    /// Track pairs N of Eq. P_tot.
     pub pairs: i32,
 }
 

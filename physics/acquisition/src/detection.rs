@@ -12,7 +12,9 @@ use far_field::FarField;
 /// One sweep of the beam past the receiver.
 #[derive(Debug, Clone, Copy)]
 pub struct Sweep<'a> {
+    /// The beam's far field.
     pub far_field: &'a FarField,
+    /// The receiver's acquisition sensor.
     pub detector: &'a Detector,
     /// Power on the acquisition sensor with the receiver on the beam axis, P_max [W].
     pub peak_power: f64,

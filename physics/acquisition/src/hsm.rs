@@ -18,14 +18,17 @@ pub enum RadialJitter {
     /// it: the assumption behind the analytical models. Passes are separated at the angle
     /// opposite the receiver, so that no pass is split between two offsets.
     FrozenPerPass {
+        /// The offset's sigma per axis [rad].
         sigma: f64,
     },
+    /// No jitter.
     None,
 }
 
 /// The outcome of one scan.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pass {
+    /// Whether the receiver was found.
     pub detected: bool,
     /// Time into the scan at which the receiver was found [s].
     pub time: Option<f64>,
@@ -37,10 +40,24 @@ pub struct Pass {
 #[derive(Clone, Copy)]
 pub enum Detection<'a> {
     /// The paper's HSM: the beam centre comes within R_d, checked every `dt`.
-    Sphere { rd: f64, dt: f64 },
+    Sphere {
+        /// R_d [rad].
+        rd: f64,
+        /// The check's interval [s].
+        dt: f64,
+    },
     /// As the exact model's camera: the energy of one window of `window` seconds, the received
     /// `power(distance)` [W] held over each of `samples` samples per window, exceeds `energy` [J].
-    Window { power: &'a dyn Fn(f64) -> f64, energy: f64, window: f64, samples: u32 },
+    Window {
+        /// Received power [W] against the beam's distance from the receiver [rad].
+        power: &'a dyn Fn(f64) -> f64,
+        /// The energy a window must exceed [J].
+        energy: f64,
+        /// The window [s].
+        window: f64,
+        /// Samples per window.
+        samples: u32,
+    },
 }
 
 /// The spiral angle (in [pi, 3 pi)) at which the first pass by the receiver ends and the next

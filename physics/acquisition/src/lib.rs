@@ -1,6 +1,7 @@
 //! Acquisition performance: the radius of detection R_d (paper Eq. Signal inverted through
 //! Eq. SNR, Fig. 1d and Fig. 3) and the analytical failure models (Eqs. P_fail and P_tot).
 
+#![warn(missing_docs)]
 pub mod analytic;
 pub mod detection;
 pub mod hsm;

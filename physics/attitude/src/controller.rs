@@ -14,16 +14,22 @@ use std::f64::consts::PI;
 /// K(s) = (n3 s^3 + n2 s^2 + n1 s + n0) / (d3 s^3 + d2 s^2 + d1 s + d0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
+    /// Numerator coefficients n3, n2, n1, n0.
     pub num: [f64; 4],
+    /// Denominator coefficients d3, d2, d1, d0.
     pub den: [f64; 4],
 }
 
 /// Controllable canonical state-space form of a controller: x' = A x + B e, u = C x + D e.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateSpace {
+    /// A, the state matrix.
     pub a: Matrix3<f64>,
+    /// B, the input vector.
     pub b: Vector3<f64>,
+    /// C, the output vector.
     pub c: Vector3<f64>,
+    /// D, the direct feedthrough.
     pub d: f64,
 }
 
@@ -45,6 +51,7 @@ impl Controller {
         self.response(s) / (s * s)
     }
 
+    /// Its controllable canonical form; refuses a non-proper or non-finite transfer function.
     pub fn state_space(&self) -> Result<StateSpace, String> {
         let d3 = self.den[0];
         if d3 == 0.0 || !self.num.iter().chain(&self.den).all(|c| c.is_finite()) {

@@ -63,6 +63,7 @@ impl Between {
 /// Everything that defines a jitter realisation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct JitterConfig {
+    /// The attitude controller K(s) [1/s^2 per rad of error].
     pub controller: Controller,
     /// Star-tracker noise per axis, 1 sigma [rad].
     pub str_noise: f64,
@@ -77,10 +78,12 @@ pub struct JitterConfig {
     /// Time the loop runs before the start time, so that the jitter is stationary from the first
     /// output on [s].
     pub settle_time: f64,
+    /// Seed of the star-tracker and torque noise streams.
     pub seed: u64,
 }
 
 impl JitterConfig {
+    /// Refuses values outside their physical ranges, naming the first one.
     pub fn check(&self) -> Result<(), String> {
         for (name, x, positive) in [
             ("str_noise", self.str_noise, false),
@@ -121,6 +124,7 @@ pub struct AxisDynamics {
 }
 
 impl AxisDynamics {
+    /// The loop of the double-integrator plant closed by `k`.
     pub fn new(k: &Controller) -> Result<AxisDynamics, String> {
         let ss = k.state_space()?;
         let mut a = Transition::zeros();
@@ -252,6 +256,7 @@ impl Jitter {
         Ok(j)
     }
 
+    /// The internal grid's step [s].
     pub fn time_step(&self) -> f64 {
         self.dt
     }

@@ -9,6 +9,7 @@
 //! D_dark, and stray light S_sl = I_rad Omega / (h nu) photons per pixel and second from the
 //! radiant intensity I_rad through the pixel's solid angle Omega = (pixel scale * M)^2.
 
+#![warn(missing_docs)]
 use rand::Rng;
 use rand_distr::{Distribution, Normal, Poisson};
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,8 @@ pub const PLANCK: f64 = 6.626_070_15e-34;
 /// Speed of light [m/s] (exact).
 pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
 
+/// The acquisition sensor: optics, pixels, noise and stray light, as the AcquisitionCamera's
+/// parameters give them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Detector {
     /// Laser wavelength [m], for the photon energy.
@@ -49,12 +52,14 @@ pub struct Detector {
 pub struct Measurement {
     /// Signal electrons (expected, or background-subtracted counts of a sampled frame).
     pub signal_e: f64,
+    /// Signal-to-noise ratio of the window (Eq. SNR).
     pub snr: f64,
     /// Measured spot direction relative to the line of sight [rad].
     pub centroid: [f64; 2],
 }
 
 impl Detector {
+    /// Refuses parameters outside their physical ranges, naming the first one.
     pub fn check(&self) -> Result<(), String> {
         let positive = [
             ("wavelength", self.wavelength),

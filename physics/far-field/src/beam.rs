@@ -258,11 +258,14 @@ impl Geometry {
 /// The far field of one transmitter seen at the receiver's distance.
 #[derive(Debug, Clone)]
 pub struct FarField {
+    /// The link's geometry and optics.
     pub geometry: Geometry,
     profile: Arc<Profile>,
 }
 
 impl FarField {
+    /// The far field of `geometry`, its profile shared with every far field of the same
+    /// truncation ratio.
     pub fn new(geometry: Geometry) -> FarField {
         FarField { geometry, profile: Profile::shared(geometry.truncation_ratio) }
     }

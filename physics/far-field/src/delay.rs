@@ -13,6 +13,7 @@ use std::collections::VecDeque;
 /// A two-axis value (a pointing direction) and its rate of change.
 pub type Sample = ([f64; 2], [f64; 2]);
 
+/// A two-axis signal delayed by a fixed time, kept as its breakpoints.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DelayLine {
     delay: f64,
@@ -24,10 +25,12 @@ pub struct DelayLine {
 }
 
 impl DelayLine {
+    /// An empty line delaying by `delay` [s].
     pub fn new(delay: f64) -> Self {
         DelayLine { delay, history: VecDeque::new(), begins: None }
     }
 
+    /// The delay [s].
     pub fn delay(&self) -> f64 {
         self.delay
     }

@@ -10,9 +10,11 @@
 //! method, which converges monotonically from above because s is convex), including near the
 //! centre where the small-angle forms r ~ sqrt(2 b gamma t) do not hold.
 
+#![warn(missing_docs)]
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// One scan's spiral: its track width, speed along the curve and the radius it ends at.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Spiral {
     /// Track width D_t: radial distance between adjacent turns [rad].
@@ -24,6 +26,7 @@ pub struct Spiral {
 }
 
 impl Spiral {
+    /// Refuses a non-positive or non-finite width, speed or radius, naming it.
     pub fn check(&self) -> Result<(), String> {
         for (name, x) in [("track_width", self.track_width), ("scan_speed", self.speed), ("scan radius", self.radius)] {
             if !(x > 0.0 && x.is_finite()) {

@@ -2,13 +2,16 @@
 //! cumulative integral, and the normalised auto-correlation with the two widths the paper uses
 //! (peak-to-zero tau_0 and half-maximum tau_1/2, section "Spacecraft control").
 
+#![warn(missing_docs)]
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
 
 /// A one-sided PSD: frequencies [Hz] and densities [unit^2/Hz].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Psd {
+    /// Frequencies [Hz], from the first bin above zero.
     pub frequency: Vec<f64>,
+    /// The one-sided density at each frequency [unit^2/Hz].
     pub density: Vec<f64>,
 }
 
