@@ -5,6 +5,7 @@
 //! formatted in C (`logger.c`) and collected here, so that every status other than fmi2OK turns
 //! into a [`CallError`] naming the instance, the function and what the FMU logged.
 
+#![warn(missing_docs)]
 pub use fmi2_ffi as ffi;
 use fmi2_ffi::functions as f;
 use fmi2_ffi::*;
@@ -29,9 +30,13 @@ extern "C" {
 /// One message an FMU logged.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogMessage {
+    /// The instance name it was logged under.
     pub instance: String,
+    /// Its status (fmi2OK ... fmi2Fatal).
     pub status: Fmi2Status,
+    /// Its log category.
     pub category: String,
+    /// The message, formatted from the FMU's printf-style arguments.
     pub message: String,
 }
 
@@ -97,9 +102,13 @@ pub fn callbacks(book: &LogBook) -> Fmi2CallbackFunctions {
 /// A failed FMI call.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CallError {
+    /// The instance called.
     pub instance: String,
+    /// The FMI function, as the standard names it.
     pub function: &'static str,
+    /// What it returned.
     pub status: Fmi2Status,
+    /// What the instance logged during the call.
     pub log: Vec<LogMessage>,
 }
 
@@ -120,7 +129,7 @@ macro_rules! functions {
     ($($field:ident: $ty:ident = $name:literal,)*) => {
         /// Every FMI 2.0 common and Co-Simulation function of one binary.
         #[derive(Clone, Copy)]
-        pub struct Functions { $(pub $field: f::$ty,)* }
+        pub struct Functions { $(#[doc = $name] pub $field: f::$ty,)* }
 
         impl Functions {
             unsafe fn resolve(handle: *mut c_void, path: &Path) -> Result<Functions, String> {
@@ -176,6 +185,7 @@ functions! {
 /// A loaded FMU binary.
 pub struct Library {
     handle: *mut c_void,
+    /// Its FMI functions, every one resolved at load.
     pub functions: Functions,
 }
 
@@ -207,11 +217,13 @@ impl Library {
         }
     }
 
+    /// `fmi2GetTypesPlatform`.
     pub fn types_platform(&self) -> String {
         // SAFETY: returns a static C string per the standard.
         lossy(unsafe { (self.functions.get_types_platform)() })
     }
 
+    /// `fmi2GetVersion`.
     pub fn version(&self) -> String {
         // SAFETY: as above.
         lossy(unsafe { (self.functions.get_version)() })
@@ -229,6 +241,7 @@ impl Drop for Library {
 pub struct Instance {
     lib: Arc<Library>,
     component: Fmi2Component,
+    /// The instance name it was instantiated with.
     pub name: String,
     log: Box<LogBook>,
     // The FMU may keep a pointer to the callbacks for its whole life.
@@ -283,6 +296,7 @@ impl Instance {
         self.component
     }
 
+    /// The library's functions, for calls this wrapper does not cover.
     pub fn functions(&self) -> &Functions {
         &self.lib.functions
     }
@@ -301,6 +315,7 @@ impl Instance {
         }
     }
 
+    /// `fmi2SetupExperiment`, with no tolerance.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
         // SAFETY: valid component.
         let s = unsafe {
@@ -316,30 +331,35 @@ impl Instance {
         self.check("fmi2SetupExperiment", s).map(drop)
     }
 
+    /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
         // SAFETY: valid component.
         let s = unsafe { (self.lib.functions.enter_initialization_mode)(self.component) };
         self.check("fmi2EnterInitializationMode", s).map(drop)
     }
 
+    /// `fmi2ExitInitializationMode`.
     pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
         // SAFETY: valid component.
         let s = unsafe { (self.lib.functions.exit_initialization_mode)(self.component) };
         self.check("fmi2ExitInitializationMode", s).map(drop)
     }
 
+    /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Result<(), CallError> {
         // SAFETY: valid component.
         let s = unsafe { (self.lib.functions.terminate)(self.component) };
         self.check("fmi2Terminate", s).map(drop)
     }
 
+    /// `fmi2Reset`.
     pub fn reset(&mut self) -> Result<(), CallError> {
         // SAFETY: valid component.
         let s = unsafe { (self.lib.functions.reset)(self.component) };
         self.check("fmi2Reset", s).map(drop)
     }
 
+    /// `fmi2GetReal` of `vr` into `out`.
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
@@ -347,6 +367,7 @@ impl Instance {
         self.check("fmi2GetReal", s).map(drop)
     }
 
+    /// `fmi2SetReal` of `vr` to `values`.
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
@@ -386,6 +407,7 @@ impl Instance {
         self.check("fmi2SetRealInputDerivatives", s).map(drop)
     }
 
+    /// `fmi2GetInteger` of `vr` into `out`.
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
@@ -393,6 +415,7 @@ impl Instance {
         self.check("fmi2GetInteger", s).map(drop)
     }
 
+    /// `fmi2SetInteger` of `vr` to `values`.
     pub fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
@@ -400,6 +423,7 @@ impl Instance {
         self.check("fmi2SetInteger", s).map(drop)
     }
 
+    /// `fmi2GetBoolean` of `vr` into `out`.
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         let mut raw = vec![FMI2_FALSE; vr.len()];
@@ -412,6 +436,7 @@ impl Instance {
         Ok(())
     }
 
+    /// `fmi2SetBoolean` of `vr` to `values`.
     pub fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         let raw: Vec<Fmi2Boolean> = values.iter().map(|&b| b as Fmi2Boolean).collect();
@@ -420,6 +445,7 @@ impl Instance {
         self.check("fmi2SetBoolean", s).map(drop)
     }
 
+    /// `fmi2GetString` of `vr`, copied before the FMU may free them.
     pub fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>, CallError> {
         let mut raw: Vec<Fmi2String> = vec![std::ptr::null(); vr.len()];
         // SAFETY: both arrays hold vr.len() elements.
@@ -429,6 +455,7 @@ impl Instance {
         Ok(raw.into_iter().map(lossy).collect())
     }
 
+    /// `fmi2SetString` of `vr` to `values`.
     pub fn set_string(&mut self, vr: &[u32], values: &[&str]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         let owned: Vec<CString> =
@@ -457,6 +484,7 @@ impl Instance {
         Ok(value)
     }
 
+    /// `fmi2DoStep` from `time` by `step`; returns fmi2OK or fmi2Warning, an error otherwise.
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<Fmi2Status, CallError> {
         // SAFETY: valid component.
         let s = unsafe { (self.lib.functions.do_step)(self.component, time, step, FMI2_TRUE) };
@@ -475,12 +503,14 @@ impl Instance {
         Ok(State { ptr })
     }
 
+    /// `fmi2SetFMUstate`.
     pub fn set_state(&mut self, state: &State) -> Result<(), CallError> {
         // SAFETY: the state belongs to this instance.
         let s = unsafe { (self.lib.functions.set_fmu_state)(self.component, state.ptr) };
         self.check("fmi2SetFMUstate", s).map(drop)
     }
 
+    /// `fmi2SerializedFMUstateSize` then `fmi2SerializeFMUstate`.
     pub fn serialize_state(&mut self, state: &State) -> Result<Vec<u8>, CallError> {
         let mut size = 0usize;
         // SAFETY: size is a valid out pointer.
@@ -500,12 +530,14 @@ impl Instance {
         Ok(bytes)
     }
 
+    /// `fmi2FreeFMUstate`.
     pub fn free_state(&mut self, mut state: State) -> Result<(), CallError> {
         // SAFETY: the state was created by this instance.
         let s = unsafe { (self.lib.functions.free_fmu_state)(self.component, &mut state.ptr) };
         self.check("fmi2FreeFMUstate", s).map(drop)
     }
 
+    /// `fmi2DeSerializeFMUstate`.
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<State, CallError> {
         let mut ptr: Fmi2FmuState = std::ptr::null_mut();
         // SAFETY: the buffer and the out pointer are valid.

@@ -13,10 +13,13 @@ use anyhow::{bail, Context, Result};
 /// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ended {
+    /// The component's name.
     pub component: String,
+    /// Its fmi2LastSuccessfulTime [s].
     pub time: f64,
 }
 
+/// How one communication step of a system is taken; see the module documentation.
 pub trait Algorithm {
     /// What the algorithm is called in reports.
     fn name(&self) -> &'static str;
@@ -48,6 +51,7 @@ pub struct Jacobi {
 }
 
 impl Jacobi {
+    /// A fresh Jacobi algorithm, as the master takes it.
     pub fn boxed() -> Box<dyn Algorithm> {
         Box::<Jacobi>::default()
     }
@@ -93,6 +97,7 @@ pub struct GaussSeidel {
 }
 
 impl GaussSeidel {
+    /// A fresh Gauss-Seidel algorithm, as the master takes it.
     pub fn boxed() -> Box<dyn Algorithm> {
         Box::<GaussSeidel>::default()
     }

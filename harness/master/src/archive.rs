@@ -10,8 +10,11 @@ use tempfile::TempDir;
 /// Bounds on what an archive may unpack to.
 #[derive(Debug, Clone, Copy)]
 pub struct Limits {
+    /// The most entries.
     pub entries: usize,
+    /// The largest entry, unpacked [bytes].
     pub entry_bytes: u64,
+    /// All entries together, unpacked [bytes].
     pub total_bytes: u64,
 }
 
@@ -32,6 +35,7 @@ pub struct Unpacked {
 }
 
 impl Unpacked {
+    /// The directory the archive was unpacked into.
     pub fn path(&self) -> &Path {
         self.dir.path()
     }

@@ -13,8 +13,11 @@ const MAX_MODEL_DESCRIPTION_BYTES: u64 = 256 << 20;
 
 /// One imported FMU, shared by all its instances.
 pub struct Fmu {
+    /// The `.fmu` archive it was read from.
     pub path: PathBuf,
+    /// Its checked model description.
     pub description: ModelDescription,
+    /// Its Co-Simulation model identifier, the binary's name.
     pub model_identifier: String,
     binary: PathBuf,
     library: OnceLock<Arc<Library>>,
@@ -72,11 +75,13 @@ impl Fmu {
         format!("file://{}/resources", self.dir.path().display())
     }
 
+    /// An instance called `name` (fmi2Instantiate); the binary must be loaded.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance> {
         let library = self.library.get().context("the FMU's binary is not loaded")?;
         Ok(Instance::new(library.clone(), name, &self.description.guid, &self.resource_uri(), logging_on)?)
     }
 
+    /// Its variable `name`, or an error naming the FMU.
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
         self.description.variable(name).with_context(|| format!("{} has no variable '{name}'", self.model_identifier))
     }

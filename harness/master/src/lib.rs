@@ -2,6 +2,7 @@
 //! builds systems from SSP 1.0 descriptions and steps them with one step loop, a pluggable
 //! algorithm (Jacobi, Gauss-Seidel) and observers (traces, stop conditions, progress).
 
+#![warn(missing_docs)]
 pub mod algorithm;
 pub mod archive;
 pub mod fmu;

@@ -13,7 +13,9 @@ use crate::ssp::Value;
 use crate::system::{write, System, Variable};
 use anyhow::{bail, Context, Result};
 
+/// The step loop over one system: integer time, one algorithm, observers.
 pub struct Master<'s> {
+    /// The system it steps.
     pub system: &'s mut System,
     algorithm: Box<dyn Algorithm>,
     start_ns: i64,
@@ -35,6 +37,7 @@ pub enum Outcome {
 }
 
 impl<'s> Master<'s> {
+    /// A master stepping `system` by `step` [s] with `algorithm` (planned here, once).
     pub fn new(system: &'s mut System, mut algorithm: Box<dyn Algorithm>, step: f64) -> Result<Master<'s>> {
         if !(step > 0.0 && step.is_finite()) {
             bail!("step size must be positive, got {step}");
@@ -67,6 +70,7 @@ impl<'s> Master<'s> {
         (self.start_ns + tick as i64 * self.step_ns) as f64 / 1e9
     }
 
+    /// The communication steps taken so far.
     pub fn steps(&self) -> u64 {
         self.tick
     }
@@ -187,10 +191,12 @@ impl<'s> Master<'s> {
         Ok(stop)
     }
 
+    /// The value of `v` now.
     pub fn read(&mut self, v: &Variable) -> Result<Value> {
         self.system.read(v)
     }
 
+    /// The value of `v` now as a number (Booleans as 0 or 1); a String is refused.
     pub fn real(&mut self, v: &Variable) -> Result<f64> {
         match self.read(v)? {
             Value::Real(x) => Ok(x),
@@ -200,6 +206,7 @@ impl<'s> Master<'s> {
         }
     }
 
+    /// The value of the Boolean `v` now.
     pub fn boolean(&mut self, v: &Variable) -> Result<bool> {
         match self.read(v)? {
             Value::Boolean(b) => Ok(b),

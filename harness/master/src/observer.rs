@@ -11,10 +11,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 /// What an observer wants after seeing a communication point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flow {
+    /// Go on stepping.
     Continue,
+    /// End the run here.
     Stop,
 }
 
+/// Whatever watches a run: traces, stop conditions, progress, a study's recording.
 pub trait Observer {
     /// Sees the system at the master's current communication point.
     fn observe(&mut self, master: &mut Master) -> Result<Flow>;

@@ -9,70 +9,98 @@ use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
+/// The `<ssd:SystemStructureDescription>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SystemStructureDescription {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `version` attribute.
     #[serde(rename = "@version")]
     pub version: String,
+    /// Its `System` child element(s).
     #[serde(rename = "System")]
     pub system: System,
+    /// Its `DefaultExperiment` child element(s).
     #[serde(rename = "DefaultExperiment", default)]
     pub default_experiment: Option<DefaultExperiment>,
 }
 
+/// The `<ssd:System>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct System {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `Elements` child element(s).
     #[serde(rename = "Elements", default)]
     pub elements: Elements,
+    /// Its `Connections` child element(s).
     #[serde(rename = "Connections", default)]
     pub connections: Connections,
 }
 
+/// The `<ssd:Elements>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct Elements {
+    /// Its `Component` child element(s).
     #[serde(rename = "Component", default)]
     pub components: Vec<Component>,
+    /// Its `System` child element(s).
     #[serde(rename = "System", default)]
     pub subsystems: Vec<serde::de::IgnoredAny>,
 }
 
+/// The `<ssd:Component>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Component {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `source` attribute.
     #[serde(rename = "@source")]
     pub source: String,
+    /// Its `type` attribute.
     #[serde(rename = "@type", default)]
     pub kind: Option<String>,
+    /// Its `Connectors` child element(s).
     #[serde(rename = "Connectors", default)]
     pub connectors: Connectors,
+    /// Its `ParameterBindings` child element(s).
     #[serde(rename = "ParameterBindings", default)]
     pub parameter_bindings: ParameterBindings,
 }
 
+/// The `<ssd:Connectors>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct Connectors {
+    /// Its `Connector` child element(s).
     #[serde(rename = "Connector", default)]
     pub connectors: Vec<Connector>,
 }
 
+/// The `<ssd:Connector>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Connector {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `kind` attribute.
     #[serde(rename = "@kind")]
     pub kind: String,
+    /// Its `Real` child element(s).
     #[serde(rename = "Real", default)]
     pub real: Option<serde::de::IgnoredAny>,
+    /// Its `Integer` child element(s).
     #[serde(rename = "Integer", default)]
     pub integer: Option<serde::de::IgnoredAny>,
+    /// Its `Boolean` child element(s).
     #[serde(rename = "Boolean", default)]
     pub boolean: Option<serde::de::IgnoredAny>,
+    /// Its `String` child element(s).
     #[serde(rename = "String", default)]
     pub string: Option<serde::de::IgnoredAny>,
+    /// Its `Enumeration` child element(s).
     #[serde(rename = "Enumeration", default)]
     pub enumeration: Option<serde::de::IgnoredAny>,
 }
@@ -92,56 +120,76 @@ impl Connector {
     }
 }
 
+/// The `<ssd:ParameterBindings>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct ParameterBindings {
+    /// Its `ParameterBinding` child element(s).
     #[serde(rename = "ParameterBinding", default)]
     pub bindings: Vec<ParameterBinding>,
 }
 
+/// The `<ssd:ParameterBinding>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ParameterBinding {
+    /// Its `source` attribute.
     #[serde(rename = "@source", default)]
     pub source: Option<String>,
+    /// Its `ParameterValues` child element(s).
     #[serde(rename = "ParameterValues", default)]
     pub values: Option<ParameterValues>,
 }
 
+/// The `<ssd:ParameterValues>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ParameterValues {
+    /// Its `ParameterSet` child element(s).
     #[serde(rename = "ParameterSet")]
     pub set: ParameterSet,
 }
 
+/// The `<ssv:ParameterSet>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ParameterSet {
+    /// Its `name` attribute.
     #[serde(rename = "@name", default)]
     pub name: Option<String>,
+    /// Its `Parameters` child element(s).
     #[serde(rename = "Parameters", default)]
     pub parameters: Parameters,
 }
 
+/// The `<ssv:Parameters>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct Parameters {
+    /// Its `Parameter` child element(s).
     #[serde(rename = "Parameter", default)]
     pub parameters: Vec<Parameter>,
 }
 
+/// The `<ssv:Parameter>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Parameter {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `Real` child element(s).
     #[serde(rename = "Real", default)]
     pub real: Option<Valued<f64>>,
+    /// Its `Integer` child element(s).
     #[serde(rename = "Integer", default)]
     pub integer: Option<Valued<i32>>,
+    /// Its `Boolean` child element(s).
     #[serde(rename = "Boolean", default)]
     pub boolean: Option<Valued<bool>>,
+    /// Its `String` child element(s).
     #[serde(rename = "String", default)]
     pub string: Option<Valued<String>>,
 }
 
+/// The `<ssv:Real (or Integer, Boolean, String)>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Valued<T> {
+    /// Its `value` attribute.
     #[serde(rename = "@value")]
     pub value: T,
 }
@@ -149,13 +197,18 @@ pub struct Valued<T> {
 /// A parameter value of any type.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Value {
+    /// A Real (f64).
     Real(f64),
+    /// An Integer or Enumeration (i32).
     Integer(i32),
+    /// A Boolean.
     Boolean(bool),
+    /// A String.
     String(String),
 }
 
 impl Parameter {
+    /// Its one value; a parameter with none or several is refused.
     pub fn value(&self) -> Result<Value> {
         let found: Vec<Value> = [
             self.real.as_ref().map(|v| Value::Real(v.value)),
@@ -173,56 +226,76 @@ impl Parameter {
     }
 }
 
+/// The `<ssd:Connections>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct Connections {
+    /// Its `Connection` child element(s).
     #[serde(rename = "Connection", default)]
     pub connections: Vec<Connection>,
 }
 
+/// The `<ssd:Connection>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Connection {
+    /// Its `startElement` attribute.
     #[serde(rename = "@startElement")]
     pub start_element: String,
+    /// Its `startConnector` attribute.
     #[serde(rename = "@startConnector")]
     pub start_connector: String,
+    /// Its `endElement` attribute.
     #[serde(rename = "@endElement")]
     pub end_element: String,
+    /// Its `endConnector` attribute.
     #[serde(rename = "@endConnector")]
     pub end_connector: String,
 }
 
+/// The `<ssd:DefaultExperiment>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct DefaultExperiment {
+    /// Its `startTime` attribute.
     #[serde(rename = "@startTime", default)]
     pub start_time: Option<f64>,
+    /// Its `stopTime` attribute.
     #[serde(rename = "@stopTime", default)]
     pub stop_time: Option<f64>,
+    /// Its `Annotations` child element(s).
     #[serde(rename = "Annotations", default)]
     pub annotations: Option<Annotations>,
 }
 
+/// The `<ssd:Annotations>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct Annotations {
+    /// Its `Annotation` child element(s).
     #[serde(rename = "Annotation", default)]
     pub annotations: Vec<Annotation>,
 }
 
+/// The `<ssc:Annotation>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Annotation {
+    /// Its `type` attribute.
     #[serde(rename = "@type")]
     pub kind: String,
+    /// Its `Algorithm` child element(s).
     #[serde(rename = "Algorithm", default)]
     pub algorithm: Option<AlgorithmAnnotation>,
 }
 
+/// The `<osp:Algorithm>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct AlgorithmAnnotation {
+    /// Its `FixedStepAlgorithm` child element(s).
     #[serde(rename = "FixedStepAlgorithm", default)]
     pub fixed_step: Option<FixedStep>,
 }
 
+/// The `<osp:FixedStepAlgorithm>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct FixedStep {
+    /// Its `baseStepSize` attribute.
     #[serde(rename = "@baseStepSize")]
     pub base_step_size: f64,
 }
@@ -241,6 +314,7 @@ impl DefaultExperiment {
 /// A system description read from disk, with the directory every path it names must stay in.
 #[derive(Debug)]
 pub struct SystemFile {
+    /// The parsed description.
     pub description: SystemStructureDescription,
     /// The root of the system: the unpacked `.ssp`, or the directory of a bare `.ssd`.
     pub root: PathBuf,

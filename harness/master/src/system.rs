@@ -13,14 +13,20 @@ use std::sync::Arc;
 /// One variable of one component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Variable {
+    /// The component's index in the system.
     pub component: usize,
+    /// The variable's value reference in its FMU.
     pub value_reference: u32,
+    /// Its type.
     pub base_type: BaseType,
 }
 
+/// One connection: an output (or calculated parameter) into an input.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Connection {
+    /// The source.
     pub from: Variable,
+    /// The input it sets.
     pub to: Variable,
     /// Both ends can carry a first time derivative (FMI 2.0 section 4.2.1): a continuous Real
     /// output of an FMU with `maxOutputDerivativeOrder` >= 1 into a continuous Real input of one
@@ -28,20 +34,32 @@ pub struct Connection {
     pub derivatives: bool,
 }
 
+/// One component: an instance of an FMU, with its bound parameters.
 pub struct Component {
+    /// Its name in the system.
     pub name: String,
+    /// The FMU it instantiates.
     pub fmu: Arc<Fmu>,
+    /// The instance.
     pub instance: Instance,
     /// Values applied before initialization: the system file's bindings, then overrides.
     pub parameters: Vec<(Variable, Value)>,
 }
 
+/// A system of instantiated components and their connections, checked before any binary was
+/// loaded.
 pub struct System {
+    /// Its name (the SSD's system, or the FMU's model identifier).
     pub name: String,
+    /// The components, in declaration order.
     pub components: Vec<Component>,
+    /// The connections, in declaration order.
     pub connections: Vec<Connection>,
+    /// The default experiment's start time [s].
     pub start_time: f64,
+    /// The default experiment's stop time [s], if it gives one.
     pub stop_time: Option<f64>,
+    /// The file's communication step [s], if it gives one.
     pub step_size: Option<f64>,
     /// Pass first derivatives along the connections that can carry them. Off by default: masters
     /// that do not (libcosim, Ecos, fmpy's) then get the very same answer from the same file.
@@ -354,6 +372,7 @@ impl System {
         Ok(())
     }
 
+    /// The index of the component called `name`.
     pub fn component_index(&self, name: &str) -> Result<usize> {
         self.components
             .iter()
@@ -438,11 +457,13 @@ impl System {
             .with_context(|| format!("component '{}'", c.name))
     }
 
+    /// Sets `v` to `value`.
     pub fn write(&mut self, v: &Variable, value: &Value) -> Result<()> {
         let c = &mut self.components[v.component];
         write(&mut c.instance, v.value_reference, value).with_context(|| format!("component '{}'", c.name))
     }
 
+    /// `component.variable` of `v`, for messages.
     pub fn name_of(&self, v: &Variable) -> String {
         let c = &self.components[v.component];
         let name = c

@@ -10,6 +10,7 @@ use anyhow::{Context, Result};
 use model_description::Causality;
 use std::path::Path;
 
+/// A CSV trace of every output, an observer.
 pub struct Trace {
     writer: csv::Writer<std::fs::File>,
     variables: Vec<Variable>,
