@@ -171,7 +171,7 @@ enum Command {
         /// Worker threads [default: all cores]
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: Option<u64>,
-        /// Results file (JSON lines; an interrupted campaign resumes from it) [default: target/mc/<model>-<settings>.jsonl]
+        /// Results file (JSON lines; an interrupted campaign resumes from it) [default: target/mc/MODEL-SETTINGS.jsonl]
         #[arg(long)]
         results: Option<PathBuf>,
         /// System for the exact model [default: target/fmu/single_scan.ssp]
@@ -438,7 +438,7 @@ enum JitterChoice {
     None,
 }
 
-/// A directory beside target/release: target/<name>.
+/// A directory beside target/release: `target/<name>`.
 fn target_dir(name: &str) -> Result<PathBuf> {
     let exe = exe_dir()?;
     Ok(exe.parent().map(|t| t.join(name)).unwrap_or_else(|| name.into()))

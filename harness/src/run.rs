@@ -1,10 +1,10 @@
 //! `lisa-acq run`: a complete two-way acquisition of every arm of a system (by default the
 //! three-arm constellation) on the paper's LISA defaults, with its timeline, trace and plot.
 //!
-//! Systems follow the naming of `studies::naming` (which also writes `systems/`): a<i> is SC i's
-//! AttitudeControl, m<i><j>, c<i><j> the IfpMirror and AcquisitionCamera of its transceiver
-//! facing SC j, l<i><j> the FarFieldLink of SC i's beam to SC j. An arm is a scanning mirror
-//! m<i><j> (role 0) with its counterpart m<j><i>.
+//! Systems follow the naming of `studies::naming` (which also writes `systems/`): `a<i>` is SC i's
+//! AttitudeControl, `m<i><j>`, `c<i><j>` the IfpMirror and AcquisitionCamera of its transceiver
+//! facing SC j, `l<i><j>` the FarFieldLink of SC i's beam to SC j. An arm is a scanning mirror
+//! `m<i><j>` (role 0) with its counterpart `m<j><i>`.
 
 use anyhow::{Context, Result};
 use master::{Algorithm, System};

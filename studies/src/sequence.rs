@@ -1,6 +1,6 @@
 //! The acquisition of every arm of a system (the arm, the constellation): the arms found by
-//! the naming of [`crate::naming`] (an arm is a scanning mirror m<i><j>, role 0, with its
-//! counterpart m<j><i>), their configuration (drawn true directions and seeds, the design track
+//! the naming of [`crate::naming`] (an arm is a scanning mirror `m<i><j>`, role 0, with its
+//! counterpart `m<j><i>`), their configuration (drawn true directions and seeds, the design track
 //! width), the run with its timeline, and the full-sequence Monte Carlo campaign.
 
 use crate::coupling::Coupling;
@@ -27,11 +27,11 @@ pub struct Arm {
 
 /// The components of an arm that its configuration addresses by name.
 pub struct ArmNames {
-    /// SC i's scanning IfpMirror m<i><j>.
+    /// SC i's scanning IfpMirror `m<i><j>`.
     pub scanner_mirror: String,
-    /// SC j's waiting IfpMirror m<j><i>.
+    /// SC j's waiting IfpMirror `m<j><i>`.
     pub waiter_mirror: String,
-    /// The FarFieldLink l<i><j> of SC i's beam to SC j.
+    /// The FarFieldLink `l<i><j>` of SC i's beam to SC j.
     pub link_out: String,
 }
 
@@ -61,7 +61,7 @@ pub struct Timeline {
     pub established: Option<f64>,
 }
 
-/// The arms of a system: every scanning mirror m<i><j> (role 0) with its counterpart.
+/// The arms of a system: every scanning mirror `m<i><j>` (role 0) with its counterpart.
 pub fn arms(system: &System) -> Result<Vec<Arm>> {
     use crate::naming::{camera, link, mirror, parse_mirror, variable};
     let mut arms = Vec::new();

@@ -1,7 +1,7 @@
 //! The bodies of the FMI 2.0 functions, generic over the model; [`crate::export_fmi2!`] wraps
 //! each in a `#[no_mangle] extern "C"` symbol.
 //!
-//! Every function goes through [`guarded`], which rejects unknown component pointers, checks the
+//! Every function goes through `guarded`, which rejects unknown component pointers, checks the
 //! call against the state machine, and turns a model error or a panic into a logged fmi2Error,
 //! so no panic ever unwinds into the importer.
 //!
