@@ -60,6 +60,7 @@ fn main() {
         )
         .unwrap();
         let mut m = String::new();
+        writeln!(m, "/// The variables of {id}, from `modeldescriptions/{id}.xml`.").unwrap();
         writeln!(m, "pub mod {module} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\")); }}").unwrap();
         index.insert_str(0, &m);
     }
@@ -193,6 +194,7 @@ fn generate(md: &ModelDescription) -> String {
 
     writeln!(s, "/// Value references, named after the variables.\npub mod vr {{").unwrap();
     for v in vars {
+        writeln!(s, "    /// The value reference of `{}`.", v.name).unwrap();
         writeln!(s, "    pub const {}: u32 = {};", v.name.to_ascii_uppercase(), v.value_reference).unwrap();
     }
     writeln!(s, "}}\n").unwrap();

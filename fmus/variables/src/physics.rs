@@ -8,6 +8,7 @@ use far_field::{Geometry, PowerChain};
 use scan::Spiral;
 
 impl far_field_link::Variables {
+    /// The link's geometry and optics from its parameters.
     pub fn geometry(&self) -> Geometry {
         Geometry {
             wavelength: self.wavelength,
@@ -18,6 +19,7 @@ impl far_field_link::Variables {
         }
     }
 
+    /// The power chain from laser to acquisition sensor from its parameters.
     pub fn power_chain(&self) -> PowerChain {
         PowerChain {
             laser_power: self.laser_power,
@@ -44,6 +46,7 @@ impl attitude_control::Variables {
         }
     }
 
+    /// Everything that defines the jitter realisation, from the parameters.
     pub fn jitter_config(&self) -> Result<JitterConfig, String> {
         Ok(JitterConfig {
             controller: self.selected_controller()?,
@@ -59,6 +62,7 @@ impl attitude_control::Variables {
 }
 
 impl acquisition_camera::Variables {
+    /// The detector from the camera's parameters; refuses unknown modes.
     pub fn detector(&self) -> Result<Detector, String> {
         Ok(Detector {
             wavelength: self.wavelength,
@@ -87,6 +91,7 @@ impl ifp_mirror::Variables {
         }
     }
 
+    /// The scan's spiral from the mirror's parameters.
     pub fn spiral(&self) -> Spiral {
         Spiral { track_width: self.track_width, speed: self.scan_speed, radius: self.scan_limit() }
     }
