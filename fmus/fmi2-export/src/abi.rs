@@ -22,10 +22,12 @@ use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+/// The body of `fmi2GetTypesPlatform`.
 pub fn types_platform() -> *const c_char {
     c"default".as_ptr()
 }
 
+/// The body of `fmi2GetVersion`.
 pub fn version() -> *const c_char {
     c"2.0".as_ptr()
 }
@@ -206,6 +208,7 @@ fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
     Ok(())
 }
 
+/// The body of `fmi2GetReal`.
 pub unsafe fn get_real<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -215,6 +218,7 @@ pub unsafe fn get_real<M: Model>(
     get::<M, _>(c, BaseType::Real, vr, n, v, |vars, r| vars.get_real(r))
 }
 
+/// The body of `fmi2GetInteger`.
 pub unsafe fn get_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -224,6 +228,7 @@ pub unsafe fn get_integer<M: Model>(
     get::<M, _>(c, BaseType::Integer, vr, n, v, |vars, r| vars.get_integer(r))
 }
 
+/// The body of `fmi2GetBoolean`.
 pub unsafe fn get_boolean<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -233,6 +238,7 @@ pub unsafe fn get_boolean<M: Model>(
     get::<M, _>(c, BaseType::Boolean, vr, n, v, |vars, r| vars.get_boolean(r) as Fmi2Boolean)
 }
 
+/// The body of `fmi2GetString`.
 pub unsafe fn get_string<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -255,6 +261,7 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
+/// The body of `fmi2SetReal`.
 pub unsafe fn set_real<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -272,6 +279,7 @@ pub unsafe fn set_real<M: Model>(
     )
 }
 
+/// The body of `fmi2SetInteger`.
 pub unsafe fn set_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -289,6 +297,7 @@ pub unsafe fn set_integer<M: Model>(
     )
 }
 
+/// The body of `fmi2SetBoolean`.
 pub unsafe fn set_boolean<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -310,6 +319,7 @@ pub unsafe fn set_boolean<M: Model>(
     )
 }
 
+/// The body of `fmi2SetString`.
 pub unsafe fn set_string<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -327,6 +337,7 @@ pub unsafe fn set_string<M: Model>(
     )
 }
 
+/// The body of `fmi2Instantiate`.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
     name: Fmi2String,
@@ -379,6 +390,7 @@ pub unsafe fn instantiate<M: Model>(
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
+/// The body of `fmi2FreeInstance`.
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     let mut free = false;
     guarded::<M>(c, Call::FreeInstance, |inst| {
@@ -398,6 +410,7 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     }
 }
 
+/// The body of `fmi2SetDebugLogging`.
 pub unsafe fn set_debug_logging<M: Model>(
     c: Fmi2Component,
     on: Fmi2Boolean,
@@ -414,6 +427,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
+/// The body of `fmi2SetupExperiment`.
 pub unsafe fn setup_experiment<M: Model>(
     c: Fmi2Component,
     _tolerance_defined: Fmi2Boolean,
@@ -441,6 +455,7 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
+/// The body of `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
     guarded::<M>(c, Call::EnterInitializationMode, |inst| {
         inst.core.state = State::InitializationMode;
@@ -448,6 +463,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Statu
     })
 }
 
+/// The body of `fmi2ExitInitializationMode`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
     guarded::<M>(c, Call::ExitInitializationMode, |inst| {
         inst.core.refresh()?;
@@ -456,6 +472,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
     })
 }
 
+/// The body of `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
     guarded::<M>(c, Call::Terminate, |inst| {
         inst.core.state = State::Terminated;
@@ -463,6 +480,7 @@ pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
     })
 }
 
+/// The body of `fmi2Reset`.
 pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
     guarded::<M>(c, Call::Reset, |inst| {
         inst.core = Core::new();
@@ -474,6 +492,7 @@ pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
 /// that count time in integer ticks and convert differ from a running sum by a few ulps.
 const TIME_MATCH: f64 = 1e-9;
 
+/// The body of `fmi2DoStep`.
 pub unsafe fn do_step<M: Model>(
     c: Fmi2Component,
     current: Fmi2Real,
@@ -573,6 +592,7 @@ unsafe fn store<M: Model>(inst: &mut Instance<M>, slot: &mut Fmi2FmuState, core:
     Ok(())
 }
 
+/// The body of `fmi2GetFMUstate`.
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     guarded::<M>(c, Call::GetFmuState, |inst| {
         let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
@@ -582,6 +602,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
     })
 }
 
+/// The body of `fmi2SetFMUstate`.
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     guarded::<M>(c, Call::SetFmuState, |inst| {
         inst.core = snapshot::<M>(inst, state)?.core.clone();
@@ -589,6 +610,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> 
     })
 }
 
+/// The body of `fmi2FreeFMUstate`.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     guarded::<M>(c, Call::FreeFmuState, |inst| {
         let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
@@ -673,6 +695,7 @@ fn check_core<M: Model>(core: &Core<M>) -> Result<(), String> {
     Ok(())
 }
 
+/// The body of `fmi2SerializedFMUstateSize`.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: Fmi2Component,
     state: Fmi2FmuState,
@@ -685,6 +708,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     })
 }
 
+/// The body of `fmi2SerializeFMUstate`.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: Fmi2Component,
     state: Fmi2FmuState,
@@ -701,6 +725,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     })
 }
 
+/// The body of `fmi2DeSerializeFMUstate`.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: Fmi2Component,
     bytes: *const Fmi2Byte,
@@ -769,6 +794,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     })
 }
 
+/// The body of `fmi2GetRealOutputDerivatives`.
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -815,6 +841,7 @@ fn unknown_kind(kind: Fmi2StatusKind) -> String {
     format!("status kind {kind} is not answered by this function")
 }
 
+/// The body of `fmi2GetStatus`.
 pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Status) -> Fmi2Status {
     guarded::<M>(c, Call::GetDoStepStatus, |inst| {
         let value = value.as_mut().ok_or("value is NULL")?;
@@ -826,6 +853,7 @@ pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value
     })
 }
 
+/// The body of `fmi2GetRealStatus`.
 pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
     guarded::<M>(c, Call::GetStatus(BaseType::Real), |inst| {
         let value = value.as_mut().ok_or("value is NULL")?;
@@ -837,6 +865,7 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, 
     })
 }
 
+/// The body of `fmi2GetIntegerStatus`.
 pub unsafe fn get_integer_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
@@ -845,6 +874,7 @@ pub unsafe fn get_integer_status<M: Model>(
     guarded::<M>(c, Call::GetStatus(BaseType::Integer), |_| Err(unknown_kind(kind)))
 }
 
+/// The body of `fmi2GetBooleanStatus`.
 pub unsafe fn get_boolean_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
@@ -860,6 +890,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     })
 }
 
+/// The body of `fmi2GetStringStatus`.
 pub unsafe fn get_string_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,

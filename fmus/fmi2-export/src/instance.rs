@@ -42,31 +42,54 @@ const FATAL: u32 = State::Fatal.bit();
 /// An FMI function, with the states it may be called in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Call {
+    /// fmi2SetDebugLogging.
     SetDebugLogging,
+    /// fmi2FreeInstance.
     FreeInstance,
+    /// fmi2SetupExperiment.
     SetupExperiment,
+    /// fmi2EnterInitializationMode.
     EnterInitializationMode,
+    /// fmi2ExitInitializationMode.
     ExitInitializationMode,
+    /// fmi2Terminate.
     Terminate,
+    /// fmi2Reset.
     Reset,
+    /// fmi2GetReal, fmi2GetInteger, fmi2GetBoolean or fmi2GetString, by the type.
     Get(BaseType),
+    /// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean or fmi2SetString, by the type.
     Set(BaseType),
+    /// fmi2GetFMUstate.
     GetFmuState,
+    /// fmi2SetFMUstate.
     SetFmuState,
+    /// fmi2FreeFMUstate.
     FreeFmuState,
+    /// fmi2SerializedFMUstateSize.
     SerializedFmuStateSize,
+    /// fmi2SerializeFMUstate.
     SerializeFmuState,
+    /// fmi2DeSerializeFMUstate.
     DeSerializeFmuState,
+    /// fmi2GetDirectionalDerivative.
     GetDirectionalDerivative,
+    /// fmi2SetRealInputDerivatives.
     SetRealInputDerivatives,
+    /// fmi2GetRealOutputDerivatives.
     GetRealOutputDerivatives,
+    /// fmi2DoStep.
     DoStep,
+    /// fmi2CancelStep.
     CancelStep,
+    /// fmi2GetRealStatus, fmi2GetIntegerStatus, fmi2GetBooleanStatus or fmi2GetStringStatus.
     GetStatus(BaseType),
+    /// fmi2GetStatus.
     GetDoStepStatus,
 }
 
 impl Call {
+    /// The function's name in the standard, for messages.
     pub fn name(self) -> &'static str {
         use BaseType as T;
         match self {
@@ -130,6 +153,7 @@ impl Call {
         }
     }
 
+    /// Whether the standard allows this call in `state`.
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed() & state.bit() != 0
     }

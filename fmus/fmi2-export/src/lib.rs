@@ -11,6 +11,7 @@
 //! value references and their types, logs through the importer's variadic logger, contains
 //! panics, and implements get/set/serialize of the FMU state for rollback-capable masters.
 
+#![warn(missing_docs)]
 pub mod abi;
 pub use fmi2_ffi as ffi;
 mod instance;
@@ -33,15 +34,21 @@ pub const MIN_STEP: f64 = 1e-9;
 /// What the export layer needs to know of one variable; generated from the model description.
 #[derive(Debug, Clone, Copy)]
 pub struct VariableInfo {
+    /// The variable's name.
     pub name: &'static str,
+    /// Its value reference.
     pub value_reference: u32,
+    /// Its type.
     pub base_type: BaseType,
+    /// Its causality.
     pub causality: Causality,
+    /// Its variability.
     pub variability: Variability,
     /// The effective `initial` (explicit or the standard's default), `None` for inputs.
     pub initial: Option<Initial>,
-    /// Bounds of Real and Integer variables; infinite where the description gives none.
+    /// The lower bound of a Real or Integer variable; -infinity where the description gives none.
     pub min: f64,
+    /// The upper bound; +infinity where the description gives none.
     pub max: f64,
 }
 
@@ -51,22 +58,34 @@ pub struct VariableInfo {
 /// every lookup is an index. Accessors are only called after the layer has checked the reference
 /// and its base type.
 pub trait Variables: Default + Clone + Serialize + DeserializeOwned + Send + 'static {
+    /// The Co-Simulation model identifier.
     const MODEL_IDENTIFIER: &'static str;
+    /// The description's GUID, which fmi2Instantiate checks.
     const GUID: &'static str;
+    /// Every variable, indexed by value reference.
     const TABLE: &'static [VariableInfo];
+    /// The description's log categories.
     const LOG_CATEGORIES: &'static [&'static str];
     /// `canInterpolateInputs` of the description: fmi2SetRealInputDerivatives is accepted.
     const CAN_INTERPOLATE_INPUTS: bool;
     /// `maxOutputDerivativeOrder` of the description: fmi2GetRealOutputDerivatives answers up to it.
     const MAX_OUTPUT_DERIVATIVE_ORDER: i32;
 
+    /// The Real `vr`.
     fn get_real(&self, vr: u32) -> f64;
+    /// Sets the Real `vr`.
     fn set_real(&mut self, vr: u32, value: f64);
+    /// The Integer or Enumeration `vr`.
     fn get_integer(&self, vr: u32) -> i32;
+    /// Sets the Integer or Enumeration `vr`.
     fn set_integer(&mut self, vr: u32, value: i32);
+    /// The Boolean `vr`.
     fn get_boolean(&self, vr: u32) -> bool;
+    /// Sets the Boolean `vr`.
     fn set_boolean(&mut self, vr: u32, value: bool);
+    /// The String `vr`.
     fn get_string(&self, vr: u32) -> &str;
+    /// Sets the String `vr`.
     fn set_string(&mut self, vr: u32, value: String);
 }
 
@@ -79,6 +98,7 @@ pub fn input_rate(rates: &[f64], vr: u32) -> f64 {
 /// How a communication step ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepOutcome {
+    /// The step was taken.
     Continue,
     /// The model asks the master to end the simulation (fmi2Discard, then
     /// `fmi2GetBooleanStatus(fmi2Terminated)` is true); the string says why.
@@ -90,6 +110,7 @@ pub enum StepOutcome {
 /// Everything the model keeps between steps lives in `Self`, so the FMU state (get, set,
 /// serialize) is the variables plus this value.
 pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
+    /// Its variable set, generated from its description.
     type Variables: Variables;
 
     /// Checks the parameters and builds what the model derives from them (tables, filters,
