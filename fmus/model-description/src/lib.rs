@@ -5,6 +5,7 @@
 //! One parser serves both sides of the project: `build.rs` reads our own descriptions with it to
 //! generate the FMUs' variable tables, and the `lisa-acq` importer reads foreign FMUs with it.
 
+#![warn(missing_docs)]
 use serde::Deserialize;
 use std::collections::{HashMap, HashSet};
 use std::fmt;
@@ -12,6 +13,7 @@ use std::fmt;
 /// Why a description was rejected: every problem found, each naming the element at fault.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Invalid {
+    /// One line per problem.
     pub problems: Vec<String>,
 }
 
@@ -23,89 +25,127 @@ impl fmt::Display for Invalid {
 
 impl std::error::Error for Invalid {}
 
+/// The `<fmiModelDescription>` element.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename = "fmiModelDescription")]
 pub struct ModelDescription {
+    /// Its `fmiVersion` attribute.
     #[serde(rename = "@fmiVersion")]
     pub fmi_version: String,
+    /// Its `modelName` attribute.
     #[serde(rename = "@modelName")]
     pub model_name: String,
+    /// Its `guid` attribute.
     #[serde(rename = "@guid")]
     pub guid: String,
+    /// Its `description` attribute.
     #[serde(rename = "@description", default)]
     pub description: Option<String>,
+    /// Its `author` attribute.
     #[serde(rename = "@author", default)]
     pub author: Option<String>,
+    /// Its `version` attribute.
     #[serde(rename = "@version", default)]
     pub version: Option<String>,
+    /// Its `generationTool` attribute.
     #[serde(rename = "@generationTool", default)]
     pub generation_tool: Option<String>,
+    /// Its `variableNamingConvention` attribute.
     #[serde(rename = "@variableNamingConvention", default)]
     pub variable_naming_convention: Option<String>,
+    /// Its `numberOfEventIndicators` attribute.
     #[serde(rename = "@numberOfEventIndicators", default)]
     pub number_of_event_indicators: Option<u32>,
+    /// Its `<CoSimulation>` child element(s).
     #[serde(rename = "CoSimulation", default)]
     pub co_simulation: Option<CoSimulation>,
+    /// Its `<ModelExchange>` child element(s).
     #[serde(rename = "ModelExchange", default)]
     pub model_exchange: Option<ModelExchange>,
+    /// Its `<UnitDefinitions>` child element(s).
     #[serde(rename = "UnitDefinitions", default)]
     pub unit_definitions: Option<UnitDefinitions>,
+    /// Its `<TypeDefinitions>` child element(s).
     #[serde(rename = "TypeDefinitions", default)]
     pub type_definitions: Option<TypeDefinitions>,
+    /// Its `<LogCategories>` child element(s).
     #[serde(rename = "LogCategories", default)]
     pub log_categories: Option<LogCategories>,
+    /// Its `<DefaultExperiment>` child element(s).
     #[serde(rename = "DefaultExperiment", default)]
     pub default_experiment: Option<DefaultExperiment>,
+    /// Its `<ModelVariables>` child element(s).
     #[serde(rename = "ModelVariables")]
     pub model_variables: ModelVariables,
+    /// Its `<ModelStructure>` child element(s).
     #[serde(rename = "ModelStructure")]
     pub model_structure: ModelStructure,
 }
 
+/// The `<CoSimulation>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct CoSimulation {
+    /// Its `modelIdentifier` attribute.
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: String,
+    /// Its `needsExecutionTool` attribute.
     #[serde(rename = "@needsExecutionTool", default)]
     pub needs_execution_tool: bool,
+    /// Its `canHandleVariableCommunicationStepSize` attribute.
     #[serde(rename = "@canHandleVariableCommunicationStepSize", default)]
     pub can_handle_variable_communication_step_size: bool,
+    /// Its `canInterpolateInputs` attribute.
     #[serde(rename = "@canInterpolateInputs", default)]
     pub can_interpolate_inputs: bool,
+    /// Its `maxOutputDerivativeOrder` attribute.
     #[serde(rename = "@maxOutputDerivativeOrder", default)]
     pub max_output_derivative_order: u32,
+    /// Its `canRunAsynchronuously` attribute.
     #[serde(rename = "@canRunAsynchronuously", default)]
     pub can_run_asynchronuously: bool,
+    /// Its `canBeInstantiatedOnlyOncePerProcess` attribute.
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default)]
     pub can_be_instantiated_only_once_per_process: bool,
+    /// Its `canNotUseMemoryManagementFunctions` attribute.
     #[serde(rename = "@canNotUseMemoryManagementFunctions", default)]
     pub can_not_use_memory_management_functions: bool,
+    /// Its `canGetAndSetFMUstate` attribute.
     #[serde(rename = "@canGetAndSetFMUstate", default)]
     pub can_get_and_set_fmu_state: bool,
+    /// Its `canSerializeFMUstate` attribute.
     #[serde(rename = "@canSerializeFMUstate", default)]
     pub can_serialize_fmu_state: bool,
+    /// Its `providesDirectionalDerivative` attribute.
     #[serde(rename = "@providesDirectionalDerivative", default)]
     pub provides_directional_derivative: bool,
 }
 
+/// The `<ModelExchange>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ModelExchange {
+    /// Its `modelIdentifier` attribute.
     #[serde(rename = "@modelIdentifier")]
     pub model_identifier: String,
 }
 
+/// The `<UnitDefinitions>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct UnitDefinitions {
+    /// Its `<Unit>` child element(s).
     #[serde(rename = "Unit", default)]
     pub units: Vec<Unit>,
 }
 
+/// The `<Unit>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Unit {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `<BaseUnit>` child element(s).
     #[serde(rename = "BaseUnit", default)]
     pub base_unit: Option<BaseUnit>,
+    /// Its `<DisplayUnit>` child element(s).
     #[serde(rename = "DisplayUnit", default)]
     pub display_units: Vec<DisplayUnit>,
 }
@@ -113,10 +153,13 @@ pub struct Unit {
 /// displayValue = factor * value + offset.
 #[derive(Debug, Clone, Deserialize)]
 pub struct DisplayUnit {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `factor` attribute.
     #[serde(rename = "@factor", default = "one")]
     pub factor: f64,
+    /// Its `offset` attribute.
     #[serde(rename = "@offset", default)]
     pub offset: f64,
 }
@@ -124,24 +167,34 @@ pub struct DisplayUnit {
 /// SI exponents of a unit (FMI 2.0 section 2.2.2).
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct BaseUnit {
+    /// Its `kg` attribute.
     #[serde(rename = "@kg", default)]
     pub kg: i32,
+    /// Its `m` attribute.
     #[serde(rename = "@m", default)]
     pub m: i32,
+    /// Its `s` attribute.
     #[serde(rename = "@s", default)]
     pub s: i32,
+    /// Its `A` attribute.
     #[serde(rename = "@A", default)]
     pub a: i32,
+    /// Its `K` attribute.
     #[serde(rename = "@K", default)]
     pub k: i32,
+    /// Its `mol` attribute.
     #[serde(rename = "@mol", default)]
     pub mol: i32,
+    /// Its `cd` attribute.
     #[serde(rename = "@cd", default)]
     pub cd: i32,
+    /// Its `rad` attribute.
     #[serde(rename = "@rad", default)]
     pub rad: i32,
+    /// Its `factor` attribute.
     #[serde(rename = "@factor", default = "one")]
     pub factor: f64,
+    /// Its `offset` attribute.
     #[serde(rename = "@offset", default)]
     pub offset: f64,
 }
@@ -150,85 +203,124 @@ fn one() -> f64 {
     1.0
 }
 
+/// The `<TypeDefinitions>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct TypeDefinitions {
+    /// Its `<SimpleType>` child element(s).
     #[serde(rename = "SimpleType", default)]
     pub simple_types: Vec<SimpleType>,
 }
 
+/// The `<SimpleType>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SimpleType {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
 }
 
+/// The `<LogCategories>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct LogCategories {
+    /// Its `<Category>` child element(s).
     #[serde(rename = "Category", default)]
     pub categories: Vec<Category>,
 }
 
+/// The `<Category>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Category {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `description` attribute.
     #[serde(rename = "@description", default)]
     pub description: Option<String>,
 }
 
+/// The `<DefaultExperiment>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct DefaultExperiment {
+    /// Its `startTime` attribute.
     #[serde(rename = "@startTime", default)]
     pub start_time: Option<f64>,
+    /// Its `stopTime` attribute.
     #[serde(rename = "@stopTime", default)]
     pub stop_time: Option<f64>,
+    /// Its `tolerance` attribute.
     #[serde(rename = "@tolerance", default)]
     pub tolerance: Option<f64>,
+    /// Its `stepSize` attribute.
     #[serde(rename = "@stepSize", default)]
     pub step_size: Option<f64>,
 }
 
+/// The `<ModelVariables>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct ModelVariables {
+    /// Its `<ScalarVariable>` child element(s).
     #[serde(rename = "ScalarVariable", default)]
     pub variables: Vec<ScalarVariable>,
 }
 
+/// A variable's `causality` (FMI 2.0 section 2.2.7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Causality {
+    /// Set by the user, fixed or tunable.
     Parameter,
+    /// Computed from parameters.
     CalculatedParameter,
+    /// Set by the environment between steps.
     Input,
+    /// Read by the environment.
     Output,
+    /// Internal.
     Local,
+    /// The independent variable, time.
     Independent,
 }
 
+/// A variable's `variability`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Variability {
+    /// Never changes.
     Constant,
+    /// Fixed after initialization.
     Fixed,
+    /// Changes only when a parameter is set between steps.
     Tunable,
+    /// Changes at events, in co-simulation at communication points.
     Discrete,
+    /// May change at any time (Reals only).
     Continuous,
 }
 
+/// A variable's `initial`: how its start value is meant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Initial {
+    /// The start value is the initial value.
     Exact,
+    /// The start value is an iteration start.
     Approx,
+    /// Computed during initialization; no start value.
     Calculated,
 }
 
+/// Which of the five types a variable is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BaseType {
+    /// `<Real>`.
     Real,
+    /// `<Integer>`.
     Integer,
+    /// `<Boolean>`.
     Boolean,
+    /// `<String>`.
     String,
+    /// `<Enumeration>`.
     Enumeration,
 }
 
@@ -238,28 +330,40 @@ impl fmt::Display for BaseType {
     }
 }
 
+/// The `<ScalarVariable>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct ScalarVariable {
+    /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `valueReference` attribute.
     #[serde(rename = "@valueReference")]
     pub value_reference: u32,
+    /// Its `description` attribute.
     #[serde(rename = "@description", default)]
     pub description: Option<String>,
+    /// Its `causality` attribute.
     #[serde(rename = "@causality", default = "default_causality")]
     pub causality: Causality,
+    /// Its `variability` attribute.
     #[serde(rename = "@variability", default = "default_variability")]
     pub variability: Variability,
+    /// Its `initial` attribute.
     #[serde(rename = "@initial", default)]
     pub initial: Option<Initial>,
+    /// Its `<Real>` child element(s).
     #[serde(rename = "Real", default)]
     pub real: Option<RealType>,
+    /// Its `<Integer>` child element(s).
     #[serde(rename = "Integer", default)]
     pub integer: Option<IntegerType>,
+    /// Its `<Boolean>` child element(s).
     #[serde(rename = "Boolean", default)]
     pub boolean: Option<BooleanType>,
+    /// Its `<String>` child element(s).
     #[serde(rename = "String", default)]
     pub string: Option<StringType>,
+    /// Its `<Enumeration>` child element(s).
     #[serde(rename = "Enumeration", default)]
     pub enumeration: Option<IntegerType>,
 }
@@ -272,46 +376,64 @@ fn default_variability() -> Variability {
     Variability::Continuous
 }
 
+/// The `<RealType>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct RealType {
+    /// Its `declaredType` attribute.
     #[serde(rename = "@declaredType", default)]
     pub declared_type: Option<String>,
+    /// Its `unit` attribute.
     #[serde(rename = "@unit", default)]
     pub unit: Option<String>,
+    /// Its `displayUnit` attribute.
     #[serde(rename = "@displayUnit", default)]
     pub display_unit: Option<String>,
+    /// Its `min` attribute.
     #[serde(rename = "@min", default)]
     pub min: Option<f64>,
+    /// Its `max` attribute.
     #[serde(rename = "@max", default)]
     pub max: Option<f64>,
+    /// Its `nominal` attribute.
     #[serde(rename = "@nominal", default)]
     pub nominal: Option<f64>,
+    /// Its `start` attribute.
     #[serde(rename = "@start", default)]
     pub start: Option<f64>,
+    /// Its `derivative` attribute.
     #[serde(rename = "@derivative", default)]
     pub derivative: Option<u32>,
 }
 
+/// The `<IntegerType>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct IntegerType {
+    /// Its `declaredType` attribute.
     #[serde(rename = "@declaredType", default)]
     pub declared_type: Option<String>,
+    /// Its `min` attribute.
     #[serde(rename = "@min", default)]
     pub min: Option<i32>,
+    /// Its `max` attribute.
     #[serde(rename = "@max", default)]
     pub max: Option<i32>,
+    /// Its `start` attribute.
     #[serde(rename = "@start", default)]
     pub start: Option<i32>,
 }
 
+/// The `<BooleanType>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct BooleanType {
+    /// Its `start` attribute.
     #[serde(rename = "@start", default)]
     pub start: Option<bool>,
 }
 
+/// The `<StringType>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct StringType {
+    /// Its `start` attribute.
     #[serde(rename = "@start", default)]
     pub start: Option<String>,
 }
@@ -319,9 +441,13 @@ pub struct StringType {
 /// A start value of any base type.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Start {
+    /// A Real.
     Real(f64),
+    /// An Integer or Enumeration.
     Integer(i32),
+    /// A Boolean.
     Boolean(bool),
+    /// A String.
     String(String),
 }
 
@@ -345,6 +471,7 @@ impl ScalarVariable {
         }
     }
 
+    /// Its start value, typed; `None` where it has none.
     pub fn start(&self) -> Option<Start> {
         if let Some(r) = &self.real {
             return r.start.map(Start::Real);
@@ -371,6 +498,7 @@ impl ScalarVariable {
         (min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY))
     }
 
+    /// The unit of a Real.
     pub fn unit(&self) -> Option<&str> {
         self.real.as_ref().and_then(|r| r.unit.as_deref())
     }
@@ -425,29 +553,38 @@ pub fn initial_allowed(c: Causality, v: Variability, i: Initial) -> bool {
     }
 }
 
+/// The `<ModelStructure>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct ModelStructure {
+    /// Its `<Outputs>` child element(s).
     #[serde(rename = "Outputs", default)]
     pub outputs: Option<Unknowns>,
+    /// Its `<Derivatives>` child element(s).
     #[serde(rename = "Derivatives", default)]
     pub derivatives: Option<Unknowns>,
+    /// Its `<InitialUnknowns>` child element(s).
     #[serde(rename = "InitialUnknowns", default)]
     pub initial_unknowns: Option<Unknowns>,
 }
 
+/// The `<Unknowns>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct Unknowns {
+    /// Its `<Unknown>` child element(s).
     #[serde(rename = "Unknown", default)]
     pub unknowns: Vec<Unknown>,
 }
 
+/// The `<Unknown>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct Unknown {
     /// One-based index into `ModelVariables`.
     #[serde(rename = "@index")]
     pub index: usize,
+    /// Its `dependencies` attribute.
     #[serde(rename = "@dependencies", default)]
     pub dependencies: Option<String>,
+    /// Its `dependenciesKind` attribute.
     #[serde(rename = "@dependenciesKind", default)]
     pub dependencies_kind: Option<String>,
 }
@@ -474,10 +611,12 @@ impl ModelDescription {
         Ok(md)
     }
 
+    /// Every ScalarVariable, in order (index = position - 1 in ModelStructure).
     pub fn variables(&self) -> &[ScalarVariable] {
         &self.model_variables.variables
     }
 
+    /// The variable called `name`.
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
         self.variables().iter().find(|v| v.name == name)
     }
