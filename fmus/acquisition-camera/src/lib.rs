@@ -15,6 +15,7 @@
 //! (`canInterpolateInputs`), follows them: P(t) = max(0, P_k + dP/dt (t - t_k)), the spot and its
 //! time likewise, integrated exactly over each window's share of the step.
 
+#![warn(missing_docs)]
 use detector::{Detector, Measurement};
 use fmi2_export::{input_rate as rate, Model, StepOutcome};
 use fmu_variables::acquisition_camera::{vr, Variables};
@@ -47,6 +48,8 @@ fn integral_of_product((p0, p1): (f64, f64), (q0, q1): (f64, f64), t0: f64, a: f
     p0 * (b - a) * q0 + (p0 * q1 + p1 * q0) * (tb * tb - ta * ta) / 2.0 + p1 * q1 * (tb * tb * tb - ta * ta * ta) / 3.0
 }
 
+/// The model's state between steps: the detector, the window being integrated, the last
+/// measurement and the latched detection.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct AcquisitionCamera {
     detector: Detector,

@@ -2,11 +2,13 @@
 //! each a closed loop of the plant 1/(J s^2), the controller K(s) and a sampled star tracker
 //! (see `attitude::jitter` for the equations). External torques enter as torque / J.
 
+#![warn(missing_docs)]
 use attitude::{Controller, Jitter};
 use fmi2_export::{Model, StepOutcome};
 use fmu_variables::attitude_control::Variables;
 use serde::{Deserialize, Serialize};
 
+/// The model's state between steps: the two-axis jitter generator and the loop figures.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct AttitudeControl {
     jitter: Jitter,

@@ -18,11 +18,14 @@
 //! beam scanning at gamma). The outputs' first derivatives (`maxOutputDerivativeOrder` 1) follow
 //! from the same motion: d(sensor_power)/dt along the delayed path, d(spot)/dt = -d(rx_point)/dt.
 
+#![warn(missing_docs)]
 use far_field::{DelayLine, FarField, Geometry};
 use fmi2_export::{input_rate as rate, Model, StepOutcome};
 use fmu_variables::far_field_link::{vr, Variables};
 use serde::{Deserialize, Serialize};
 
+/// The model's state between steps: the derived far field and power chain, and the emitted
+/// pointing history the light-time delay reads.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct FarFieldLink {
     geometry: Geometry,

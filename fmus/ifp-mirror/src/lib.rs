@@ -10,6 +10,7 @@
 //!
 //!   point = deflect + att + n_mirror.
 
+#![warn(missing_docs)]
 use fmi2_export::{Model, StepOutcome};
 use fmu_variables::ifp_mirror::Variables;
 use rand::{Rng, SeedableRng};
@@ -73,6 +74,8 @@ impl MirrorJitter {
     }
 }
 
+/// The model's state between steps: the spiral, the phase (scanning, re-orienting, pointed)
+/// and the mirror jitter.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct IfpMirror {
     spiral: Spiral,

@@ -3,6 +3,7 @@
 //! must return, with a value or a clean error, for any input: no panic, no hang, no allocation
 //! beyond a bound of the input's size.
 
+#![warn(missing_docs)]
 use far_field_link::FarFieldLink;
 use std::path::Path;
 
