@@ -76,6 +76,11 @@ def test_arm_acquisition_completes_in_order(tmp_path, seed):
         assert light <= t["scanner_detects"] - t["receiver_pointed"] < light + 0.02
     # The scanner's re-pointed beam reaches the receiver one light time later.
     assert light <= t["established"] - t["scanner_pointed"] < light + 0.02
+    # The plot shows the scan and, below, both sensors' power and SNR with every event marked.
+    plot = (tmp_path / "p.svg").read_text()
+    for text in ["sensor power [pW]", "camera SNR", "SNR threshold", "receiver hit", "scanner detects",
+                 "established"]:
+        assert text in plot, text
 
 
 

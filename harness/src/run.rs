@@ -102,7 +102,7 @@ pub fn run(o: &Options) -> Result<Summary> {
     if let Some(t) = trace.as_mut() {
         watchers.push(t);
     }
-    let (rec, end) = acquire(&mut system, &arms, (o.algorithm)(), step, stop, &mut watchers)?;
+    let (rec, end) = acquire(&mut system, &arms, (o.algorithm)(), step, stop, true, &mut watchers)?;
 
     for (k, arm) in arms.iter().enumerate() {
         print_timeline(arm, &receivers[k], &rec.timelines[k], light_time, reorient_time);
@@ -115,7 +115,11 @@ pub fn run(o: &Options) -> Result<Summary> {
         println!("{} of {} arms established by t = {end:.3} s", established.len(), arms.len());
     }
     if let Some(path) = &o.plot {
-        plot(&arms, &receivers, &rec, light_time, path)?;
+        let thresholds = arms
+            .iter()
+            .map(|a| real(&system, &format!("{}.snr_threshold", studies::naming::camera(a.waiter, a.scanner))))
+            .collect::<Result<Vec<f64>>>()?;
+        plot(&arms, &receivers, &rec, light_time, &thresholds, path)?;
         println!("wrote {}", path.display());
     }
     if let Some(path) = &o.trace {
@@ -185,10 +189,28 @@ fn print_timeline(arm: &Arm, receiver: &[f64; 2], t: &Timeline, light_time: f64,
     }
 }
 
-fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, path: &Path) -> Result<()> {
+/// The run's figure: per arm, the scan with the receiver and where the detected light left (top),
+/// then the power on both acquisition sensors and their cameras' SNR against time with the
+/// timeline's events (below).
+fn plot(
+    arms: &[Arm],
+    receivers: &[[f64; 2]],
+    rec: &Recording,
+    light_time: f64,
+    thresholds: &[f64],
+    path: &Path,
+) -> Result<()> {
     let width = 520 * arms.len() as u32;
-    studies::plot::svg(path, (width, 560), |root| {
-        let panels = root.split_evenly((1, arms.len()));
+    studies::plot::svg(path, (width, 560 + 2 * 240), |root| {
+        let (top, bottom) = root.split_vertically(560);
+        let (power_row, snr_row) = bottom.split_vertically(240);
+        let (powers, snrs) = (power_row.split_evenly((1, arms.len())), snr_row.split_evenly((1, arms.len())));
+        if let Some(light) = &rec.light {
+            for k in 0..arms.len() {
+                timeline_charts(&powers[k], &snrs[k], &light[k], &rec.timelines[k], thresholds[k])?;
+            }
+        }
+        let panels = top.split_evenly((1, arms.len()));
         for (k, (arm, panel)) in arms.iter().zip(panels.iter()).enumerate() {
             let points: Vec<(f64, f64)> = rec.spirals[k].iter().map(|&(_, x, y)| (x / URAD, y / URAD)).collect();
             let extent = points
@@ -236,12 +258,101 @@ fn plot(arms: &[Arm], receivers: &[[f64; 2]], rec: &Recording, light_time: f64, 
                             8,
                             RGBColor(30, 60, 200).stroke_width(3),
                         )))?
-                        .label("scan position when the detected light left")
+                        .label("scan when the detected light left")
                         .legend(|(x, y)| Cross::new((x + 10, y), 5, RGBColor(30, 60, 200).stroke_width(2)));
                 }
             }
-            chart.configure_series_labels().border_style(BLACK).background_style(WHITE.mix(0.85)).draw()?;
+            // The spiral is a disc: the square's corners stay free.
+            studies::plot::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
         }
         Ok(())
     })
+}
+
+/// At most this many points per trace: enough for the eye, few enough for an SVG of minutes.
+const TRACE_POINTS: usize = 2000;
+
+/// Keeps, of every run of consecutive samples, the largest value: a pass lasting one sample is
+/// still drawn.
+fn peaks(samples: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let bin = samples.len().div_ceil(TRACE_POINTS).max(1);
+    samples.chunks(bin).filter_map(|c| c.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1))).collect()
+}
+
+/// Sensor power [pW] and SNR of both cameras of one arm against time, log scales, with the SNR
+/// threshold and the timeline's events.
+fn timeline_charts<'a>(
+    power_area: &DrawingArea<SVGBackend<'a>, plotters::coord::Shift>,
+    snr_area: &DrawingArea<SVGBackend<'a>, plotters::coord::Shift>,
+    light: &[studies::sequence::Light],
+    t: &Timeline,
+    threshold: f64,
+) -> studies::plot::DrawResult {
+    let end = light.last().map_or(1.0, |l| l.time).max(1.0);
+    let (red, blue) = (RGBColor(200, 30, 30), RGBColor(30, 60, 200));
+    let events = [
+        (t.receiver_hit, "receiver hit"),
+        (t.receiver_pointed, "receiver re-pointed"),
+        (t.scanner_detects, "scanner detects"),
+        (t.scanner_pointed, "scanner re-pointed"),
+        (t.established, "established"),
+    ];
+    let floor_pw = 1e-6;
+    for (area, is_power) in [(power_area, true), (snr_area, false)] {
+        let pick = |l: &studies::sequence::Light, receiver: bool| {
+            let x = match (is_power, receiver) {
+                (true, true) => l.receiver_power * 1e12,
+                (true, false) => l.scanner_power * 1e12,
+                (false, true) => l.receiver_snr,
+                (false, false) => l.scanner_snr,
+            };
+            x.max(if is_power { floor_pw } else { 0.1 })
+        };
+        let top = light
+            .iter()
+            .map(|l| pick(l, true).max(pick(l, false)))
+            .fold(if is_power { 1.0 } else { 10.0 * threshold }, f64::max);
+        let bottom = if is_power { floor_pw } else { 0.1 };
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(0.0..end, (bottom..top * 2.0).log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(if is_power { "sensor power [pW]" } else { "camera SNR" })
+            .draw()?;
+        for (receiver, colour, name) in [(true, red, "receiver (SC j)"), (false, blue, "scanner (SC i)")] {
+            let series: Vec<(f64, f64)> = light.iter().map(|l| (l.time, pick(l, receiver))).collect();
+            chart
+                .draw_series(LineSeries::new(peaks(&series), colour.stroke_width(1)))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+        }
+        if !is_power {
+            let grey = RGBColor(90, 90, 90);
+            chart
+                .draw_series(LineSeries::new([(0.0, threshold), (end, threshold)], grey.stroke_width(1)))?
+                .label("SNR threshold")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+        }
+        for (k, (at, label)) in events.iter().enumerate() {
+            if let Some(at) = at {
+                let green = RGBColor(20, 140, 60);
+                chart.draw_series(LineSeries::new([(*at, bottom), (*at, top * 2.0)], green.stroke_width(1)))?;
+                if is_power {
+                    // Labels stacked so that events a second apart stay readable, and written
+                    // to the left of their line near the end of the run.
+                    let y = top * 2.0 / 3f64.powi(k as i32 + 1);
+                    let dx = if *at > 0.8 * end { -6 * (label.len() as i32 + 1) } else { 3 };
+                    let text = EmptyElement::at((*at, y)) + Text::new(label.to_string(), (dx, 0), ("sans-serif", 11));
+                    chart.draw_series(std::iter::once(text))?;
+                }
+            }
+        }
+        // Nothing arrives during the first light time: the upper left stays free.
+        studies::plot::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    }
+    Ok(())
 }

@@ -44,6 +44,25 @@ struct ArmVariables {
     scanner_mirror_pointed_time: Variable,
     scanner_deflect: [Variable; 2],
     scanner_scanning: Variable,
+    receiver_power: Variable,
+    receiver_snr: Variable,
+    scanner_power: Variable,
+    scanner_snr: Variable,
+}
+
+/// What the two cameras of an arm see at one communication point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// The communication point [s].
+    pub time: f64,
+    /// Power on the receiver's acquisition sensor, from the scanner's beam [W].
+    pub receiver_power: f64,
+    /// SNR of the receiver camera's last window.
+    pub receiver_snr: f64,
+    /// Power on the scanner's acquisition sensor, from the receiver's beam [W].
+    pub scanner_power: f64,
+    /// SNR of the scanner camera's last window.
+    pub scanner_snr: f64,
 }
 
 /// Event times of one arm's acquisition [s].
@@ -84,6 +103,10 @@ pub fn arms(system: &System) -> Result<Vec<Arm>> {
                 scanner_mirror_pointed_time: v(mirror(i, j), "pointed_time")?,
                 scanner_deflect: [v(mirror(i, j), "deflect_x")?, v(mirror(i, j), "deflect_y")?],
                 scanner_scanning: v(mirror(i, j), "scanning")?,
+                receiver_power: v(link(i, j), "sensor_power")?,
+                receiver_snr: v(camera(j, i), "snr")?,
+                scanner_power: v(link(j, i), "sensor_power")?,
+                scanner_snr: v(camera(i, j), "snr")?,
             },
         });
     }
@@ -167,6 +190,8 @@ pub struct Recording<'a> {
     pub spirals: Vec<Vec<(f64, f64, f64)>>,
     /// Per arm, its timeline.
     pub timelines: Vec<Timeline>,
+    /// Per arm, what its cameras saw at every communication point, when asked for.
+    pub light: Option<Vec<Vec<Light>>>,
 }
 
 impl master::Observer for Recording<'_> {
@@ -176,6 +201,15 @@ impl master::Observer for Recording<'_> {
         let t = m.time();
         for (k, arm) in self.arms.iter().enumerate() {
             let v = &arm.vars;
+            if let Some(light) = &mut self.light {
+                light[k].push(Light {
+                    time: t,
+                    receiver_power: m.real(&v.receiver_power)?,
+                    receiver_snr: m.real(&v.receiver_snr)?,
+                    scanner_power: m.real(&v.scanner_power)?,
+                    scanner_snr: m.real(&v.scanner_snr)?,
+                });
+            }
             if m.boolean(&v.scanner_scanning)? {
                 let (x, y) = (m.real(&v.scanner_deflect[0])?, m.real(&v.scanner_deflect[1])?);
                 self.spirals[k].push((t, x, y));
@@ -230,13 +264,14 @@ pub fn delays(system: &System, arms: &[Arm]) -> Result<(f64, f64)> {
 }
 
 /// Steps the system until every arm is established or `stop`, shown to `watchers` too; returns
-/// what was recorded and the time reached.
+/// what was recorded (with what the cameras saw when `record_light`) and the time reached.
 pub fn acquire<'a>(
     system: &mut System,
     arms: &'a [Arm],
     algorithm: Box<dyn Algorithm>,
     step: f64,
     stop: f64,
+    record_light: bool,
     watchers: &mut [&mut dyn master::Observer],
 ) -> Result<(Recording<'a>, f64)> {
     let (light_time, _) = delays(system, arms)?;
@@ -245,6 +280,7 @@ pub fn acquire<'a>(
         light_time,
         spirals: vec![Vec::new(); arms.len()],
         timelines: vec![Timeline::default(); arms.len()],
+        light: record_light.then(|| vec![Vec::new(); arms.len()]),
     };
     let mut master = Master::new(system, algorithm, step)?;
     master.stop_at(stop)?;
@@ -335,7 +371,7 @@ impl campaign::Experiment for FullSequence {
         let step = self.step.or(w.system.step_size).context("the system file gives no step size")?;
         let stop = w.system.stop_time.unwrap_or(300.0);
         self.coupling.apply(&mut w.system);
-        let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, &mut [])?;
+        let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, false, &mut [])?;
         Ok(rec.timelines)
     }
 }
