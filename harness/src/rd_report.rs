@@ -10,32 +10,8 @@ use std::path::Path;
 
 use units::URAD;
 
-/// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
-pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
-/// Number of track pairs in Eq. P_tot, as in the paper's design.
-pub const PAIRS: i32 = studies::design::DESIGN_PAIRS;
-
 use studies::paper::RADIUS_OF_DETECTION as PAPER_RD;
-use studies::radius::Sensor;
-
-/// One row of the Fig. 3 table: gamma, R_d, then D_t for each (sigma_n, target).
-pub struct Row {
-    pub speed: f64,
-    pub rd: f64,
-    pub track_widths: Vec<Option<f64>>,
-}
-
-pub fn table(setup: &Sensor, speeds: &[f64], sigmas: &[f64], window_path: f64) -> Result<Vec<Row>> {
-    speeds
-        .iter()
-        .map(|&speed| {
-            let rd = setup.rd(speed, window_path)?;
-            let track_widths =
-                sigmas.iter().flat_map(|&s| TARGETS.iter().map(move |&p| track_width_for(p, rd, s, PAIRS))).collect();
-            Ok(Row { speed, rd, track_widths })
-        })
-        .collect()
-}
+use studies::radius::{table, Row, Sensor, PAIRS, TARGETS};
 
 pub fn run(sigmas: &[f64], window_path: f64, at: &[f64], out: &Path) -> Result<()> {
     let setup = Sensor::defaults()?;

@@ -3,7 +3,7 @@
 //! `detector::Detector::snr` the AcquisitionCamera FMU evaluates, fed by the FarFieldLink far
 //! field and power chain, all on the FMUs' own default parameters.
 
-use acquisition::{radius_of_detection, Sweep};
+use acquisition::{radius_of_detection, track_width_for, Sweep};
 use anyhow::{Context, Result};
 use far_field::FarField;
 use fmu_variables::{acquisition_camera, far_field_link};
@@ -47,4 +47,33 @@ impl Sensor {
         radius_of_detection(&sweep, self.snr_threshold)
             .with_context(|| format!("no detection at all at {} urad/s", speed / URAD))
     }
+}
+
+/// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
+pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
+/// Number of track pairs in Eq. P_tot, as in the paper's design.
+pub const PAIRS: i32 = crate::design::DESIGN_PAIRS;
+
+/// One row of the Fig. 3 table: gamma, R_d, then D_t for each (sigma_n, target).
+pub struct Row {
+    /// Scan speed gamma [rad/s].
+    pub speed: f64,
+    /// R_d [rad].
+    pub rd: f64,
+    /// D_t [rad] per (sigma_n, target), sigma_n outer; `None` where no width gives the target.
+    pub track_widths: Vec<Option<f64>>,
+}
+
+/// Fig. 3's rows at `speeds`, with the track widths for every sigma_n of `sigmas` [rad] and
+/// every target of `TARGETS`, the camera integrating over `window_path` = gamma t_int [rad].
+pub fn table(setup: &Sensor, speeds: &[f64], sigmas: &[f64], window_path: f64) -> Result<Vec<Row>> {
+    speeds
+        .iter()
+        .map(|&speed| {
+            let rd = setup.rd(speed, window_path)?;
+            let track_widths =
+                sigmas.iter().flat_map(|&s| TARGETS.iter().map(move |&p| track_width_for(p, rd, s, PAIRS))).collect();
+            Ok(Row { speed, rd, track_widths })
+        })
+        .collect()
 }
