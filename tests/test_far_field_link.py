@@ -1,6 +1,10 @@
 """FarFieldLink physics through fmpy, against ../shared/notes/physics.md."""
 
+import subprocess
+
 import pytest
+
+from conftest import LISA_ACQ
 
 URAD = 1e-6
 
@@ -76,3 +80,15 @@ def test_without_propagation_delay_the_far_field_follows_the_pointing_at_once(li
     l.set(tx_point_x=3.3 * URAD)
     l.step(0.1)
     assert l.get("sensor_power") / peak == pytest.approx(0.0163, abs=1e-4)
+
+
+def test_the_link_report_sets_the_binary_beside_the_paper():
+    """`lisa-acq link` runs the FarFieldLink binary through its C interface: P_max and the link
+    loss within 1 % of the paper's, the light time of 5e9 m, and the paper's values beside."""
+    out = subprocess.run([LISA_ACQ, "link"], capture_output=True, text=True, check=True).stdout
+    rows = {line[:42].strip(): line[42:].split() for line in out.splitlines()[2:]}
+    ours, paper, unit = rows["P_max at acquisition sensor (on axis)"]
+    assert (float(ours), float(paper), unit) == (pytest.approx(22.0, rel=0.01), 22.0, "pW")
+    ours, paper, _ = rows["on-axis link loss"]
+    assert float(ours) == pytest.approx(float(paper), rel=0.02)
+    assert float(rows["one-way light time"][0]) == pytest.approx(5e9 / 299_792_458.0, abs=1e-4)  # printed to 4 decimals

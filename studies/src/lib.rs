@@ -7,6 +7,7 @@
 pub mod coupling;
 pub mod design;
 pub mod jitter;
+pub mod link;
 pub mod naming;
 pub mod paper;
 pub mod plot;

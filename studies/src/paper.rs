@@ -88,3 +88,33 @@ pub const FIG7: SearchTimeOptimum = SearchTimeOptimum {
     design_time: 49.5,
     design_track_width: 5.7 * URAD,
 };
+
+/// The link budget (section "Optical design for in-field pointing", Fig. 1c and its table).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkBudget {
+    /// Share of the beam's power the transmit aperture clips.
+    pub clipped_fraction: f64,
+    /// Far-field 1/e^2 half-angle [rad].
+    pub beam_radius: f64,
+    /// Far-field 1/e^2 radius at the arm's distance [m].
+    pub beam_radius_at_receiver: f64,
+    /// On-axis link loss: received over transmitted power.
+    pub link_loss: f64,
+    /// Power at the receive telescope on the beam's axis [W].
+    pub telescope_peak_power: f64,
+    /// P_max: power on the acquisition sensor on the beam's axis [W].
+    pub sensor_peak_power: f64,
+    /// One-way light time [s].
+    pub light_time: f64,
+}
+
+/// The paper's link budget.
+pub const LINK: LinkBudget = LinkBudget {
+    clipped_fraction: 0.08,
+    beam_radius: 2.5 * URAD,
+    beam_radius_at_receiver: 12.5e3,
+    link_loss: 4.5e-10,
+    telescope_peak_power: 540e-12,
+    sensor_peak_power: 22e-12,
+    light_time: 16.7,
+};
