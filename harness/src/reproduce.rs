@@ -467,7 +467,12 @@ fn plot_fig4(panels: &[Panel], path: &Path) -> Result<()> {
                 .x_label_area_size(40)
                 .y_label_area_size(60)
                 .build_cartesian_2d(lo..hi, (1e-5f64..0.3f64).log_scale())?;
-            chart.configure_mesh().x_desc("track width D_t [urad]").y_desc("P_fail").draw()?;
+            chart
+                .configure_mesh()
+                .x_desc("track width D_t [urad]")
+                .y_desc("P_fail [%]")
+                .y_label_formatter(&studies::plot::percent)
+                .draw()?;
             let curve: Vec<(f64, f64)> = (0..=100)
                 .map(|k| lo + (hi - lo) * k as f64 / 100.0)
                 .map(|d| (d, p_tot(d * URAD, *rd, *sigma, 3).max(1e-6)))
@@ -656,7 +661,13 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), (1e-5f64..0.2f64).log_scale())?;
-        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("P_fail").draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("scan speed gamma [urad/s]")
+            .y_desc("P_fail [%]")
+            .x_label_formatter(&studies::plot::plain)
+            .y_label_formatter(&studies::plot::percent)
+            .draw()?;
         chart
             .draw_series(DashedLineSeries::new([(0.1, DESIGN), (1000.0, DESIGN)], 3, 3, BLACK.stroke_width(1)))?
             .label("P_lim = 4.55 %")
@@ -671,7 +682,12 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
                     BLACK.stroke_width(2),
                 ))?
                 .label(format!("correlated passes, {name}"))
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+                // Dashed in the legend as in the plot.
+                .legend(|(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], BLACK.stroke_width(2))
+                        + PathElement::new(vec![(12, 0), (20, 0)], BLACK.stroke_width(2))
+                });
             let palette =
                 [[RGBColor(30, 60, 200), RGBColor(200, 30, 30)], [RGBColor(0, 150, 200), RGBColor(230, 120, 0)]];
             let [hsm_colour, exact_colour] = palette[controller];
@@ -690,12 +706,8 @@ fn plot_fig5(points: &[SpeedPoint], curves: &[Vec<(f64, f64)>], path: &Path) -> 
                 &format!("exact (FMUs), {name}"),
             )?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerMiddle)
-            .border_style(BLACK)
-            .background_style(WHITE)
-            .draw()?;
+        // Below 1 urad/s and P_fail 0.01 % no point is drawn.
+        studies::plot::legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
         Ok(())
     })
 }
@@ -814,7 +826,13 @@ fn plot_fig6(points: &[SpeedPoint], path: &Path) -> Result<()> {
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d((0.1f64..1000.0f64).log_scale(), (0.5f64..3000.0f64).log_scale())?;
-        chart.configure_mesh().x_desc("scan speed gamma [urad/s]").y_desc("T_ms [s]").draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("scan speed gamma [urad/s]")
+            .y_desc("T_ms [s]")
+            .x_label_formatter(&studies::plot::plain)
+            .y_label_formatter(&studies::plot::plain)
+            .draw()?;
         for controller in Controller::ALL {
             let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller as usize];
             let name = controller.name();

@@ -69,7 +69,12 @@ where
 /// Tick labels of a proportion axis in percent, as the reports speak of P_fail, without a
 /// floating-point tail ("0.1", not "0.10000000000000002").
 pub fn percent(p: &f64) -> String {
-    let x = 100.0 * p;
+    plain(&(100.0 * p))
+}
+
+/// Tick labels as a person writes them: "1000", "0.1", "2.5", never "1000.0" or a
+/// floating-point tail.
+pub fn plain(x: &f64) -> String {
     let text = format!("{x:.6}");
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
@@ -81,5 +86,7 @@ mod tests {
         assert_eq!(super::percent(&0.001), "0.1");
         assert_eq!(super::percent(&1.0), "100");
         assert_eq!(super::percent(&0.0455), "4.55");
+        assert_eq!(super::plain(&1000.0), "1000");
+        assert_eq!(super::plain(&0.1), "0.1");
     }
 }
