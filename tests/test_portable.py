@@ -2,6 +2,7 @@
 keeps to the manylinux2014 floor, read from its ELF file; the archives say so; and the portable
 build behaves exactly as the native one."""
 
+import io
 import os
 import re
 import subprocess
@@ -15,19 +16,16 @@ from elf_floor import beyond_floor, highest, needs
 FLOOR_STATEMENT = 'floor="manylinux2014" glibc="2.17"'
 
 
-def binaries(archive):
-    """(member name, bytes) of every shared library in an .fmu, or in the .fmu files of an .ssp."""
+def binaries(archive, label=None):
+    """(member name, bytes) of every shared library in an .fmu, or in the .fmu files of an .ssp,
+    read in memory."""
+    label = label or archive.name
     with zipfile.ZipFile(archive) as z:
         for name in z.namelist():
             if name.startswith("binaries/") and name.endswith(".so"):
-                yield f"{archive.name}:{name}", z.read(name)
+                yield f"{label}:{name}", z.read(name)
             elif name.startswith("resources/") and name.endswith(".fmu"):
-                inner = archive.parent / f".{archive.stem}-{os.path.basename(name)}"
-                inner.write_bytes(z.read(name))
-                try:
-                    yield from ((f"{archive.name}:{n}", b) for n, b in binaries(inner))
-                finally:
-                    inner.unlink()
+                yield from binaries(io.BytesIO(z.read(name)), f"{label}:{name}")
 
 
 @pytest.mark.parametrize("archive", sorted(FMU_DIR.glob("*.fmu")) + sorted(FMU_DIR.glob("*.ssp")), ids=lambda p: p.name)

@@ -2,7 +2,6 @@
 //! P_fail (Eqs. P_fail and P_tot), T_1s, T_uc, T_ms (Eq. multi_scan) and its optimum track width,
 //! the critical speeds gamma_-/gamma_+ with the regime, and the times of one and of n arms.
 
-use crate::jitter_report;
 use acquisition::analytic::{
     gamma_minus, gamma_plus, harmonic, p_fail_two_track, parallel_search_time, regime, scan_region_time,
     single_scan_time,
@@ -52,7 +51,7 @@ pub fn run(o: &Options) -> Result<()> {
     let t_1s = single_scan_time(o.sigma_uc, width, o.speed);
     let t_uc = scan_region_time(o.confidence * o.sigma_uc, width, o.speed);
     let (d_opt, p_opt, t_opt) = c.optimum();
-    let jitter = jitter_report::measure(&o.attitude_fmu, o.controller, 20_000.0, 1)?;
+    let jitter = studies::jitter::measure(&o.attitude_fmu, o.controller, 20_000.0, 1)?;
     let (g_minus, g_plus) = (gamma_minus(rd, jitter.tau_half), gamma_plus(o.sigma_uc, jitter.tau_0));
     let light_time = far_field_link::Variables::default().geometry().light_time();
     let t_const = 3.0 * light_time + 2.0 * ifp_mirror::Variables::default().reorient_time;

@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use plotters::prelude::*;
 use std::path::Path;
 use studies::design::Controller;
-pub use studies::jitter::{measure, Statistics, SAMPLE_RATE};
+use studies::jitter::{measure, Statistics};
 
 pub fn run(fmu: &Path, controllers: &[Controller], duration: f64, seed: i32, out: &Path) -> Result<()> {
     let all = controllers.iter().map(|&c| Ok((c, measure(fmu, c, duration, seed)?))).collect::<Result<Vec<_>>>()?;

@@ -392,11 +392,12 @@ enum AlgorithmChoice {
     GaussSeidel,
 }
 
-impl AlgorithmChoice {
-    fn build(self) -> fn() -> Box<dyn master::Algorithm> {
-        match self {
-            AlgorithmChoice::Jacobi => master::Jacobi::boxed,
-            AlgorithmChoice::GaussSeidel => master::GaussSeidel::boxed,
+impl MasterArgs {
+    /// How the master couples the FMUs, as campaigns name it.
+    fn coupling(&self) -> studies::coupling::Coupling {
+        studies::coupling::Coupling {
+            gauss_seidel: matches!(self.algorithm, AlgorithmChoice::GaussSeidel),
+            input_derivatives: self.input_derivatives,
         }
     }
 }
@@ -565,13 +566,12 @@ fn cli() -> Result<()> {
             }
             run::run(&run::Options {
                 system,
+                coupling: master.coupling(),
                 fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
                 seed,
                 as_written,
                 sigma_n: sigma_n * 1e-6,
-                algorithm: master.algorithm.build(),
-                input_derivatives: master.input_derivatives,
                 step: master.step,
                 stop: master.stop,
                 trace: Some(trace),
@@ -585,10 +585,9 @@ fn cli() -> Result<()> {
             distinct(&[("--trace", &trace)], &[&path])?;
             simulate::simulate(&simulate::Options {
                 path,
+                coupling: master.coupling(),
                 fmu_dirs: master.fmu_dir.into_iter().collect(),
                 sets,
-                algorithm: master.algorithm.build(),
-                input_derivatives: master.input_derivatives,
                 step: master.step,
                 stop: master.stop,
                 trace,

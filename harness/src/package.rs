@@ -104,7 +104,7 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<Packed> {
 fn platform_sentence(needs: &Needs) -> String {
     let beyond = needs.beyond_floor();
     let floor = if beyond.is_empty() {
-        format!("within the {} floor, so it loads on x86-64 Linux with glibc 2.17 or newer (RHEL and CentOS 7 or later, Debian 8 or later, Ubuntu 14.04 or later, SLES 12 or later)", crate::portable::FLOOR)
+        format!("within the {} floor, so it loads on {}", crate::portable::FLOOR, crate::portable::LOADS_ON)
     } else {
         format!(
             "a native build beyond the {} floor ({}): it loads only where glibc is at least as new",

@@ -15,6 +15,10 @@ use std::process::Command;
 /// The name the floor goes by, as stated in the model descriptions.
 pub const FLOOR: &str = "manylinux2014";
 
+/// Where binaries on the floor load, as the descriptions, the documentation and `package` say it.
+pub const LOADS_ON: &str = "x86-64 Linux with glibc 2.17 or newer: RHEL and CentOS 7 or later, Debian 8 or \
+                            later, Ubuntu 14.04 or later, SLES 12 or later";
+
 /// The highest version of each versioned library the floor allows.
 const FLOOR_VERSIONS: [(&str, &[u32]); 2] = [("GLIBC", &[2, 17]), ("GCC", &[4, 8, 0])];
 
@@ -116,7 +120,7 @@ fn dotted(version: &[u32]) -> String {
 pub fn platform_element(measured: Option<&Needs>) -> String {
     match measured {
         None => format!(
-            "<Platform binaries=\"linux64\" floor=\"{FLOOR}\" glibc=\"2.17\" description=\"loads on x86-64 Linux with glibc 2.17 or newer: RHEL and CentOS 7 or later, Debian 8 or later, Ubuntu 14.04 or later, SLES 12 or later\"/>"
+            "<Platform binaries=\"linux64\" floor=\"{FLOOR}\" glibc=\"2.17\" description=\"loads on {LOADS_ON}\"/>"
         ),
         Some(needs) => format!(
             "<Platform binaries=\"linux64\" floor=\"none\" glibc=\"{}\" description=\"native build, not portable: loads only where glibc is {} or newer\"/>",

@@ -43,7 +43,7 @@ struct Reproduction<'a> {
     /// The paper's numbers beside ours, for the table at the top of the report.
     summary: Vec<Row>,
     /// Each controller's jitter as our AttitudeControl FMU produces it, measured once.
-    jitter: [Option<jitter_report::Statistics>; 2],
+    jitter: [Option<studies::jitter::Statistics>; 2],
 }
 
 /// One number the paper states, and ours.
@@ -65,11 +65,11 @@ impl Reproduction<'_> {
         }
     }
 
-    fn jitter(&mut self, controller: Controller) -> Result<jitter_report::Statistics> {
+    fn jitter(&mut self, controller: Controller) -> Result<studies::jitter::Statistics> {
         let slot = controller.fmu_value() as usize;
         if self.jitter[slot].is_none() {
             let fmu = self.o.fmu_dir.join("AttitudeControl.fmu");
-            self.jitter[slot] = Some(jitter_report::measure(&fmu, controller, self.jitter_duration(), 1)?);
+            self.jitter[slot] = Some(studies::jitter::measure(&fmu, controller, self.jitter_duration(), 1)?);
         }
         Ok(self.jitter[slot].clone().expect("measured above"))
     }
@@ -527,7 +527,7 @@ fn measured_acf(c: &mut Reproduction, controller: Controller) -> Result<(impl Fn
     let stats = c.jitter(controller)?;
     let acf: Vec<f64> = stats.acf.into_iter().map(|(_, r)| r).collect();
     let at = move |lag: f64| {
-        let x = lag * jitter_report::SAMPLE_RATE;
+        let x = lag * studies::jitter::SAMPLE_RATE;
         let i = x.floor() as usize;
         match (acf.get(i), acf.get(i + 1)) {
             (Some(a), Some(b)) => a + (b - a) * (x - i as f64),

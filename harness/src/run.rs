@@ -7,7 +7,7 @@
 //! `m<i><j>` (role 0) with its counterpart `m<j><i>`.
 
 use anyhow::{Context, Result};
-use master::{Algorithm, System};
+use master::System;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use studies::sequence::{acquire, arms, configure, delays, real, Arm, Recording, Timeline};
@@ -24,9 +24,8 @@ pub struct Options {
     /// width.
     pub as_written: bool,
     pub sigma_n: f64,
-    pub algorithm: fn() -> Box<dyn Algorithm>,
-    /// Pass input derivatives where both ends of a connection take them.
-    pub input_derivatives: bool,
+    /// The master's algorithm and whether it passes input derivatives.
+    pub coupling: studies::coupling::Coupling,
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub trace: Option<PathBuf>,
@@ -60,7 +59,7 @@ pub struct ArmSummary {
 
 pub fn run(o: &Options) -> Result<Summary> {
     let mut system = System::load(&o.system, &o.fmu_dirs, &o.sets)?;
-    system.input_derivatives = o.input_derivatives;
+    o.coupling.apply(&mut system);
     let arms = arms(&system)?;
     let chosen = configure(&mut system, &arms, o.seed, o.as_written, o.sigma_n, &o.sets)?;
     let step =
@@ -77,7 +76,7 @@ pub fn run(o: &Options) -> Result<Summary> {
         "system '{}' ({} components), {} step {} ms, seed {}",
         system.name,
         system.components.len(),
-        (o.algorithm)().name(),
+        o.coupling.name(),
         step * 1e3,
         o.seed
     );
@@ -102,7 +101,7 @@ pub fn run(o: &Options) -> Result<Summary> {
     if let Some(t) = trace.as_mut() {
         watchers.push(t);
     }
-    let (rec, end) = acquire(&mut system, &arms, (o.algorithm)(), step, stop, true, &mut watchers)?;
+    let (rec, end) = acquire(&mut system, &arms, o.coupling.algorithm(), step, stop, true, &mut watchers)?;
 
     for (k, arm) in arms.iter().enumerate() {
         print_timeline(arm, &receivers[k], &rec.timelines[k], light_time, reorient_time);

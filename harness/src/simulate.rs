@@ -2,16 +2,15 @@
 //! master and writes the trace of every output; no acquisition logic.
 
 use anyhow::{Context, Result};
-use master::{Algorithm, Master, Outcome, Progress, StopWhen, System, Trace};
+use master::{Master, Outcome, Progress, StopWhen, System, Trace};
 use std::path::{Path, PathBuf};
 
 pub struct Options {
     pub path: PathBuf,
     pub fmu_dirs: Vec<PathBuf>,
     pub sets: Vec<String>,
-    pub algorithm: fn() -> Box<dyn Algorithm>,
-    /// Pass input derivatives where both ends of a connection take them.
-    pub input_derivatives: bool,
+    /// The master's algorithm and whether it passes input derivatives.
+    pub coupling: studies::coupling::Coupling,
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub trace: PathBuf,
@@ -34,7 +33,7 @@ pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String]) -> Result<System
 
 pub fn simulate(o: &Options) -> Result<()> {
     let mut system = load(&o.path, &o.fmu_dirs, &o.sets)?;
-    system.input_derivatives = o.input_derivatives;
+    o.coupling.apply(&mut system);
     let step = o.step.or(system.step_size).context("no step size: give --step")?;
     let stop = o.stop.or(system.stop_time).context("no stop time: give --stop")?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
@@ -43,7 +42,7 @@ pub fn simulate(o: &Options) -> Result<()> {
         trace = trace.after_inputs();
     }
     let mut condition = StopWhen(o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?);
-    let mut m = Master::new(&mut system, (o.algorithm)(), step)?;
+    let mut m = Master::new(&mut system, o.coupling.algorithm(), step)?;
     m.stop_at(stop)?;
     let mut progress = Progress::new(m.time(), stop, step);
     m.initialize()?;
