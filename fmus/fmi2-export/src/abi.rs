@@ -516,7 +516,11 @@ pub unsafe fn do_step<M: Model>(
         }
         let model = core.model.as_mut().ok_or("model not initialized")?;
         let outcome = model.do_step(&mut core.vars, &inst.input_rates, current, step);
-        inst.input_rates.fill(0.0);
+        // Only a model that interpolates can have been given rates: the others' steps stay as
+        // cheap as before.
+        if M::Variables::CAN_INTERPOLATE_INPUTS {
+            inst.input_rates.fill(0.0);
+        }
         let outcome = outcome?;
         core.time = current + step;
         model.calculate_values(&mut core.vars, core.time);
