@@ -51,9 +51,30 @@ def test_the_html_report_shows_every_figure_in_a_browser(reproduction):
     assert problems == []
 
 
+def test_results_json_holds_every_figure_as_the_report_prints_it(reproduction):
+    """results.json is the reproduction as data (studies::figures::Reproduction): every figure,
+    with the numbers report.md prints from it."""
+    import json
+    data = json.loads((reproduction / "results.json").read_text())
+    report = (reproduction / "report.md").read_text()
+    for figure in ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "constellation"]:
+        assert data[figure] is not None, figure
+    assert data["quick"] is True
+    assert [c for c, _ in data["fig2"]["controllers"]] == [0, 1]  # the FMU's controller values
+    assert len(data["fig4"]["panels"]) == 2
+    # Quick: four speeds per controller, each with three campaigns.
+    assert len(data["fig5"]["points"]) == 8 == len(data["fig6"]["points"])
+    for point in data["fig5"]["points"]:
+        p = point["exact"]["p_fail"]
+        assert p["low"] <= p["value"] <= p["high"] and p["trials"] > 0
+        assert f"{100 * p['value']:.3f} % [{100 * p['low']:.3f}, {100 * p['high']:.3f}] ({p['successes']} / {p['trials']})" in report
+    for s in data["constellation"]["systems"]:
+        assert f"| {s['system']} | {s['runs']} | {s['established']} | {s['mean']:.2f} |" in report
+
+
 def test_quick_reproduction_writes_every_figure_and_the_report(reproduction):
     out = reproduction
-    for name in FIGURES + ["report.md", "report.html"]:
+    for name in FIGURES + ["report.md", "report.html", "results.json"]:
         assert (out / name).stat().st_size > 500, name
     report = (out / "report.md").read_text()
     for heading in ["## Fig. 2", "## Fig. 3", "## Fig. 4", "## Fig. 5", "## Fig. 6", "## Fig. 7", "## Constellation"]:

@@ -285,6 +285,11 @@ enum Command {
 }
 
 /// The default number of worker threads: one per core.
+/// An angle [urad] or a speed [urad/s] as the command line takes it, in SI [rad], [rad/s].
+fn urad(x: f64) -> f64 {
+    x * units::URAD
+}
+
 fn all_cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
@@ -565,17 +570,18 @@ fn cli() -> Result<()> {
                 }
             }
             run::run(&run::Options {
-                system,
-                coupling: master.coupling(),
-                fmu_dirs: master.fmu_dir.into_iter().collect(),
-                sets,
-                seed,
-                as_written,
-                sigma_n: sigma_n * 1e-6,
-                step: master.step,
-                stop: master.stop,
-                trace: Some(trace),
-                trace_interval,
+                setup: studies::run::Setup {
+                    system,
+                    coupling: master.coupling(),
+                    fmu_dirs: master.fmu_dir.into_iter().collect(),
+                    sets,
+                    seed,
+                    as_written,
+                    sigma_n: urad(sigma_n),
+                    step: master.step,
+                    stop: master.stop,
+                },
+                trace: Some((trace, trace_interval)),
                 plot: Some(plot),
                 summary,
                 write_system,
@@ -597,8 +603,7 @@ fn cli() -> Result<()> {
             })?
         }
         Command::Analytic { controller, speed, sigma_n, track_width, rd, sigma_uc, confidence, arms } => {
-            let urad = |x: f64| x * 1e-6;
-            analytic_report::run(&analytic_report::Options {
+            analytic_report::run(&studies::analytic::Inputs {
                 controller: controller.controller(),
                 speed: urad(speed),
                 sigma_n: sigma_n.map(urad),
@@ -648,9 +653,9 @@ fn cli() -> Result<()> {
             mc::run(&mc::Options {
                 model,
                 controller,
-                speed: speed * 1e-6,
-                track_width: track_width.map(|d| d * 1e-6),
-                sigma_uc: sigma_uc * 1e-6,
+                speed: urad(speed),
+                track_width: track_width.map(urad),
+                sigma_uc: urad(sigma_uc),
                 confidence,
                 jitter,
                 runs,
@@ -661,17 +666,21 @@ fn cli() -> Result<()> {
                 fmu_dirs: Vec::new(),
             })?;
         }
-        Command::Reproduce { figures, runs, quick, out, seed, threads } => reproduce::run(&reproduce::Options {
-            out: out.map_or_else(|| target_dir("reproduce"), Ok)?,
-            quick,
-            runs,
-            figures,
-            threads: threads.map_or_else(all_cores, |t| t as usize),
-            seed,
-            fmu_dir: target_dir("fmu")?,
-        })?,
+        Command::Reproduce { figures, runs, quick, out, seed, threads } => {
+            reproduce::run(&studies::figures::Options {
+                out: out.map_or_else(|| target_dir("reproduce"), Ok)?,
+                quick,
+                runs,
+                figures,
+                threads: threads.map_or_else(all_cores, |t| t as usize),
+                seed,
+                fmu_dir: target_dir("fmu")?,
+            })?
+        }
         Command::Rd { sigma, window_path, at, out } => {
-            rd_report::run(&sigma, window_path * 1e-6, &at, &out.map_or_else(figures_dir, Ok)?)?
+            let (sigma, at): (Vec<f64>, Vec<f64>) =
+                (sigma.into_iter().map(urad).collect(), at.into_iter().map(urad).collect());
+            rd_report::run(&sigma, urad(window_path), &at, &out.map_or_else(figures_dir, Ok)?)?
         }
         Command::Bench { what, rounds, master_rounds, components, seconds, step, python } => {
             if matches!(what, BenchChoice::All | BenchChoice::Models) {

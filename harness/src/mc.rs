@@ -3,11 +3,11 @@
 
 use acquisition::hsm::frozen_p_fail;
 use acquisition::p_tot;
-use anyhow::{bail, Result};
+use anyhow::Result;
 use std::path::PathBuf;
 use studies::coupling::Coupling;
 use studies::design::{Controller, Jitter, Model};
-use studies::single_scan::{summarise, Exact, Hsm, HsmCamera, ScanSetup, Summary};
+use studies::single_scan::{execute, summarise, Exact, ScanSetup, Summary};
 use units::URAD;
 
 pub struct Options {
@@ -37,28 +37,14 @@ pub fn run(o: &Options) -> Result<Summary> {
         ..design
     };
     let (rd, sigma_n, track_width) = (setup.rd, setup.sigma_n, setup.track_width);
-    let records = match o.model {
-        Model::Hsm => campaign::execute(&Hsm(setup), o.runs, o.seed, &o.results, o.threads)?,
-        Model::HsmCamera => {
-            if jitter != Jitter::Platform {
-                bail!("hsm-camera runs the platform jitter only");
-            }
-            campaign::execute(&HsmCamera(setup), o.runs, o.seed, &o.results, o.threads)?
-        }
-        Model::Exact => {
-            if jitter == Jitter::Frozen {
-                bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
-            }
-            let e = Exact {
-                setup,
-                system: o.system.clone(),
-                fmu_dirs: o.fmu_dirs.clone(),
-                step: None,
-                coupling: Coupling::default(),
-            };
-            campaign::execute(&e, o.runs, o.seed, &o.results, o.threads)?
-        }
+    let exact = Exact {
+        setup,
+        system: o.system.clone(),
+        fmu_dirs: o.fmu_dirs.clone(),
+        step: None,
+        coupling: Coupling::default(),
     };
+    let records = execute(o.model, &exact, o.runs, o.seed, &o.results, o.threads)?;
     let s = summarise(&records);
     let analytic = p_tot(track_width, rd, sigma_n, 3);
     println!(

@@ -112,6 +112,10 @@ impl fmt::Display for Model {
     }
 }
 
+/// The wider scan region of Fig. 7's second curve, R_uc = 4.40 sigma_uc for 4 sigma confidence
+/// (section "Acquisition Requirements"): a design alternative the paper weighs, not a result.
+pub const WIDER_CONFIDENCE: f64 = 4.40;
+
 /// The pointing uncertainty sigma_uc per axis [rad] (14.5 urad).
 pub fn sigma_uc() -> f64 {
     Variables::default().sigma_uc

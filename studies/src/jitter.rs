@@ -9,7 +9,7 @@ use master::{Flow, Jacobi, Master, Observer, System, Variable};
 use std::path::Path;
 
 /// Measured statistics of one controller's jitter.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize)]
 pub struct Statistics {
     /// RMS attitude per axis, sigma_n [rad].
     pub rms: [f64; 2],
@@ -27,6 +27,13 @@ pub struct Statistics {
     pub crossover: f64,
     /// The closed loop's bandwidth [Hz].
     pub bandwidth: f64,
+}
+
+impl Statistics {
+    /// sigma_n: the RMS averaged over the axes [rad].
+    pub fn sigma_n(&self) -> f64 {
+        0.5 * (self.rms[0] + self.rms[1])
+    }
 }
 
 /// Output sample rate of the analysed series [Hz]: resolves tau_1/2 of the mid controller.

@@ -4,8 +4,10 @@
 //! and printing over this crate.
 #![warn(missing_docs)]
 
+pub mod analytic;
 pub mod coupling;
 pub mod design;
+pub mod figures;
 pub mod jitter;
 pub mod link;
 pub mod naming;
@@ -13,6 +15,7 @@ pub mod paper;
 pub mod plot;
 pub mod radius;
 pub mod report_html;
+pub mod run;
 pub mod sequence;
 pub mod single_scan;
 pub mod step_study;

@@ -64,6 +64,14 @@ pub const SEARCH_TIMES: [(f64, f64); 2] = [(1.0 * URAD, 240.0), (200.0 * URAD, 1
 /// time") [s]; the paper rounds T_light to 16.7 s.
 pub const CONSTELLATION_TIME: f64 = 52.1;
 
+/// The acquisition time of one arm, T_const + T_ms at 200 urad/s with the 50 mHz design
+/// (section "Acquiring the constellation") [s].
+pub const ARM_ACQUISITION_TIME: f64 = 53.9;
+
+/// The constellation's acquisition time with its three arms searched in parallel,
+/// T_const + H(3) T_1s (section "Acquiring the constellation") [s].
+pub const PARALLEL_ACQUISITION_TIME: f64 = 55.4;
+
 /// Fig. 7: the mean multi-scan search time of the 50 mHz design at 6 urad/s against the track
 /// width, its optimum and the design point.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -55,6 +55,7 @@ pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
 pub const PAIRS: i32 = crate::design::DESIGN_PAIRS;
 
 /// One row of the Fig. 3 table: gamma, R_d, then D_t for each (sigma_n, target).
+#[derive(Debug, Clone, serde::Serialize)]
 pub struct Row {
     /// Scan speed gamma [rad/s].
     pub speed: f64,

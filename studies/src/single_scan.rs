@@ -12,7 +12,7 @@ use crate::radius::Sensor;
 use crate::systems::SingleScan;
 use acquisition::design_track_width;
 use acquisition::hsm::{scan_once, Detection, RadialJitter};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
 use campaign::{clopper_pearson, Experiment, Proportion};
 use fmu_variables::attitude_control;
@@ -21,7 +21,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use units::URAD;
 
@@ -318,8 +318,37 @@ impl Experiment for Exact {
     }
 }
 
+/// Runs, or resumes from `results`, a campaign of `runs` scans of `model` on `exact.setup`, the
+/// run seeds derived from `seed`; the exact model steps `exact`'s system, the HSMs read only its
+/// setup.
+pub fn execute(
+    model: Model,
+    exact: &Exact,
+    runs: u64,
+    seed: u64,
+    results: &Path,
+    threads: usize,
+) -> Result<Vec<ScanRecord>> {
+    let setup = exact.setup;
+    match model {
+        Model::Hsm => campaign::execute(&Hsm(setup), runs, seed, results, threads),
+        Model::HsmCamera => {
+            if setup.jitter != Jitter::Platform {
+                bail!("hsm-camera runs the platform jitter only");
+            }
+            campaign::execute(&HsmCamera(setup), runs, seed, results, threads)
+        }
+        Model::Exact => {
+            if setup.jitter == Jitter::Frozen {
+                bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
+            }
+            campaign::execute(exact, runs, seed, results, threads)
+        }
+    }
+}
+
 /// The statistics of a finished campaign.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct Summary {
     /// P_fail: the misses among the receivers inside R_uc, with its 95 % interval.
     pub p_fail: Proportion,

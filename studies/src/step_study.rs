@@ -300,13 +300,13 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
         let times: Vec<f64> =
             study.sequences.iter().filter(|p| p.established.successes > 0).map(|p| p.mean_time).collect();
         let (lo, hi) = times.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &t| (l.min(t), h.max(t)));
-        let mut chart = ChartBuilder::on(&left)
-            .caption("Full acquisition: mean time of the last arm", ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
+        let mut chart = crate::plot::chart(&left, "Full acquisition: mean time of the last arm")
             .build_cartesian_2d((0.0008f64..0.25f64).log_scale(), (lo - 1.0)..(hi + 1.0))?;
-        chart.configure_mesh().x_desc("communication step [s]").y_desc("time [s]").draw()?;
+        crate::plot::axes(
+            &mut chart,
+            ("communication step [s]", crate::plot::plain),
+            ("time [s]", crate::plot::plain),
+        )?;
         let palette = [[BLUE, CYAN, GREEN, BLACK], [RED, MAGENTA, RGBColor(230, 140, 0), RGBColor(120, 60, 0)]];
         let styles = ["arm", "constellation"].into_iter().zip(palette).flat_map(|(system, colours)| {
             Coupling::ALL.into_iter().zip(colours).map(move |(c, colour)| (system, c, colour))
@@ -327,18 +327,13 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
         }
         crate::plot::legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
 
-        let mut chart = ChartBuilder::on(&right)
-            .caption("Single scan, exact model: P_fail", ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
+        let mut chart = crate::plot::chart(&right, "Single scan, exact model: P_fail")
             .build_cartesian_2d((0.0008f64..0.25f64).log_scale(), (1e-4f64..1.0f64).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc("communication step [s]")
-            .y_desc("P_fail [%]")
-            .y_label_formatter(&crate::plot::percent)
-            .draw()?;
+        crate::plot::axes(
+            &mut chart,
+            ("communication step [s]", crate::plot::plain),
+            ("P_fail [%]", crate::plot::percent),
+        )?;
         for (speed, colours) in SPEEDS.into_iter().zip([[BLUE, CYAN], [RED, MAGENTA]]) {
             for (input_derivatives, colour) in [false, true].into_iter().zip(colours) {
                 let points: Vec<(f64, Proportion)> = study

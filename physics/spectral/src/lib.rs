@@ -7,7 +7,7 @@ use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
 
 /// A one-sided PSD: frequencies [Hz] and densities [unit^2/Hz].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Psd {
     /// Frequencies [Hz], from the first bin above zero.
     pub frequency: Vec<f64>,
