@@ -6,8 +6,6 @@ mod jitter_report;
 mod link_report;
 mod master_bench;
 mod mc;
-mod package;
-mod portable;
 mod rd_report;
 mod reproduce;
 mod run;
@@ -509,7 +507,11 @@ fn cli() -> Result<()> {
                 Some(dir) => dir,
                 None if native => exe_dir.clone(),
                 None => {
-                    match target.parent().context("no workspace above the target directory").and_then(portable::build) {
+                    match target
+                        .parent()
+                        .context("no workspace above the target directory")
+                        .and_then(packaging::portable::build)
+                    {
                         Ok(dir) => dir,
                         Err(e) => {
                             eprintln!(
@@ -522,7 +524,7 @@ fn cli() -> Result<()> {
                     }
                 }
             };
-            for packed in package::package_all(&lib_dir, &out)? {
+            for packed in packaging::package_all(&lib_dir, &out)? {
                 match packed.needs {
                     None => println!("wrote {}", packed.path.display()),
                     Some(needs) => {

@@ -1,9 +1,13 @@
-//! `lisa-acq package`: packs each model's release cdylib into a standard FMI 2.0 `.fmu`.
+//! What `lisa-acq package` does: packs each model's release cdylib into a standard FMI 2.0
+//! `.fmu`, and the systems of `systems/` into `.ssp` archives holding the FMUs they name.
 //!
 //! An archive holds `modelDescription.xml` (the file in `modeldescriptions/`, verbatim, when the
 //! binary keeps to the platform floor the file states), `binaries/linux64/<modelIdentifier>.so`
 //! and `documentation/index.html`, generated from the description, the model's documentation
-//! fragment and what the binary was measured to need of its host.
+//! fragment and what the binary was measured to need of its host ([`portable`]).
+#![warn(missing_docs)]
+
+pub mod portable;
 
 use crate::portable::{platform_element, Needs};
 use anyhow::{bail, Context, Result};
@@ -15,7 +19,9 @@ use zip::write::SimpleFileOptions;
 
 /// An archive written, with what its binary needs of the host (none for a system).
 pub struct Packed {
+    /// The archive.
     pub path: PathBuf,
+    /// What its binary needs of the host.
     pub needs: Option<Needs>,
 }
 
@@ -32,9 +38,9 @@ pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<Packed>> {
 
 /// The system descriptions of `systems/`, packed as `.ssp` next to the FMUs.
 pub const SYSTEMS: [(&str, &str); 3] = [
-    ("arm", include_str!("../../systems/arm.ssd")),
-    ("constellation", include_str!("../../systems/constellation.ssd")),
-    ("single_scan", include_str!("../../systems/single_scan.ssd")),
+    ("arm", include_str!("../../../systems/arm.ssd")),
+    ("constellation", include_str!("../../../systems/constellation.ssd")),
+    ("single_scan", include_str!("../../../systems/single_scan.ssd")),
 ];
 
 /// `<name>.ssp`: `SystemStructure.ssd` and, under `resources/`, every FMU it names.
