@@ -209,7 +209,6 @@ except FMICallException as e:
 
 
 @pytest.mark.parametrize("model, start, values", [
-    ("AttitudeControl", 0.0, {"settle_time": 1e12}),
     ("AttitudeControl", 0.0, {"internal_rate": 1e12}),
     ("AttitudeControl", 0.0, {"str_rate": 1e12}),
     ("AcquisitionCamera", 0.0, {"integration_time": 1e-300}),

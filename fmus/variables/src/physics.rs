@@ -55,7 +55,6 @@ impl attitude_control::Variables {
             torque_noise_asd: self.torque_noise_asd,
             inertia: self.inertia,
             internal_rate: self.internal_rate,
-            settle_time: self.settle_time,
             seed: u64::try_from(self.seed).map_err(|_| format!("seed must be non-negative, got {}", self.seed))?,
         })
     }
@@ -94,22 +93,5 @@ impl ifp_mirror::Variables {
     /// The scan's spiral from the mirror's parameters.
     pub fn spiral(&self) -> Spiral {
         Spiral { track_width: self.track_width, speed: self.scan_speed, radius: self.scan_limit() }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use attitude::AxisDynamics;
-
-    #[test]
-    fn the_default_settle_time_covers_five_time_constants_of_the_slowest_loop_mode() {
-        for controller in [0, 1] {
-            let v = attitude_control::Variables { controller, ..Default::default() };
-            let k = v.selected_controller().unwrap();
-            let period = 1.0 / v.str_rate;
-            let tau = -period / AxisDynamics::new(&k).unwrap().sampled_spectral_radius(period).ln();
-            assert!(v.settle_time >= 5.0 * tau, "controller {controller}: tau {tau} s");
-        }
     }
 }

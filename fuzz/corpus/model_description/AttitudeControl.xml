@@ -113,57 +113,52 @@
       <Real unit="Hz" min="0.01" max="1000" start="100.0"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="settle_time" valueReference="14" causality="parameter" variability="fixed"
-                    description="Time the loop runs before the start time so that the jitter is stationary from the first output (65 s: over five times the slowest closed-loop time constant, 12.1 s for K_low)">
-      <Real unit="s" min="0" max="1000" start="65.0"/>
-    </ScalarVariable>
-    <!-- 16 -->
-    <ScalarVariable name="seed" valueReference="15" causality="parameter" variability="fixed"
+    <ScalarVariable name="seed" valueReference="14" causality="parameter" variability="fixed"
                     description="Seed of the noise realisation; the same seed gives the same jitter bit for bit">
       <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
-    <!-- 17 -->
-    <ScalarVariable name="torque_x" valueReference="16" causality="input" variability="continuous"
+    <!-- 16 -->
+    <ScalarVariable name="torque_x" valueReference="15" causality="input" variability="continuous"
                     description="External disturbance torque about x, sampled at internal_rate">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- 18 -->
-    <ScalarVariable name="torque_y" valueReference="17" causality="input" variability="continuous"
+    <!-- 17 -->
+    <ScalarVariable name="torque_y" valueReference="16" causality="input" variability="continuous"
                     description="External disturbance torque about y, sampled at internal_rate">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- 19 -->
-    <ScalarVariable name="att_x" valueReference="18" causality="output" variability="continuous"
+    <!-- 18 -->
+    <ScalarVariable name="att_x" valueReference="17" causality="output" variability="continuous"
                     description="Inertial attitude jitter about x">
       <Real unit="rad" displayUnit="urad"/>
     </ScalarVariable>
-    <!-- 20 -->
-    <ScalarVariable name="att_y" valueReference="19" causality="output" variability="continuous"
+    <!-- 19 -->
+    <ScalarVariable name="att_y" valueReference="18" causality="output" variability="continuous"
                     description="Inertial attitude jitter about y">
       <Real unit="rad" displayUnit="urad"/>
     </ScalarVariable>
-    <!-- 21 -->
-    <ScalarVariable name="rate_x" valueReference="20" causality="output" variability="continuous"
+    <!-- 20 -->
+    <ScalarVariable name="rate_x" valueReference="19" causality="output" variability="continuous"
                     description="Attitude rate about x">
       <Real unit="rad/s" displayUnit="urad/s"/>
     </ScalarVariable>
-    <!-- 22 -->
-    <ScalarVariable name="rate_y" valueReference="21" causality="output" variability="continuous"
+    <!-- 21 -->
+    <ScalarVariable name="rate_y" valueReference="20" causality="output" variability="continuous"
                     description="Attitude rate about y">
       <Real unit="rad/s" displayUnit="urad/s"/>
     </ScalarVariable>
-    <!-- 23 -->
-    <ScalarVariable name="bandwidth" valueReference="22" causality="calculatedParameter" variability="fixed"
+    <!-- 22 -->
+    <ScalarVariable name="bandwidth" valueReference="21" causality="calculatedParameter" variability="fixed"
                     description="Closed-loop bandwidth: where |L/(1+L)| first falls below 1/sqrt(2), L = K(s)/s^2">
       <Real unit="Hz"/>
     </ScalarVariable>
-    <!-- 24 -->
-    <ScalarVariable name="crossover_frequency" valueReference="23" causality="calculatedParameter" variability="fixed"
+    <!-- 23 -->
+    <ScalarVariable name="crossover_frequency" valueReference="22" causality="calculatedParameter" variability="fixed"
                     description="Open-loop crossover frequency, |L| = 1">
       <Real unit="Hz"/>
     </ScalarVariable>
-    <!-- 25 -->
-    <ScalarVariable name="phase_margin" valueReference="24" causality="calculatedParameter" variability="fixed"
+    <!-- 24 -->
+    <ScalarVariable name="phase_margin" valueReference="23" causality="calculatedParameter" variability="fixed"
                     description="Phase margin at the crossover">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
@@ -171,19 +166,19 @@
 
   <ModelStructure>
     <Outputs>
+      <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
-      <Unknown index="22"/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
       <Unknown index="24"/>
-      <Unknown index="25"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
