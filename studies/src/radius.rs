@@ -49,6 +49,35 @@ impl Sensor {
     }
 }
 
+impl Sensor {
+    /// The energy one window of `window` seconds must collect for the camera's SNR threshold [J].
+    pub fn window_energy(&self, window: f64) -> f64 {
+        self.detector.photons_for_snr(self.snr_threshold, window) * self.detector.photon_energy()
+    }
+
+    /// The distance [rad] from which on the far field cannot fill a window of `window` seconds:
+    /// the window times the largest power at that distance or farther stays below
+    /// [`Sensor::window_energy`]. Searched on a grid of 0.01 urad out to 100 urad, one grid step
+    /// added for the power between the grid points (the far field varies little over
+    /// 0.01 urad); 100 urad if nothing nearer.
+    pub fn window_reach(&self, window: f64) -> f64 {
+        let (grid, points) = (0.01 * URAD, 10_000);
+        let energy = self.window_energy(window);
+        let power: Vec<f64> =
+            (0..=points).map(|i| self.peak_power * self.far_field.intensity(i as f64 * grid)).collect();
+        let mut beyond = 0.0f64;
+        let mut reach = points;
+        for i in (0..=points).rev() {
+            beyond = beyond.max(power[i]);
+            if window * beyond >= energy {
+                break;
+            }
+            reach = i;
+        }
+        (reach + 1).min(points) as f64 * grid
+    }
+}
+
 /// Failure probabilities of the Fig. 3 track-width curves: 2 sigma and 3 sigma.
 pub const TARGETS: [f64; 2] = [acquisition::DESIGN_P_FAIL, 0.0027];
 /// Number of track pairs in Eq. P_tot, as in the paper's design.
@@ -77,4 +106,26 @@ pub fn table(setup: &Sensor, speeds: &[f64], sigmas: &[f64], window_path: f64) -
             Ok(Row { speed, rd, track_widths })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_window_fills_beyond_its_reach_and_r_d_lies_within_it() {
+        let sensor = Sensor::defaults().unwrap();
+        for g in [0.2, 6.0, 30.0, 500.0] {
+            let speed = g * URAD;
+            let window = 1.0 * URAD / speed;
+            let reach = sensor.window_reach(window);
+            let rd = sensor.rd(speed, 1.0 * URAD).unwrap();
+            assert!(reach > rd && reach < 3.0 * rd, "{g} urad/s: reach {reach}, R_d {rd}");
+            let power = |d: f64| sensor.peak_power * sensor.far_field.intensity(d);
+            for k in 0..400 {
+                let d = reach + k as f64 * 0.05 * URAD;
+                assert!(window * power(d) < sensor.window_energy(window), "{g} urad/s at {d}");
+            }
+        }
+    }
 }

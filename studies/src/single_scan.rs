@@ -180,7 +180,7 @@ impl Experiment for Hsm {
 pub struct HsmCamera(pub ScanSetup);
 
 impl Experiment for HsmCamera {
-    type Worker = Sensor;
+    type Worker = (Sensor, f64);
     type Record = ScanRecord;
 
     fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
@@ -191,18 +191,21 @@ impl Experiment for HsmCamera {
         serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0})
     }
 
-    fn worker(&self) -> Result<Sensor> {
-        Sensor::defaults()
+    /// The camera and the distance beyond which its windows cannot fill.
+    fn worker(&self) -> Result<(Sensor, f64)> {
+        let camera = Sensor::defaults()?;
+        let reach = camera.window_reach(self.0.camera_window());
+        Ok((camera, reach))
     }
 
-    fn run(&self, camera: &mut Sensor, seed: u64) -> Result<ScanRecord> {
+    fn run(&self, (camera, reach): &mut (Sensor, f64), seed: u64) -> Result<ScanRecord> {
         let s = &self.0;
         let receiver = s.receiver(seed)?;
         let jitter = RadialJitter::Platform(s.jitter_config()?);
         let window = s.camera_window();
-        let energy = camera.detector.photons_for_snr(camera.snr_threshold, window) * camera.detector.photon_energy();
+        let energy = camera.window_energy(window);
         let power = |d: f64| camera.peak_power * camera.far_field.intensity(d);
-        s.scan(Detection::Window { power: &power, energy, window, samples: 2 }, receiver, &jitter, seed)
+        s.scan(Detection::Window { power: &power, energy, window, samples: 2, reach: *reach }, receiver, &jitter, seed)
     }
 }
 

@@ -6,7 +6,7 @@ use attitude::{Jitter, JitterConfig};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use scan::Spiral;
+use scan::{Near, Spiral};
 use std::f64::consts::PI;
 
 /// Where the radial jitter comes from.
@@ -57,6 +57,10 @@ pub enum Detection<'a> {
         window: f64,
         /// Samples per window.
         samples: u32,
+        /// A distance [rad] from which on no power fills a window: window x the largest power
+        /// at this distance or farther stays below `energy`. Windows whose every sample lies
+        /// farther are not evaluated.
+        reach: f64,
     },
 }
 
@@ -67,6 +71,13 @@ fn first_pass_end(receiver: [f64; 2]) -> f64 {
 }
 
 /// Scans once from the centre to R_uc for a receiver at `receiver` [rad].
+///
+/// The jitter is radial, so the beam stays on the line through the centre and the spiral's point,
+/// and the beam is no nearer the receiver than that line: whole windows (single samples for the
+/// sphere) that this bound keeps beyond the detection's reach are skipped, with no effect on the
+/// outcome (`scan::Spiral::next_near`). The jitter generator gives the same realisation whatever
+/// times it is asked for, and the frozen offsets are drawn per pass, so the samples evaluated see
+/// what they would in a scan that evaluated every sample.
 pub fn scan_once(
     spiral: &Spiral,
     detection: Detection,
@@ -74,32 +85,44 @@ pub fn scan_once(
     jitter: &RadialJitter,
     seed: u64,
 ) -> Result<Pass, String> {
-    let dt = match detection {
-        Detection::Sphere { dt, .. } => dt,
-        Detection::Window { window, samples, .. } => window / samples as f64,
+    let (dt, per_window, reach) = match detection {
+        Detection::Sphere { dt, rd } => (dt, 1, rd),
+        Detection::Window { window, samples, reach, .. } => (window / samples as f64, samples as u64, reach),
     };
     let mut collected = 0.0;
     let mut platform = match jitter {
         RadialJitter::Platform(c) => Some(Jitter::new(&JitterConfig { seed, ..*c }, 0.0)?),
         _ => None,
     };
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut frozen = (i64::MIN, 0.0);
     let opposite = first_pass_end(receiver);
-    let steps = (spiral.duration() / dt).ceil() as u64;
-    for k in 0..=steps {
-        let t = (k as f64 * dt).min(spiral.duration());
+    let duration = spiral.duration();
+    let steps = (duration / dt).ceil() as u64;
+    let time = |k: u64| (k as f64 * dt).min(duration);
+    let mut k = 0;
+    while k <= steps {
+        if k % per_window == 0 {
+            let window_end = time(k + per_window - 1);
+            match spiral.next_near(time(k), receiver, reach, Near::Line) {
+                None => break,
+                Some(near) if near > window_end => {
+                    // On to the window holding the first sample at or after `near`.
+                    let first = ((near / dt) - 1e-9).ceil().max(0.0) as u64;
+                    k = (first / per_window * per_window).max(k + per_window);
+                    continue;
+                }
+                Some(_) => {}
+            }
+        }
+        let t = time(k);
         let ([x, y], r) = spiral.position(t);
         let offset = match (jitter, platform.as_mut()) {
-            (RadialJitter::Platform(_), Some(j)) => {
-                j.advance_to(t);
-                j.at(t)[0].0
-            }
+            (RadialJitter::Platform(_), Some(j)) => j.axis_at(0, t).0,
             (RadialJitter::FrozenPerPass { sigma }, _) => {
                 let phi = 2.0 * PI * r / spiral.track_width;
                 let pass = ((phi - opposite) / (2.0 * PI)).floor().max(-1.0) as i64;
                 if pass != frozen.0 {
-                    frozen = (pass, Normal::new(0.0, *sigma).map_err(|e| e.to_string())?.sample(&mut rng));
+                    frozen = (pass, pass_offset(seed, pass, *sigma)?);
                 }
                 frozen.1
             }
@@ -123,8 +146,17 @@ pub fn scan_once(
         if found {
             return Ok(Pass { detected: true, time: Some(t), revolutions: Some(r / spiral.track_width) });
         }
+        k += 1;
     }
     Ok(Pass { detected: false, time: None, revolutions: None })
+}
+
+/// The frozen offset of pass `pass` (from -1 on) of the run with `seed`: its own ChaCha8 position,
+/// so that a pass's offset does not depend on which passes were evaluated before it.
+fn pass_offset(seed: u64, pass: i64, sigma: f64) -> Result<f64, String> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_word_pos((pass + 1) as u128 * 16);
+    Ok(Normal::new(0.0, sigma).map_err(|e| e.to_string())?.sample(&mut rng))
 }
 
 /// The probability that the HSM with jitter frozen per pass misses the receiver at `receiver`,
@@ -221,11 +253,60 @@ mod tests {
         let power = |d: f64| if d <= 2.7 * URAD { 1.0 } else { 0.0 };
         let receiver = [9.0 * URAD, 0.0];
         // Some 0.1 s window lies wholly inside the crossing: 0.1 J.
-        let short = Detection::Window { power: &power, energy: 0.05, window: 0.1, samples: 10 };
+        let short = Detection::Window { power: &power, energy: 0.05, window: 0.1, samples: 10, reach: 2.7 * URAD };
         assert!(scan_once(&s, short, receiver, &RadialJitter::None, 1).unwrap().detected);
         // Half a second inside one window never happens.
-        let long = Detection::Window { power: &power, energy: 0.5, window: 1.0, samples: 100 };
+        let long = Detection::Window { power: &power, energy: 0.5, window: 1.0, samples: 100, reach: 2.7 * URAD };
         assert!(!scan_once(&s, long, receiver, &RadialJitter::None, 1).unwrap().detected);
+    }
+
+    #[test]
+    fn skipping_what_cannot_detect_changes_no_outcome() {
+        // The same runs evaluated at every sample (an infinite reach skips nothing) and with the
+        // skips: the same detections at the same times, for every jitter and both detections.
+        let s = Spiral { track_width: 5.8 * URAD, speed: 6.0 * URAD, radius: 30.0 * URAD };
+        let rd = 3.0 * URAD;
+        let power = |d: f64| (-2.0 * (d / (2.5 * URAD)).powi(2)).exp();
+        let platform = RadialJitter::Platform(attitude::JitterConfig {
+            controller: attitude::Controller::LOW,
+            str_noise: 4.848e-6,
+            str_rate: 10.0,
+            torque_noise_asd: 1e-6,
+            inertia: 1000.0,
+            internal_rate: 100.0,
+            seed: 0,
+        });
+        let mut detected = 0;
+        for seed in 0..60u64 {
+            let a = seed as f64 * 2.4;
+            let r = (2.0 + 0.45 * seed as f64) * URAD;
+            let receiver = [r * a.cos(), r * a.sin()];
+            for jitter in [platform, RadialJitter::FrozenPerPass { sigma: 0.7 * URAD }, RadialJitter::None] {
+                let dt = rd / s.speed / 10.0;
+                // The sphere as a window of one sample that any power fills.
+                let inside = |d: f64| if d <= rd { 1.0 } else { 0.0 };
+                let sphere = Detection::Window {
+                    power: &inside,
+                    energy: 0.5 * dt,
+                    window: dt,
+                    samples: 1,
+                    reach: f64::INFINITY,
+                };
+                let window =
+                    |reach| Detection::Window { power: &power, energy: 0.12, window: 1.0 / 6.0, samples: 2, reach };
+                // exp(-2 (4.5 / 2.5)^2) / 6 < 0.12 / 10^4 / 6: nothing fills a window from 4.5 urad on.
+                for (skipping, every) in
+                    [(Detection::Sphere { rd, dt }, sphere), (window(4.5 * URAD), window(f64::INFINITY))]
+                {
+                    let a = scan_once(&s, skipping, receiver, &jitter, seed).unwrap();
+                    let b = scan_once(&s, every, receiver, &jitter, seed).unwrap();
+                    assert_eq!(a, b, "seed {seed}, receiver {receiver:?}, {jitter:?}");
+                    detected += a.detected as u32;
+                }
+            }
+        }
+        // Both outcomes occur.
+        assert!(detected > 20 && detected < 340, "{detected}");
     }
 
     fn spiral(track_width: f64) -> Spiral {

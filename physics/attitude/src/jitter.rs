@@ -368,7 +368,11 @@ impl Tables {
 /// One star-tracker period of m internal steps: x_{k+1} = F x_k + G v_k, G the response to the
 /// held star-tracker error's noise and to each torque-noise value; and the torque noise's
 /// acceleration sigma per internal step.
-fn period_chain(dynamics: &AxisDynamics, config: &JitterConfig, m: usize) -> (Transition, OMatrix<f64, Const<5>, Dyn>, f64) {
+fn period_chain(
+    dynamics: &AxisDynamics,
+    config: &JitterConfig,
+    m: usize,
+) -> (Transition, OMatrix<f64, Const<5>, Dyn>, f64) {
     let dt = 1.0 / config.internal_rate;
     let (phi, gamma) = dynamics.discretize(dt);
     // One-sided ASD A of white torque noise, held over dt: variance A^2 / (2 dt).
@@ -691,6 +695,20 @@ impl Jitter {
         self.evaluation().enter(target / steps);
     }
 
+    /// The attitude [rad] and rate [rad/s] of one axis at `time`, evaluating that axis alone (as a
+    /// model of radial jitter needs); external torques are not included.
+    pub fn axis_at(&mut self, axis: usize, time: f64) -> (f64, f64) {
+        let n = self.grid_index(time);
+        let nanoseconds = ((time - self.grid_time(n)) * 1e9).round().max(0.0) as u64;
+        let e = self.evaluation();
+        let t = e.tables.clone();
+        let c = &mut e.cursors[axis];
+        c.enter(&t, &mut e.noise, axis, n / t.unit_steps());
+        let i = (n % t.unit_steps()) as usize;
+        let x = if nanoseconds == 0 { c.steps[i] } else { t.between.propagate(&c.steps[i], &c.inputs[i], nanoseconds) };
+        (x[0], x[1])
+    }
+
     /// Attitude [rad] and rate [rad/s] of both axes at `time`; with external torques, `time` must
     /// lie at or after the current grid point and before the next.
     pub fn at(&self, time: f64) -> [(f64, f64); 2] {
@@ -722,9 +740,11 @@ impl Jitter {
             }
         };
         if let Some(r) = &self.torque {
-            let t = &self.evaluation.get().map(|e| e.tables.clone()).unwrap_or_else(|| {
-                Tables::of(&self.config).expect("a checked configuration")
-            });
+            let t = &self
+                .evaluation
+                .get()
+                .map(|e| e.tables.clone())
+                .unwrap_or_else(|| Tables::of(&self.config).expect("a checked configuration"));
             for (k, xk) in x.iter_mut().enumerate() {
                 *xk += t.between.propagate(&r.x[k], &r.inputs(k, self.n), ns(self.grid_time(self.n)));
             }
@@ -823,6 +843,11 @@ mod tests {
             if (t - i as f64 * 0.05).abs() < 1e-12 && i >= 1 {
                 assert_eq!(b.at(t), a[i - 1], "t = {t}");
             }
+        }
+        // One axis alone gives the same.
+        let mut x = Jitter::new(&c, 0.0).unwrap();
+        for (i, &t) in fine.iter().enumerate().step_by(7) {
+            assert_eq!(x.axis_at(0, t), a[i][0]);
         }
         // Straight to the far points, in any order, and without advancing at all.
         let fresh = Jitter::new(&c, 0.0).unwrap();

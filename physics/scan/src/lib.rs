@@ -97,6 +97,57 @@ impl Spiral {
     }
 }
 
+/// Which beam positions can come near a direction, for [`Spiral::next_near`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Near {
+    /// The spiral's point itself, displaced in any direction by at most the reach: it lies
+    /// within the reach of the direction only where its radius does and, seen from the centre,
+    /// within asin(reach / |w|) of the direction's angle.
+    Point,
+    /// Any point of the ray through the spiral's point, displaced along it by any amount (radial
+    /// jitter): only its distance to the line through the centre bounds it, |w| |sin(phi -
+    /// phi_w)|, on either side of the centre.
+    Line,
+}
+
+impl Spiral {
+    /// The spiral angle a time t after the scan started.
+    pub fn angle_at(&self, t: f64) -> f64 {
+        self.angle_at_arc_length(self.speed * t)
+    }
+
+    /// The time into the scan at which the spiral reaches angle phi.
+    pub fn time_at_angle(&self, phi: f64) -> f64 {
+        self.arc_length(phi) / self.speed
+    }
+
+    /// The earliest time, from `t` on and within the scan, at which the beam can be within
+    /// `reach` [rad] of the direction `w` [rad], as `near` says what the beam can be; `None`
+    /// when no such time remains. A lower bound on the distance decides, so the times returned
+    /// are a superset of those at which the beam is that near, and a search may skip every time
+    /// before the one returned.
+    pub fn next_near(&self, t: f64, w: [f64; 2], reach: f64, near: Near) -> Option<f64> {
+        let distance = w[0].hypot(w[1]);
+        let end = self.final_angle();
+        let (mut from, mut to) = (self.angle_at(t.max(0.0)), end);
+        if near == Near::Point {
+            from = from.max((distance - reach) / self.b());
+            to = to.min((distance + reach) / self.b());
+        }
+        if reach < distance {
+            // Within half_width of the direction's angle, once a turn (a point) or every half
+            // turn (the line, both sides of the centre); widened by a hair against rounding.
+            let half_width = (reach / distance).asin() * (1.0 + 1e-9) + 1e-12;
+            let period = if near == Near::Point { 2.0 * PI } else { PI };
+            let into = (from - w[1].atan2(w[0]) + half_width).rem_euclid(period);
+            if into > 2.0 * half_width {
+                from += period - into;
+            }
+        }
+        (from <= to).then(|| self.time_at_angle(from).max(t))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -105,6 +156,51 @@ mod tests {
 
     fn spiral() -> Spiral {
         Spiral { track_width: 5.7 * URAD, speed: 6.0 * URAD, radius: 3.44 * 14.5 * URAD }
+    }
+
+    /// Brute force: the first sample time from `t` at which `near`'s lower bound on the distance
+    /// is within `reach`.
+    fn first_near(s: &Spiral, t: f64, w: [f64; 2], reach: f64, near: Near) -> Option<f64> {
+        let dt = 1e-3;
+        let (mut k, end) = ((t / dt).ceil() as u64, s.duration());
+        while k as f64 * dt <= end {
+            let tk = k as f64 * dt;
+            let ([x, y], _) = s.position(tk);
+            let (sin, cos) = s.angle_at(tk).sin_cos();
+            let d = match near {
+                Near::Point => (x - w[0]).hypot(y - w[1]),
+                Near::Line => (w[0] * sin - w[1] * cos).abs(),
+            };
+            if d <= reach {
+                return Some(tk);
+            }
+            k += 1;
+        }
+        None
+    }
+
+    #[test]
+    fn next_near_skips_only_what_cannot_be_near() {
+        let s = spiral();
+        for (w, reach) in [([20e-6, 5e-6], 3e-6), ([-7e-6, -30e-6], 8e-6), ([1e-6, 0.5e-6], 3e-6), ([60e-6, 0.0], 4e-6)]
+        {
+            for near in [Near::Point, Near::Line] {
+                for t in [0.0, 13.7, 100.0, 240.0] {
+                    let found = s.next_near(t, w, reach, near);
+                    match (found, first_near(&s, t, w, reach, near)) {
+                        (Some(a), Some(b)) => {
+                            assert!(a >= t && a <= b + 1e-9, "{w:?} {near:?} from {t}: {a} after {b}")
+                        }
+                        (None, Some(b)) => panic!("{w:?} {near:?} from {t}: none, but near at {b}"),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        // Far outside the scan a point never comes near; the line does, once a half turn.
+        assert_eq!(s.next_near(0.0, [200e-6, 0.0], 3e-6, Near::Point), None);
+        let line = s.next_near(0.0, [200e-6, 0.0], 3e-6, Near::Line).unwrap();
+        assert!(s.angle_at(line).rem_euclid(PI) < 0.02 || s.angle_at(line).rem_euclid(PI) > PI - 0.02);
     }
 
     #[test]
