@@ -215,6 +215,11 @@
                     description="Longest communication step for which the result does not depend on the step: half the integration window (a longer step warns once)">
       <Real unit="s"/>
     </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="window_end" valueReference="33" causality="output" variability="discrete"
+                    description="The end of the window being integrated, start_time + (windows + 1) integration_time: a master that steps over whole windows lands on one of these">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -228,6 +233,7 @@
       <Unknown index="25" dependencies=""/>
       <Unknown index="26" dependencies=""/>
       <Unknown index="32" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="19"/>
@@ -244,6 +250,7 @@
       <Unknown index="30"/>
       <Unknown index="32"/>
       <Unknown index="33"/>
+      <Unknown index="34"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

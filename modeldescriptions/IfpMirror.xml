@@ -206,6 +206,26 @@
                     description="The time point_x/point_y refer to (the mirror's time), so that a measurement made against this line of sight can carry it">
       <Real unit="s"/>
     </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="watch_x" valueReference="32" causality="parameter" variability="fixed"
+                    description="A direction to watch, x (deflection coordinates): reach_time says when the deflection can first come within watch_reach of it">
+      <Real unit="rad" displayUnit="urad" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="watch_y" valueReference="33" causality="parameter" variability="fixed"
+                    description="A direction to watch, y (deflection coordinates)">
+      <Real unit="rad" displayUnit="urad" min="-0.01" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="watch_reach" valueReference="34" causality="parameter" variability="fixed"
+                    description="How near the watched direction counts for reach_time; 0: no watch (reach_time is always the current time)">
+      <Real unit="rad" displayUnit="urad" min="0" max="0.01" start="0.0"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="reach_time" valueReference="35" causality="output" variability="discrete"
+                    description="The earliest time from now on at which the deflection can lie within watch_reach of (watch_x, watch_y), or at which the mirror's motion changes (a scan ends, the re-pointing), whichever is first; the current time if it may now, or without a watch; the largest double if never. A master may take one step up to it without the deflection coming that near">
+      <Real unit="s"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -221,6 +241,7 @@
       <Unknown index="25" dependencies=""/>
       <Unknown index="26" dependencies=""/>
       <Unknown index="32" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="17"/>
@@ -237,6 +258,7 @@
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="32"/>
+      <Unknown index="36"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

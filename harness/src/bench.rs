@@ -92,6 +92,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
         fmu_dirs: Vec::new(),
         step: None,
         coupling: studies::coupling::Coupling::default(),
+        long_steps: false,
     };
     let runs = 20u64;
     let fast = exact(ScanSetup::design(Controller::Low, 200.0 * URAD)?);

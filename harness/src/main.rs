@@ -175,6 +175,11 @@ enum Command {
         /// System for the exact model [default: target/fmu/single_scan.ssp]
         #[arg(long)]
         system: Option<PathBuf>,
+        /// Exact model: the base step (half a camera window) throughout, as a master that ignores
+        /// the FMUs' hints steps, instead of long steps wherever the beam cannot come near the
+        /// receiver
+        #[arg(long)]
+        base_steps: bool,
     },
     /// Regenerate the paper's Figs. 2-7 and a report with the paper's numbers beside ours
     Reproduce {
@@ -630,6 +635,7 @@ fn cli() -> Result<()> {
             threads,
             results,
             system,
+            base_steps,
         } => {
             let fmu_dir = target_dir("fmu")?;
             let controller = controller.controller();
@@ -646,8 +652,9 @@ fn cli() -> Result<()> {
             let results = match results {
                 Some(r) => r,
                 None => target_dir("mc")?.join(format!(
-                    "{model}-c{controller}-g{speed}-d{}-j{jitter}-n{runs}-s{seed}.jsonl",
-                    track_width.map_or("auto".into(), |d| d.to_string())
+                    "{model}-c{controller}-g{speed}-d{}-j{jitter}-n{runs}-s{seed}{}.jsonl",
+                    track_width.map_or("auto".into(), |d| d.to_string()),
+                    if base_steps && model == Model::Exact { "-base" } else { "" }
                 )),
             };
             let system = system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp"));
@@ -666,6 +673,7 @@ fn cli() -> Result<()> {
                 results,
                 system,
                 fmu_dirs: Vec::new(),
+                long_steps: !base_steps,
             })?;
         }
         Command::Reproduce { figures, runs, quick, out, seed, threads } => {

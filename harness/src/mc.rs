@@ -24,6 +24,8 @@ pub struct Options {
     pub results: PathBuf,
     pub system: PathBuf,
     pub fmu_dirs: Vec<PathBuf>,
+    /// Exact model: long steps where nothing can happen.
+    pub long_steps: bool,
 }
 
 pub fn run(o: &Options) -> Result<Summary> {
@@ -43,6 +45,7 @@ pub fn run(o: &Options) -> Result<Summary> {
         fmu_dirs: o.fmu_dirs.clone(),
         step: None,
         coupling: Coupling::default(),
+        long_steps: o.long_steps,
     };
     let records = execute(o.model, &exact, o.runs, o.seed, &o.results, o.threads)?;
     let s = summarise(&records);

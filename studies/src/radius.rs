@@ -24,8 +24,11 @@ pub struct Sensor {
 impl Sensor {
     /// From the FarFieldLink and AcquisitionCamera defaults.
     pub fn defaults() -> Result<Sensor> {
-        let link = far_field_link::Variables::default();
-        let camera = acquisition_camera::Variables::default();
+        Sensor::new(&far_field_link::Variables::default(), &acquisition_camera::Variables::default())
+    }
+
+    /// From a FarFieldLink's and an AcquisitionCamera's parameters.
+    pub fn new(link: &far_field_link::Variables, camera: &acquisition_camera::Variables) -> Result<Sensor> {
         let geometry = link.geometry();
         Ok(Sensor {
             far_field: FarField::new(geometry),

@@ -334,6 +334,7 @@ impl campaign::Experiment for FullSequence {
             "model": "full-sequence",
             "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
             "sigma_n": self.sigma_n,
+            "jitter": attitude::REALISATION,
         });
         // Named only when not the defaults, so that earlier results still resume.
         if let Some(step) = self.step {

@@ -152,7 +152,7 @@ impl Experiment for Hsm {
     }
 
     fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": Model::Hsm.name(), "setup": self.0})
+        serde_json::json!({"model": Model::Hsm.name(), "setup": self.0, "jitter": attitude::REALISATION})
     }
 
     fn worker(&self) -> Result<()> {
@@ -188,7 +188,7 @@ impl Experiment for HsmCamera {
     }
 
     fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0})
+        serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0, "jitter": attitude::REALISATION})
     }
 
     /// The camera and the distance beyond which its windows cannot fill.
@@ -223,6 +223,47 @@ pub struct Exact {
     pub step: Option<f64>,
     /// How the master couples the FMUs.
     pub coupling: crate::coupling::Coupling,
+    /// Long steps wherever the beam cannot come near the receiver (`master::Coarse`, on the
+    /// IfpMirror's `reach_time` and the camera's `window_end`), the base step near it; `false`:
+    /// the base step throughout, as any master would take it.
+    pub long_steps: bool,
+}
+
+/// How far from the receiver the beam's deflection must stay for a long step: the camera's
+/// window reach (`Sensor::window_reach`, from the system's own link and camera parameters) plus
+/// six times the pointing's jitter, the attitude's sigma_n per axis and the mirror's own, as a
+/// two-axis magnitude (exceeded with probability exp(-18) at any one time).
+fn long_step_reach(system: &System, setup: &ScanSetup) -> Result<f64> {
+    let n = SingleScan::names();
+    let sensor =
+        Sensor::new(&set_in(system, &n.link, "FarFieldLink")?, &set_in(system, &n.camera, "AcquisitionCamera")?)?;
+    let mirror: fmu_variables::ifp_mirror::Variables = set_in(system, &n.mirror, "IfpMirror")?;
+    let jitter = (setup.sigma_n.powi(2) + mirror.mirror_jitter_rms.powi(2)).sqrt();
+    Ok(sensor.window_reach(setup.camera_window()) + 6.0 * jitter)
+}
+
+/// The parameters of `component` (an FMU of model `model`) as the system sets them, over the
+/// FMU's defaults.
+fn set_in<V: fmi2_export::Variables + Default>(system: &System, component: &str, model: &str) -> Result<V> {
+    let c = system
+        .components
+        .iter()
+        .find(|c| c.name == component)
+        .with_context(|| format!("the system has no component '{component}'"))?;
+    if c.fmu.model_identifier != model {
+        anyhow::bail!("component '{component}' is a {}, not lisa-acq's {model}", c.fmu.model_identifier);
+    }
+    let mut v = V::default();
+    for (variable, value) in &c.parameters {
+        let vr = variable.value_reference;
+        match value {
+            master::Value::Real(x) => v.set_real(vr, *x),
+            master::Value::Integer(i) => v.set_integer(vr, *i),
+            master::Value::Boolean(b) => v.set_boolean(vr, *b),
+            master::Value::String(s) => v.set_string(vr, s.clone()),
+        }
+    }
+    Ok(v)
 }
 
 /// The loaded system of an exact campaign's worker, reset between runs.
@@ -233,6 +274,8 @@ pub struct ExactWorker {
     detected: Variable,
     detection_time: Variable,
     light_time: Variable,
+    /// For long steps: the mirror's and the camera's hints, and the reach they are asked for.
+    hints: Option<(Variable, Variable, f64)>,
 }
 
 impl Experiment for Exact {
@@ -244,12 +287,15 @@ impl Experiment for Exact {
     }
 
     fn describe(&self) -> serde_json::Value {
-        let mut d = serde_json::json!({"model": Model::Exact.name(), "setup": self.setup, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
+        let mut d = serde_json::json!({"model": Model::Exact.name(), "setup": self.setup, "jitter": attitude::REALISATION, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
         // Only a step other than the camera's own is named, so that earlier results still resume.
         if let Some(step) = self.step {
             d["step"] = step.into();
         }
         self.coupling.describe_into(&mut d);
+        if self.long_steps {
+            d["steps"] = "long".into();
+        }
         d
     }
 
@@ -259,7 +305,14 @@ impl Experiment for Exact {
         let detected = system.variable(&variable(&n.camera, "detected"))?;
         let detection_time = system.variable(&variable(&n.camera, "detection_time"))?;
         let light_time = system.variable(&variable(&n.link, "light_time"))?;
-        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time })
+        let hints = if self.long_steps {
+            let reach_time = system.variable(&variable(&n.mirror, "reach_time"))?;
+            let window_end = system.variable(&variable(&n.camera, "window_end"))?;
+            Some((reach_time, window_end, long_step_reach(&system, &self.setup)?))
+        } else {
+            None
+        };
+        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time, hints })
     }
 
     fn run(&self, w: &mut ExactWorker, seed: u64) -> Result<ScanRecord> {
@@ -307,7 +360,22 @@ impl Experiment for Exact {
         // The scan decides how long a run lasts, not the system file's stop time.
         w.system.stop_time = None;
         self.coupling.apply(&mut w.system);
-        let mut m = Master::new(&mut w.system, self.coupling.algorithm(), step)?;
+        // Long steps watch the receiver's direction at the mirror; with a light-time delay the
+        // link would see the beam of a long step's time later, so the base step is kept then.
+        let algorithm = match w.hints {
+            Some((reach_time, window_end, reach)) if !delayed => {
+                for (name, value) in [("watch_x", receiver[0]), ("watch_y", receiver[1]), ("watch_reach", reach)] {
+                    w.system.set(&variable(&n.mirror, name), &value.to_string())?;
+                }
+                master::Coarse::boxed(
+                    self.coupling.algorithm(),
+                    vec![reach_time],
+                    Some((window_end, s.camera_window())),
+                )
+            }
+            _ => self.coupling.algorithm(),
+        };
+        let mut m = Master::new(&mut w.system, algorithm, step)?;
         m.initialize()?;
         let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
         // Past the spiral's end (and the light time) by the last window, which may straddle the

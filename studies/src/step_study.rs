@@ -178,6 +178,8 @@ pub fn compute(o: &Options) -> Result<Study> {
                     fmu_dirs: Vec::new(),
                     step: (step != own).then_some(step),
                     coupling,
+                    // The step is what this study varies.
+                    long_steps: false,
                 };
                 let path = o.campaigns.join(format!(
                     "scan-{}urad-{}us-{}-n{}-s{}.jsonl",

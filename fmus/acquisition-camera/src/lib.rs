@@ -173,6 +173,7 @@ impl Model for AcquisitionCamera {
         v.snr = last.snr;
         v.signal_e = last.signal_e;
         v.windows = i32::try_from(self.window).unwrap_or(i32::MAX);
+        v.window_end = self.start + (self.window + 1) as f64 * self.integration_time;
         v.detected = self.detection.is_some();
         v.locked = last.snr > self.snr_threshold;
         v.detection_time = self.detection.map_or(-1.0, |(t, _, _)| t);

@@ -24,15 +24,13 @@ impl Model for AttitudeControl {
 
     fn initialize(v: &Variables, start_time: f64) -> Result<Self, String> {
         let config = v.jitter_config()?;
-        let k: Controller = config.controller;
-        let figure =
-            |x: Option<f64>, what: &str| x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"));
+        let [bandwidth, crossover_frequency, phase_margin] = loop_figures(&config.controller)?;
         Ok(AttitudeControl {
             jitter: Jitter::new(&config, start_time)?,
             inertia: v.inertia,
-            bandwidth: figure(k.bandwidth(), "bandwidth")?,
-            crossover_frequency: figure(k.crossover_frequency(), "crossover")?,
-            phase_margin: figure(k.phase_margin(), "crossover")?,
+            bandwidth,
+            crossover_frequency,
+            phase_margin,
         })
     }
 
@@ -49,6 +47,30 @@ impl Model for AttitudeControl {
         self.jitter.advance_to(time + step);
         Ok(StepOutcome::Continue)
     }
+}
+
+/// Bandwidth [Hz], crossover [Hz] and phase margin [rad] of the loop closed by `k`: searched
+/// along the frequency response once per controller and process, since every run of a campaign
+/// initializes the FMU again with the same controller.
+fn loop_figures(k: &Controller) -> Result<[f64; 3], String> {
+    static FOUND: std::sync::Mutex<Vec<(Controller, [f64; 3])>> = std::sync::Mutex::new(Vec::new());
+    let mut found = FOUND.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((_, f)) = found.iter().find(|(c, _)| c == k) {
+        return Ok(*f);
+    }
+    let figure =
+        |x: Option<f64>, what: &str| x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"));
+    let f = [
+        figure(k.bandwidth(), "bandwidth")?,
+        figure(k.crossover_frequency(), "crossover")?,
+        figure(k.phase_margin(), "crossover")?,
+    ];
+    // A handful of controllers per process is the rule; a sweep keeps the last ones.
+    if found.len() >= 16 {
+        found.remove(0);
+    }
+    found.push((*k, f));
+    Ok(f)
 }
 
 fmi2_export::export_fmi2!(AttitudeControl);

@@ -110,6 +110,37 @@ impl IfpMirror {
         }
     }
 
+    /// The earliest time from `time` on at which the deflection can lie within `reach` of `w`,
+    /// or at which its motion changes (a scan's end, the re-pointing), whichever is first; `time`
+    /// when it may now or `reach` is not positive; the largest double if never.
+    fn reach_time(&self, time: f64, w: [f64; 2], reach: f64) -> f64 {
+        let near = |d: [f64; 2]| (d[0] - w[0]).hypot(d[1] - w[1]) <= reach;
+        if !(reach > 0.0) {
+            return time;
+        }
+        match self.phase {
+            Phase::Scanning { since } => self
+                .spiral
+                .next_near(time - since, w, reach, scan::Near::Point)
+                .map_or(since + self.scan_duration, |t| since + t)
+                .max(time),
+            Phase::Reorienting { since, from, .. } if time < since + self.reorient_time => {
+                if near(from) {
+                    time
+                } else {
+                    since + self.reorient_time
+                }
+            }
+            _ => {
+                if near(self.deflection(time)) {
+                    time
+                } else {
+                    f64::MAX
+                }
+            }
+        }
+    }
+
     fn deflection(&self, time: f64) -> [f64; 2] {
         match self.phase {
             Phase::Waiting | Phase::GaveUp => [0.0; 2],
@@ -177,6 +208,7 @@ impl Model for IfpMirror {
         v.point_x = d[0] + v.att_x + j[0];
         v.point_y = d[1] + v.att_y + j[1];
         v.point_time = time;
+        v.reach_time = self.reach_time(time, [v.watch_x, v.watch_y], v.watch_reach);
         v.scanning = matches!(self.phase, Phase::Scanning { .. });
         v.scan_complete = self.scan_complete;
         v.scans = self.scans as i32;
@@ -260,6 +292,37 @@ fmi2_export::export_fmi2!(IfpMirror);
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn no_deflection_comes_within_reach_before_reach_time() {
+        let v = Variables::default();
+        let mut mirror = IfpMirror::initialize(&v, 0.0).unwrap();
+        let (w, reach) = ([14e-6, -9e-6], 6e-6);
+        // The default scan, 200 urad/s: a pass lasts some 0.05 s.
+        let (mut t, step) = (0.0, 0.0005);
+        let mut visits = 0;
+        while t < mirror.scan_duration {
+            let next = mirror.reach_time(t, w, reach);
+            assert!(next >= t);
+            // Every time before `next` keeps its distance.
+            let mut u = t;
+            while u < next.min(mirror.scan_duration) {
+                let d = mirror.deflection(u);
+                assert!((d[0] - w[0]).hypot(d[1] - w[1]) > reach, "{u} s, before {next} s");
+                u += step;
+            }
+            if next < mirror.scan_duration {
+                visits += 1;
+            }
+            // On past the pass.
+            t = next + 0.1;
+        }
+        assert!(visits >= 2, "{visits}");
+        // Without a watch every time may matter; a held mirror far away never comes near.
+        assert_eq!(mirror.reach_time(3.0, w, 0.0), 3.0);
+        mirror.phase = Phase::Pointed { at: 1.0, to: [40e-6, 0.0] };
+        assert_eq!(mirror.reach_time(3.0, w, reach), f64::MAX);
+    }
 
     /// A scanner told at `detect_at` (the first communication point after it) of a detection made
     /// at 5.3 s against its line of sight of 5.2 s (inside the first scan): the direction it re-points to.

@@ -6,7 +6,7 @@
 //! implementation of the trait, built from [`transfer`] and [`step_component`], with no change to
 //! the master or to the other algorithms.
 
-use crate::system::System;
+use crate::system::{System, Variable};
 use anyhow::{bail, Context, Result};
 
 /// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
@@ -37,6 +37,80 @@ pub trait Algorithm {
     /// so without changing what any component receives; returns whether it did.
     fn pass_ahead(&mut self, _system: &mut System) -> Result<bool> {
         Ok(false)
+    }
+
+    /// How many of the master's base steps h the next communication step from `t` spans (at
+    /// least one; the master never steps beyond its stop time). One, unless the algorithm knows
+    /// that nothing can happen for longer.
+    fn span(&mut self, _system: &mut System, _t: f64, _h: f64) -> Result<u64> {
+        Ok(1)
+    }
+}
+
+/// Steps over what cannot matter: wraps another algorithm, which takes every step, and lets the
+/// master take one long step whenever the components say, through ordinary outputs, that nothing
+/// needs the base step until some later time (for example the IfpMirror's `reach_time`, when no
+/// beam can come near a receiver). The long step ends on the latest base-step point not after the
+/// earliest of those times and, given a boundary output (the AcquisitionCamera's `window_end`)
+/// and its period, on a boundary, so that every window near a pass is integrated over the same
+/// base steps as without long steps. Components must accept variable communication steps.
+pub struct Coarse {
+    inner: Box<dyn Algorithm>,
+    /// Outputs holding "no base step is needed before this time" [s].
+    hints: Vec<Variable>,
+    /// An output holding the next boundary [s], and the boundaries' period [s].
+    boundary: Option<(Variable, f64)>,
+}
+
+impl Coarse {
+    /// `inner` stepping, long steps up to the earliest of `hints`, landing on `boundary`'s.
+    pub fn boxed(
+        inner: Box<dyn Algorithm>,
+        hints: Vec<Variable>,
+        boundary: Option<(Variable, f64)>,
+    ) -> Box<dyn Algorithm> {
+        Box::new(Coarse { inner, hints, boundary })
+    }
+}
+
+impl Algorithm for Coarse {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+
+    fn plan(&mut self, system: &System) -> Result<()> {
+        for v in self.hints.iter().chain(self.boundary.as_ref().map(|(v, _)| v)) {
+            if v.base_type != model_description::BaseType::Real {
+                bail!("a long-step hint must be a Real output");
+            }
+        }
+        self.inner.plan(system)
+    }
+
+    fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>> {
+        self.inner.step(system, t, h)
+    }
+
+    fn pass_ahead(&mut self, system: &mut System) -> Result<bool> {
+        self.inner.pass_ahead(system)
+    }
+
+    fn span(&mut self, system: &mut System, t: f64, h: f64) -> Result<u64> {
+        let mut until = f64::INFINITY;
+        for v in &self.hints {
+            until = until.min(system.real(v)?);
+        }
+        if let Some((v, period)) = &self.boundary {
+            let next = system.real(v)?;
+            // The latest boundary not after `until`; none ahead: the base step.
+            if until < next {
+                return Ok(1);
+            }
+            until = next + ((until - next) / period).floor() * period;
+        }
+        // Whole base steps, a nanosecond's tolerance for the rounding of `until`.
+        let steps = ((until - t) / h + 1e-9).floor();
+        Ok(if steps >= 1.0 { steps.min(u64::MAX as f64 / 2.0) as u64 } else { 1 })
     }
 }
 

@@ -12,7 +12,7 @@ pub mod ssp;
 pub mod system;
 pub mod trace;
 
-pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi};
+pub use algorithm::{Algorithm, Coarse, Ended, GaussSeidel, Jacobi};
 pub use fmu::Fmu;
 pub use master::{Master, Outcome};
 pub use observer::{Flow, Observer, Progress, StopWhen};

@@ -21,6 +21,8 @@ pub struct Master<'s> {
     start_ns: i64,
     step_ns: i64,
     tick: u64,
+    /// The last tick a step may reach: the stop time's, while `run_until` runs.
+    last: u64,
     /// Set when a component asked to end the simulation: who, and the time the system ended at.
     ended: Option<Ended>,
 }
@@ -52,7 +54,7 @@ impl<'s> Master<'s> {
         let start_ns = whole_ns(system.start_time, "start time")?;
         let step_ns = whole_ns(step, "step size")?;
         algorithm.plan(system)?;
-        Ok(Master { system, algorithm, start_ns, step_ns, tick: 0, ended: None })
+        Ok(Master { system, algorithm, start_ns, step_ns, tick: 0, last: u64::MAX, ended: None })
     }
 
     /// The time of the last communication point, or, once a component ended the simulation, the
@@ -138,20 +140,23 @@ impl<'s> Master<'s> {
         Ok(())
     }
 
-    /// Advances the whole system by one step with the algorithm. When a component asks to end
-    /// the simulation the step stops there, [`Master::ended`] says so, and no further step is
-    /// taken.
+    /// Advances the whole system by one communication step with the algorithm: one base step,
+    /// or the whole base steps the algorithm's [`Algorithm::span`] asks for (never beyond the
+    /// stop time of [`Master::run_until`]). When a component asks to end the simulation the step
+    /// stops there, [`Master::ended`] says so, and no further step is taken.
     pub fn step(&mut self) -> Result<()> {
         if let Some(e) = &self.ended {
             bail!("the simulation was ended by component '{}' at t = {} s", e.component, e.time);
         }
         let t = self.time();
-        // h from the integer grid, so that t + h lands exactly on the next communication point
-        // (libcosim does the same).
-        let h = self.time_at(self.tick + 1) - t;
+        let base = self.time_at(self.tick + 1) - t;
+        let span = self.algorithm.span(self.system, t, base)?.clamp(1, self.last.saturating_sub(self.tick).max(1));
+        // h from the integer grid, so that t + h lands exactly on a communication point of the
+        // fixed-step run (libcosim does the same).
+        let h = self.time_at(self.tick + span) - t;
         match self.algorithm.step(self.system, t, h)? {
             Some(e) => self.ended = Some(e),
-            None => self.tick += 1,
+            None => self.tick += span,
         }
         Ok(())
     }
@@ -162,6 +167,7 @@ impl<'s> Master<'s> {
     /// order. Each observer's `finish` then sees the last point.
     pub fn run_until(&mut self, stop: Option<f64>, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
         let last = stop.map_or(u64::MAX, |s| self.steps_to(s));
+        self.last = last;
         let outcome = loop {
             if let Some(i) = self.observe(observers)? {
                 break Outcome::Observer(i);
@@ -174,6 +180,7 @@ impl<'s> Master<'s> {
             }
             self.step()?;
         };
+        self.last = u64::MAX;
         for o in observers.iter_mut() {
             o.finish(self)?;
         }

@@ -416,7 +416,14 @@ impl System {
         }))
     }
 
-    /// The current value of a variable, read from its instance.
+    /// The current value of a Real variable, read from its instance.
+    pub fn real(&mut self, v: &Variable) -> Result<f64> {
+        let mut x = [0.0];
+        self.components[v.component].instance.get_real(&[v.value_reference], &mut x)?;
+        Ok(x[0])
+    }
+
+    /// The current value of `v`.
     pub fn read(&mut self, v: &Variable) -> Result<Value> {
         let c = &mut self.components[v.component];
         let r = [v.value_reference];

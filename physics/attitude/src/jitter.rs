@@ -48,6 +48,10 @@ type Transition = SMatrix<f64, 5, 5>;
 type InputMatrix = SMatrix<f64, 5, 2>;
 type Augmented = SMatrix<f64, 7, 7>;
 
+/// Names the way realisations are drawn from a seed, for stored results to say which they hold:
+/// a campaign of one cannot resume from the other.
+pub const REALISATION: &str = "dyadic-bridge";
+
 /// Depth of the dyadic bridge: a block spans 2^LEVELS units (at least 19 days at 10 Hz), and
 /// reaching any unit of it evaluates at most LEVELS midpoints.
 pub const LEVELS: usize = 22;
@@ -921,5 +925,30 @@ mod tests {
         // Over one second the loop barely reacts: theta ~ a t^2 / 2.
         assert!((x - 0.5e-6).abs() < 0.05e-6, "{x}");
         assert_eq!(y, 0.0);
+    }
+}
+#[cfg(test)]
+mod timing_probe {
+    use super::*;
+    #[test]
+    fn probe() {
+        let c = tests::config(Controller::LOW);
+        let t0 = std::time::Instant::now();
+        for seed in 0..1000 {
+            let mut j = Jitter::new(&JitterConfig { seed, ..c }, 0.0).unwrap();
+            j.advance_to(0.01);
+        }
+        println!("new: {:?} per", t0.elapsed() / 1000);
+        let t0 = std::time::Instant::now();
+        let _ = Tables::new(&c).unwrap();
+        println!("tables: {:?}", t0.elapsed());
+        let mut j = Jitter::new(&c, 0.0).unwrap();
+        let t0 = std::time::Instant::now();
+        for k in 0..10000 {
+            let t = k as f64 / 12.0;
+            j.advance_to(t);
+            let _ = j.at(t);
+        }
+        println!("step: {:?} per", t0.elapsed() / 10000);
     }
 }

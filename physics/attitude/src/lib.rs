@@ -7,4 +7,4 @@ pub mod controller;
 pub mod jitter;
 
 pub use controller::Controller;
-pub use jitter::{AxisDynamics, Jitter, JitterConfig};
+pub use jitter::{AxisDynamics, Jitter, JitterConfig, REALISATION};

@@ -83,6 +83,8 @@ pub struct Profile {
     g0: f64,
     step: f64,
     intensity: Vec<f64>,
+    /// The 1/e^2 width in v, found once: every instance initialized asks for it.
+    e2_width: std::sync::OnceLock<f64>,
 }
 
 const TABLE_STEP: f64 = 0.02;
@@ -94,7 +96,7 @@ impl Profile {
         let g0 = aperture_integral_on_axis(alpha);
         let n = (TABLE_END / TABLE_STEP).round() as usize;
         let intensity = (0..=n).map(|i| (aperture_integral(alpha, i as f64 * TABLE_STEP) / g0).powi(2)).collect();
-        Profile { alpha, g0, step: TABLE_STEP, intensity }
+        Profile { alpha, g0, step: TABLE_STEP, intensity, e2_width: std::sync::OnceLock::new() }
     }
 
     /// The profile for `alpha`, shared by every far field that uses it.
@@ -277,7 +279,8 @@ impl FarField {
 
     /// 1/e^2 half-angle of the far-field intensity [rad].
     pub fn beam_radius(&self) -> f64 {
-        self.geometry.theta(self.profile.width_at((-2.0f64).exp()))
+        let v = *self.profile.e2_width.get_or_init(|| self.profile.width_at((-2.0f64).exp()));
+        self.geometry.theta(v)
     }
 
     /// Half width at half maximum [rad].

@@ -130,6 +130,7 @@ impl<'a> Context<'a> {
             fmu_dirs: Vec::new(),
             step: None,
             coupling: Coupling::default(),
+            long_steps: true,
         };
         let path = o.out.join("campaigns").join(name);
         Ok(summarise(&crate::single_scan::execute(model, &exact, runs, o.seed, &path, o.threads)?))
