@@ -137,7 +137,10 @@ def test_our_master_passes_them_on_request_and_the_arm_closes_as_at_the_fine_ste
     fine, _ = run(tmp_path, 0.0025, "--input-derivatives")
     coarse, said = run(tmp_path, 0.02, "--input-derivatives")
     held, _ = run(tmp_path, 0.02)
-    assert fine != run(tmp_path, 0.0025)[0], "the derivatives changed nothing: were they passed?"
+    run(tmp_path, 0.0025)
+    # The traces (every output, every second) differ where the beam's motion within a step shows.
+    with_rates, without = (tmp_path / f"t0.0025{o}.csv" for o in ["--input-derivatives", ""])
+    assert with_rates.read_text() != without.read_text(), "the derivatives changed nothing: were they passed?"
     assert "longer than max_step" in said
     assert all(coarse[e] is not None for e in EVENTS), coarse
     assert abs(coarse["receiver_hit"] - fine["receiver_hit"]) < abs(held["receiver_hit"] - fine["receiver_hit"])

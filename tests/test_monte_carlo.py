@@ -99,3 +99,25 @@ def test_the_open_loop_scan_finds_the_same_receivers_with_and_without_the_light_
     window = 1e-6 / 30e-6
     close = [abs(a["time"] - b["time"]) <= 2 * window for a, b in pairs if a["detected"] and b["detected"]]
     assert sum(close) >= 0.9 * len(close) > 40
+
+
+@pytest.mark.parametrize("controller, speed, runs", [("low", "6", 1000), ("mid", "30", 1000), ("low", "200", 400)])
+def test_long_steps_find_what_the_base_step_finds(tmp_path, controller, speed, runs):
+    """The exact campaign with long steps (master::Coarse on the IfpMirror's reach_time and the
+    camera's window_end) against the same seeds at the base step throughout, as a master that
+    ignores the hints steps: the same receivers found for at least 99.9 % of them, at the same
+    times within one camera window."""
+    base = ["mc", "exact", "--controller", controller, "--speed", speed, "--seed", "5", "--runs", str(runs)]
+    lisa_acq(*base, "--results", str(tmp_path / "long.jsonl"))
+    lisa_acq(*base, "--base-steps", "--results", str(tmp_path / "base.jsonl"))
+    long_header, long_steps = records(tmp_path / "long.jsonl")
+    base_header, base_steps = records(tmp_path / "base.jsonl")
+    assert long_header["campaign"]["steps"] == "long" and "steps" not in base_header["campaign"]
+    pairs = [(a["record"], b["record"]) for a, b in zip(long_steps, base_steps)]
+    assert len(pairs) == runs and all(a["receiver"] == b["receiver"] for a, b in pairs)
+    same = sum(a["detected"] == b["detected"] for a, b in pairs)
+    assert same >= 0.999 * runs, f"{runs - same} of {runs} outcomes differ"
+    window = 1e-6 / (float(speed) * 1e-6)
+    both = [(a["time"], b["time"]) for a, b in pairs if a["detected"] and b["detected"]]
+    assert all(abs(x - y) <= window for x, y in both)
+    assert len(both) > 0.9 * runs

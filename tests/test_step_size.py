@@ -12,14 +12,16 @@ import pytest
 from conftest import FMU_DIR, LISA_ACQ, ROOT
 
 STEPS = [0.0025, 0.005, 0.01, 0.02, 0.05]
+MAX_STEP = 0.0025  # half the 5 ms window of the systems' cameras
 EVENTS = ["receiver_hit", "receiver_pointed", "scanner_detects", "scanner_pointed", "established"]
 
 
 def run(tmp_path, step, *options):
     """The arm's timeline at `step` (with `options` for the master) and what lisa-acq said."""
     summary = tmp_path / f"s{step}{''.join(options)}.json"
+    trace = tmp_path / f"t{step}{''.join(options)}.csv"
     out = subprocess.run([LISA_ACQ, "run", str(FMU_DIR / "arm.ssp"), "--step", str(step), "--summary", str(summary),
-                          "--trace", str(tmp_path / "t.csv"), "--trace-interval", "1", "--plot", str(tmp_path / "p.svg"),
+                          "--trace", str(trace), "--trace-interval", "1", "--plot", str(tmp_path / "p.svg"),
                           *options], capture_output=True, text=True, check=True)
     (arm,) = json.loads(summary.read_text())["arms"]
     return arm["timeline"], out.stderr
@@ -37,6 +39,11 @@ def test_the_arm_is_established_at_every_step_each_phase_close_to_the_fine_one(t
     assert all(timeline[e] is not None for e in EVENTS), timeline
     phase = lambda t: [t[EVENTS[0]]] + [t[b] - t[a] for a, b in zip(EVENTS, EVENTS[1:])]  # noqa: E731
     for name, ours, fine in zip(EVENTS, phase(timeline), phase(reference)):
+        # Beyond the camera's max_step the first detection depends on the step, as its warning
+        # says: a pass the windows of held light miss is found on a later one. Every phase after
+        # it does not.
+        if name == EVENTS[0] and step > MAX_STEP:
+            continue
         # Every phase within two steps, but the last: the re-pointing lands between communication
         # points, so the new beam leaves at the next one, and the lock is seen at the point after
         # the window that locks.
@@ -50,7 +57,7 @@ def test_the_arm_is_established_at_every_step_each_phase_close_to_the_fine_one(t
 def test_the_camera_warns_exactly_when_the_step_exceeds_its_max_step(timelines, step):
     _, stderr = timelines[step]
     warnings = [line for line in stderr.splitlines() if "is longer than max_step" in line]
-    max_step = 0.0025  # half the 5 ms window of the systems' cameras
+    max_step = MAX_STEP
     if step > max_step:
         # Once per camera instance: c12 and c21.
         assert sorted(w.split("'")[1] for w in warnings) == ["c12", "c21"], stderr

@@ -11,7 +11,7 @@ use fmu_variables::attitude_control;
 use nalgebra::SVector;
 use std::path::Path;
 use std::time::Instant;
-use studies::single_scan::{Exact, Hsm, ScanSetup};
+use studies::single_scan::{Exact, Hsm, HsmCamera, ScanSetup};
 
 use studies::design::Controller;
 use units::URAD;
@@ -130,4 +130,94 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
         rounds,
     )?;
     Ok(())
+}
+
+/// Runs of `e` per second on one thread, with one worker and after one unmeasured run (the
+/// worker is built and the tables filled once per campaign, not per run).
+fn runs_per_second<E: Experiment>(e: &E, runs: u64) -> Result<f64> {
+    let mut worker = e.worker()?;
+    e.run(&mut worker, u64::MAX)?;
+    let started = Instant::now();
+    for seed in 0..runs {
+        e.run(&mut worker, seed)?;
+    }
+    Ok(runs as f64 / started.elapsed().as_secs_f64())
+}
+
+/// Campaign throughput: runs per second per core of every single-scan model at the speeds of
+/// Fig. 5, the exact model with long steps against the base step; the speed-up from one to two
+/// threads; the peak memory of campaigns of 1e4 and 1e5 runs.
+pub fn campaigns(fmu_dir: &Path, exe: &Path, scale: f64) -> Result<()> {
+    println!("Single-scan campaigns, 50 mHz controller at its design track width: runs/s on one thread");
+    println!(
+        "{:>14} {:>10} {:>14} {:>14} {:>14} {:>9}",
+        "gamma urad/s", "HSM", "HSM camera", "exact long", "exact base", "long/base"
+    );
+    let n = |runs: f64| ((runs * scale).round() as u64).max(5);
+    for g in [0.2, 6.0, 30.0, 200.0] {
+        let s = ScanSetup::design(Controller::Low, g * URAD)?;
+        let exact = |long_steps| Exact {
+            setup: s,
+            system: fmu_dir.join("single_scan.ssp"),
+            fmu_dirs: Vec::new(),
+            step: None,
+            coupling: studies::coupling::Coupling::default(),
+            long_steps,
+        };
+        let hsm = runs_per_second(&Hsm(s), n(2000.0))?;
+        let camera = runs_per_second(&HsmCamera(s), n(2000.0))?;
+        let long = runs_per_second(&exact(true), n(1000.0))?;
+        // The base step costs in proportion to the scan's duration, the longest at 0.2 urad/s.
+        let base = runs_per_second(&exact(false), n(if g < 1.0 { 20.0 } else { 200.0 }))?;
+        println!("{g:>14} {hsm:>10.0} {camera:>14.0} {long:>14.0} {base:>14.0} {:>9.1}", long / base);
+    }
+
+    let s = ScanSetup::design(Controller::Low, 6.0 * URAD)?;
+    let e = Exact {
+        setup: s,
+        system: fmu_dir.join("single_scan.ssp"),
+        fmu_dirs: Vec::new(),
+        step: None,
+        coupling: studies::coupling::Coupling::default(),
+        long_steps: true,
+    };
+    let dir = tempfile::tempdir()?;
+    let runs = n(4000.0);
+    let mut took = [0.0; 2];
+    for (k, threads) in [1, 2].into_iter().enumerate() {
+        let started = Instant::now();
+        campaign::execute(&e, runs, 1, &dir.path().join(format!("t{threads}.jsonl")), threads)?;
+        took[k] = started.elapsed().as_secs_f64();
+    }
+    println!(
+        "\nExact campaign of {runs} runs at 6 urad/s with long steps: {:.2} s on 1 thread, {:.2} s on 2: speed-up {:.2}",
+        took[0],
+        took[1],
+        took[0] / took[1]
+    );
+
+    // The peak resident memory of whole `lisa-acq mc` processes, read from the kernel's
+    // accounting of each finished child.
+    println!("\nPeak memory of a whole `lisa-acq mc hsm --speed 200` process (2 threads)");
+    for runs in [10_000u64, 100_000] {
+        let results = dir.path().join(format!("m{runs}.jsonl"));
+        let status = std::process::Command::new(exe)
+            .args(["mc", "hsm", "--speed", "200", "--threads", "2", "--runs", &runs.to_string()])
+            .arg("--results")
+            .arg(&results)
+            .stdout(std::process::Stdio::null())
+            .status()?;
+        anyhow::ensure!(status.success(), "lisa-acq mc failed: {status}");
+        println!("  {runs:>7} runs: {:.1} MiB", peak_child_memory() / 1048576.0);
+    }
+    Ok(())
+}
+
+/// The largest peak resident set of the children waited for so far [bytes]: with one child
+/// waited for at a time, each in turn larger, it is the last one's.
+fn peak_child_memory() -> f64 {
+    // SAFETY: getrusage writes into the struct it is given, here a zeroed one of the right type.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
+    usage.ru_maxrss as f64 * 1024.0
 }

@@ -219,7 +219,9 @@ enum Command {
     /// Speed comparisons run side by side (ratios): jitter output, light-time wait, HSM vs exact
     Bench {
         /// models: the model comparisons; master: the master's cost per FMU step beside libcosim
-        /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy)
+        /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy); campaigns: runs/s
+        /// of every single-scan model at 0.2, 6, 30 and 200 urad/s, long against base steps, one
+        /// against two threads, and the peak memory of campaigns of 1e4 and 1e5 runs
         #[arg(value_enum, default_value_t = BenchChoice::All)]
         what: BenchChoice,
         /// Alternating rounds per model comparison
@@ -240,6 +242,9 @@ enum Command {
         /// Python with fmpy and libcosimpy for the master comparison
         #[arg(long, default_value = "target/test-venv/bin/python")]
         python: PathBuf,
+        /// Runs of the campaign comparison, as a multiple of its defaults
+        #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+        scale: f64,
     },
     /// The acquisition against the communication step (1 to 200 ms, Jacobi and Gauss-Seidel):
     /// docs/step-size.md, its plot and data
@@ -392,6 +397,7 @@ enum BenchChoice {
     All,
     Models,
     Master,
+    Campaigns,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -692,9 +698,12 @@ fn cli() -> Result<()> {
                 (sigma.into_iter().map(urad).collect(), at.into_iter().map(urad).collect());
             rd_report::run(&sigma, urad(window_path), &at, &out.map_or_else(figures_dir, Ok)?)?
         }
-        Command::Bench { what, rounds, master_rounds, components, seconds, step, python } => {
+        Command::Bench { what, rounds, master_rounds, components, seconds, step, python, scale } => {
             if matches!(what, BenchChoice::All | BenchChoice::Models) {
                 bench::run(&target_dir("fmu")?, rounds as usize)?;
+            }
+            if matches!(what, BenchChoice::All | BenchChoice::Campaigns) {
+                bench::campaigns(&target_dir("fmu")?, &std::env::current_exe()?, scale)?;
             }
             if matches!(what, BenchChoice::All | BenchChoice::Master) {
                 master_bench::run(&master_bench::Options {

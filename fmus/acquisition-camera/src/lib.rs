@@ -71,6 +71,9 @@ pub struct AcquisitionCamera {
     /// The window that detected: its end, measurement and line-of-sight time.
     detection: Option<(f64, Measurement, f64)>,
     rng: ChaCha8Rng,
+    /// The last step's light was too faint to detect: no window could collect a detection's
+    /// energy from it, so no detection depended on the step.
+    faint: bool,
 }
 
 impl AcquisitionCamera {
@@ -158,6 +161,7 @@ impl Model for AcquisitionCamera {
             last: None,
             detection: None,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            faint: false,
         })
     }
 
@@ -189,6 +193,10 @@ impl Model for AcquisitionCamera {
             spot_time: (v.spot_time, rate(rates, vr::SPOT_TIME)),
         };
         let end = time + step;
+        let brightest = light.power.0.max(light.power.0 + light.power.1 * step);
+        let detection =
+            self.detector.photons_for_snr(self.snr_threshold, self.integration_time) * self.detector.photon_energy();
+        self.faint = self.energy + brightest * self.integration_time < detection;
         let mut at = time;
         loop {
             let boundary = self.start + (self.window + 1) as f64 * self.integration_time;
@@ -205,8 +213,12 @@ impl Model for AcquisitionCamera {
 
     /// Half a window: the inputs are held (or, with derivatives, extrapolated on a straight
     /// line) over each step, so a longer step sees one power and spot, or one straight piece of
-    /// them, for a whole window or more.
+    /// them, for a whole window or more. Unless the light held was too faint for any window to
+    /// detect (a master stepping over the time the beam is far away).
     fn max_step(&self) -> Option<(f64, &'static str)> {
+        if self.faint {
+            return None;
+        }
         Some((
             self.integration_time / 2.0,
             "the sensor power and spot are held (or, with input derivatives, extrapolated on a straight line) \

@@ -49,11 +49,21 @@ impl Model for AttitudeControl {
     }
 }
 
+/// The loop figures found so far, per controller.
+static FOUND: std::sync::Mutex<Vec<(Controller, [f64; 3])>> = std::sync::Mutex::new(Vec::new());
+
+/// Empties [`FOUND`] when the library is unloaded, so that nothing it allocated outlives it.
+#[dtor::dtor(unsafe)]
+fn free_figures() {
+    if let Ok(mut found) = FOUND.try_lock() {
+        *found = Vec::new();
+    }
+}
+
 /// Bandwidth [Hz], crossover [Hz] and phase margin [rad] of the loop closed by `k`: searched
 /// along the frequency response once per controller and process, since every run of a campaign
 /// initializes the FMU again with the same controller.
 fn loop_figures(k: &Controller) -> Result<[f64; 3], String> {
-    static FOUND: std::sync::Mutex<Vec<(Controller, [f64; 3])>> = std::sync::Mutex::new(Vec::new());
     let mut found = FOUND.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     if let Some((_, f)) = found.iter().find(|(c, _)| c == k) {
         return Ok(*f);

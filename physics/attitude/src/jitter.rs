@@ -262,10 +262,22 @@ struct Tables {
     between: Between,
 }
 
+/// The tables built so far, per configuration (seed aside).
+static BUILT: Mutex<Vec<(JitterConfig, Arc<Tables>)>> = Mutex::new(Vec::new());
+
+/// Empties [`BUILT`] when the library is unloaded (dlclose) or the process exits, so that no
+/// table outlives the code that owns it.
+#[dtor::dtor(unsafe)]
+fn free_tables() {
+    // try_lock: at exit another thread may still hold the lock, and then the OS reclaims all.
+    if let Ok(mut built) = BUILT.try_lock() {
+        *built = Vec::new();
+    }
+}
+
 impl Tables {
     /// The tables of `config` (its seed aside), built once per configuration and process.
     fn of(config: &JitterConfig) -> Result<Arc<Tables>, String> {
-        static BUILT: Mutex<Vec<(JitterConfig, Arc<Tables>)>> = Mutex::new(Vec::new());
         let key = JitterConfig { seed: 0, ..*config };
         let mut built = BUILT.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         if let Some((_, t)) = built.iter().find(|(k, _)| *k == key) {
