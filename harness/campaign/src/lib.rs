@@ -150,6 +150,9 @@ fn lock(results: &Path) -> Result<std::fs::File> {
     }
 }
 
+/// The most runs handed over at once.
+const CHUNK: usize = 64;
+
 /// Runs (or completes) a campaign of `runs` runs and returns every record in run order.
 pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Vec<E::Record>> {
     let header = Header { campaign: e.describe(), seed };
@@ -176,7 +179,11 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
         );
         let next = AtomicUsize::new(0);
         let stop = AtomicBool::new(false);
-        let (tx, rx) = mpsc::channel::<Result<(u64, u64, E::Record)>>();
+        // Runs are claimed and handed over in chunks, so that a run of a tenth of a millisecond
+        // does not wait for a hand-over and a write of its own; a chunk is written and flushed as
+        // it arrives, so an interruption loses at most the chunks under way.
+        let chunk = (todo.len() / (8 * threads.max(1))).clamp(1, CHUNK);
+        let (tx, rx) = mpsc::channel::<Result<Vec<(u64, u64, E::Record)>>>();
         std::thread::scope(|scope| -> Result<()> {
             for _ in 0..threads.max(1) {
                 let tx = tx.clone();
@@ -190,29 +197,43 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
                         }
                     };
                     while !stop.load(Ordering::Relaxed) {
-                        let k = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(&index) = todo.get(k) else { break };
-                        let s = run_seed(seed, index);
-                        let r = e
-                            .run(&mut worker, s)
-                            .and_then(|rec| e.check(s, &rec).map(|_| rec).map_err(anyhow::Error::msg))
-                            .with_context(|| format!("run {index} (seed {s})"));
-                        if tx.send(r.map(|rec| (index, s, rec))).is_err() {
+                        let k = next.fetch_add(chunk, Ordering::Relaxed);
+                        let Some(claimed) = todo.get(k..(k + chunk).min(todo.len())).filter(|c| !c.is_empty()) else {
+                            break;
+                        };
+                        let finished = claimed
+                            .iter()
+                            .map(|&index| {
+                                let s = run_seed(seed, index);
+                                e.run(&mut worker, s)
+                                    .and_then(|rec| e.check(s, &rec).map(|_| rec).map_err(anyhow::Error::msg))
+                                    .with_context(|| format!("run {index} (seed {s})"))
+                                    .map(|rec| (index, s, rec))
+                            })
+                            .collect::<Result<Vec<_>>>();
+                        let failed = finished.is_err();
+                        if tx.send(finished).is_err() || failed {
                             break;
                         }
                     }
                 });
             }
             drop(tx);
+            let mut text = String::new();
             for r in rx {
                 match r {
-                    Ok((run, seed, record)) => {
-                        let line = Line { run, seed, record };
-                        writeln!(out, "{}", serde_json::to_string(&line)?)
+                    Ok(finished) => {
+                        text.clear();
+                        for (run, seed, record) in finished {
+                            let line = Line { run, seed, record };
+                            text.push_str(&serde_json::to_string(&line)?);
+                            text.push('\n');
+                            done.insert(run, line.record);
+                            bar.inc(1);
+                        }
+                        out.write_all(text.as_bytes())
                             .and_then(|_| out.flush())
                             .with_context(|| format!("cannot append to {}", results.display()))?;
-                        done.insert(run, line.record);
-                        bar.inc(1);
                     }
                     Err(err) => {
                         stop.store(true, Ordering::Relaxed);

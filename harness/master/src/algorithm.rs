@@ -52,8 +52,9 @@ pub trait Algorithm {
 /// needs the base step until some later time (for example the IfpMirror's `reach_time`, when no
 /// beam can come near a receiver). The long step ends on the latest base-step point not after the
 /// earliest of those times and, given a boundary output (the AcquisitionCamera's `window_end`)
-/// and its period, on a boundary, so that every window near a pass is integrated over the same
-/// base steps as without long steps. Components must accept variable communication steps.
+/// and its period, starts and ends on boundaries, so that every window near a pass is integrated
+/// over the same base steps as without long steps. Components must accept variable
+/// communication steps.
 pub struct Coarse {
     inner: Box<dyn Algorithm>,
     /// Outputs holding "no base step is needed before this time" [s].
@@ -102,8 +103,10 @@ impl Algorithm for Coarse {
         }
         if let Some((v, period)) = &self.boundary {
             let next = system.real(v)?;
-            // The latest boundary not after `until`; none ahead: the base step.
-            if until < next {
+            // Long steps run from boundary to boundary: from inside a window the base step, so
+            // that a window begun near a pass ends as at the base step; then to the latest
+            // boundary not after `until`.
+            if next - t < period * (1.0 - 1e-9) || until < next {
                 return Ok(1);
             }
             until = next + ((until - next) / period).floor() * period;

@@ -101,9 +101,11 @@ pub fn scan_once(
     let time = |k: u64| (k as f64 * dt).min(duration);
     let mut k = 0;
     while k <= steps {
+        let t = time(k);
+        let phi = spiral.angle_at(t);
         if k % per_window == 0 {
             let window_end = time(k + per_window - 1);
-            match spiral.next_near(time(k), receiver, reach, Near::Line) {
+            match spiral.next_near_from(t, phi, receiver, reach, Near::Line) {
                 None => break,
                 Some(near) if near > window_end => {
                     // On to the window holding the first sample at or after `near`.
@@ -114,8 +116,7 @@ pub fn scan_once(
                 Some(_) => {}
             }
         }
-        let t = time(k);
-        let ([x, y], r) = spiral.position(t);
+        let ([x, y], r) = spiral.at_angle(phi);
         let offset = match (jitter, platform.as_mut()) {
             (RadialJitter::Platform(_), Some(j)) => j.axis_at(0, t).0,
             (RadialJitter::FrozenPerPass { sigma }, _) => {

@@ -52,9 +52,9 @@ type Augmented = SMatrix<f64, 7, 7>;
 /// a campaign of one cannot resume from the other.
 pub const REALISATION: &str = "dyadic-bridge";
 
-/// Depth of the dyadic bridge: a block spans 2^LEVELS units (at least 19 days at 10 Hz), and
+/// Depth of the dyadic bridge: a block spans 2^LEVELS units (at least 7 hours at 10 Hz), and
 /// reaching any unit of it evaluates at most LEVELS midpoints.
-pub const LEVELS: usize = 22;
+pub const LEVELS: usize = 16;
 
 /// Propagation between grid points, in whole nanoseconds: exp(M 2^j ns) for every bit j of a
 /// grid interval. Any time into the interval is a product of at most 24 of them (10 ms grid) on

@@ -43,7 +43,13 @@ impl Spiral {
 
     /// Arc length from the centre to angle phi [rad on sky].
     pub fn arc_length(&self, phi: f64) -> f64 {
-        0.5 * self.b() * (phi * (1.0 + phi * phi).sqrt() + phi.asinh())
+        Self::arc_length_of(self.b(), phi, (1.0 + phi * phi).sqrt())
+    }
+
+    /// s(phi) with q = sqrt(1 + phi^2) given: asinh(phi) = ln(phi + q) for the angles of a
+    /// spiral (phi >= 0), a logarithm and no more.
+    fn arc_length_of(b: f64, phi: f64, q: f64) -> f64 {
+        0.5 * b * (phi * q + (phi + q).ln())
     }
 
     /// The angle phi at which the arc length is s.
@@ -54,7 +60,8 @@ impl Spiral {
         let b = self.b();
         let mut phi = (2.0 * s / b).sqrt();
         for _ in 0..100 {
-            let step = (self.arc_length(phi) - s) / (b * (1.0 + phi * phi).sqrt());
+            let q = (1.0 + phi * phi).sqrt();
+            let step = (Self::arc_length_of(b, phi, q) - s) / (b * q);
             phi -= step;
             if step.abs() <= 1e-15 * phi.max(1.0) {
                 break;
@@ -81,9 +88,14 @@ impl Spiral {
     /// Deflection (x, y) [rad] and radius [rad] a time t after the scan started (t within one
     /// scan).
     pub fn position(&self, t: f64) -> ([f64; 2], f64) {
-        let phi = self.angle_at_arc_length(self.speed * t);
+        self.at_angle(self.angle_at_arc_length(self.speed * t))
+    }
+
+    /// Deflection (x, y) [rad] and radius [rad] at spiral angle phi.
+    pub fn at_angle(&self, phi: f64) -> ([f64; 2], f64) {
         let r = self.b() * phi;
-        ([r * phi.cos(), r * phi.sin()], r)
+        let (sin, cos) = phi.sin_cos();
+        ([r * cos, r * sin], r)
     }
 
     /// Velocity (dx/dt, dy/dt) [rad/s] a time t after the scan started: with ds/dphi =
@@ -127,9 +139,14 @@ impl Spiral {
     /// are a superset of those at which the beam is that near, and a search may skip every time
     /// before the one returned.
     pub fn next_near(&self, t: f64, w: [f64; 2], reach: f64, near: Near) -> Option<f64> {
+        self.next_near_from(t, self.angle_at(t.max(0.0)), w, reach, near)
+    }
+
+    /// [`Spiral::next_near`] with the spiral angle at `t`, `phi`, known.
+    pub fn next_near_from(&self, t: f64, phi: f64, w: [f64; 2], reach: f64, near: Near) -> Option<f64> {
         let distance = w[0].hypot(w[1]);
         let end = self.final_angle();
-        let (mut from, mut to) = (self.angle_at(t.max(0.0)), end);
+        let (mut from, mut to) = (phi, end);
         if near == Near::Point {
             from = from.max((distance - reach) / self.b());
             to = to.min((distance + reach) / self.b());
