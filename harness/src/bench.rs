@@ -186,7 +186,13 @@ pub fn campaigns(fmu_dir: &Path, exe: &Path, scale: f64) -> Result<()> {
     let mut took = [0.0; 2];
     for (k, threads) in [1, 2].into_iter().enumerate() {
         let started = Instant::now();
-        campaign::execute(&e, runs, 1, &dir.path().join(format!("t{threads}.jsonl")), threads)?;
+        campaign::execute::<_, studies::single_scan::Tally>(
+            &e,
+            runs,
+            1,
+            &dir.path().join(format!("t{threads}.jsonl")),
+            threads,
+        )?;
         took[k] = started.elapsed().as_secs_f64();
     }
     println!(

@@ -7,7 +7,7 @@ use anyhow::Result;
 use std::path::PathBuf;
 use studies::coupling::Coupling;
 use studies::design::{Controller, Jitter, Model};
-use studies::single_scan::{execute, summarise, Exact, ScanSetup, Summary};
+use studies::single_scan::{execute, Exact, ScanSetup, Summary};
 use units::URAD;
 
 pub struct Options {
@@ -47,8 +47,7 @@ pub fn run(o: &Options) -> Result<Summary> {
         coupling: Coupling::default(),
         long_steps: o.long_steps,
     };
-    let records = execute(o.model, &exact, o.runs, o.seed, &o.results, o.threads)?;
-    let s = summarise(&records);
+    let s = execute(o.model, &exact, o.runs, o.seed, &o.results, o.threads)?;
     let analytic = p_tot(track_width, rd, sigma_n, 3);
     println!(
         "{} model, controller {}, jitter {jitter}: gamma {} urad/s, D_t {:.3} urad, R_d {:.3} urad, sigma_uc {} urad, F {}",

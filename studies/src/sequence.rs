@@ -293,14 +293,44 @@ pub fn acquire<'a>(
     Ok((rec, end))
 }
 
-/// For the runs of a full-sequence campaign in which every arm was established, the time the
-/// last one was.
-pub fn established_times(records: &[Vec<Timeline>]) -> Vec<f64> {
-    records
-        .iter()
-        .filter_map(|arms| arms.iter().map(|t| t.established).collect::<Option<Vec<f64>>>())
-        .map(|t| t.into_iter().fold(0.0, f64::max))
-        .collect()
+/// What a full-sequence campaign keeps: per run, whether every arm was established, and the time
+/// the last one was, summed (and squared) in whole nanoseconds, exact in any order.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EstablishedTimes {
+    /// The runs.
+    pub runs: u64,
+    /// Those in which every arm was established.
+    pub established: u64,
+    sum_ns: i128,
+    sum_sq_ns: i128,
+}
+
+impl campaign::Fold<Vec<Timeline>> for EstablishedTimes {
+    fn add(&mut self, _run: u64, arms: &Vec<Timeline>) {
+        self.runs += 1;
+        if let Some(last) = arms.iter().map(|t| t.established).try_fold(0.0, |a, e| Some(f64::max(a, e?))) {
+            let ns = (last * 1e9).round() as i128;
+            self.established += 1;
+            self.sum_ns += ns;
+            self.sum_sq_ns += ns * ns;
+        }
+    }
+}
+
+impl EstablishedTimes {
+    /// The mean time of the last arm over the established runs [s].
+    pub fn mean(&self) -> f64 {
+        self.sum_ns as f64 / 1e9 / self.established.max(1) as f64
+    }
+
+    /// The standard error of that mean [s].
+    pub fn standard_error(&self) -> f64 {
+        let n = self.established as i128;
+        // n sum(t^2) - (sum t)^2 = n (n - 1) s^2, exact in integers.
+        let spread = (n * self.sum_sq_ns - self.sum_ns * self.sum_ns).max(0) as f64;
+        let variance = spread / (n * (n - 1)).max(1) as f64;
+        variance.sqrt() / 1e9 / (n.max(1) as f64).sqrt()
+    }
 }
 
 /// Full-sequence Monte Carlo: each run draws the geometry and every seed from its own seed and

@@ -390,32 +390,26 @@ impl Experiment for Exact {
 }
 
 /// Runs, or resumes from `results`, a campaign of `runs` scans of `model` on `exact.setup`, the
-/// run seeds derived from `seed`; the exact model steps `exact`'s system, the HSMs read only its
-/// setup.
-pub fn execute(
-    model: Model,
-    exact: &Exact,
-    runs: u64,
-    seed: u64,
-    results: &Path,
-    threads: usize,
-) -> Result<Vec<ScanRecord>> {
+/// run seeds derived from `seed`, and returns its statistics; the exact model steps `exact`'s
+/// system, the HSMs read only its setup.
+pub fn execute(model: Model, exact: &Exact, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Summary> {
     let setup = exact.setup;
     match model {
-        Model::Hsm => campaign::execute(&Hsm(setup), runs, seed, results, threads),
+        Model::Hsm => campaign::execute::<_, Tally>(&Hsm(setup), runs, seed, results, threads),
         Model::HsmCamera => {
             if setup.jitter != Jitter::Platform {
                 bail!("hsm-camera runs the platform jitter only");
             }
-            campaign::execute(&HsmCamera(setup), runs, seed, results, threads)
+            campaign::execute::<_, Tally>(&HsmCamera(setup), runs, seed, results, threads)
         }
         Model::Exact => {
             if setup.jitter == Jitter::Frozen {
                 bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
             }
-            campaign::execute(exact, runs, seed, results, threads)
+            campaign::execute::<_, Tally>(exact, runs, seed, results, threads)
         }
     }
+    .map(|t| t.summary())
 }
 
 /// The statistics of a finished campaign.
@@ -429,15 +423,37 @@ pub struct Summary {
     pub mean_time: f64,
 }
 
-/// The statistics of a campaign's records.
-pub fn summarise(records: &[ScanRecord]) -> Summary {
-    let inside: Vec<&ScanRecord> = records.iter().filter(|r| r.inside).collect();
-    let misses = inside.iter().filter(|r| !r.detected).count() as u64;
-    let found: Vec<f64> = records.iter().filter_map(|r| r.time).collect();
-    Summary {
-        p_fail: clopper_pearson(misses, inside.len() as u64),
-        outside: clopper_pearson((records.len() - inside.len()) as u64, records.len() as u64),
-        mean_time: found.iter().sum::<f64>() / found.len().max(1) as f64,
+/// A campaign's records as it keeps them: counts, and the detection times summed in whole
+/// nanoseconds, so that the sum is exact whatever order the runs finish in.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Tally {
+    runs: u64,
+    inside: u64,
+    misses: u64,
+    found: u64,
+    time_ns: i128,
+}
+
+impl campaign::Fold<ScanRecord> for Tally {
+    fn add(&mut self, _run: u64, r: &ScanRecord) {
+        self.runs += 1;
+        self.inside += r.inside as u64;
+        self.misses += (r.inside && !r.detected) as u64;
+        if let Some(t) = r.time {
+            self.found += 1;
+            self.time_ns += (t * 1e9).round() as i128;
+        }
+    }
+}
+
+impl Tally {
+    /// The statistics.
+    pub fn summary(&self) -> Summary {
+        Summary {
+            p_fail: clopper_pearson(self.misses, self.inside),
+            outside: clopper_pearson(self.runs - self.inside, self.runs),
+            mean_time: self.time_ns as f64 / 1e9 / self.found.max(1) as f64,
+        }
     }
 }
 
@@ -465,8 +481,8 @@ mod tests {
     fn hsm_with_frozen_jitter_reproduces_the_analytical_model() {
         let dir = tempfile::tempdir().unwrap();
         let s = setup(Jitter::Frozen);
-        let records = campaign::execute(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap();
-        let summary = summarise(&records);
+        let summary =
+            campaign::execute::<_, Tally>(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap().summary();
         // Eq. P_tot, and the same assumption on the true spiral.
         let geometric = frozen_p_fail(&s.spiral(), s.rd, s.sigma_n, s.sigma_uc, 100, 32);
         for expected in [p_tot(s.track_width, s.rd, s.sigma_n, 3), geometric] {
@@ -483,8 +499,9 @@ mod tests {
     #[test]
     fn hsm_without_jitter_finds_every_receiver_inside_when_tracks_overlap() {
         let dir = tempfile::tempdir().unwrap();
-        let records = campaign::execute(&Hsm(setup(Jitter::Off)), 300, 5, &dir.path().join("r.jsonl"), 2).unwrap();
-        let s = summarise(&records);
+        let s = campaign::execute::<_, Tally>(&Hsm(setup(Jitter::Off)), 300, 5, &dir.path().join("r.jsonl"), 2)
+            .unwrap()
+            .summary();
         assert_eq!(s.p_fail.successes, 0);
         assert!(s.p_fail.trials > 290);
     }

@@ -10,7 +10,7 @@
 
 use crate::coupling::Coupling;
 use crate::sequence::FullSequence;
-use crate::single_scan::{summarise, Exact, ScanSetup};
+use crate::single_scan::{Exact, ScanSetup, Tally};
 use anyhow::Result;
 use campaign::Proportion;
 use plotters::prelude::*;
@@ -149,14 +149,13 @@ pub fn compute(o: &Options) -> Result<Study> {
                 };
                 let tag = coupling.tag();
                 let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
-                let records = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
-                let times = crate::sequence::established_times(&records);
+                let times: crate::sequence::EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
                 sequences.push(SequencePoint {
                     system,
                     coupling,
                     step,
-                    established: campaign::clopper_pearson(times.len() as u64, records.len() as u64),
-                    mean_time: times.iter().sum::<f64>() / times.len().max(1) as f64,
+                    established: campaign::clopper_pearson(times.established, times.runs),
+                    mean_time: times.mean(),
                 });
             }
         }
@@ -189,8 +188,8 @@ pub fn compute(o: &Options) -> Result<Study> {
                     o.scan_runs,
                     o.seed
                 ));
-                let records = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
-                let p_fail = summarise(&records).p_fail;
+                let tally: Tally = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
+                let p_fail = tally.summary().p_fail;
                 scans.push(ScanPoint { speed, step, camera_step: step == own, input_derivatives, p_fail });
             }
         }

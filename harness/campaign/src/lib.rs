@@ -11,7 +11,11 @@
 //!   and its run computed again. While a campaign runs, `<results>.lock` is locked, so a second
 //!   process on the same file is refused instead of interleaving lines.
 //! - Workers each own their simulator (FMU instances are reused with fmi2Reset) and pull run
-//!   indices from a shared counter; results are reported in run order.
+//!   indices from a shared counter.
+//! - What a campaign returns is a [`Fold`] of its records, added one at a time as they come (from
+//!   the file, then from the workers): a summary that adds exactly (counts, integer sums) is the
+//!   same whatever the order, and memory stays flat in the number of runs (a byte per run for
+//!   which are done). A `BTreeMap<u64, Record>` keeps every record, by run.
 
 #![warn(missing_docs)]
 use anyhow::{bail, Context, Result};
@@ -45,6 +49,23 @@ pub trait Experiment: Sync {
     fn check(&self, seed: u64, record: &Self::Record) -> std::result::Result<(), String>;
 }
 
+/// What a campaign keeps of its records: a summary folded from them one at a time. The runs come
+/// in any order (threads, resumes), so a fold whose result must not depend on it adds exactly.
+pub trait Fold<R>: Default {
+    /// Adds the record of run `run`.
+    fn add(&mut self, run: u64, record: &R);
+}
+
+/// Every record, by run.
+impl<R: Clone> Fold<R> for BTreeMap<u64, R> {
+    fn add(&mut self, run: u64, record: &R) {
+        self.insert(run, record.clone());
+    }
+}
+
+/// The longest line a results file may hold: a record is a few hundred bytes.
+const MAX_LINE: u64 = 1 << 20;
+
 /// Seed of run `index`: SplitMix64 of the campaign seed and the index.
 pub fn run_seed(campaign_seed: u64, index: u64) -> u64 {
     let mut z = campaign_seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(0xD1B5_4A32_D192_ED03);
@@ -66,37 +87,66 @@ struct Line<R> {
     record: R,
 }
 
-/// The intact records of a results file, by run; what was dropped is reported on stderr.
-fn read_results<E: Experiment>(e: &E, header: &Header, results: &Path) -> Result<BTreeMap<u64, E::Record>> {
+/// Folds the intact records of a results file for runs below `runs` into `fold`, marking them in
+/// `done`; what was dropped is reported on stderr and the file rewritten without it.
+fn read_results<E: Experiment, F: Fold<E::Record>>(
+    e: &E,
+    header: &Header,
+    results: &Path,
+    fold: &mut F,
+    done: &mut [bool],
+) -> Result<()> {
+    use std::io::BufRead;
     let name = results.display();
-    let bytes = std::fs::read(results).with_context(|| format!("cannot read {name}"))?;
-    let mut lines = bytes.split(|&b| b == b'\n');
-    let first = std::str::from_utf8(lines.next().unwrap_or_default())
-        .with_context(|| format!("{name}: line 1 is not UTF-8"))?;
+    let file = std::fs::File::open(results).with_context(|| format!("cannot read {name}"))?;
+    let mut reader = std::io::BufReader::new(file);
+    // The intact lines, kept in case the file must be rewritten without the others.
+    let tmp = results.with_extension("rewrite");
+    let mut intact = std::io::BufWriter::new(
+        std::fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?,
+    );
+    let mut raw = Vec::new();
+    let mut read_line = |raw: &mut Vec<u8>| -> Result<bool> {
+        raw.clear();
+        let n = std::io::Read::take(&mut reader, MAX_LINE)
+            .read_until(b'\n', raw)
+            .with_context(|| format!("cannot read {name}"))?;
+        if raw.last() == Some(&b'\n') {
+            raw.pop();
+        }
+        Ok(n > 0)
+    };
+    read_line(&mut raw)?;
+    let first = std::str::from_utf8(&raw).with_context(|| format!("{name}: line 1 is not UTF-8"))?;
     let found: Header =
         serde_json::from_str(first).with_context(|| format!("{name}: line 1 is not a campaign description"))?;
     if found.campaign != header.campaign || found.seed != header.seed {
+        let _ = std::fs::remove_file(&tmp);
         bail!(
             "{name} holds the results of another campaign ({} with seed {}); use another file",
             found.campaign,
             found.seed
         );
     }
-    let mut done = BTreeMap::new();
+    writeln!(intact, "{}", serde_json::to_string(header)?)?;
+    // Runs beyond `done` (a file of a longer campaign) are kept in the file but not folded.
+    let mut beyond = std::collections::BTreeSet::new();
     let mut dropped = 0;
-    for (n, raw) in lines.enumerate() {
-        let line_number = n + 2;
+    let mut line_number = 1;
+    while read_line(&mut raw)? {
+        line_number += 1;
         if raw.iter().all(u8::is_ascii_whitespace) {
             continue;
         }
-        let verdict = std::str::from_utf8(raw)
+        let verdict = std::str::from_utf8(&raw)
             .map_err(|_| "not UTF-8".to_string())
             .and_then(|text| serde_json::from_str::<Line<E::Record>>(text).map_err(|err| err.to_string()))
             .and_then(|l| {
                 let expected = run_seed(header.seed, l.run);
+                let seen = done.get(l.run as usize).copied().unwrap_or_else(|| beyond.contains(&l.run));
                 if l.seed != expected {
                     Err(format!("run {} carries seed {}, the campaign's seed for it is {expected}", l.run, l.seed))
-                } else if done.contains_key(&l.run) {
+                } else if seen {
                     Err(format!("run {} is recorded twice", l.run))
                 } else {
                     let run = l.run;
@@ -105,7 +155,17 @@ fn read_results<E: Experiment>(e: &E, header: &Header, results: &Path) -> Result
             });
         match verdict {
             Ok(l) => {
-                done.insert(l.run, l.record);
+                match done.get_mut(l.run as usize) {
+                    Some(d) => {
+                        *d = true;
+                        fold.add(l.run, &l.record);
+                    }
+                    None => {
+                        beyond.insert(l.run);
+                    }
+                }
+                intact.write_all(&raw)?;
+                intact.write_all(b"\n")?;
             }
             Err(why) => {
                 // A run cut off mid-write leaves a partial last line, reported the same way.
@@ -114,18 +174,15 @@ fn read_results<E: Experiment>(e: &E, header: &Header, results: &Path) -> Result
             }
         }
     }
+    drop(intact);
     if dropped > 0 {
-        // Rewrite the file with the intact lines only, through a temporary file so that a crash
-        // now loses nothing either.
-        let tmp = results.with_extension("rewrite");
-        let mut text = serde_json::to_string(header)? + "\n";
-        for (run, record) in &done {
-            text += &(serde_json::to_string(&Line { run: *run, seed: run_seed(header.seed, *run), record })? + "\n");
-        }
-        std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
+        // Replaced by the intact lines only, through the temporary file, so that a crash now
+        // loses nothing either.
         std::fs::rename(&tmp, results).with_context(|| format!("cannot replace {name}"))?;
+    } else {
+        let _ = std::fs::remove_file(&tmp);
     }
-    Ok(done)
+    Ok(())
 }
 
 /// Holds `<results>.lock` exclusively for as long as it lives.
@@ -153,27 +210,34 @@ fn lock(results: &Path) -> Result<std::fs::File> {
 /// The most runs handed over at once.
 const CHUNK: usize = 64;
 
-/// Runs (or completes) a campaign of `runs` runs and returns every record in run order.
-pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Vec<E::Record>> {
+/// Runs (or completes) a campaign of `runs` runs and returns the fold of every record.
+pub fn execute<E: Experiment, F: Fold<E::Record>>(
+    e: &E,
+    runs: u64,
+    seed: u64,
+    results: &Path,
+    threads: usize,
+) -> Result<F> {
     let header = Header { campaign: e.describe(), seed };
     if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let _lock = lock(results)?;
-    let mut done: BTreeMap<u64, E::Record> = if results.exists() {
-        read_results(e, &header, results)?
+    let mut fold = F::default();
+    let mut done = vec![false; usize::try_from(runs).context("too many runs")?];
+    if results.exists() {
+        read_results(e, &header, results, &mut fold, &mut done)?;
     } else {
         std::fs::write(results, serde_json::to_string(&header)? + "\n")
             .with_context(|| format!("cannot write {}", results.display()))?;
-        BTreeMap::new()
-    };
-    let todo: Vec<u64> = (0..runs).filter(|i| !done.contains_key(i)).collect();
-    if !todo.is_empty() {
+    }
+    let remaining = done.iter().filter(|d| !**d).count();
+    if remaining > 0 {
         let mut out = std::fs::OpenOptions::new()
             .append(true)
             .open(results)
             .with_context(|| format!("cannot append to {}", results.display()))?;
-        let bar = ProgressBar::new(runs).with_position(runs - todo.len() as u64);
+        let bar = ProgressBar::new(runs).with_position(runs - remaining as u64);
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}").expect("valid template"),
         );
@@ -182,12 +246,12 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
         // Runs are claimed and handed over in chunks, so that a run of a tenth of a millisecond
         // does not wait for a hand-over and a write of its own; a chunk is written and flushed as
         // it arrives, so an interruption loses at most the chunks under way.
-        let chunk = (todo.len() / (8 * threads.max(1))).clamp(1, CHUNK);
+        let chunk = (remaining / (8 * threads.max(1))).clamp(1, CHUNK);
         let (tx, rx) = mpsc::channel::<Result<Vec<(u64, u64, E::Record)>>>();
         std::thread::scope(|scope| -> Result<()> {
             for _ in 0..threads.max(1) {
                 let tx = tx.clone();
-                let (todo, next, stop) = (&todo, &next, &stop);
+                let (done, next, stop) = (&done, &next, &stop);
                 scope.spawn(move || {
                     let mut worker = match e.worker() {
                         Ok(w) => w,
@@ -197,13 +261,15 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
                         }
                     };
                     while !stop.load(Ordering::Relaxed) {
+                        // Chunks of run indices, the runs already done skipped.
                         let k = next.fetch_add(chunk, Ordering::Relaxed);
-                        let Some(claimed) = todo.get(k..(k + chunk).min(todo.len())).filter(|c| !c.is_empty()) else {
+                        if k >= done.len() {
                             break;
-                        };
-                        let finished = claimed
-                            .iter()
-                            .map(|&index| {
+                        }
+                        let finished = (k..(k + chunk).min(done.len()))
+                            .filter(|&i| !done[i])
+                            .map(|i| {
+                                let index = i as u64;
                                 let s = run_seed(seed, index);
                                 e.run(&mut worker, s)
                                     .and_then(|rec| e.check(s, &rec).map(|_| rec).map_err(anyhow::Error::msg))
@@ -228,7 +294,7 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
                             let line = Line { run, seed, record };
                             text.push_str(&serde_json::to_string(&line)?);
                             text.push('\n');
-                            done.insert(run, line.record);
+                            fold.add(run, &line.record);
                             bar.inc(1);
                         }
                         out.write_all(text.as_bytes())
@@ -245,7 +311,7 @@ pub fn execute<E: Experiment>(e: &E, runs: u64, seed: u64, results: &Path, threa
         })?;
         bar.finish_and_clear();
     }
-    Ok(done.into_iter().filter(|(i, _)| *i < runs).map(|(_, r)| r).collect())
+    Ok(fold)
 }
 
 /// A proportion with its 95 % Clopper-Pearson interval.
@@ -303,6 +369,11 @@ mod tests {
         }
     }
 
+    /// Every record, by run.
+    fn all(e: &Dice, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<BTreeMap<u64, u64>> {
+        execute(e, runs, seed, results, threads)
+    }
+
     fn dice(fail_at: Option<u64>) -> Dice {
         Dice { calls: AtomicU64::new(0), fail_at }
     }
@@ -310,25 +381,25 @@ mod tests {
     #[test]
     fn same_numbers_for_any_thread_count() {
         let dir = tempfile::tempdir().unwrap();
-        let one = execute(&dice(None), 500, 7, &dir.path().join("a.jsonl"), 1).unwrap();
-        let two = execute(&dice(None), 500, 7, &dir.path().join("b.jsonl"), 2).unwrap();
+        let one = all(&dice(None), 500, 7, &dir.path().join("a.jsonl"), 1).unwrap();
+        let two = all(&dice(None), 500, 7, &dir.path().join("b.jsonl"), 2).unwrap();
         assert_eq!(one, two);
-        assert_ne!(one, execute(&dice(None), 500, 8, &dir.path().join("c.jsonl"), 2).unwrap());
+        assert_ne!(one, all(&dice(None), 500, 8, &dir.path().join("c.jsonl"), 2).unwrap());
     }
 
     #[test]
     fn an_interrupted_campaign_resumes_without_recomputing() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.jsonl");
-        assert!(execute(&dice(Some(300)), 500, 7, &path, 2).is_err());
+        assert!(all(&dice(Some(300)), 500, 7, &path, 2).is_err());
         let resumed = dice(None);
-        let r = execute(&resumed, 500, 7, &path, 2).unwrap();
+        let r = all(&resumed, 500, 7, &path, 2).unwrap();
         let done_before = 500 - resumed.calls.load(Ordering::SeqCst);
         assert!(done_before >= 250, "{done_before} runs were kept");
-        assert_eq!(r, execute(&dice(None), 500, 7, &dir.path().join("fresh.jsonl"), 1).unwrap());
+        assert_eq!(r, all(&dice(None), 500, 7, &dir.path().join("fresh.jsonl"), 1).unwrap());
         // Asking again computes nothing.
         let again = dice(None);
-        execute(&again, 500, 7, &path, 2).unwrap();
+        all(&again, 500, 7, &path, 2).unwrap();
         assert_eq!(again.calls.load(Ordering::SeqCst), 0);
     }
 
@@ -336,8 +407,8 @@ mod tests {
     fn another_campaign_s_file_is_refused() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.jsonl");
-        execute(&dice(None), 10, 7, &path, 1).unwrap();
-        let e = execute(&dice(None), 10, 9, &path, 1).unwrap_err().to_string();
+        all(&dice(None), 10, 7, &path, 1).unwrap();
+        let e = all(&dice(None), 10, 9, &path, 1).unwrap_err().to_string();
         assert!(e.contains("holds the results of another campaign"), "{e}");
     }
 
@@ -345,7 +416,7 @@ mod tests {
     fn forged_damaged_and_duplicated_lines_are_dropped_and_recomputed() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.jsonl");
-        let honest = execute(&dice(None), 20, 7, &path, 1).unwrap();
+        let honest = all(&dice(None), 20, 7, &path, 1).unwrap();
         let good = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = good.lines().collect();
         let line = |run: u64, seed: u64, record: u64| format!("{{\"run\":{run},\"seed\":{seed},\"record\":{record}}}");
@@ -372,11 +443,11 @@ mod tests {
         text.extend_from_slice(b"\nnot json\n{\"run\":1");
         std::fs::write(&path, &text).unwrap();
         let again = dice(None);
-        assert_eq!(execute(&again, 20, 7, &path, 2).unwrap(), honest);
+        assert_eq!(all(&again, 20, 7, &path, 2).unwrap(), honest);
         assert_eq!(again.calls.load(Ordering::SeqCst), 3, "runs 3, 5 and 8 computed again");
         // The file was rewritten clean: nothing to drop or compute next time.
         let third = dice(None);
-        assert_eq!(execute(&third, 20, 7, &path, 2).unwrap(), honest);
+        assert_eq!(all(&third, 20, 7, &path, 2).unwrap(), honest);
         assert_eq!(third.calls.load(Ordering::SeqCst), 0);
     }
 
@@ -385,10 +456,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.jsonl");
         let held = lock(&path).unwrap();
-        let e = execute(&dice(None), 10, 7, &path, 1).unwrap_err().to_string();
+        let e = all(&dice(None), 10, 7, &path, 1).unwrap_err().to_string();
         assert!(e.contains("is being written by another process"), "{e}");
         drop(held);
-        execute(&dice(None), 10, 7, &path, 1).unwrap();
+        all(&dice(None), 10, 7, &path, 1).unwrap();
     }
 
     #[test]

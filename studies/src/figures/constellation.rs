@@ -5,7 +5,7 @@
 use super::{Comparison, Context, Figure, Unit};
 use crate::coupling::Coupling;
 use crate::design::Controller;
-use crate::sequence::{established_times, FullSequence};
+use crate::sequence::{EstablishedTimes, FullSequence};
 use anyhow::Result;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -57,16 +57,13 @@ pub fn compute(c: &Context) -> Result<Constellation> {
             coupling: Coupling::default(),
         };
         let path = o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", o.seed));
-        let times = established_times(&campaign::execute(&e, runs, o.seed, &path, o.threads)?);
-        let n = times.len() as f64;
-        let mean = times.iter().sum::<f64>() / n;
-        let sd = (times.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+        let times: EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
         systems.push(SystemTime {
             system: name.into(),
             runs,
-            established: times.len(),
-            mean,
-            standard_error: sd / n.sqrt(),
+            established: times.established as usize,
+            mean: times.mean(),
+            standard_error: times.standard_error(),
             paper,
         });
     }

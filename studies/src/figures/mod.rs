@@ -21,7 +21,7 @@ use crate::coupling::Coupling;
 use crate::design::{self, Controller, Jitter, Model};
 use crate::jitter::Statistics;
 use crate::radius::Sensor;
-use crate::single_scan::{summarise, Exact, ScanSetup, Summary};
+use crate::single_scan::{Exact, ScanSetup, Summary};
 use anyhow::{Context as _, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -133,7 +133,7 @@ impl<'a> Context<'a> {
             long_steps: true,
         };
         let path = o.out.join("campaigns").join(name);
-        Ok(summarise(&crate::single_scan::execute(model, &exact, runs, o.seed, &path, o.threads)?))
+        crate::single_scan::execute(model, &exact, runs, o.seed, &path, o.threads)
     }
 }
 
