@@ -71,6 +71,8 @@ pub struct AcquisitionCamera {
     /// The window that detected: its end, measurement and line-of-sight time.
     detection: Option<(f64, Measurement, f64)>,
     rng: ChaCha8Rng,
+    /// The signal photons a window needs for the SNR threshold, fixed with the parameters.
+    photons_for_detection: f64,
     /// The last step's light was too faint to detect: no window could collect a detection's
     /// energy from it, so no detection depended on the step.
     faint: bool,
@@ -147,8 +149,10 @@ impl Model for AcquisitionCamera {
             other => return Err(format!("noise_model must be 0 (expected) or 1 (sampled), got {other}")),
         };
         let seed = u64::try_from(v.seed).map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
+        let photons_for_detection = detector.photons_for_snr(v.snr_threshold, v.integration_time);
         Ok(AcquisitionCamera {
             detector,
+            photons_for_detection,
             integration_time: v.integration_time,
             snr_threshold: v.snr_threshold,
             noise_model,
@@ -170,7 +174,7 @@ impl Model for AcquisitionCamera {
         v.pixel_solid_angle = d.pixel_solid_angle();
         v.stray_power_per_pixel = d.stray_power_per_pixel();
         v.stray_rate = d.stray_rate();
-        v.photons_for_detection = d.photons_for_snr(self.snr_threshold, self.integration_time);
+        v.photons_for_detection = self.photons_for_detection;
         v.max_step = self.integration_time / 2.0;
         let (last, last_seen_at) =
             self.last.unwrap_or((Measurement { signal_e: 0.0, snr: 0.0, centroid: [0.0; 2] }, -1.0));
@@ -194,8 +198,7 @@ impl Model for AcquisitionCamera {
         };
         let end = time + step;
         let brightest = light.power.0.max(light.power.0 + light.power.1 * step);
-        let detection =
-            self.detector.photons_for_snr(self.snr_threshold, self.integration_time) * self.detector.photon_energy();
+        let detection = self.photons_for_detection * self.detector.photon_energy();
         self.faint = self.energy + brightest * self.integration_time < detection;
         let mut at = time;
         loop {

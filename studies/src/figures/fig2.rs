@@ -30,7 +30,7 @@ pub struct Fig2 {
 /// Both controllers' jitter from the reproduction's measurements.
 pub fn compute(c: &mut Context) -> Result<Fig2> {
     let controllers = Controller::ALL.iter().map(|&k| Ok((k, c.jitter(k)?))).collect::<Result<_>>()?;
-    Ok(Fig2 { duration: c.jitter_duration(), seed: 1, controllers })
+    Ok(Fig2 { duration: c.jitter_duration(), seed: super::JITTER_SEED, controllers })
 }
 
 impl Fig2 {

@@ -57,6 +57,9 @@ impl Options {
     }
 }
 
+/// The AttitudeControl seed of the jitter every figure's statistics come from.
+pub const JITTER_SEED: i32 = 1;
+
 /// What the figures share while they are computed: the options, the camera's R_d and each
 /// controller's jitter as our AttitudeControl FMU produces it, measured once.
 pub struct Context<'a> {
@@ -92,7 +95,7 @@ impl<'a> Context<'a> {
         let slot = controller.fmu_value() as usize;
         if self.jitter[slot].is_none() {
             let fmu = self.options.fmu_dir.join("AttitudeControl.fmu");
-            self.jitter[slot] = Some(crate::jitter::measure(&fmu, controller, self.jitter_duration(), 1)?);
+            self.jitter[slot] = Some(crate::jitter::measure(&fmu, controller, self.jitter_duration(), JITTER_SEED)?);
         }
         Ok(self.jitter[slot].clone().expect("measured above"))
     }
