@@ -64,7 +64,7 @@ def test_an_fmu_that_needs_an_execution_tool_is_refused_before_loading(tmp_path)
 
 def test_without_a_default_experiment_the_step_and_stop_must_be_given(features, tmp_path):
     run = lisa_acq("simulate", str(features), "--trace", str(tmp_path / "t.csv"))
-    assert run.returncode == 1 and "no step size: give --step" in run.stderr, run.stderr
+    assert run.returncode == 1 and "no step size" in run.stderr and "give one (--step" in run.stderr, run.stderr
 
 
 SSD = """<?xml version="1.0" encoding="UTF-8"?>

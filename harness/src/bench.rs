@@ -86,14 +86,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
 
     // 2. An exact single-scan run with and without the light-time wait, at the constellation's
     //    200 urad/s, where the wait is longest in steps.
-    let exact = |s: ScanSetup| Exact {
-        setup: s,
-        system: fmu_dir.join("single_scan.ssp"),
-        fmu_dirs: Vec::new(),
-        step: None,
-        coupling: studies::coupling::Coupling::default(),
-        long_steps: false,
-    };
+    let exact = |s: ScanSetup| Exact::new(s, fmu_dir.join("single_scan.ssp"), false);
     let runs = 20u64;
     let fast = exact(ScanSetup::design(Controller::Low, 200.0 * URAD)?);
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
@@ -156,14 +149,7 @@ pub fn campaigns(fmu_dir: &Path, exe: &Path, scale: f64) -> Result<()> {
     let n = |runs: f64| ((runs * scale).round() as u64).max(5);
     for g in [0.2, 6.0, 30.0, 200.0] {
         let s = ScanSetup::design(Controller::Low, g * URAD)?;
-        let exact = |long_steps| Exact {
-            setup: s,
-            system: fmu_dir.join("single_scan.ssp"),
-            fmu_dirs: Vec::new(),
-            step: None,
-            coupling: studies::coupling::Coupling::default(),
-            long_steps,
-        };
+        let exact = |long_steps| Exact::new(s, fmu_dir.join("single_scan.ssp"), long_steps);
         let hsm = runs_per_second(&Hsm(s), n(2000.0))?;
         let camera = runs_per_second(&HsmCamera(s), n(2000.0))?;
         let long = runs_per_second(&exact(true), n(1000.0))?;
@@ -173,14 +159,7 @@ pub fn campaigns(fmu_dir: &Path, exe: &Path, scale: f64) -> Result<()> {
     }
 
     let s = ScanSetup::design(Controller::Low, 6.0 * URAD)?;
-    let e = Exact {
-        setup: s,
-        system: fmu_dir.join("single_scan.ssp"),
-        fmu_dirs: Vec::new(),
-        step: None,
-        coupling: studies::coupling::Coupling::default(),
-        long_steps: true,
-    };
+    let e = Exact::new(s, fmu_dir.join("single_scan.ssp"), true);
     let dir = tempfile::tempdir()?;
     let runs = n(4000.0);
     let mut took = [0.0; 2];

@@ -12,6 +12,7 @@ mod run;
 mod simulate;
 
 use studies::design::{Controller, Jitter, Model};
+use studies::single_scan::Campaign;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -603,16 +604,18 @@ fn cli() -> Result<()> {
         Command::Simulate { path, sets, master, trace, trace_interval, trace_after_inputs, stop_when } => {
             distinct(&[("--trace", &trace)], &[&path])?;
             simulate::simulate(&simulate::Options {
-                path,
-                coupling: master.coupling(),
-                fmu_dirs: master.fmu_dir.into_iter().collect(),
-                sets,
-                step: master.step,
-                stop: master.stop,
+                simulation: studies::simulate::Options {
+                    path,
+                    coupling: master.coupling(),
+                    fmu_dirs: master.fmu_dir.into_iter().collect(),
+                    sets,
+                    step: master.step,
+                    stop: master.stop,
+                    trace_interval,
+                    trace_after_inputs,
+                    stop_when,
+                },
                 trace,
-                trace_interval,
-                trace_after_inputs,
-                stop_when,
             })?
         }
         Command::Analytic { controller, speed, sigma_n, track_width, rd, sigma_uc, confidence, arms } => {
@@ -666,20 +669,21 @@ fn cli() -> Result<()> {
             let system = system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp"));
             distinct(&[("--results", &results)], &[&system])?;
             mc::run(&mc::Options {
-                model,
-                controller,
-                speed: urad(speed),
-                track_width: track_width.map(urad),
-                sigma_uc: urad(sigma_uc),
-                confidence,
-                jitter,
+                campaign: Campaign {
+                    model,
+                    controller,
+                    speed: urad(speed),
+                    track_width: track_width.map(urad),
+                    sigma_uc: urad(sigma_uc),
+                    confidence,
+                    jitter,
+                    system,
+                    long_steps: !base_steps,
+                },
                 runs,
                 seed,
                 threads: threads.map_or_else(all_cores, |t| t as usize),
                 results,
-                system,
-                fmu_dirs: Vec::new(),
-                long_steps: !base_steps,
             })?;
         }
         Command::Reproduce { figures, runs, quick, out, seed, threads } => {

@@ -37,6 +37,15 @@ impl Controller {
     pub fn name(self) -> &'static str {
         self.paper().controller
     }
+
+    /// As the CLI and the Python package spell it: "low" (50 mHz) or "mid" (250 mHz).
+    pub fn from_choice(choice: &str) -> Result<Controller, String> {
+        match choice {
+            "low" => Ok(Controller::Low),
+            "mid" => Ok(Controller::Mid),
+            other => Err(format!("controller '{other}': expected 'low' (50 mHz) or 'mid' (250 mHz)")),
+        }
+    }
 }
 
 /// Written as the FMU's parameter, as campaign descriptions always have been.
@@ -78,6 +87,16 @@ impl Jitter {
     }
 }
 
+impl std::str::FromStr for Jitter {
+    type Err = String;
+    fn from_str(name: &str) -> Result<Jitter, String> {
+        [Jitter::Platform, Jitter::Frozen, Jitter::Off]
+            .into_iter()
+            .find(|j| j.name() == name)
+            .ok_or_else(|| format!("jitter '{name}': expected 'platform', 'frozen' or 'none'"))
+    }
+}
+
 impl fmt::Display for Jitter {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(self.name())
@@ -103,6 +122,16 @@ impl Model {
             Model::HsmCamera => "hsm-camera",
             Model::Exact => "exact",
         }
+    }
+}
+
+impl std::str::FromStr for Model {
+    type Err = String;
+    fn from_str(name: &str) -> Result<Model, String> {
+        [Model::Hsm, Model::HsmCamera, Model::Exact]
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| format!("model '{name}': expected 'hsm', 'hsm-camera' or 'exact'"))
     }
 }
 
@@ -140,6 +169,15 @@ mod tests {
         assert_eq!(Jitter::Off.to_string(), "none");
         assert_eq!(Model::HsmCamera.to_string(), "hsm-camera");
         assert_eq!(Controller::Mid.paper().rms, 1.4 * URAD);
+        for m in [Model::Hsm, Model::HsmCamera, Model::Exact] {
+            assert_eq!(m.name().parse::<Model>(), Ok(m));
+        }
+        for j in [Jitter::Platform, Jitter::Frozen, Jitter::Off] {
+            assert_eq!(j.name().parse::<Jitter>(), Ok(j));
+        }
+        assert_eq!(Controller::from_choice("mid"), Ok(Controller::Mid));
+        assert!(Controller::from_choice("high").unwrap_err().contains("'low'"));
+        assert!("hsm2".parse::<Model>().unwrap_err().contains("'hsm-camera'"));
     }
 
     #[test]

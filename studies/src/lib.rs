@@ -17,6 +17,7 @@ pub mod radius;
 pub mod report_html;
 pub mod run;
 pub mod sequence;
+pub mod simulate;
 pub mod single_scan;
 pub mod step_study;
 pub mod systems;

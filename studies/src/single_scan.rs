@@ -211,6 +211,7 @@ impl Experiment for HsmCamera {
 
 /// The exact model: AttitudeControl, IfpMirror (one scan), FarFieldLink and the receiver's
 /// AcquisitionCamera from `systems/single_scan.ssd`, stepped by the master.
+#[derive(Debug, Clone)]
 pub struct Exact {
     /// The scan.
     pub setup: ScanSetup,
@@ -227,6 +228,14 @@ pub struct Exact {
     /// IfpMirror's `reach_time` and the camera's `window_end`), the base step near it; `false`:
     /// the base step throughout, as any master would take it.
     pub long_steps: bool,
+}
+
+impl Exact {
+    /// The exact model of `setup` on `system` as campaigns run it: FMUs from the system, the
+    /// camera's step, Jacobi with held inputs; long steps or the base step throughout.
+    pub fn new(setup: ScanSetup, system: PathBuf, long_steps: bool) -> Exact {
+        Exact { setup, system, fmu_dirs: Vec::new(), step: None, coupling: Default::default(), long_steps }
+    }
 }
 
 /// How far from the receiver the beam's deflection must stay for a long step: the camera's
@@ -389,27 +398,138 @@ impl Experiment for Exact {
     }
 }
 
+/// A single-scan campaign as `lisa-acq mc` and the Python package state it: the model and the
+/// scan's design, everything but the runs and where they go.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Campaign {
+    /// The model of the scan.
+    pub model: Model,
+    /// The attitude controller.
+    pub controller: Controller,
+    /// Scan speed gamma [rad/s].
+    pub speed: f64,
+    /// Track width D_t [rad]; `None`: the design width (an analytical 4.55 %).
+    pub track_width: Option<f64>,
+    /// Pointing uncertainty sigma_uc [rad].
+    pub sigma_uc: f64,
+    /// Confidence factor F of the scan region.
+    pub confidence: f64,
+    /// How the platform jitter enters.
+    pub jitter: Jitter,
+    /// The single-scan system of the exact model.
+    pub system: PathBuf,
+    /// Exact model: long steps where the beam cannot come near the receiver.
+    pub long_steps: bool,
+}
+
+impl Campaign {
+    /// The scan: the paper's design at the speed, with what the campaign changes.
+    pub fn setup(&self) -> Result<ScanSetup> {
+        let design = ScanSetup::design(self.controller, self.speed)?;
+        Ok(ScanSetup {
+            track_width: self.track_width.unwrap_or(design.track_width),
+            sigma_uc: self.sigma_uc,
+            confidence: self.confidence,
+            jitter: self.jitter,
+            ..design
+        })
+    }
+
+    /// The experiment whose runs the campaign makes.
+    pub fn experiment(&self) -> Result<Scan> {
+        Scan::new(self.model, Exact::new(self.setup()?, self.system.clone(), self.long_steps))
+    }
+}
+
+/// Any of the three single-scan models, one experiment: what a campaign of a model chosen at run
+/// time runs, with the results file of that model's own experiment.
+pub enum Scan {
+    /// The Hard Sphere Model.
+    Hsm(Hsm),
+    /// The HSM through the camera's windows.
+    HsmCamera(HsmCamera),
+    /// The FMUs stepped by the master.
+    Exact(Exact),
+}
+
+/// The worker of a [`Scan`].
+pub enum ScanWorker {
+    /// The HSM keeps nothing.
+    Hsm,
+    /// The camera and its window reach.
+    HsmCamera((Sensor, f64)),
+    /// The loaded system.
+    Exact(Box<ExactWorker>),
+}
+
+impl Scan {
+    /// `model` on `exact.setup`, the exact model stepping `exact`'s system; refused where the
+    /// model cannot run the setup's jitter.
+    pub fn new(model: Model, exact: Exact) -> Result<Scan> {
+        let jitter = exact.setup.jitter;
+        Ok(match model {
+            Model::Hsm => Scan::Hsm(Hsm(exact.setup)),
+            Model::HsmCamera if jitter != Jitter::Platform => bail!("hsm-camera runs the platform jitter only"),
+            Model::HsmCamera => Scan::HsmCamera(HsmCamera(exact.setup)),
+            Model::Exact if jitter == Jitter::Frozen => {
+                bail!("the exact model runs the AttitudeControl FMU: jitter platform or none")
+            }
+            Model::Exact => Scan::Exact(exact),
+        })
+    }
+
+    /// The scan's setup.
+    pub fn setup(&self) -> &ScanSetup {
+        match self {
+            Scan::Hsm(e) => &e.0,
+            Scan::HsmCamera(e) => &e.0,
+            Scan::Exact(e) => &e.setup,
+        }
+    }
+}
+
+impl Experiment for Scan {
+    type Worker = ScanWorker;
+    type Record = ScanRecord;
+
+    fn describe(&self) -> serde_json::Value {
+        match self {
+            Scan::Hsm(e) => e.describe(),
+            Scan::HsmCamera(e) => e.describe(),
+            Scan::Exact(e) => e.describe(),
+        }
+    }
+
+    fn worker(&self) -> Result<ScanWorker> {
+        Ok(match self {
+            Scan::Hsm(e) => {
+                e.worker()?;
+                ScanWorker::Hsm
+            }
+            Scan::HsmCamera(e) => ScanWorker::HsmCamera(e.worker()?),
+            Scan::Exact(e) => ScanWorker::Exact(Box::new(e.worker()?)),
+        })
+    }
+
+    fn run(&self, worker: &mut ScanWorker, seed: u64) -> Result<ScanRecord> {
+        match (self, worker) {
+            (Scan::Hsm(e), ScanWorker::Hsm) => e.run(&mut (), seed),
+            (Scan::HsmCamera(e), ScanWorker::HsmCamera(w)) => e.run(w, seed),
+            (Scan::Exact(e), ScanWorker::Exact(w)) => e.run(w, seed),
+            _ => bail!("a worker of another model"),
+        }
+    }
+
+    fn check(&self, seed: u64, record: &ScanRecord) -> Result<(), String> {
+        self.setup().check_record(seed, record)
+    }
+}
+
 /// Runs, or resumes from `results`, a campaign of `runs` scans of `model` on `exact.setup`, the
 /// run seeds derived from `seed`, and returns its statistics; the exact model steps `exact`'s
 /// system, the HSMs read only its setup.
-pub fn execute(model: Model, exact: &Exact, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Summary> {
-    let setup = exact.setup;
-    match model {
-        Model::Hsm => campaign::execute::<_, Tally>(&Hsm(setup), runs, seed, results, threads),
-        Model::HsmCamera => {
-            if setup.jitter != Jitter::Platform {
-                bail!("hsm-camera runs the platform jitter only");
-            }
-            campaign::execute::<_, Tally>(&HsmCamera(setup), runs, seed, results, threads)
-        }
-        Model::Exact => {
-            if setup.jitter == Jitter::Frozen {
-                bail!("the exact model runs the AttitudeControl FMU: --jitter platform or none");
-            }
-            campaign::execute::<_, Tally>(exact, runs, seed, results, threads)
-        }
-    }
-    .map(|t| t.summary())
+pub fn execute(model: Model, exact: Exact, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Summary> {
+    campaign::execute::<_, Tally>(&Scan::new(model, exact)?, runs, seed, results, threads).map(|t| t.summary())
 }
 
 /// The statistics of a finished campaign.

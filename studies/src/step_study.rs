@@ -171,14 +171,11 @@ pub fn compute(o: &Options) -> Result<Study> {
         for input_derivatives in [false, true] {
             for &step in &steps {
                 let coupling = Coupling { gauss_seidel: false, input_derivatives };
+                // The step is what this study varies: no long steps.
                 let e = Exact {
-                    setup,
-                    system: o.fmu_dir.join("single_scan.ssp"),
-                    fmu_dirs: Vec::new(),
                     step: (step != own).then_some(step),
                     coupling,
-                    // The step is what this study varies.
-                    long_steps: false,
+                    ..Exact::new(setup, o.fmu_dir.join("single_scan.ssp"), false)
                 };
                 let path = o.campaigns.join(format!(
                     "scan-{}urad-{}us-{}-n{}-s{}.jsonl",

@@ -11,7 +11,9 @@
 //!   and its run computed again. While a campaign runs, `<results>.lock` is locked, so a second
 //!   process on the same file is refused instead of interleaving lines.
 //! - Workers each own their simulator (FMU instances are reused with fmi2Reset) and pull run
-//!   indices from a shared counter.
+//!   indices from a shared counter ([`execute`]). Runs can as well be computed anywhere else, in
+//!   shards of any indices ([`compute`], on another process or machine), and handed to the
+//!   [`Ledger`] of the results file as lines, where they are checked like lines read back.
 //! - What a campaign returns is a [`Fold`] of its records, added one at a time as they come (from
 //!   the file, then from the workers): a summary that adds exactly (counts, integer sums) is the
 //!   same whatever the order, and memory stays flat in the number of runs (a byte per run for
@@ -24,7 +26,8 @@ use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use statrs::distribution::{Beta, ContinuousCDF};
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::Path;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
@@ -80,11 +83,180 @@ struct Header {
     seed: u64,
 }
 
-#[derive(Serialize, Deserialize)]
-struct Line<R> {
-    run: u64,
+/// One finished run, as a results file holds it (one JSON line each).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Line<R> {
+    /// The run's index.
+    pub run: u64,
+    /// Its seed, [`run_seed`] of the campaign's seed and the index.
+    pub seed: u64,
+    /// What it produced.
+    pub record: R,
+}
+
+/// Computes runs `indices` of the campaign seeded `seed` on `worker`: the lines a [`Ledger`]
+/// takes, whichever process or machine computed them.
+pub fn compute<E: Experiment>(
+    e: &E,
+    worker: &mut E::Worker,
     seed: u64,
-    record: R,
+    indices: impl IntoIterator<Item = u64>,
+) -> Result<Vec<Line<E::Record>>> {
+    indices
+        .into_iter()
+        .map(|run| {
+            let s = run_seed(seed, run);
+            e.run(worker, s).with_context(|| format!("run {run} (seed {s})")).map(|record| Line {
+                run,
+                seed: s,
+                record,
+            })
+        })
+        .collect()
+}
+
+/// Lines as a results file holds them, one JSON object per line.
+pub fn to_json_lines<R: Serialize>(lines: &[Line<R>]) -> Result<String> {
+    let mut text = String::new();
+    for line in lines {
+        text.push_str(&serde_json::to_string(line)?);
+        text.push('\n');
+    }
+    Ok(text)
+}
+
+/// A campaign's results file, open: locked for as long as the ledger lives, with which runs are
+/// done and the fold of their records. Every line it takes, read back from the file or computed
+/// anywhere, is checked the same way before it counts: a run of this campaign, not yet done,
+/// carrying the seed the campaign derives for it, and a record its experiment's
+/// [`Experiment::check`] accepts.
+pub struct Ledger<R, F> {
+    header: Header,
+    path: PathBuf,
+    out: std::fs::File,
+    done: Vec<bool>,
+    fold: F,
+    computed: u64,
+    bar: ProgressBar,
+    _lock: std::fs::File,
+    _record: PhantomData<R>,
+}
+
+impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
+    /// Opens (or creates) `results` for a campaign of `runs` runs of `e` seeded `seed`, folding
+    /// the intact records it already holds; a file of another campaign is refused.
+    pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self> {
+        let header = Header { campaign: e.describe(), seed };
+        if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        let lock = lock(results)?;
+        let mut fold = F::default();
+        let mut done = vec![false; usize::try_from(runs).context("too many runs")?];
+        if results.exists() {
+            read_results(e, &header, results, &mut fold, &mut done)?;
+        } else {
+            std::fs::write(results, serde_json::to_string(&header)? + "\n")
+                .with_context(|| format!("cannot write {}", results.display()))?;
+        }
+        let out = std::fs::OpenOptions::new()
+            .append(true)
+            .open(results)
+            .with_context(|| format!("cannot append to {}", results.display()))?;
+        let finished = done.iter().filter(|d| **d).count() as u64;
+        let bar = ProgressBar::new(runs).with_position(finished);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}").expect("valid template"),
+        );
+        Ok(Ledger {
+            header,
+            path: results.to_path_buf(),
+            out,
+            done,
+            fold,
+            computed: 0,
+            bar,
+            _lock: lock,
+            _record: PhantomData,
+        })
+    }
+
+    /// The runs not yet done, in ascending order.
+    pub fn missing(&self) -> Vec<u64> {
+        (0..self.done.len() as u64).filter(|&i| !self.done[i as usize]).collect()
+    }
+
+    /// The campaign's seed.
+    pub fn seed(&self) -> u64 {
+        self.header.seed
+    }
+
+    /// How many runs were added since the ledger was opened.
+    pub fn computed(&self) -> u64 {
+        self.computed
+    }
+
+    /// Adds finished runs: each is checked, then all are appended to the file and flushed, so
+    /// an interruption loses at most the runs not yet added. A line that fails its check is an
+    /// error, and nothing of the call is added.
+    pub fn add<E: Experiment<Record = R>>(&mut self, e: &E, lines: &[Line<R>]) -> Result<()> {
+        let mut seen = std::collections::BTreeSet::new();
+        for l in lines {
+            match self.done.get(l.run as usize) {
+                None => bail!("run {} is not a run of this campaign of {} runs", l.run, self.done.len()),
+                Some(true) => bail!("run {} is done already", l.run),
+                Some(false) if !seen.insert(l.run) => bail!("run {} is given twice", l.run),
+                Some(false) => verify(e, self.header.seed, l).map_err(anyhow::Error::msg)?,
+            }
+        }
+        self.out
+            .write_all(to_json_lines(lines)?.as_bytes())
+            .and_then(|_| self.out.flush())
+            .with_context(|| format!("cannot append to {}", self.path.display()))?;
+        for l in lines {
+            self.done[l.run as usize] = true;
+            self.fold.add(l.run, &l.record);
+        }
+        self.computed += lines.len() as u64;
+        self.bar.inc(lines.len() as u64);
+        Ok(())
+    }
+
+    /// Adds runs given as a results file's lines ([`to_json_lines`]), computed elsewhere.
+    pub fn add_json_lines<E: Experiment<Record = R>>(&mut self, e: &E, text: &str) -> Result<()> {
+        let lines = text
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .enumerate()
+            .map(|(k, l)| {
+                if l.len() as u64 > MAX_LINE {
+                    bail!("line {} is longer than {MAX_LINE} bytes", k + 1);
+                }
+                serde_json::from_str(l).with_context(|| format!("line {} is not a run's line", k + 1))
+            })
+            .collect::<Result<Vec<Line<R>>>>()?;
+        self.add(e, &lines)
+    }
+
+    /// The fold of every record, once the runs are done; the progress bar is cleared.
+    pub fn finish(self) -> Result<F> {
+        self.bar.finish_and_clear();
+        let missing = self.done.iter().filter(|d| !**d).count();
+        if missing > 0 {
+            bail!("{missing} of the campaign's {} runs are not done", self.done.len());
+        }
+        Ok(self.fold)
+    }
+}
+
+/// Whether `l` is what its experiment can have produced: the seed the campaign derives for its
+/// run, and a record the experiment's check accepts.
+fn verify<E: Experiment>(e: &E, campaign_seed: u64, l: &Line<E::Record>) -> std::result::Result<(), String> {
+    let expected = run_seed(campaign_seed, l.run);
+    if l.seed != expected {
+        return Err(format!("run {} carries seed {}, the campaign's seed for it is {expected}", l.run, l.seed));
+    }
+    e.check(l.seed, &l.record).map_err(|why| format!("run {}: {why}", l.run))
 }
 
 /// Folds the intact records of a results file for runs below `runs` into `fold`, marking them in
@@ -142,15 +314,11 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
             .map_err(|_| "not UTF-8".to_string())
             .and_then(|text| serde_json::from_str::<Line<E::Record>>(text).map_err(|err| err.to_string()))
             .and_then(|l| {
-                let expected = run_seed(header.seed, l.run);
                 let seen = done.get(l.run as usize).copied().unwrap_or_else(|| beyond.contains(&l.run));
-                if l.seed != expected {
-                    Err(format!("run {} carries seed {}, the campaign's seed for it is {expected}", l.run, l.seed))
-                } else if seen {
+                if seen {
                     Err(format!("run {} is recorded twice", l.run))
                 } else {
-                    let run = l.run;
-                    e.check(l.seed, &l.record).map(|_| l).map_err(|why| format!("run {run}: {why}"))
+                    verify(e, header.seed, &l).map(|_| l)
                 }
             });
         match verdict {
@@ -210,7 +378,8 @@ fn lock(results: &Path) -> Result<std::fs::File> {
 /// The most runs handed over at once.
 const CHUNK: usize = 64;
 
-/// Runs (or completes) a campaign of `runs` runs and returns the fold of every record.
+/// Runs (or completes) a campaign of `runs` runs on `threads` local threads and returns the fold
+/// of every record.
 pub fn execute<E: Experiment, F: Fold<E::Record>>(
     e: &E,
     runs: u64,
@@ -218,40 +387,30 @@ pub fn execute<E: Experiment, F: Fold<E::Record>>(
     results: &Path,
     threads: usize,
 ) -> Result<F> {
-    let header = Header { campaign: e.describe(), seed };
-    if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    }
-    let _lock = lock(results)?;
-    let mut fold = F::default();
-    let mut done = vec![false; usize::try_from(runs).context("too many runs")?];
-    if results.exists() {
-        read_results(e, &header, results, &mut fold, &mut done)?;
-    } else {
-        std::fs::write(results, serde_json::to_string(&header)? + "\n")
-            .with_context(|| format!("cannot write {}", results.display()))?;
-    }
-    let remaining = done.iter().filter(|d| !**d).count();
-    if remaining > 0 {
-        let mut out = std::fs::OpenOptions::new()
-            .append(true)
-            .open(results)
-            .with_context(|| format!("cannot append to {}", results.display()))?;
-        let bar = ProgressBar::new(runs).with_position(runs - remaining as u64);
-        bar.set_style(
-            ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}").expect("valid template"),
-        );
+    let mut ledger = Ledger::<E::Record, F>::open(e, runs, seed, results)?;
+    complete(e, &mut ledger, threads)?;
+    ledger.finish()
+}
+
+/// Computes the runs `ledger` misses on `threads` local threads, adding them as they come.
+pub fn complete<E: Experiment, F: Fold<E::Record>>(
+    e: &E,
+    ledger: &mut Ledger<E::Record, F>,
+    threads: usize,
+) -> Result<()> {
+    let (missing, seed) = (ledger.missing(), ledger.seed());
+    if !missing.is_empty() {
         let next = AtomicUsize::new(0);
         let stop = AtomicBool::new(false);
         // Runs are claimed and handed over in chunks, so that a run of a tenth of a millisecond
         // does not wait for a hand-over and a write of its own; a chunk is written and flushed as
         // it arrives, so an interruption loses at most the chunks under way.
-        let chunk = (remaining / (8 * threads.max(1))).clamp(1, CHUNK);
-        let (tx, rx) = mpsc::channel::<Result<Vec<(u64, u64, E::Record)>>>();
+        let chunk = (missing.len() / (8 * threads.max(1))).clamp(1, CHUNK);
+        let (tx, rx) = mpsc::channel::<Result<Vec<Line<E::Record>>>>();
         std::thread::scope(|scope| -> Result<()> {
             for _ in 0..threads.max(1) {
                 let tx = tx.clone();
-                let (done, next, stop) = (&done, &next, &stop);
+                let (missing, next, stop) = (&missing, &next, &stop);
                 scope.spawn(move || {
                     let mut worker = match e.worker() {
                         Ok(w) => w,
@@ -261,22 +420,9 @@ pub fn execute<E: Experiment, F: Fold<E::Record>>(
                         }
                     };
                     while !stop.load(Ordering::Relaxed) {
-                        // Chunks of run indices, the runs already done skipped.
                         let k = next.fetch_add(chunk, Ordering::Relaxed);
-                        if k >= done.len() {
-                            break;
-                        }
-                        let finished = (k..(k + chunk).min(done.len()))
-                            .filter(|&i| !done[i])
-                            .map(|i| {
-                                let index = i as u64;
-                                let s = run_seed(seed, index);
-                                e.run(&mut worker, s)
-                                    .and_then(|rec| e.check(s, &rec).map(|_| rec).map_err(anyhow::Error::msg))
-                                    .with_context(|| format!("run {index} (seed {s})"))
-                                    .map(|rec| (index, s, rec))
-                            })
-                            .collect::<Result<Vec<_>>>();
+                        let Some(claimed) = missing.get(k..(k + chunk).min(missing.len())) else { break };
+                        let finished = compute(e, &mut worker, seed, claimed.iter().copied());
                         let failed = finished.is_err();
                         if tx.send(finished).is_err() || failed {
                             break;
@@ -285,33 +431,16 @@ pub fn execute<E: Experiment, F: Fold<E::Record>>(
                 });
             }
             drop(tx);
-            let mut text = String::new();
             for r in rx {
-                match r {
-                    Ok(finished) => {
-                        text.clear();
-                        for (run, seed, record) in finished {
-                            let line = Line { run, seed, record };
-                            text.push_str(&serde_json::to_string(&line)?);
-                            text.push('\n');
-                            fold.add(run, &line.record);
-                            bar.inc(1);
-                        }
-                        out.write_all(text.as_bytes())
-                            .and_then(|_| out.flush())
-                            .with_context(|| format!("cannot append to {}", results.display()))?;
-                    }
-                    Err(err) => {
-                        stop.store(true, Ordering::Relaxed);
-                        return Err(err);
-                    }
+                if let Err(err) = r.and_then(|finished| ledger.add(e, &finished)) {
+                    stop.store(true, Ordering::Relaxed);
+                    return Err(err);
                 }
             }
             Ok(())
         })?;
-        bar.finish_and_clear();
     }
-    Ok(fold)
+    Ok(())
 }
 
 /// A proportion with its 95 % Clopper-Pearson interval.
@@ -424,7 +553,7 @@ mod tests {
         // UTF-8; run 9 duplicated with another record; garbage and a cut-off line at the end.
         let mut text: Vec<u8> = Vec::new();
         for (k, l) in lines.iter().enumerate() {
-            let run = k as u64 - 1;
+            let run = k.saturating_sub(1) as u64;
             let replaced = match k {
                 0 => l.to_string(),
                 _ if run == 3 => line(3, 12345, 0),
@@ -460,6 +589,53 @@ mod tests {
         assert!(e.contains("is being written by another process"), "{e}");
         drop(held);
         all(&dice(None), 10, 7, &path, 1).unwrap();
+    }
+
+    #[test]
+    fn shards_computed_elsewhere_give_the_campaign_s_numbers() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = dice(None);
+        let local = all(&e, 300, 7, &dir.path().join("local.jsonl"), 2).unwrap();
+        let path = dir.path().join("shards.jsonl");
+        let mut ledger = Ledger::<u64, BTreeMap<u64, u64>>::open(&e, 300, 7, &path).unwrap();
+        let missing = ledger.missing();
+        // Uneven shards, added out of order, as workers finish them.
+        let shards: Vec<&[u64]> = missing.chunks(37).rev().collect();
+        for shard in shards {
+            let lines = compute(&e, &mut (), ledger.seed(), shard.iter().copied()).unwrap();
+            ledger.add_json_lines(&e, &to_json_lines(&lines).unwrap()).unwrap();
+        }
+        assert_eq!(ledger.computed(), 300);
+        assert_eq!(ledger.finish().unwrap(), local);
+        // The file holds every run once, and resumes as any campaign's.
+        let again = dice(None);
+        assert_eq!(all(&again, 300, 7, &path, 1).unwrap(), local);
+        assert_eq!(again.calls.load(Ordering::SeqCst), 0);
+    }
+
+    #[test]
+    fn a_ledger_refuses_forged_repeated_and_foreign_runs() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = dice(None);
+        let mut ledger = Ledger::<u64, BTreeMap<u64, u64>>::open(&e, 10, 7, &dir.path().join("r.jsonl")).unwrap();
+        let good = compute(&e, &mut (), 7, [2, 3]).unwrap();
+        let mut forged = good.clone();
+        forged[1].record = (forged[1].record + 1) % 6;
+        let err = ledger.add(&e, &forged).unwrap_err().to_string();
+        assert!(err.contains("run 3") && err.contains("is not this seed's throw"), "{err}");
+        let mut reseeded = good.clone();
+        reseeded[0].seed ^= 1;
+        assert!(ledger.add(&e, &reseeded).unwrap_err().to_string().contains("carries seed"));
+        let twice = [good[0].clone(), good[0].clone()];
+        assert!(ledger.add(&e, &twice).unwrap_err().to_string().contains("given twice"));
+        assert!(ledger.add(&e, &compute(&e, &mut (), 7, [10]).unwrap()).unwrap_err().to_string().contains("not a run"));
+        assert!(ledger.add_json_lines(&e, "{\"run\":1}").unwrap_err().to_string().contains("line 1"));
+        // Nothing of a refused call was added; the honest lines then are, once.
+        assert_eq!(ledger.computed(), 0);
+        ledger.add(&e, &good).unwrap();
+        assert!(ledger.add(&e, &good[..1]).unwrap_err().to_string().contains("done already"));
+        assert_eq!(ledger.missing(), vec![0, 1, 4, 5, 6, 7, 8, 9]);
+        assert!(ledger.finish().unwrap_err().to_string().contains("8 of the campaign's 10 runs are not done"));
     }
 
     #[test]

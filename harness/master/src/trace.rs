@@ -7,18 +7,88 @@ use crate::observer::{Flow, Observer};
 use crate::ssp::Value;
 use crate::system::{System, Variable};
 use anyhow::{Context, Result};
-use model_description::Causality;
+use model_description::{BaseType, Causality};
 use std::path::Path;
 
-/// A CSV trace of every output, an observer.
-pub struct Trace {
-    writer: csv::Writer<std::fs::File>,
+/// A trace of every output, an observer: rows written to a CSV file ([`Trace::create`]) or kept
+/// as columns in memory ([`Trace::table`]).
+pub struct Trace<S = Csv> {
+    sink: S,
     variables: Vec<Variable>,
     every: u64,
     /// The time of the last row written.
     written: Option<f64>,
     /// Whether each row is read after the inputs of its point are set.
     after_inputs: bool,
+}
+
+/// Where a trace's rows go.
+pub trait Sink {
+    /// Takes one row: the time and every traced output, in the trace's order.
+    fn row(&mut self, time: f64, values: Vec<Value>) -> Result<()>;
+    /// Called once, at the run's end.
+    fn flush(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// A CSV file, numbers with full round-trip precision.
+pub struct Csv(csv::Writer<std::fs::File>);
+
+impl Sink for Csv {
+    fn row(&mut self, time: f64, values: Vec<Value>) -> Result<()> {
+        let mut row = Vec::with_capacity(values.len() + 1);
+        row.push(time.to_string());
+        row.extend(values.into_iter().map(|v| match v {
+            Value::Real(x) => x.to_string(),
+            Value::Integer(i) => i.to_string(),
+            Value::Boolean(b) => (b as i32).to_string(),
+            Value::String(s) => s,
+        }));
+        Ok(self.0.write_record(&row)?)
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        Ok(self.0.flush()?)
+    }
+}
+
+/// A trace in memory: the times and one column per output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The time of each row [s].
+    pub time: Vec<f64>,
+    /// Each output's name (`component.variable`) and values, one per row.
+    pub columns: Vec<(String, Column)>,
+}
+
+/// One output's values, of its type.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// A Real output.
+    Real(Vec<f64>),
+    /// An Integer output.
+    Integer(Vec<i32>),
+    /// A Boolean output.
+    Boolean(Vec<bool>),
+    /// A String output.
+    String(Vec<String>),
+}
+
+impl Sink for Table {
+    fn row(&mut self, time: f64, values: Vec<Value>) -> Result<()> {
+        self.time.push(time);
+        for ((name, column), value) in self.columns.iter_mut().zip(values) {
+            match (column, value) {
+                (Column::Real(c), Value::Real(x)) => c.push(x),
+                (Column::Integer(c), Value::Integer(i)) => c.push(i),
+                (Column::Boolean(c), Value::Boolean(b)) => c.push(b),
+                (Column::String(c), Value::String(s)) => c.push(s),
+                (_, v) => anyhow::bail!("{name} changed type: {v:?}"),
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Every output of every component, in component and description order.
@@ -34,15 +104,41 @@ pub fn outputs(system: &System) -> Vec<Variable> {
     out
 }
 
-impl Trace {
-    /// A trace that records one row every `every` steps.
-    pub fn create(path: &Path, system: &System, every: u64) -> Result<Trace> {
+impl Trace<Csv> {
+    /// A trace to a CSV file that records one row every `every` steps.
+    pub fn create(path: &Path, system: &System, every: u64) -> Result<Trace<Csv>> {
         let mut writer = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
         let variables = outputs(system);
         let mut header = vec!["time".to_string()];
         header.extend(variables.iter().map(|v| system.name_of(v)));
         writer.write_record(&header)?;
-        Ok(Trace { writer, variables, every: every.max(1), written: None, after_inputs: false })
+        Ok(Trace::new(Csv(writer), variables, every))
+    }
+}
+
+impl Trace<Table> {
+    /// A trace in memory that records one row every `every` steps.
+    pub fn table(system: &System, every: u64) -> Trace<Table> {
+        let variables = outputs(system);
+        let columns = variables
+            .iter()
+            .map(|v| {
+                let column = match v.base_type {
+                    BaseType::Real => Column::Real(Vec::new()),
+                    BaseType::Integer | BaseType::Enumeration => Column::Integer(Vec::new()),
+                    BaseType::Boolean => Column::Boolean(Vec::new()),
+                    BaseType::String => Column::String(Vec::new()),
+                };
+                (system.name_of(v), column)
+            })
+            .collect();
+        Trace::new(Table { time: Vec::new(), columns }, variables, every)
+    }
+}
+
+impl<S: Sink> Trace<S> {
+    fn new(sink: S, variables: Vec<Variable>, every: u64) -> Trace<S> {
+        Trace { sink, variables, every: every.max(1), written: None, after_inputs: false }
     }
 
     /// Reads each row after the inputs of its point are set (without changing what the
@@ -50,8 +146,13 @@ impl Trace {
     /// shows its value for the inputs at that point. By default rows are read as the step left
     /// them (libcosim's and fmpy's traces), so such an output still reflects the inputs of the
     /// point before.
-    pub fn after_inputs(self) -> Trace {
+    pub fn after_inputs(self) -> Trace<S> {
         Trace { after_inputs: true, ..self }
+    }
+
+    /// Where the rows went.
+    pub fn into_sink(self) -> S {
+        self.sink
     }
 
     fn write_row(&mut self, master: &mut Master) -> Result<()> {
@@ -59,22 +160,12 @@ impl Trace {
             master.pass_inputs_ahead()?;
         }
         self.written = Some(master.time());
-        let mut row = Vec::with_capacity(self.variables.len() + 1);
-        row.push(master.time().to_string());
-        for v in &self.variables {
-            row.push(match master.read(v)? {
-                Value::Real(x) => x.to_string(),
-                Value::Integer(i) => i.to_string(),
-                Value::Boolean(b) => (b as i32).to_string(),
-                Value::String(s) => s,
-            });
-        }
-        self.writer.write_record(&row)?;
-        Ok(())
+        let values = self.variables.iter().map(|v| master.read(v)).collect::<Result<Vec<_>>>()?;
+        self.sink.row(master.time(), values)
     }
 }
 
-impl Observer for Trace {
+impl<S: Sink> Observer for Trace<S> {
     /// Writes a row at every `every`-th step.
     fn observe(&mut self, master: &mut Master) -> Result<Flow> {
         if master.steps().is_multiple_of(self.every) {
@@ -88,6 +179,6 @@ impl Observer for Trace {
         if self.written != Some(master.time()) {
             self.write_row(master)?;
         }
-        Ok(self.writer.flush()?)
+        self.sink.flush()
     }
 }

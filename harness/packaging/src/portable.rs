@@ -143,17 +143,33 @@ pub fn build(workspace: &Path) -> Result<PathBuf> {
     let path = std::env::join_paths(
         std::iter::once(tools.join("bin")).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())),
     )?;
-    let mut cargo = Command::new("cargo");
-    cargo
-        .current_dir(workspace)
-        .env("PATH", path)
-        .args(["zigbuild", "--release", "--locked", "--target", &format!("{TRIPLE}{GLIBC_SUFFIX}"), "--target-dir"])
-        .arg(target.join("portable"));
+    let mut cargo =
+        cargo(workspace, &["zigbuild", "--release", "--locked", "--target", &format!("{TRIPLE}{GLIBC_SUFFIX}")]);
+    cargo.env("PATH", path).arg("--target-dir").arg(target.join("portable"));
+    run(&mut cargo)?;
+    Ok(target.join("portable").join(TRIPLE).join("release"))
+}
+
+/// Builds the four model cdylibs natively (they need the build machine's glibc) in
+/// `<workspace>/target/native-fmus`, where the portable build cannot be made, and returns the
+/// directory holding them.
+pub fn build_native(workspace: &Path) -> Result<PathBuf> {
+    let target = workspace.join("target").join("native-fmus");
+    run(cargo(workspace, &["build", "--release", "--locked"]).arg("--target-dir").arg(&target))?;
+    Ok(target.join("release"))
+}
+
+/// `cargo args`, in the workspace, for the model packages. Run from a build script (the Python
+/// package's), it would inherit what cargo passes build scripts and reads itself: the target's
+/// flags, which would override the ones cargo-zigbuild sets, and the wrapper `cargo clippy` runs
+/// rustc through; neither is meant for these libraries.
+fn cargo(workspace: &Path, args: &[&str]) -> Command {
+    let mut cargo = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+    cargo.current_dir(workspace).env_remove("CARGO_ENCODED_RUSTFLAGS").env_remove("RUSTC_WORKSPACE_WRAPPER").args(args);
     for m in fmu_variables::MODELS {
         cargo.args(["-p", &package_of(m.library)]);
     }
-    run(&mut cargo)?;
-    Ok(target.join("portable").join(TRIPLE).join("release"))
+    cargo
 }
 
 /// The cargo package that builds `lib<snake_case>.so`.

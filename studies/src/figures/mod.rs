@@ -17,7 +17,6 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig7;
 
-use crate::coupling::Coupling;
 use crate::design::{self, Controller, Jitter, Model};
 use crate::jitter::Statistics;
 use crate::radius::Sensor;
@@ -127,16 +126,9 @@ impl<'a> Context<'a> {
             setup.sigma_n / URAD,
             o.seed
         );
-        let exact = Exact {
-            setup,
-            system: o.fmu_dir.join("single_scan.ssp"),
-            fmu_dirs: Vec::new(),
-            step: None,
-            coupling: Coupling::default(),
-            long_steps: true,
-        };
+        let exact = Exact::new(setup, o.fmu_dir.join("single_scan.ssp"), true);
         let path = o.out.join("campaigns").join(name);
-        crate::single_scan::execute(model, &exact, runs, o.seed, &path, o.threads)
+        crate::single_scan::execute(model, exact, runs, o.seed, &path, o.threads)
     }
 }
 

@@ -1,0 +1,36 @@
+"""lisa-acq: the spatial acquisition of LISA's inter-spacecraft laser links with in-field pointing.
+
+Everything is in SI units (rad, s, W, m); ``URAD`` is one micro-radian in rad.
+
+- ``fmu_path(name)``, ``system_path(name)``: the FMI 2.0 Co-Simulation FMUs and SSP systems this
+  package carries, files any FMI tool opens (fmpy, libcosim, OMSimulator).
+- ``simulate(path, ...)``: the bundled fixed-step master on any FMU or system; the trace.
+- ``run(system, ...)``: the complete two-way acquisition of every arm of a system, with its timeline.
+- ``analytic``: the paper's analytical models (Eqs. P_fail, P_tot, multi_scan, gamma_low/high, 3parallel).
+- ``campaign(model, ...)``: a single-scan Monte Carlo campaign of P_fail, locally or, with a
+  ``dask.distributed.Client``, on a cluster; resumable through a results file shared with
+  ``lisa-acq mc``.
+"""
+
+from . import _native, analytic
+from ._campaign import Campaign, campaign
+from ._files import fmu_path, system_path
+from ._simulate import Acquisition, Arm, run, simulate
+
+Error = _native.Error
+URAD = _native.URAD
+__version__ = _native.__version__
+
+__all__ = [
+    "Acquisition",
+    "Arm",
+    "Campaign",
+    "Error",
+    "URAD",
+    "analytic",
+    "campaign",
+    "fmu_path",
+    "run",
+    "simulate",
+    "system_path",
+]
