@@ -313,12 +313,13 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
         let verdict = std::str::from_utf8(&raw)
             .map_err(|_| "not UTF-8".to_string())
             .and_then(|text| serde_json::from_str::<Line<E::Record>>(text).map_err(|err| err.to_string()))
+            .and_then(|l| verify(e, header.seed, &l).map(|_| l))
             .and_then(|l| {
                 let seen = done.get(l.run as usize).copied().unwrap_or_else(|| beyond.contains(&l.run));
                 if seen {
                     Err(format!("run {} is recorded twice", l.run))
                 } else {
-                    verify(e, header.seed, &l).map(|_| l)
+                    Ok(l)
                 }
             });
         match verdict {
