@@ -2,6 +2,7 @@
 
 mod analytic_report;
 mod bench;
+mod design_report;
 mod jitter_report;
 mod link_report;
 mod master_bench;
@@ -113,6 +114,48 @@ enum Command {
         /// Stop once this Boolean output is true (repeat: once all are)
         #[arg(long, value_name = "COMPONENT.VARIABLE")]
         stop_when: Vec<String>,
+    },
+    /// The scan design found by the exact model: per speed the track width of least T_ms whose
+    /// exact P_fail's upper bound stays at or below the target, beside the paper's analytic design
+    Design {
+        /// Only this controller [default: both]
+        #[arg(long, value_enum)]
+        controller: Option<ControllerChoice>,
+        /// The allowed P_fail
+        #[arg(long, default_value_t = acquisition::analytic::DESIGN_P_FAIL, value_parser = positive, allow_negative_numbers = true)]
+        p_fail: f64,
+        /// Two-sided level of the Clopper-Pearson interval whose upper bound must stay at or below the target
+        #[arg(long, default_value_t = 0.95, value_parser = positive, allow_negative_numbers = true)]
+        confidence_level: f64,
+        /// Scan speeds gamma [urad/s] [default: 1,3,6,10,30,100,200; with --quick 30,200]
+        #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
+        speeds: Vec<f64>,
+        /// Pointing uncertainty sigma_uc [urad]
+        #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
+        sigma_uc: f64,
+        /// Scan region R_uc = F sigma_uc
+        #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
+        confidence: f64,
+        /// How the platform jitter enters: platform, or none (then the design approaches 2 R_d)
+        #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
+        jitter: JitterChoice,
+        /// Small sample sizes and two speeds, for CI
+        #[arg(long)]
+        quick: bool,
+        /// Leave out the sensitivity of the best design (six parameters at -10 % and +10 %)
+        #[arg(long)]
+        no_sensitivity: bool,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+        /// Directory for the report, the plots, design.json and the campaigns [default: target/design]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Single-scan system [default: target/fmu/single_scan.ssp]
+        #[arg(long)]
+        system: Option<PathBuf>,
     },
     /// Analytical acquisition models: P_fail, T_1s, T_uc, T_ms and its optimum, gamma_-/gamma_+, arm times
     Analytic {
@@ -617,6 +660,56 @@ fn cli() -> Result<()> {
                 },
                 trace,
             })?
+        }
+        Command::Design {
+            controller,
+            p_fail,
+            confidence_level,
+            speeds,
+            sigma_uc,
+            confidence,
+            jitter,
+            quick,
+            no_sensitivity,
+            seed,
+            threads,
+            out,
+            system,
+        } => {
+            let out = out.map_or_else(|| target_dir("design"), Ok)?;
+            let default_speeds: &[f64] =
+                if quick { &[30.0, 200.0] } else { &[1.0, 3.0, 6.0, 10.0, 30.0, 100.0, 200.0] };
+            let jitter = match jitter {
+                JitterChoice::Platform => Jitter::Platform,
+                JitterChoice::None => Jitter::Off,
+                JitterChoice::Frozen => anyhow::bail!("the exact model runs the platform jitter or none"),
+            };
+            design_report::run(
+                &studies::scan_design::Options {
+                    controllers: controller.map_or(Controller::ALL.to_vec(), |c| vec![c.controller()]),
+                    target: p_fail,
+                    level: confidence_level,
+                    speeds: if speeds.is_empty() { default_speeds.to_vec() } else { speeds }
+                        .into_iter()
+                        .map(urad)
+                        .collect(),
+                    sigma_uc: urad(sigma_uc),
+                    confidence,
+                    sampling: if quick {
+                        studies::scan_design::Sampling::quick()
+                    } else {
+                        studies::scan_design::Sampling::full()
+                    },
+                    seed,
+                    threads: threads.map_or_else(all_cores, |t| t as usize),
+                    system: system
+                        .unwrap_or_else(|| target_dir("fmu").map(|d| d.join("single_scan.ssp")).unwrap_or_default()),
+                    campaigns: out.join("campaigns"),
+                    jitter,
+                    sensitivity: !no_sensitivity,
+                },
+                &out,
+            )?
         }
         Command::Analytic { controller, speed, sigma_n, track_width, rd, sigma_uc, confidence, arms } => {
             analytic_report::run(&studies::analytic::Inputs {

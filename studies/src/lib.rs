@@ -16,6 +16,7 @@ pub mod plot;
 pub mod radius;
 pub mod report_html;
 pub mod run;
+pub mod scan_design;
 pub mod sequence;
 pub mod simulate;
 pub mod single_scan;

@@ -228,13 +228,24 @@ pub struct Exact {
     /// IfpMirror's `reach_time` and the camera's `window_end`), the base step near it; `false`:
     /// the base step throughout, as any master would take it.
     pub long_steps: bool,
+    /// `component.variable=value` overrides of the system's parameters (a laser power, a read
+    /// noise, the attitude noise), applied when the system is loaded.
+    pub sets: Vec<String>,
 }
 
 impl Exact {
     /// The exact model of `setup` on `system` as campaigns run it: FMUs from the system, the
     /// camera's step, Jacobi with held inputs; long steps or the base step throughout.
     pub fn new(setup: ScanSetup, system: PathBuf, long_steps: bool) -> Exact {
-        Exact { setup, system, fmu_dirs: Vec::new(), step: None, coupling: Default::default(), long_steps }
+        Exact {
+            setup,
+            system,
+            fmu_dirs: Vec::new(),
+            step: None,
+            coupling: Default::default(),
+            long_steps,
+            sets: Vec::new(),
+        }
     }
 }
 
@@ -285,6 +296,8 @@ pub struct ExactWorker {
     light_time: Variable,
     /// For long steps: the mirror's and the camera's hints, and the reach they are asked for.
     hints: Option<(Variable, Variable, f64)>,
+    /// The attitude's star-tracker noise and torque noise as the system sets them.
+    noise: (f64, f64),
 }
 
 impl Experiment for Exact {
@@ -305,12 +318,16 @@ impl Experiment for Exact {
         if self.long_steps {
             d["steps"] = "long".into();
         }
+        if !self.sets.is_empty() {
+            d["sets"] = self.sets.clone().into();
+        }
         d
     }
 
     fn worker(&self) -> Result<ExactWorker> {
-        let system = System::load(&self.system, &self.fmu_dirs, &[])?;
+        let system = System::load(&self.system, &self.fmu_dirs, &self.sets)?;
         let n = SingleScan::names();
+        let attitude: attitude_control::Variables = set_in(&system, &n.attitude, "AttitudeControl")?;
         let detected = system.variable(&variable(&n.camera, "detected"))?;
         let detection_time = system.variable(&variable(&n.camera, "detection_time"))?;
         let light_time = system.variable(&variable(&n.link, "light_time"))?;
@@ -321,7 +338,8 @@ impl Experiment for Exact {
         } else {
             None
         };
-        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time, hints })
+        let noise = (attitude.str_noise, attitude.torque_noise_asd);
+        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time, hints, noise })
     }
 
     fn run(&self, w: &mut ExactWorker, seed: u64) -> Result<ScanRecord> {
@@ -338,16 +356,8 @@ impl Experiment for Exact {
         let sets = [
             (&n.attitude, "controller", s.controller.fmu_value().to_string()),
             (&n.attitude, "seed", seeds[0].to_string()),
-            (
-                &n.attitude,
-                "str_noise",
-                if quiet { "0".into() } else { attitude_control::Variables::default().str_noise.to_string() },
-            ),
-            (
-                &n.attitude,
-                "torque_noise_asd",
-                if quiet { "0".into() } else { attitude_control::Variables::default().torque_noise_asd.to_string() },
-            ),
+            (&n.attitude, "str_noise", if quiet { "0".into() } else { w.noise.0.to_string() }),
+            (&n.attitude, "torque_noise_asd", if quiet { "0".into() } else { w.noise.1.to_string() }),
             (&n.mirror, "scan_speed", s.speed.to_string()),
             (&n.mirror, "track_width", s.track_width.to_string()),
             (&n.mirror, "sigma_uc", s.sigma_uc.to_string()),

@@ -33,8 +33,9 @@ use std::sync::mpsc;
 
 /// One kind of Monte Carlo run.
 pub trait Experiment: Sync {
-    /// What a worker keeps between runs (a loaded system, buffers).
-    type Worker;
+    /// What a worker keeps between runs (a loaded system, buffers); it may serve another
+    /// campaign's runs afterwards ([`complete_with`]).
+    type Worker: Send;
     /// What one run produces and the results file keeps, one JSON line per run.
     type Record: Serialize + DeserializeOwned + Send;
 
@@ -399,25 +400,43 @@ pub fn complete<E: Experiment, F: Fold<E::Record>>(
     ledger: &mut Ledger<E::Record, F>,
     threads: usize,
 ) -> Result<()> {
+    complete_with(e, ledger, threads, &mut Vec::new())
+}
+
+/// [`complete`] with workers taken from `pool` (made where it has too few) and given back to it:
+/// campaigns that differ only in what a run reads of the experiment share workers, so that a
+/// loaded system is not loaded again for each.
+pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
+    e: &E,
+    ledger: &mut Ledger<E::Record, F>,
+    threads: usize,
+    pool: &mut Vec<E::Worker>,
+) -> Result<()> {
     let (missing, seed) = (ledger.missing(), ledger.seed());
-    if !missing.is_empty() {
-        let next = AtomicUsize::new(0);
-        let stop = AtomicBool::new(false);
-        // Runs are claimed and handed over in chunks, so that a run of a tenth of a millisecond
-        // does not wait for a hand-over and a write of its own; a chunk is written and flushed as
-        // it arrives, so an interruption loses at most the chunks under way.
-        let chunk = (missing.len() / (8 * threads.max(1))).clamp(1, CHUNK);
-        let (tx, rx) = mpsc::channel::<Result<Vec<Line<E::Record>>>>();
-        std::thread::scope(|scope| -> Result<()> {
-            for _ in 0..threads.max(1) {
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let threads = threads.max(1);
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    // Runs are claimed and handed over in chunks, so that a run of a tenth of a millisecond
+    // does not wait for a hand-over and a write of its own; a chunk is written and flushed as
+    // it arrives, so an interruption loses at most the chunks under way.
+    let chunk = (missing.len() / (8 * threads)).clamp(1, CHUNK);
+    let (tx, rx) = mpsc::channel::<Result<Vec<Line<E::Record>>>>();
+    let slots: Vec<Option<E::Worker>> = (0..threads).map(|_| pool.pop()).collect();
+    std::thread::scope(|scope| -> Result<()> {
+        let handles: Vec<_> = slots
+            .into_iter()
+            .map(|slot| {
                 let tx = tx.clone();
                 let (missing, next, stop) = (&missing, &next, &stop);
                 scope.spawn(move || {
-                    let mut worker = match e.worker() {
+                    let mut worker = match slot.map_or_else(|| e.worker(), Ok) {
                         Ok(w) => w,
                         Err(err) => {
                             let _ = tx.send(Err(err));
-                            return;
+                            return None;
                         }
                     };
                     while !stop.load(Ordering::Relaxed) {
@@ -426,22 +445,32 @@ pub fn complete<E: Experiment, F: Fold<E::Record>>(
                         let finished = compute(e, &mut worker, seed, claimed.iter().copied());
                         let failed = finished.is_err();
                         if tx.send(finished).is_err() || failed {
-                            break;
+                            return None;
                         }
                     }
-                });
+                    Some(worker)
+                })
+            })
+            .collect();
+        drop(tx);
+        let mut outcome = Ok(());
+        for r in rx {
+            if let Err(err) = r.and_then(|finished| ledger.add(e, &finished)) {
+                stop.store(true, Ordering::Relaxed);
+                outcome = Err(err);
+                break;
             }
-            drop(tx);
-            for r in rx {
-                if let Err(err) = r.and_then(|finished| ledger.add(e, &finished)) {
-                    stop.store(true, Ordering::Relaxed);
-                    return Err(err);
-                }
+        }
+        // A worker whose runs failed is not given back: its state is unknown.
+        for h in handles {
+            match h.join() {
+                Ok(Some(w)) => pool.push(w),
+                Ok(None) => {}
+                Err(panic) => std::panic::resume_unwind(panic),
             }
-            Ok(())
-        })?;
-    }
-    Ok(())
+        }
+        outcome
+    })
 }
 
 /// A proportion with its 95 % Clopper-Pearson interval.
@@ -461,7 +490,13 @@ pub struct Proportion {
 
 /// k of n with the exact (Clopper-Pearson) two-sided 95 % interval.
 pub fn clopper_pearson(k: u64, n: u64) -> Proportion {
-    let alpha = 0.05;
+    clopper_pearson_at(k, n, 0.95)
+}
+
+/// k of n with the exact (Clopper-Pearson) two-sided interval of confidence `level` (0.95: each
+/// bound is exceeded with probability 2.5 %).
+pub fn clopper_pearson_at(k: u64, n: u64, level: f64) -> Proportion {
+    let alpha = 1.0 - level;
     let (kf, nf) = (k as f64, n as f64);
     let low = if k == 0 { 0.0 } else { Beta::new(kf, nf - kf + 1.0).expect("valid").inverse_cdf(alpha / 2.0) };
     let high = if k == n { 1.0 } else { Beta::new(kf + 1.0, nf - kf).expect("valid").inverse_cdf(1.0 - alpha / 2.0) };
