@@ -130,12 +130,8 @@ enum Command {
         /// Scan speeds gamma [urad/s] [default: 1,3,6,10,30,100,200; with --quick 30,200]
         #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
         speeds: Vec<f64>,
-        /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
-        sigma_uc: f64,
-        /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
-        confidence: f64,
+        #[command(flatten)]
+        region: RegionArgs,
         /// How the platform jitter enters: platform, or none (then the design approaches 2 R_d)
         #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
         jitter: JitterChoice,
@@ -174,12 +170,8 @@ enum Command {
         /// Radius of detection R_d [urad] [default: from the camera and link defaults at this speed]
         #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         rd: Option<f64>,
-        /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
-        sigma_uc: f64,
-        /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
-        confidence: f64,
+        #[command(flatten)]
+        region: RegionArgs,
         /// Arms acquired in parallel
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
         arms: u32,
@@ -197,12 +189,8 @@ enum Command {
         /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
         #[arg(long, value_parser = positive, allow_negative_numbers = true)]
         track_width: Option<f64>,
-        /// Pointing uncertainty sigma_uc [urad]
-        #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
-        sigma_uc: f64,
-        /// Scan region R_uc = F sigma_uc
-        #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
-        confidence: f64,
+        #[command(flatten)]
+        region: RegionArgs,
         /// How the platform jitter enters
         #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
         jitter: JitterChoice,
@@ -411,6 +399,17 @@ fn exe_dir() -> Result<PathBuf> {
         .parent()
         .context("executable has no directory")?
         .to_path_buf())
+}
+
+/// The scan region of a single-scan study.
+#[derive(clap::Args)]
+struct RegionArgs {
+    /// Pointing uncertainty sigma_uc [urad]
+    #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
+    sigma_uc: f64,
+    /// Scan region R_uc = F sigma_uc
+    #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
+    confidence: f64,
 }
 
 /// How the master steps a system.
@@ -666,8 +665,7 @@ fn cli() -> Result<()> {
             p_fail,
             confidence_level,
             speeds,
-            sigma_uc,
-            confidence,
+            region,
             jitter,
             quick,
             no_sensitivity,
@@ -693,8 +691,8 @@ fn cli() -> Result<()> {
                         .into_iter()
                         .map(urad)
                         .collect(),
-                    sigma_uc: urad(sigma_uc),
-                    confidence,
+                    sigma_uc: urad(region.sigma_uc),
+                    confidence: region.confidence,
                     sampling: if quick {
                         studies::scan_design::Sampling::quick()
                     } else {
@@ -711,15 +709,15 @@ fn cli() -> Result<()> {
                 &out,
             )?
         }
-        Command::Analytic { controller, speed, sigma_n, track_width, rd, sigma_uc, confidence, arms } => {
+        Command::Analytic { controller, speed, sigma_n, track_width, rd, region, arms } => {
             analytic_report::run(&studies::analytic::Inputs {
                 controller: controller.controller(),
                 speed: urad(speed),
                 sigma_n: sigma_n.map(urad),
                 track_width: track_width.map(urad),
                 rd: rd.map(urad),
-                sigma_uc: urad(sigma_uc),
-                confidence,
+                sigma_uc: urad(region.sigma_uc),
+                confidence: region.confidence,
                 arms,
                 attitude_fmu: target_dir("fmu")?.join("AttitudeControl.fmu"),
             })?
@@ -729,8 +727,7 @@ fn cli() -> Result<()> {
             controller,
             speed,
             track_width,
-            sigma_uc,
-            confidence,
+            region,
             jitter,
             runs,
             seed,
@@ -767,8 +764,8 @@ fn cli() -> Result<()> {
                     controller,
                     speed: urad(speed),
                     track_width: track_width.map(urad),
-                    sigma_uc: urad(sigma_uc),
-                    confidence,
+                    sigma_uc: urad(region.sigma_uc),
+                    confidence: region.confidence,
                     jitter,
                     system,
                     long_steps: !base_steps,
