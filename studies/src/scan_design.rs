@@ -612,14 +612,14 @@ impl Design {
             let _ = writeln!(m, "## Controller {}\n", c.controller.name());
             let _ = writeln!(
                 m,
-                "| gamma | R_d | analytic D_t | P_tot | exact P_fail there [{level} %] | T_ms analytic | T_ms with exact P_fail | exact D_t | exact P_fail [{level} %] | exact T_ms | saved | effective R_d [interval] |"
+                "| gamma | R_d | analytic D_t | P_tot | exact P_fail there [{level} %] | within target | T_ms analytic | T_ms with exact P_fail | exact D_t | exact P_fail [{level} %] | exact T_ms | saved | effective R_d [interval] |"
             );
-            let _ = writeln!(m, "|{}", " --- |".repeat(12));
+            let _ = writeln!(m, "|{}", " --- |".repeat(13));
             for s in &c.speeds {
                 let (a, e) = (&s.analytic, &s.exact);
                 let _ = writeln!(
                     m,
-                    "| {} | {:.3} | {:.3} | {} | {} [{}, {}] | {:.2} | {:.2} | {:.3} | {} [{}, {}] | {:.2} | {:.2} | {} [{}, {}] |",
+                    "| {} | {:.3} | {:.3} | {} | {} [{}, {}] | {} | {:.2} | {:.2} | {:.3} | {} [{}, {}] | {:.2} | {:.2} | {} [{}, {}] |",
                     s.speed / URAD,
                     s.rd / URAD,
                     a.track_width / URAD,
@@ -627,6 +627,7 @@ impl Design {
                     pct(a.exact.p_fail),
                     pct(a.exact.low),
                     pct(a.exact.high),
+                    if a.exact.high <= self.target { "yes" } else { "no: overshoots" },
                     a.t_ms,
                     a.exact.t_ms,
                     e.track_width / URAD,
@@ -673,19 +674,20 @@ impl Design {
                 );
                 let _ = writeln!(
                     m,
-                    "| parameter | factor | exact P_fail at D_t {:.3} | redesigned D_t | its T_ms | change of T_ms |",
+                    "| parameter | factor | exact P_fail at D_t {:.3} | its change | redesigned D_t | its T_ms | change of T_ms |",
                     b.exact.track_width / URAD
                 );
-                let _ = writeln!(m, "| --- | --- | --- | --- | --- | --- |");
+                let _ = writeln!(m, "| --- | --- | --- | --- | --- | --- | --- |");
                 for s in &c.sensitivity {
                     let _ = writeln!(
                         m,
-                        "| {} | {} | {} [{}, {}] | {:.3} | {:.2} | {:+.2} s |",
+                        "| {} | {} | {} [{}, {}] | {:+.2} pp | {:.3} | {:.2} | {:+.2} s |",
                         s.parameter,
                         s.factor,
                         pct(s.at_design.p_fail),
                         pct(s.at_design.low),
                         pct(s.at_design.high),
+                        100.0 * (s.at_design.p_fail - b.exact.p_fail),
                         s.redesigned.track_width / URAD,
                         s.redesigned.t_ms,
                         s.redesigned.t_ms - b.exact.t_ms
@@ -862,6 +864,15 @@ fn effective_rd(c: &ControllerDesign, path: &Path) -> Result<()> {
                     + PathElement::new(vec![(0, -6), (0, 6)], red.stroke_width(1))
             },
         );
+        let paper: Vec<(f64, f64)> = crate::paper::RADIUS_OF_DETECTION
+            .iter()
+            .map(|&(g, r)| (g / URAD, r / URAD))
+            .filter(|(g, _)| speeds.contains(g))
+            .collect();
+        chart
+            .draw_series(paper.iter().map(|&p| TriangleMarker::new(p, 5, BLACK.filled())))?
+            .label("R_d the paper reads off its Fig. 3")
+            .legend(crate::plot::triangle(BLACK));
         crate::plot::legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         Ok(())
     })
