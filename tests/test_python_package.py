@@ -196,6 +196,29 @@ def test_a_local_campaign_is_the_cli_s_and_either_resumes_the_other(tmp_path):
     assert ours.read_text() == before
 
 
+INTERRUPTED = """
+import os, signal, sys, threading
+import lisa_acq
+threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    lisa_acq.campaign("hsm", runs=int(sys.argv[2]), seed=2, results=sys.argv[1], threads=2)
+except KeyboardInterrupt:
+    print("interrupted")
+"""
+
+
+def test_an_interrupted_local_campaign_stops_keeps_its_runs_and_resumes(tmp_path):
+    runs, path = 60_000, tmp_path / "r.jsonl"
+    out = subprocess.run([sys.executable, "-c", INTERRUPTED, str(path), str(runs)], check=True, capture_output=True,
+                         text=True, timeout=60).stdout
+    assert out.strip() == "interrupted"
+    kept = result_lines(path)
+    assert 0 < len(kept) < runs
+    resumed = lisa_acq.campaign("hsm", runs=runs, seed=2, results=path, frame=False)
+    assert resumed.computed == runs - len(kept)
+    assert records_equal(resumed.records, lisa_acq.campaign("hsm", runs=runs, seed=2, frame=False).records)
+
+
 def test_a_campaign_refuses_what_it_cannot_run(tmp_path):
     with pytest.raises(ValueError, match="expected one of hsm, hsm-camera, exact"):
         lisa_acq.campaign("sphere")

@@ -12,6 +12,7 @@ use pyo3::types::PyDict;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use studies::design::{Controller, Jitter, Model};
 use studies::single_scan::{Campaign, Scan, ScanRecord, ScanWorker, Tally};
 
@@ -316,15 +317,27 @@ fn campaign_local<'py>(
     threads: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let experiment = spec.campaign()?.experiment().map_err(error)?;
-    let (records, computed) = py
-        .detach(|| -> anyhow::Result<(Records, u64)> {
-            let mut ledger = ResultsLedger::<ScanRecord, Records>::open(&experiment, runs, seed, &results)?;
-            campaign::complete(&experiment, &mut ledger, threads)?;
-            let computed = ledger.computed();
-            Ok((ledger.finish()?, computed))
-        })
-        .map_err(error)?;
-    outcome(py, records, computed)
+    let mut ledger =
+        py.detach(|| ResultsLedger::<ScanRecord, Records>::open(&experiment, runs, seed, &results)).map_err(error)?;
+    // The campaign runs beside this thread, which looks for signals (a notebook's interrupt, Ctrl-C)
+    // between short waits without the GIL: an interrupt stops it after the chunks under way.
+    let interrupt = AtomicBool::new(false);
+    let done = std::thread::scope(|scope| -> PyResult<anyhow::Result<()>> {
+        let worker =
+            scope.spawn(|| campaign::complete_with(&experiment, &mut ledger, threads, &mut Vec::new(), &interrupt));
+        while !worker.is_finished() {
+            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(20)));
+            if let Err(signal) = py.check_signals() {
+                interrupt.store(true, Ordering::Relaxed);
+                let _ = worker.join();
+                return Err(signal);
+            }
+        }
+        Ok(worker.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+    })?;
+    done.map_err(error)?;
+    let computed = ledger.computed();
+    outcome(py, ledger.finish().map_err(error)?, computed)
 }
 
 /// A campaign's results file, held open (and locked) by the process that hands out shards and

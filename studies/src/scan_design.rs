@@ -469,7 +469,7 @@ impl Trials for ExactTrials<'_> {
             self.o.seed
         );
         let mut ledger = campaign::Ledger::<_, Tally>::open(&e, runs, self.o.seed, &self.o.campaigns.join(name))?;
-        campaign::complete_with(&e, &mut ledger, self.o.threads, &mut self.workers)?;
+        campaign::complete_with(&e, &mut ledger, self.o.threads, &mut self.workers, &Default::default())?;
         let p = ledger.finish()?.summary().p_fail;
         Ok((p.successes, p.trials))
     }

@@ -400,17 +400,19 @@ pub fn complete<E: Experiment, F: Fold<E::Record>>(
     ledger: &mut Ledger<E::Record, F>,
     threads: usize,
 ) -> Result<()> {
-    complete_with(e, ledger, threads, &mut Vec::new())
+    complete_with(e, ledger, threads, &mut Vec::new(), &AtomicBool::new(false))
 }
 
 /// [`complete`] with workers taken from `pool` (made where it has too few) and given back to it:
 /// campaigns that differ only in what a run reads of the experiment share workers, so that a
-/// loaded system is not loaded again for each.
+/// loaded system is not loaded again for each. Setting `interrupt` stops the campaign after the
+/// chunks under way, which are added: it then returns an error, and resumes from the file.
 pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
     e: &E,
     ledger: &mut Ledger<E::Record, F>,
     threads: usize,
     pool: &mut Vec<E::Worker>,
+    interrupt: &AtomicBool,
 ) -> Result<()> {
     let (missing, seed) = (ledger.missing(), ledger.seed());
     if missing.is_empty() {
@@ -439,7 +441,7 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
                             return None;
                         }
                     };
-                    while !stop.load(Ordering::Relaxed) {
+                    while !stop.load(Ordering::Relaxed) && !interrupt.load(Ordering::Relaxed) {
                         let k = next.fetch_add(chunk, Ordering::Relaxed);
                         let Some(claimed) = missing.get(k..(k + chunk).min(missing.len())) else { break };
                         let finished = compute(e, &mut worker, seed, claimed.iter().copied());
@@ -460,6 +462,9 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
                 outcome = Err(err);
                 break;
             }
+        }
+        if outcome.is_ok() && interrupt.load(Ordering::Relaxed) {
+            outcome = Err(anyhow::anyhow!("interrupted; what was computed is kept and the campaign resumes from it"));
         }
         // A worker whose runs failed is not given back: its state is unknown.
         for h in handles {
