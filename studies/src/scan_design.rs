@@ -29,6 +29,7 @@ use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use units::URAD;
 
 /// What to design.
@@ -184,7 +185,7 @@ pub struct Sensitivity {
     pub parameter: String,
     /// Its factor (0.9 or 1.1).
     pub factor: f64,
-    /// The exact P_fail at the chosen design's width.
+    /// The exact P_fail at the chosen design's width, evaluated to the reported precision.
     pub at_design: Evaluation,
     /// The design found again with the change.
     pub redesigned: Evaluation,
@@ -220,6 +221,8 @@ pub struct Design {
     pub seed: u64,
     /// Per controller.
     pub controllers: Vec<ControllerDesign>,
+    /// The exact runs this design computed; the others its campaigns held already.
+    pub computed: u64,
 }
 
 /// The misses among the receivers inside R_uc of the first `runs` runs at a width: what the
@@ -447,6 +450,7 @@ fn knobs() -> Vec<Knob> {
 /// depend on the speed, not on the width); a run sets the width.
 struct ExactTrials<'a> {
     o: &'a Options,
+    computed: &'a AtomicU64,
     setup: ScanSetup,
     sets: Vec<String>,
     tag: String,
@@ -470,6 +474,7 @@ impl Trials for ExactTrials<'_> {
         );
         let mut ledger = campaign::Ledger::<_, Tally>::open(&e, runs, self.o.seed, &self.o.campaigns.join(name))?;
         campaign::complete_with(&e, &mut ledger, self.o.threads, &mut self.workers, &Default::default())?;
+        self.computed.fetch_add(ledger.computed(), Ordering::Relaxed);
         let p = ledger.finish()?.summary().p_fail;
         Ok((p.successes, p.trials))
     }
@@ -490,12 +495,12 @@ fn scan(o: &Options, speed: f64, sigma_uc: f64) -> Scan {
 }
 
 /// The design at one speed.
-fn design_at(o: &Options, controller: Controller, speed: f64) -> Result<SpeedDesign> {
+fn design_at(o: &Options, computed: &AtomicU64, controller: Controller, speed: f64) -> Result<SpeedDesign> {
     let s = setup(o, controller, speed)?;
     let sc = scan(o, speed, s.sigma_uc);
     let sigma_n = if o.jitter == Jitter::Off { 0.0 } else { s.sigma_n };
     let analytic_width = if sigma_n > 0.0 { s.track_width } else { 2.0 * s.rd };
-    let mut trials = ExactTrials { o, setup: s, sets: Vec::new(), tag: String::new(), workers: Vec::new() };
+    let mut trials = ExactTrials { o, computed, setup: s, sets: Vec::new(), tag: String::new(), workers: Vec::new() };
     let (largest_allowed, exact, mut evaluations) = search(&mut trials, sc, o.sampling, analytic_width)?;
     let at_analytic = Search { scan: sc, sampling: o.sampling, trials: &mut trials, evaluations: Vec::new() }
         .precise(analytic_width)?;
@@ -525,7 +530,12 @@ fn design_at(o: &Options, controller: Controller, speed: f64) -> Result<SpeedDes
 }
 
 /// The chosen design's sensitivity: each knob at 0.9 and 1.1.
-fn sensitivity(o: &Options, controller: Controller, best: &SpeedDesign) -> Result<Vec<Sensitivity>> {
+fn sensitivity(
+    o: &Options,
+    computed: &AtomicU64,
+    controller: Controller,
+    best: &SpeedDesign,
+) -> Result<Vec<Sensitivity>> {
     let mut out = Vec::new();
     for knob in knobs() {
         for factor in [0.9, 1.1] {
@@ -543,8 +553,9 @@ fn sensitivity(o: &Options, controller: Controller, best: &SpeedDesign) -> Resul
                 }
             };
             let sc = scan(o, best.speed, s.sigma_uc);
-            let mut trials = ExactTrials { o, setup: s, sets, tag, workers: Vec::new() };
-            let at_design = sc.evaluate(&mut trials, best.exact.track_width, o.sampling.compare)?;
+            let mut trials = ExactTrials { o, computed, setup: s, sets, tag, workers: Vec::new() };
+            let at_design = Search { scan: sc, sampling: o.sampling, trials: &mut trials, evaluations: Vec::new() }
+                .precise(best.exact.track_width)?;
             let (_, redesigned, _) = search(&mut trials, sc, o.sampling, best.exact.track_width)?;
             out.push(Sensitivity { parameter, factor, at_design, redesigned });
         }
@@ -561,16 +572,18 @@ pub fn compute(o: &Options) -> Result<Design> {
     if o.speeds.is_empty() {
         bail!("no scan speed to design for");
     }
+    let computed = AtomicU64::new(0);
     let mut controllers = Vec::new();
     for &controller in &o.controllers {
         let speeds = o
             .speeds
             .iter()
-            .map(|&g| design_at(o, controller, g).with_context(|| format!("at {} urad/s", g / URAD)))
+            .map(|&g| design_at(o, &computed, controller, g).with_context(|| format!("at {} urad/s", g / URAD)))
             .collect::<Result<Vec<_>>>()?;
         let best =
             (0..speeds.len()).min_by(|&a, &b| speeds[a].exact.t_ms.total_cmp(&speeds[b].exact.t_ms)).expect("speeds");
-        let sensitivity = if o.sensitivity { sensitivity(o, controller, &speeds[best])? } else { Vec::new() };
+        let sensitivity =
+            if o.sensitivity { sensitivity(o, &computed, controller, &speeds[best])? } else { Vec::new() };
         controllers.push(ControllerDesign { controller, speeds, best, sensitivity });
     }
     Ok(Design {
@@ -581,6 +594,7 @@ pub fn compute(o: &Options) -> Result<Design> {
         sampling: o.sampling,
         seed: o.seed,
         controllers,
+        computed: computed.into_inner(),
     })
 }
 
@@ -601,12 +615,14 @@ impl Design {
         let _ = writeln!(
             m,
             "Target P_fail {} %: the upper bound of the exact model's {level} % Clopper-Pearson interval at or below it. \
-             sigma_uc {} urad, F {}; seed {}; sampling {:?}.\n",
+             sigma_uc {} urad, F {}; seed {}; sampling {:?}; {} exact runs computed by this run (the others read \
+             back from campaigns already done).\n",
             pct(self.target),
             self.sigma_uc / URAD,
             self.confidence,
             self.seed,
-            self.sampling
+            self.sampling,
+            self.computed
         );
         for c in &self.controllers {
             let _ = writeln!(m, "## Controller {}\n", c.controller.name());
