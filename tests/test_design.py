@@ -42,7 +42,14 @@ def test_the_quick_design_of_both_controllers(tmp_path):
         assert len(c["sensitivity"]) == 12 and {s["factor"] for s in c["sensitivity"]} == {0.9, 1.1}
     report = (tmp_path / "report.md").read_text()
     assert report.count("The design to fly") == 2 and "Made by `lisa-acq design --quick" in report
-    assert "overshoots" in report or "saved" in report
+    # Each speed's row says whether the analytic design keeps its exact P_fail within the target.
+    sections = report.split("## Controller ")[1:]
+    for c, section in zip(d["controllers"], sections):
+        for s in c["speeds"]:
+            row = next(line for line in section.splitlines()
+                       if line.startswith(f"| {s['speed'] / URAD:g} | {s['rd'] / URAD:.3f} |"))
+            within = s["analytic"]["exact"]["high"] <= d["target"]
+            assert ("| yes |" in row) == within and ("| no: overshoots |" in row) == (not within), row
     assert out.count("The design to fly") == 2
     for tag in (0, 1):
         for figure in ("bounds", "search_time", "effective_rd", "tornado"):

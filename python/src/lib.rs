@@ -162,7 +162,7 @@ fn analyse(
     arms: u32,
 ) -> PyResult<String> {
     let inputs = studies::analytic::Inputs {
-        controller: Controller::from_choice(controller).map_err(pyo3::exceptions::PyValueError::new_err)?,
+        controller: controller.parse::<Controller>().map_err(pyo3::exceptions::PyValueError::new_err)?,
         speed,
         sigma_n,
         track_width,
@@ -258,7 +258,7 @@ impl Spec {
         let bad = pyo3::exceptions::PyValueError::new_err;
         Ok(Campaign {
             model: self.model.parse::<Model>().map_err(bad)?,
-            controller: Controller::from_choice(&self.controller).map_err(bad)?,
+            controller: self.controller.parse::<Controller>().map_err(bad)?,
             speed: self.speed,
             track_width: self.track_width,
             sigma_uc: self.sigma_uc,

@@ -37,9 +37,12 @@ impl Controller {
     pub fn name(self) -> &'static str {
         self.paper().controller
     }
+}
 
-    /// As the CLI and the Python package spell it: "low" (50 mHz) or "mid" (250 mHz).
-    pub fn from_choice(choice: &str) -> Result<Controller, String> {
+/// As the CLI and the Python package spell it: "low" (50 mHz) or "mid" (250 mHz).
+impl std::str::FromStr for Controller {
+    type Err = String;
+    fn from_str(choice: &str) -> Result<Controller, String> {
         match choice {
             "low" => Ok(Controller::Low),
             "mid" => Ok(Controller::Mid),
@@ -175,8 +178,8 @@ mod tests {
         for j in [Jitter::Platform, Jitter::Frozen, Jitter::Off] {
             assert_eq!(j.name().parse::<Jitter>(), Ok(j));
         }
-        assert_eq!(Controller::from_choice("mid"), Ok(Controller::Mid));
-        assert!(Controller::from_choice("high").unwrap_err().contains("'low'"));
+        assert_eq!("mid".parse::<Controller>(), Ok(Controller::Mid));
+        assert!("high".parse::<Controller>().unwrap_err().contains("'low'"));
         assert!("hsm2".parse::<Model>().unwrap_err().contains("'hsm-camera'"));
     }
 

@@ -16,20 +16,19 @@
 //! their upper bound lies within `Sampling::precision` of the estimate. Peeking at the interval
 //! at every doubling makes a decision's error a little larger than the interval's nominal 2.5 %.
 
-use crate::design::{Controller, Jitter};
+use crate::design::{Controller, Jitter, Model};
 use crate::plot::Pattern;
 use crate::radius::Sensor;
-use crate::single_scan::{Exact, ScanSetup, Tally};
+use crate::single_scan::{Campaign, Exact, ScanSetup, Tally};
 use crate::systems::SingleScan;
 use acquisition::analytic::{multi_scan_time, p_tot, single_scan_time, DESIGN_PAIRS};
 use anyhow::{bail, Context, Result};
 use campaign::clopper_pearson_at;
-use fmu_variables::{acquisition_camera, attitude_control, far_field_link};
 use plotters::prelude::*;
 use serde::Serialize;
+use std::cell::Cell;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use units::URAD;
 
 /// What to design.
@@ -42,7 +41,7 @@ pub struct Options {
     /// The two-sided level of the Clopper-Pearson interval whose upper bound must stay at or
     /// below the target.
     pub level: f64,
-    /// Scan speeds gamma [rad/s].
+    /// Objective speeds gamma [rad/s].
     pub speeds: Vec<f64>,
     /// sigma_uc [rad].
     pub sigma_uc: f64,
@@ -238,9 +237,10 @@ impl<F: FnMut(f64, u64) -> Result<(u64, u64)>> Trials for F {
     }
 }
 
-/// What the search needs to know of the scan besides the trials.
+/// What the search minimises and the constraint it keeps: T_ms at the scan's speed and region,
+/// and the allowed P_fail at the interval's level.
 #[derive(Debug, Clone, Copy)]
-pub struct Scan {
+pub struct Objective {
     /// gamma [rad/s].
     pub speed: f64,
     /// sigma_uc [rad].
@@ -253,7 +253,7 @@ pub struct Scan {
     pub level: f64,
 }
 
-impl Scan {
+impl Objective {
     /// Eq. multi_scan at a width with a P_fail [s].
     pub fn t_ms(&self, track_width: f64, p_fail: f64) -> f64 {
         multi_scan_time(single_scan_time(self.sigma_uc, track_width, self.speed), self.confidence, p_fail)
@@ -277,7 +277,7 @@ impl Scan {
 
 /// A search's trials and what it evaluated.
 struct Search<'a> {
-    scan: Scan,
+    objective: Objective,
     sampling: Sampling,
     trials: &'a mut dyn Trials,
     evaluations: Vec<Evaluation>,
@@ -285,7 +285,7 @@ struct Search<'a> {
 
 impl Search<'_> {
     fn evaluate(&mut self, track_width: f64, runs: u64) -> Result<Evaluation> {
-        let e = self.scan.evaluate(self.trials, track_width, runs)?;
+        let e = self.objective.evaluate(self.trials, track_width, runs)?;
         self.evaluations.push(e);
         Ok(e)
     }
@@ -295,10 +295,10 @@ impl Search<'_> {
         let mut runs = self.sampling.first;
         loop {
             let e = self.evaluate(track_width, runs)?;
-            if e.high <= self.scan.target {
+            if e.high <= self.objective.target {
                 return Ok(true);
             }
-            if e.low > self.scan.target || runs >= self.sampling.most {
+            if e.low > self.objective.target || runs >= self.sampling.most {
                 return Ok(false);
             }
             runs = (2 * runs).min(self.sampling.most);
@@ -385,15 +385,25 @@ impl Search<'_> {
 /// T_ms below it, evaluated precisely; and every evaluation made.
 pub fn search(
     trials: &mut dyn Trials,
-    scan: Scan,
+    objective: Objective,
     sampling: Sampling,
     guess: f64,
 ) -> Result<(f64, Evaluation, Vec<Evaluation>)> {
-    let mut s = Search { scan, sampling, trials, evaluations: Vec::new() };
+    let mut s = Search { objective, sampling, trials, evaluations: Vec::new() };
     let largest = s.largest_allowed(guess)?;
     let best = s.least_time(largest)?;
     let exact = s.precise(best)?;
     Ok((largest, exact, s.evaluations))
+}
+
+/// One width evaluated until its upper bound lies within the reported precision.
+pub fn precise(
+    trials: &mut dyn Trials,
+    objective: Objective,
+    sampling: Sampling,
+    track_width: f64,
+) -> Result<Evaluation> {
+    Search { objective, sampling, trials, evaluations: Vec::new() }.precise(track_width)
 }
 
 /// The R_d with which Eq. P_tot (N = 3) gives `p` at width `track_width` and jitter `sigma_n`;
@@ -417,30 +427,26 @@ pub fn rd_for(p: f64, track_width: f64, sigma_n: f64) -> Option<f64> {
 
 /// The parameters whose +-10 % the sensitivity shows: its name and how it is changed.
 enum Knob {
-    /// A parameter of the system's FMUs: (component, variable, default) each, scaled together.
-    Fmu(&'static str, Vec<(String, &'static str, f64)>),
+    /// Parameters of the system's FMUs, `component.variable` each, scaled together.
+    Fmu(&'static str, Vec<String>),
     /// The pointing uncertainty, which the receivers are drawn from as well.
     SigmaUc,
 }
 
 fn knobs() -> Vec<Knob> {
     let n = SingleScan::names();
-    let (a, link, camera) = (
-        attitude_control::Variables::default(),
-        far_field_link::Variables::default(),
-        acquisition_camera::Variables::default(),
-    );
+    let at = |component: &str, name: &str| crate::naming::variable(component, name);
     vec![
         // The attitude loop is linear: both noise inputs scaled scale sigma_n.
         Knob::Fmu(
             "sigma_n (star tracker and torque noise)",
-            vec![(n.attitude.clone(), "str_noise", a.str_noise), (n.attitude, "torque_noise_asd", a.torque_noise_asd)],
+            vec![at(&n.attitude, "str_noise"), at(&n.attitude, "torque_noise_asd")],
         ),
         Knob::SigmaUc,
-        Knob::Fmu("laser power", vec![(n.link, "laser_power", link.laser_power)]),
-        Knob::Fmu("read noise", vec![(n.camera.clone(), "read_noise", camera.read_noise)]),
-        Knob::Fmu("quantum efficiency", vec![(n.camera.clone(), "quantum_efficiency", camera.quantum_efficiency)]),
-        Knob::Fmu("SNR threshold", vec![(n.camera, "snr_threshold", camera.snr_threshold)]),
+        Knob::Fmu("laser power", vec![at(&n.link, "laser_power")]),
+        Knob::Fmu("read noise", vec![at(&n.camera, "read_noise")]),
+        Knob::Fmu("quantum efficiency", vec![at(&n.camera, "quantum_efficiency")]),
+        Knob::Fmu("SNR threshold", vec![at(&n.camera, "snr_threshold")]),
     ]
 }
 
@@ -450,7 +456,7 @@ fn knobs() -> Vec<Knob> {
 /// depend on the speed, not on the width); a run sets the width.
 struct ExactTrials<'a> {
     o: &'a Options,
-    computed: &'a AtomicU64,
+    computed: &'a Cell<u64>,
     setup: ScanSetup,
     sets: Vec<String>,
     tag: String,
@@ -474,7 +480,7 @@ impl Trials for ExactTrials<'_> {
         );
         let mut ledger = campaign::Ledger::<_, Tally>::open(&e, runs, self.o.seed, &self.o.campaigns.join(name))?;
         campaign::complete_with(&e, &mut ledger, self.o.threads, &mut self.workers, &Default::default())?;
-        self.computed.fetch_add(ledger.computed(), Ordering::Relaxed);
+        self.computed.set(self.computed.get() + ledger.computed());
         let p = ledger.finish()?.summary().p_fail;
         Ok((p.successes, p.trials))
     }
@@ -482,28 +488,33 @@ impl Trials for ExactTrials<'_> {
 
 /// The scan of a speed: the paper's design there, with the options' sigma_uc, F and jitter.
 fn setup(o: &Options, controller: Controller, speed: f64) -> Result<ScanSetup> {
-    Ok(ScanSetup {
+    Campaign {
+        model: Model::Exact,
+        controller,
+        speed,
+        track_width: None,
         sigma_uc: o.sigma_uc,
         confidence: o.confidence,
         jitter: o.jitter,
-        ..ScanSetup::design(controller, speed)?
-    })
+        system: o.system.clone(),
+        long_steps: true,
+    }
+    .setup()
 }
 
-fn scan(o: &Options, speed: f64, sigma_uc: f64) -> Scan {
-    Scan { speed, sigma_uc, confidence: o.confidence, target: o.target, level: o.level }
+fn scan(o: &Options, speed: f64, sigma_uc: f64) -> Objective {
+    Objective { speed, sigma_uc, confidence: o.confidence, target: o.target, level: o.level }
 }
 
 /// The design at one speed.
-fn design_at(o: &Options, computed: &AtomicU64, controller: Controller, speed: f64) -> Result<SpeedDesign> {
+fn design_at(o: &Options, computed: &Cell<u64>, controller: Controller, speed: f64) -> Result<SpeedDesign> {
     let s = setup(o, controller, speed)?;
     let sc = scan(o, speed, s.sigma_uc);
     let sigma_n = if o.jitter == Jitter::Off { 0.0 } else { s.sigma_n };
     let analytic_width = if sigma_n > 0.0 { s.track_width } else { 2.0 * s.rd };
     let mut trials = ExactTrials { o, computed, setup: s, sets: Vec::new(), tag: String::new(), workers: Vec::new() };
     let (largest_allowed, exact, mut evaluations) = search(&mut trials, sc, o.sampling, analytic_width)?;
-    let at_analytic = Search { scan: sc, sampling: o.sampling, trials: &mut trials, evaluations: Vec::new() }
-        .precise(analytic_width)?;
+    let at_analytic = precise(&mut trials, sc, o.sampling, analytic_width)?;
     evaluations.push(at_analytic);
     // Without jitter the design's tracks just touch (D_t = 2 R_d): Eq. P_tot's limit, nothing missed.
     let p_analytic = if sigma_n > 0.0 { p_tot(analytic_width, s.rd, sigma_n, DESIGN_PAIRS) } else { 0.0 };
@@ -532,10 +543,16 @@ fn design_at(o: &Options, computed: &AtomicU64, controller: Controller, speed: f
 /// The chosen design's sensitivity: each knob at 0.9 and 1.1.
 fn sensitivity(
     o: &Options,
-    computed: &AtomicU64,
+    computed: &Cell<u64>,
     controller: Controller,
     best: &SpeedDesign,
 ) -> Result<Vec<Sensitivity>> {
+    // The values the knobs scale are the system's (its parameters, or its FMUs' start values).
+    let system = master::System::load(&o.system, &[], &[])?;
+    let value = |path: &str| match system.parameter(path)? {
+        Some(master::Value::Real(x)) => Ok(x),
+        other => bail!("{path} is {other:?}, not a Real parameter"),
+    };
     let mut out = Vec::new();
     for knob in knobs() {
         for factor in [0.9, 1.1] {
@@ -545,17 +562,18 @@ fn sensitivity(
                     s.sigma_uc *= factor;
                     ("sigma_uc".to_string(), Vec::new(), String::new())
                 }
-                Knob::Fmu(name, params) => {
-                    let sets: Vec<String> =
-                        params.iter().map(|(c, v, default)| format!("{c}.{v}={:e}", default * factor)).collect();
-                    let tag = format!("-{}{factor}", params[0].1);
-                    (name.to_string(), sets, tag)
+                Knob::Fmu(name, paths) => {
+                    let sets = paths
+                        .iter()
+                        .map(|p| Ok(format!("{p}={:e}", value(p)? * factor)))
+                        .collect::<Result<Vec<_>>>()?;
+                    let variable = paths[0].split_once('.').map_or(paths[0].as_str(), |(_, v)| v);
+                    (name.to_string(), sets, format!("-{variable}{factor}"))
                 }
             };
             let sc = scan(o, best.speed, s.sigma_uc);
             let mut trials = ExactTrials { o, computed, setup: s, sets, tag, workers: Vec::new() };
-            let at_design = Search { scan: sc, sampling: o.sampling, trials: &mut trials, evaluations: Vec::new() }
-                .precise(best.exact.track_width)?;
+            let at_design = precise(&mut trials, sc, o.sampling, best.exact.track_width)?;
             let (_, redesigned, _) = search(&mut trials, sc, o.sampling, best.exact.track_width)?;
             out.push(Sensitivity { parameter, factor, at_design, redesigned });
         }
@@ -572,7 +590,7 @@ pub fn compute(o: &Options) -> Result<Design> {
     if o.speeds.is_empty() {
         bail!("no scan speed to design for");
     }
-    let computed = AtomicU64::new(0);
+    let computed = Cell::new(0);
     let mut controllers = Vec::new();
     for &controller in &o.controllers {
         let speeds = o
@@ -594,7 +612,7 @@ pub fn compute(o: &Options) -> Result<Design> {
         sampling: o.sampling,
         seed: o.seed,
         controllers,
-        computed: computed.into_inner(),
+        computed: computed.get(),
     })
 }
 
@@ -969,8 +987,8 @@ mod tests {
         move |d, n| Ok((u[..n as usize].iter().filter(|&&x| x < p(d)).count() as u64, n))
     }
 
-    fn scan() -> Scan {
-        Scan { speed: 6.0 * URAD, sigma_uc: 14.5 * URAD, confidence: 3.44, target: 0.0455, level: 0.95 }
+    fn scan() -> Objective {
+        Objective { speed: 6.0 * URAD, sigma_uc: 14.5 * URAD, confidence: 3.44, target: 0.0455, level: 0.95 }
     }
 
     #[test]
