@@ -136,7 +136,7 @@ def rebuilt(integrator, tmp_path, replace=None, add=None, drop=None):
         ("escape", "would land outside the unpack directory"),
         ("no binary", "no binaries/linux64/Integrator.so"),
         ("bad xml", "modelDescription.xml"),
-        ("inconsistent", "variable 'u' needs a start value"),
+        ("inconsistent", "variable names must be unique (FMI 2.0 section 2.2.7): 1 case: 'k'"),
     ],
 )
 def test_hostile_or_broken_fmus_are_refused_before_loading(integrator, tmp_path, kind, message):
@@ -145,7 +145,7 @@ def test_hostile_or_broken_fmus_are_refused_before_loading(integrator, tmp_path,
         "escape": lambda: rebuilt(integrator, tmp_path, add={"../../escaped.txt": b"x"}),
         "no binary": lambda: rebuilt(integrator, tmp_path, drop="binaries/linux64/Integrator.so"),
         "bad xml": lambda: rebuilt(integrator, tmp_path, replace={md: lambda d: d[: len(d) // 2]}),
-        "inconsistent": lambda: rebuilt(integrator, tmp_path, replace={md: lambda d: d.replace(b'<Real start="1"/>', b"<Real/>")}),
+        "inconsistent": lambda: rebuilt(integrator, tmp_path, replace={md: lambda d: d.replace(b'name="u"', b'name="k"')}),
     }[kind]()
     run = lisa_acq("simulate", str(fmu), "--trace", str(tmp_path / "t.csv"))
     assert run.returncode != 0

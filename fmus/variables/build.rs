@@ -32,7 +32,7 @@ fn main() {
     for file in &files {
         println!("cargo:rerun-if-changed={}", file.display());
         let xml = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
-        let md = match ModelDescription::parse_checked(&xml).map_err(|e| e.problems).and_then(|md| {
+        let md = match ModelDescription::parse_checked(&xml).map_err(|e| e.problems()).and_then(|md| {
             let p = project_rules(&md, file);
             if p.is_empty() {
                 Ok(md)

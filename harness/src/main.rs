@@ -24,6 +24,10 @@ use std::path::{Path, PathBuf};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// With an error, also print where in lisa-acq it arose (a backtrace; also
+    /// LISA_ACQ_BACKTRACE=1)
+    #[arg(short, long, global = true)]
+    verbose: bool,
 }
 
 #[derive(Subcommand)]
@@ -433,6 +437,10 @@ struct MasterArgs {
     /// and each use is reported)
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
+    /// Refuse an FMU whose model description breaks any rule of FMI 2.0 [default: refuse only
+    /// what would make the run wrong or unsafe, and warn once per FMU and rule about the rest]
+    #[arg(long)]
+    strict: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -526,7 +534,20 @@ fn distinct(outputs: &[(&str, &std::path::Path)], inputs: &[&std::path::Path]) -
     Ok(())
 }
 
+/// Prints each line as a warning on stderr.
+fn warn_all(lines: &[String]) {
+    for line in lines {
+        eprintln!("warning: {line}");
+    }
+}
+
 fn main() -> std::process::ExitCode {
+    // Backtraces only when asked for here, never because RUST_BACKTRACE, which other Rust
+    // programs read, happens to be set: anyhow reads RUST_LIB_BACKTRACE first.
+    let verbose = std::env::args_os().skip(1).take_while(|a| a != "--").any(|a| a == "-v" || a == "--verbose")
+        || std::env::var_os("LISA_ACQ_BACKTRACE").is_some_and(|v| v == "1");
+    // Set before any thread starts, so no other thread reads the environment meanwhile.
+    std::env::set_var("RUST_LIB_BACKTRACE", if verbose { "1" } else { "0" });
     // A bug must still end with a message and a plain failure status, never a raw panic.
     std::panic::set_hook(Box::new(|info| eprintln!("lisa-acq: internal error (a bug; please report it): {info}")));
     match std::panic::catch_unwind(cli) {
@@ -636,6 +657,7 @@ fn cli() -> Result<()> {
                     sigma_n: urad(sigma_n),
                     step: master.step,
                     stop: master.stop,
+                    conformance: master::Conformance::strict_if(master.strict),
                 },
                 trace: Some((trace, trace_interval)),
                 plot: Some(plot),
@@ -656,6 +678,7 @@ fn cli() -> Result<()> {
                     trace_interval,
                     trace_after_inputs,
                     stop_when,
+                    conformance: master::Conformance::strict_if(master.strict),
                 },
                 trace,
             })?

@@ -145,7 +145,7 @@ fn chain(dir: &Path, fmu: &Path, o: &Options) -> Result<PathBuf> {
 
 /// Seconds lisa-acq's step loop takes over the chain, loading and initialization not counted.
 fn lisa_acq(ssp: &Path, seconds: f64) -> Result<f64> {
-    let mut system = System::load(ssp, &[], &[])?;
+    let mut system = System::load(ssp, &[], &[], master::Conformance::Strict)?;
     let step = system.step_size.context("the chain gives its step")?;
     let mut m = Master::new(&mut system, Jacobi::boxed(), step)?;
     m.stop_at(seconds)?;

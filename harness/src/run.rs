@@ -25,6 +25,7 @@ pub struct Options {
 
 pub fn run(o: &Options) -> Result<()> {
     let mut prepared = Prepared::new(&o.setup)?;
+    crate::warn_all(&prepared.system.warnings);
     if let Some(path) = &o.write_system {
         prepared.write_ssp(path)?;
         println!("wrote {} (the system as this run configures it)", path.display());

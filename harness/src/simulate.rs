@@ -11,7 +11,10 @@ pub struct Options {
 }
 
 pub fn simulate(o: &Options) -> Result<()> {
-    let s = studies::simulate::simulate(&o.simulation, |system, every| Trace::create(&o.trace, system, every))?;
+    let s = studies::simulate::simulate(&o.simulation, |system, every| {
+        crate::warn_all(&system.warnings);
+        Trace::create(&o.trace, system, every)
+    })?;
     println!(
         "simulated '{}' to t = {} s in {} steps of {} s ({}); wrote {}",
         s.system,

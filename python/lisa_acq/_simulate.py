@@ -1,6 +1,7 @@
 """The bundled master on any FMU or system, and the complete acquisition of a system."""
 
 import json
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -42,6 +43,7 @@ def simulate(
     trace_interval=None,
     algorithm="jacobi",
     input_derivatives=False,
+    strict=False,
     frame=None,
 ):
     """Step any FMI 2.0 Co-Simulation FMU (``.fmu``) or SSP system (``.ssp``, ``.ssd``) with the
@@ -56,6 +58,9 @@ def simulate(
     - ``trace_interval`` [s]: one row every so many seconds (default every step).
     - ``algorithm``: "jacobi" (what libcosim, Ecos and fmpy do) or "gauss-seidel";
       ``input_derivatives``: pass output derivatives to the inputs.
+    - ``strict``: refuse an FMU whose model description breaks any rule of FMI 2.0; by default
+      only what would make the run wrong or unsafe is refused, and the rest is said as one
+      warning per rule and FMU (``warnings.warn``, and ``attrs["lisa_acq"]["warnings"]``).
 
     Returns a dict of NumPy arrays, or a pandas DataFrame when pandas is installed (``frame``
     forces one or the other); the DataFrame's ``attrs["lisa_acq"]`` says how the run ended.
@@ -72,7 +77,10 @@ def simulate(
         trace_interval=trace_interval,
         gauss_seidel=algorithm == "gauss-seidel",
         input_derivatives=input_derivatives,
+        strict=strict,
     )
+    for line in info["warnings"]:
+        warnings.warn(line, stacklevel=2)
     out = table(columns, frame)
     if hasattr(out, "attrs"):
         out.attrs["lisa_acq"] = info
@@ -134,6 +142,7 @@ def run(
     trace=None,
     trace_interval=0.01,
     plot=None,
+    strict=False,
 ):
     """The complete two-way acquisition of every arm of ``system`` ("arm", "constellation" or a
     path): receivers drawn from the pointing uncertainty sigma_uc by ``seed``, the track width
@@ -141,7 +150,8 @@ def run(
     controller's 0.7 urad), stepped until every arm is established or ``stop`` [s] (default the
     system's, or 300 s). ``as_written``: run the file as it is, nothing drawn or designed.
     ``trace``: a CSV file for every output every ``trace_interval`` s; ``plot``: an SVG of the
-    scans. Returns an :class:`Acquisition`.
+    scans. ``strict``: refuse FMUs that break any rule of FMI 2.0 (see :func:`simulate`).
+    Returns an :class:`Acquisition`.
     """
     text = _native.run(
         resolve_system(system),
@@ -157,6 +167,7 @@ def run(
         trace=None if trace is None else Path(trace),
         trace_interval=trace_interval,
         plot=None if plot is None else Path(plot),
+        strict=strict,
     )
     r = json.loads(text)
     s = r["summary"]

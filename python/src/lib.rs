@@ -36,7 +36,7 @@ fn coupling(gauss_seidel: bool, input_derivatives: bool) -> studies::coupling::C
 /// time and every output as a column, and what the run did.
 #[pyfunction]
 #[pyo3(signature = (path, stop=None, step=None, sets=Vec::new(), stop_when=Vec::new(), fmu_dirs=Vec::new(),
-                    trace_interval=None, gauss_seidel=false, input_derivatives=false))]
+                    trace_interval=None, gauss_seidel=false, input_derivatives=false, strict=false))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -49,6 +49,7 @@ fn simulate<'py>(
     trace_interval: Option<f64>,
     gauss_seidel: bool,
     input_derivatives: bool,
+    strict: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
     let o = studies::simulate::Options {
         path,
@@ -60,6 +61,7 @@ fn simulate<'py>(
         trace_interval,
         trace_after_inputs: false,
         stop_when,
+        conformance: master::Conformance::strict_if(strict),
     };
     let s = py
         .detach(|| studies::simulate::simulate(&o, |system, every| Ok(Trace::table(system, every))))
@@ -71,6 +73,7 @@ fn simulate<'py>(
     info.set_item("steps", s.steps)?;
     info.set_item("step", s.step)?;
     info.set_item("ended", s.why)?;
+    info.set_item("warnings", s.warnings)?;
     Ok((columns, info))
 }
 
@@ -94,7 +97,7 @@ fn table(py: Python<'_>, t: Table) -> PyResult<Bound<'_, PyDict>> {
 #[pyfunction]
 #[pyo3(signature = (system, seed=1, sets=Vec::new(), fmu_dirs=Vec::new(), as_written=false, sigma_n=None,
                     step=None, stop=None, gauss_seidel=false, input_derivatives=false, trace=None,
-                    trace_interval=0.01, plot=None))]
+                    trace_interval=0.01, plot=None, strict=false))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -111,6 +114,7 @@ fn run(
     trace: Option<PathBuf>,
     trace_interval: f64,
     plot: Option<PathBuf>,
+    strict: bool,
 ) -> PyResult<String> {
     let setup = studies::run::Setup {
         system,
@@ -122,6 +126,7 @@ fn run(
         coupling: coupling(gauss_seidel, input_derivatives),
         step,
         stop,
+        conformance: master::Conformance::strict_if(strict),
     };
     py.detach(|| -> anyhow::Result<String> {
         let prepared = studies::run::Prepared::new(&setup)?;

@@ -60,7 +60,7 @@ impl Observer for Series {
 pub fn measure(fmu: &Path, controller: Controller, duration: f64, seed: i32) -> Result<Statistics> {
     let sets =
         [format!("AttitudeControl.controller={}", controller.fmu_value()), format!("AttitudeControl.seed={seed}")];
-    let mut system = System::single(fmu, &sets)?;
+    let mut system = System::single(fmu, &sets, master::Conformance::Strict)?;
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
     let config = Variables { controller: controller.fmu_value(), ..Variables::default() }
         .jitter_config()

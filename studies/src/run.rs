@@ -39,6 +39,8 @@ pub struct Setup {
     pub step: Option<f64>,
     /// Stop time [s]; `None`: the system's, or 300 s.
     pub stop: Option<f64>,
+    /// How strictly the FMUs' descriptions are held to the standard.
+    pub conformance: master::Conformance,
 }
 
 /// A system loaded and configured, not yet run.
@@ -110,7 +112,7 @@ pub struct Acquisition {
 impl Prepared {
     /// Loads and configures `s.system`.
     pub fn new(s: &Setup) -> Result<Prepared> {
-        let mut system = System::load(&s.system, &s.fmu_dirs, &s.sets)?;
+        let mut system = System::load(&s.system, &s.fmu_dirs, &s.sets, s.conformance)?;
         s.coupling.apply(&mut system);
         let arms = arms(&system)?;
         let chosen = configure(&mut system, &arms, s.seed, s.as_written, s.sigma_n, &s.sets)?;

@@ -548,7 +548,7 @@ fn sensitivity(
     best: &SpeedDesign,
 ) -> Result<Vec<Sensitivity>> {
     // The values the knobs scale are the system's (its parameters, or its FMUs' start values).
-    let system = master::System::load(&o.system, &[], &[])?;
+    let system = master::System::load(&o.system, &[], &[], master::Conformance::default())?;
     let value = |path: &str| match system.parameter(path)? {
         Some(master::Value::Real(x)) => Ok(x),
         other => bail!("{path} is {other:?}, not a Real parameter"),

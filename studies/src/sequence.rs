@@ -388,7 +388,7 @@ impl campaign::Experiment for FullSequence {
     }
 
     fn worker(&self) -> Result<SequenceWorker> {
-        let system = System::load(&self.system, &self.fmu_dirs, &[])?;
+        let system = System::load(&self.system, &self.fmu_dirs, &[], master::Conformance::default())?;
         let arms = arms(&system)?;
         Ok(SequenceWorker { system, arms, fresh: true })
     }

@@ -5,7 +5,7 @@
 use crate::coupling::Coupling;
 use anyhow::{Context, Result};
 use master::trace::Sink;
-use master::{Master, Outcome, Progress, StopWhen, System, Trace};
+use master::{Conformance, Master, Outcome, Progress, StopWhen, System, Trace};
 use std::path::{Path, PathBuf};
 
 /// What to simulate.
@@ -29,6 +29,8 @@ pub struct Options {
     pub trace_after_inputs: bool,
     /// Boolean outputs `component.variable`: the run ends at the first step after which all are true.
     pub stop_when: Vec<String>,
+    /// How strictly the FMUs' descriptions are held to the standard.
+    pub conformance: Conformance,
 }
 
 /// A finished simulation.
@@ -45,21 +47,23 @@ pub struct Simulated<S> {
     pub why: String,
     /// The trace.
     pub trace: S,
+    /// What the import noticed but ran anyway ([`System::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// Loads a `.fmu` as a one-component system, anything else as an SSP system, with the overrides
 /// `sets` checked before any FMU's code is loaded.
-pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String]) -> Result<System> {
+pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String], conformance: Conformance) -> Result<System> {
     if path.extension().is_some_and(|e| e == "fmu") {
-        System::single(path, sets)
+        System::single(path, sets, conformance)
     } else {
-        System::load(path, fmu_dirs, sets)
+        System::load(path, fmu_dirs, sets, conformance)
     }
 }
 
 /// Runs `o`, its trace made by `trace` from the loaded system and the steps between rows.
 pub fn simulate<S: Sink>(o: &Options, trace: impl FnOnce(&System, u64) -> Result<Trace<S>>) -> Result<Simulated<S>> {
-    let mut system = load(&o.path, &o.fmu_dirs, &o.sets)?;
+    let mut system = load(&o.path, &o.fmu_dirs, &o.sets, o.conformance)?;
     o.coupling.apply(&mut system);
     let step = o
         .step
@@ -86,5 +90,13 @@ pub fn simulate<S: Sink>(o: &Options, trace: impl FnOnce(&System, u64) -> Result
         Outcome::StopTime => "stop time reached".into(),
     };
     let (time, steps) = (m.time(), m.steps());
-    Ok(Simulated { system: system.name.clone(), time, steps, step, why, trace: trace.into_sink() })
+    Ok(Simulated {
+        system: system.name.clone(),
+        time,
+        steps,
+        step,
+        why,
+        trace: trace.into_sink(),
+        warnings: system.warnings.clone(),
+    })
 }

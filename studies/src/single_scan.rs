@@ -325,7 +325,7 @@ impl Experiment for Exact {
     }
 
     fn worker(&self) -> Result<ExactWorker> {
-        let system = System::load(&self.system, &self.fmu_dirs, &self.sets)?;
+        let system = System::load(&self.system, &self.fmu_dirs, &self.sets, master::Conformance::default())?;
         let n = SingleScan::names();
         let attitude: attitude_control::Variables = set_in(&system, &n.attitude, "AttitudeControl")?;
         let detected = system.variable(&variable(&n.camera, "detected"))?;

@@ -1,25 +1,61 @@
-//! FMI 2.0 `modelDescription.xml` as typed Rust structs, and the consistency rules of the
-//! standard (section 2.2.7, the causality/variability/initial table) that a description must
-//! satisfy before any of its code is loaded.
+//! FMI 2.0 `modelDescription.xml` as typed Rust structs, and the rules of the standard a
+//! description must satisfy before any of its code is loaded (sections 2.2.1 to 2.2.8: the
+//! causality/variability/initial table, aliases, units, ModelStructure), each sorted into what
+//! an importer refuses and what it only warns about ([`rules`]).
 //!
-//! One parser serves both sides of the project: `build.rs` reads our own descriptions with it to
-//! generate the FMUs' variable tables, and the `lisa-acq` importer reads foreign FMUs with it.
+//! One parser serves both sides of the project: `build.rs` reads our own descriptions with it,
+//! strictly, to generate the FMUs' variable tables, and the `lisa-acq` importer reads foreign FMUs
+//! with it, as leniently as a correct run allows.
 
 #![warn(missing_docs)]
+pub mod rules;
+
+use rules::Findings;
+pub use rules::{Breach, Rule, Severity};
 use serde::Deserialize;
-use std::collections::{HashMap, HashSet};
+use std::collections::{BTreeSet, HashMap, HashSet};
 use std::fmt;
 
-/// Why a description was rejected: every problem found, each naming the element at fault.
+/// Why a description was refused.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Invalid {
-    /// One line per problem.
-    pub problems: Vec<String>,
+pub enum Invalid {
+    /// The text is not a readable FMI 2.0 description; the reason, cut short, names the
+    /// construct the reader stopped at.
+    Unreadable(String),
+    /// The description is of another version of FMI (its `fmiVersion`).
+    Version(String),
+    /// The rules it breaks, each once with its cases.
+    Rules(Vec<Breach>),
+}
+
+impl Invalid {
+    /// One line per problem: a rule broken, or why the text could not be read.
+    pub fn problems(&self) -> Vec<String> {
+        match self {
+            Invalid::Rules(b) => b.iter().map(ToString::to_string).collect(),
+            other => vec![other.to_string()],
+        }
+    }
 }
 
 impl fmt::Display for Invalid {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.problems.join("; "))
+        match self {
+            Invalid::Unreadable(why) => write!(f, "not a readable FMI 2.0 model description: {why}"),
+            Invalid::Version(v) if v.starts_with('1') => write!(
+                f,
+                "fmiVersion=\"{v}\": FMI 1.0 is not supported (this master imports FMI 2.0 Co-Simulation FMUs)"
+            ),
+            Invalid::Version(v) if v.starts_with('3') => write!(
+                f,
+                "fmiVersion=\"{v}\": FMI 3.0 is not supported yet (this master imports FMI 2.0 Co-Simulation FMUs)"
+            ),
+            Invalid::Version(v) => write!(f, "fmiVersion=\"{v}\" is not a version of FMI this master imports (2.0)"),
+            Invalid::Rules(b) => {
+                let lines: Vec<String> = b.iter().map(ToString::to_string).collect();
+                write!(f, "{}", lines.join("\n"))
+            }
+        }
     }
 }
 
@@ -451,6 +487,17 @@ pub enum Start {
     String(String),
 }
 
+impl fmt::Display for Start {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Start::Real(x) => write!(f, "{x}"),
+            Start::Integer(i) => write!(f, "{i}"),
+            Start::Boolean(b) => write!(f, "{b}"),
+            Start::String(s) => write!(f, "\"{}\"", cut(s, 40)),
+        }
+    }
+}
+
 impl ScalarVariable {
     /// The base type, or a problem when the variable declares none or several.
     pub fn base_type(&self) -> Result<BaseType, String> {
@@ -595,20 +642,60 @@ impl Unknowns {
     }
 }
 
+/// Text from the file, cut short for a message.
+fn cut(text: &str, chars: usize) -> String {
+    text.chars().take(chars).collect()
+}
+
+/// Only the version attribute, read when the full description cannot be.
+#[derive(Deserialize)]
+struct VersionOnly {
+    #[serde(rename = "@fmiVersion", default)]
+    fmi_version: Option<String>,
+}
+
 impl ModelDescription {
-    /// Parses a description; the error names what quick-xml could not read.
+    /// Parses a description; the error names what could not be read (or the other FMI version
+    /// the file is of), never the file's content beyond a short excerpt of the reader's reason.
     pub fn parse(xml: &str) -> Result<Self, Invalid> {
-        quick_xml::de::from_str(xml).map_err(|e| Invalid {
-            problems: vec![format!("modelDescription.xml is not a readable FMI 2.0 description: {e}")],
-        })
+        let version = |md_version: &str| (md_version != "2.0").then(|| Invalid::Version(cut(md_version, 16)));
+        match quick_xml::de::from_str::<ModelDescription>(xml) {
+            Ok(md) => match version(&md.fmi_version) {
+                Some(e) => Err(e),
+                None => Ok(md),
+            },
+            Err(e) => {
+                let other = quick_xml::de::from_str::<VersionOnly>(xml).ok().and_then(|v| v.fmi_version);
+                match other.as_deref().and_then(version) {
+                    Some(e) => Err(e),
+                    None => Err(Invalid::Unreadable(cut(&e.to_string(), 120))),
+                }
+            }
+        }
     }
 
-    /// Parses and checks a description: the form of [`ModelDescription::parse`] an importer and
-    /// `build.rs` use, so nothing inconsistent is ever acted on.
+    /// Parses and checks a description strictly: every rule broken refuses it. The form
+    /// `build.rs` reads our own descriptions with, and the importer's under `--strict`.
     pub fn parse_checked(xml: &str) -> Result<Self, Invalid> {
         let md = Self::parse(xml)?;
-        md.check()?;
-        Ok(md)
+        match md.check() {
+            b if b.is_empty() => Ok(md),
+            b => Err(Invalid::Rules(b)),
+        }
+    }
+
+    /// Parses and checks a description as an importer runs it: refused only for the rules whose
+    /// breach would make a run wrong or unsafe ([`Severity::Refuse`]); the others are returned, to
+    /// be said as warnings.
+    pub fn parse_lenient(xml: &str) -> Result<(Self, Vec<Breach>), Invalid> {
+        let md = Self::parse(xml)?;
+        let (refused, warned): (Vec<Breach>, Vec<Breach>) =
+            md.check().into_iter().partition(|b| b.rule.severity() == Severity::Refuse);
+        if refused.is_empty() {
+            Ok((md, warned))
+        } else {
+            Err(Invalid::Rules(refused))
+        }
     }
 
     /// Every ScalarVariable, in order (index = position - 1 in ModelStructure).
@@ -616,27 +703,27 @@ impl ModelDescription {
         &self.model_variables.variables
     }
 
-    /// The variable called `name`.
+    /// The variable called `name` (any name of an alias set: each is a variable of its own).
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
         self.variables().iter().find(|v| v.name == name)
     }
 
-    /// Checks everything FMI 2.0 demands of a Co-Simulation description that can be decided from
-    /// the XML alone, collecting every problem rather than stopping at the first.
-    pub fn check(&self) -> Result<(), Invalid> {
-        let mut p = Vec::new();
+    /// Every rule of FMI 2.0 for a Co-Simulation description that can be decided from the XML
+    /// alone and that the description breaks, each once with all its cases, in rule order.
+    pub fn check(&self) -> Vec<Breach> {
+        let mut f = Findings::default();
         if self.fmi_version != "2.0" {
-            p.push(format!("fmiVersion is '{}', expected '2.0'", self.fmi_version));
+            f.add(Rule::FmiVersion, format!("it is \"{}\"", cut(&self.fmi_version, 16)));
         }
         if self.guid.trim().is_empty() {
-            p.push("guid is empty".to_string());
+            f.add(Rule::Guid, "it is empty".into());
         }
         match &self.co_simulation {
-            None => p.push("no CoSimulation element: not a co-simulation FMU".to_string()),
+            None => f.add(Rule::CoSimulation, "there is none".into()),
             Some(cs) => {
                 let id = &cs.model_identifier;
                 if id.is_empty() || !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-                    p.push(format!("modelIdentifier '{id}' is not a valid C identifier"));
+                    f.add(Rule::ModelIdentifier, format!("'{id}'"));
                 }
             }
         }
@@ -646,39 +733,27 @@ impl ModelDescription {
             self.type_definitions.iter().flat_map(|t| t.simple_types.iter().map(|t| t.name.as_str())).collect();
 
         let mut names = HashSet::new();
-        let mut refs: HashMap<(BaseType, u32), &str> = HashMap::new();
         for v in self.variables() {
             let n = &v.name;
             if !names.insert(n.as_str()) {
-                p.push(format!("variable name '{n}' is used twice"));
+                f.add(Rule::UniqueNames, format!("'{n}'"));
             }
             let ty = match v.base_type() {
                 Ok(t) => t,
                 Err(e) => {
-                    p.push(e);
+                    f.add(Rule::OneType, e);
                     continue;
                 }
             };
-            // Enumerations share the Integer accessors, so they share its reference space.
-            let space = if ty == BaseType::Enumeration { BaseType::Integer } else { ty };
-            if let Some(other) = refs.insert((space, v.value_reference), n) {
-                p.push(format!(
-                    "value reference {} of {ty} variable '{n}' is already used by '{other}'",
-                    v.value_reference
-                ));
-            }
             if !combination_allowed(v.causality, v.variability) {
-                p.push(format!(
-                    "variable '{n}': causality {:?} with variability {:?} is not allowed",
-                    v.causality, v.variability
-                ));
+                f.add(Rule::CausalityVariability, format!("'{n}' is {:?} and {:?}", v.causality, v.variability));
             }
             if let Some(i) = v.initial {
                 if !initial_allowed(v.causality, v.variability, i) {
-                    p.push(format!(
-                        "variable '{n}': initial {i:?} is not allowed for causality {:?} and variability {:?}",
-                        v.causality, v.variability
-                    ));
+                    f.add(
+                        Rule::InitialAllowed,
+                        format!("'{n}': initial {i:?} with {:?} and {:?}", v.causality, v.variability),
+                    );
                 }
             }
             let start_needed = v.causality == Causality::Input
@@ -686,23 +761,24 @@ impl ModelDescription {
             let start_forbidden =
                 v.causality == Causality::Independent || v.effective_initial() == Some(Initial::Calculated);
             match (v.start().is_some(), start_needed, start_forbidden) {
-                (false, true, _) => p.push(format!("variable '{n}' needs a start value")),
-                (true, _, true) => p.push(format!(
-                    "variable '{n}' has initial 'calculated' (or is independent) and must not have a start value"
-                )),
+                (false, true, _) => f.add(Rule::StartNeeded, format!("'{n}' has none")),
+                (true, _, true) => f.add(Rule::StartForbidden, format!("'{n}' has one")),
                 _ => {}
             }
             if ty != BaseType::Real && v.variability == Variability::Continuous {
-                p.push(format!("{ty} variable '{n}' cannot be continuous"));
+                f.add(Rule::ContinuousReal, format!("{ty} '{n}'"));
             }
             if let Some(r) = &v.real {
                 let unit = r.unit.as_deref().and_then(|u| units.get(u));
                 if let (Some(u), None) = (&r.unit, unit) {
-                    p.push(format!("variable '{n}' uses unit '{u}', which UnitDefinitions does not define"));
+                    f.add(Rule::UnitDefined, format!("'{n}' uses unit '{u}'"));
                 }
                 if let Some(d) = &r.display_unit {
                     if !unit.is_some_and(|u| u.display_units.iter().any(|x| &x.name == d)) {
-                        p.push(format!("variable '{n}' uses displayUnit '{d}', which its unit does not define"));
+                        f.add(
+                            Rule::UnitDefined,
+                            format!("'{n}' uses displayUnit '{d}', which its unit does not define"),
+                        );
                     }
                 }
                 if let Some(state) = r.derivative {
@@ -711,17 +787,17 @@ impl ModelDescription {
                         .and_then(|k| self.variables().get(k))
                         .is_some_and(|s| s.real.is_some());
                     if !is_real {
-                        p.push(format!("variable '{n}': derivative=\"{state}\" is not the index of a Real variable"));
+                        f.add(Rule::DerivativeIndex, format!("'{n}': derivative=\"{state}\""));
                     }
                 }
                 if let (Some(lo), Some(hi)) = (r.min, r.max) {
                     if lo > hi {
-                        p.push(format!("variable '{n}': min {lo} exceeds max {hi}"));
+                        f.add(Rule::Range, format!("'{n}': min {lo} exceeds max {hi}"));
                     }
                 }
                 if let Some(s) = r.start {
                     if r.min.is_some_and(|lo| s < lo) || r.max.is_some_and(|hi| s > hi) {
-                        p.push(format!("variable '{n}': start {s} lies outside [min, max]"));
+                        f.add(Rule::Range, format!("'{n}': start {s} lies outside [min, max]"));
                     }
                 }
             }
@@ -733,15 +809,67 @@ impl ModelDescription {
                 .or(v.enumeration.as_ref().and_then(|i| i.declared_type.as_ref()));
             if let Some(t) = declared {
                 if !types.contains(t.as_str()) {
-                    p.push(format!("variable '{n}' uses declaredType '{t}', which TypeDefinitions does not define"));
+                    f.add(Rule::TypeDefined, format!("'{n}' uses declaredType '{t}'"));
                 }
             }
         }
-        self.check_structure(&mut p);
-        if p.is_empty() {
-            Ok(())
-        } else {
-            Err(Invalid { problems: p })
+        let aliases = self.alias_sets();
+        self.check_aliases(&aliases, &mut f);
+        self.check_structure(&aliases, &mut f);
+        f.into_sorted()
+    }
+
+    /// The alias sets (FMI 2.0 section 2.2.7): for every variable with a base type, the
+    /// zero-based indices of the variables that share its value reference and base type
+    /// (Enumerations share the Integer accessors, so they share its reference space), in order.
+    fn alias_sets(&self) -> HashMap<(BaseType, u32), Vec<usize>> {
+        let mut sets: HashMap<(BaseType, u32), Vec<usize>> = HashMap::new();
+        for (i, v) in self.variables().iter().enumerate() {
+            if let Ok(t) = v.base_type() {
+                sets.entry((reference_space(t), v.value_reference)).or_default().push(i);
+            }
+        }
+        sets
+    }
+
+    /// Aliases are one value: they may differ in name, description, causality and units, but
+    /// not in the start value they give it (the standard lets only one of them give one; the
+    /// same value twice is only warned about), and a constant cannot share its value with a
+    /// variable that changes or can be set.
+    fn check_aliases(&self, sets: &HashMap<(BaseType, u32), Vec<usize>>, f: &mut Findings) {
+        let vars = self.variables();
+        let mut ordered: Vec<(&(BaseType, u32), &Vec<usize>)> = sets.iter().filter(|(_, s)| s.len() > 1).collect();
+        ordered.sort_by_key(|(_, s)| s[0]);
+        for ((t, vr), set) in ordered {
+            let with_start: Vec<(&str, Start)> = set
+                .iter()
+                .filter(|&&i| vars[i].variability != Variability::Constant)
+                .filter_map(|&i| vars[i].start().map(|s| (vars[i].name.as_str(), s)))
+                .collect();
+            let differing = with_start.iter().skip(1).find(|(_, s)| *s != with_start[0].1);
+            if let (None, [(first, _), (second, _), ..]) = (differing, with_start.as_slice()) {
+                f.add(Rule::AliasOneStart, format!("{t} value reference {vr}: '{first}' and '{second}' both give it"));
+            }
+            if let Some((other, s)) = differing {
+                f.add(
+                    Rule::AliasStarts,
+                    format!(
+                        "{t} value reference {vr}: '{}' starts at {}, '{other}' at {}",
+                        with_start[0].0, with_start[0].1, s
+                    ),
+                );
+            }
+            let constant = set.iter().filter(|&&i| vars[i].variability == Variability::Constant).count();
+            if constant > 0 && constant < set.len() {
+                let changing = set.iter().find(|&&i| vars[i].variability != Variability::Constant).copied();
+                let fixed = set.iter().find(|&&i| vars[i].variability == Variability::Constant).copied();
+                if let (Some(c), Some(k)) = (changing, fixed) {
+                    f.add(
+                        Rule::AliasConstant,
+                        format!("{t} value reference {vr}: '{}' is constant, '{}' is not", vars[k].name, vars[c].name),
+                    );
+                }
+            }
         }
     }
 
@@ -750,9 +878,20 @@ impl ModelDescription {
     /// attribute); InitialUnknowns exactly (1) the outputs with initial approx/calculated, (2) the
     /// calculated parameters and (3) the states and derivatives of Derivatives with initial
     /// approx/calculated; every dependency a variable index, and `dependenciesKind`, where given,
-    /// one of the five kinds for each dependency.
-    fn check_structure(&self, p: &mut Vec<String>) {
+    /// one of the five kinds for each dependency. An alias set counts as one variable: exporters
+    /// list one of its names.
+    fn check_structure(&self, sets: &HashMap<(BaseType, u32), Vec<usize>>, f: &mut Findings) {
         let vars = self.variables();
+        let valid = |i: usize| (1..=vars.len()).contains(&i);
+        // The one-based index of the first variable of an alias set stands for the set.
+        let canonical = |i: usize| -> usize {
+            vars[i - 1]
+                .base_type()
+                .ok()
+                .and_then(|t| sets.get(&(reference_space(t), vars[i - 1].value_reference)))
+                .map_or(i, |s| s[0] + 1)
+        };
+        let name = |i: usize| format!("'{}' (index {i})", vars[i - 1].name);
         let listed = |u: &Option<Unknowns>| u.as_ref().map(Unknowns::indices).unwrap_or_default();
         let ms = &self.model_structure;
         for (what, list) in [
@@ -760,46 +899,39 @@ impl ModelDescription {
             ("InitialUnknowns", listed(&ms.initial_unknowns)),
             ("Derivatives", listed(&ms.derivatives)),
         ] {
-            for &i in &list {
-                if i == 0 || i > vars.len() {
-                    p.push(format!("ModelStructure/{what}: index {i} is not a variable (1..={})", vars.len()));
-                }
+            for &i in list.iter().filter(|&&i| !valid(i)) {
+                f.add(Rule::StructureIndices, format!("{what}: index {i} is not a variable (1..={})", vars.len()));
             }
-            let mut sorted = list.clone();
-            sorted.sort_unstable();
-            if sorted != list {
-                p.push(format!("ModelStructure/{what}: indices are not in ascending order"));
-            }
-            sorted.dedup();
-            if sorted.len() != list.len() {
-                p.push(format!("ModelStructure/{what}: an index is listed twice"));
+            if list.windows(2).any(|w| w[0] >= w[1]) {
+                f.add(Rule::StructureIndices, format!("{what}: indices not ascending or listed twice"));
             }
         }
-        let expected_outputs: Vec<usize> =
-            (1..=vars.len()).filter(|&i| vars[i - 1].causality == Causality::Output).collect();
-        if listed(&ms.outputs) != expected_outputs {
-            p.push(format!(
-                "ModelStructure/Outputs lists {:?}, but the variables with causality 'output' are {:?}",
-                listed(&ms.outputs),
-                expected_outputs
-            ));
-        }
+        // Compares the variables a list names with those it should name, alias sets as one.
+        let compare = |rule: Rule, listed: Vec<usize>, expected: &BTreeSet<usize>, f: &mut Findings| {
+            let listed: BTreeSet<usize> = listed.into_iter().filter(|&i| valid(i)).map(canonical).collect();
+            for &i in expected.difference(&listed) {
+                f.add(rule, format!("{} is missing", name(i)));
+            }
+            for &i in listed.difference(expected) {
+                f.add(rule, format!("{} is listed but does not belong", name(i)));
+            }
+        };
+        let outputs: BTreeSet<usize> =
+            (1..=vars.len()).filter(|&i| vars[i - 1].causality == Causality::Output).map(canonical).collect();
+        compare(Rule::StructureOutputs, listed(&ms.outputs), &outputs, f);
+
         // A derivative's `derivative` attribute names its state (checked per variable).
-        let derivatives: Vec<usize> =
-            listed(&ms.derivatives).into_iter().filter(|&i| (1..=vars.len()).contains(&i)).collect();
+        let derivatives: Vec<usize> = listed(&ms.derivatives).into_iter().filter(|&i| valid(i)).collect();
         let mut states = HashSet::new();
         for &i in &derivatives {
             match vars[i - 1].real.as_ref().and_then(|r| r.derivative) {
                 Some(state) => {
                     states.insert(state as usize);
                 }
-                None => p.push(format!(
-                    "ModelStructure/Derivatives: '{}' (index {i}) is not a state derivative (a Real with a derivative attribute)",
-                    vars[i - 1].name
-                )),
+                None => f.add(Rule::StructureDerivatives, format!("{} has no derivative attribute", name(i))),
             }
         }
-        let expected_initial: Vec<usize> = (1..=vars.len())
+        let initial: BTreeSet<usize> = (1..=vars.len())
             .filter(|&i| {
                 let v = &vars[i - 1];
                 let not_exact = matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated));
@@ -807,14 +939,10 @@ impl ModelDescription {
                     || v.causality == Causality::CalculatedParameter
                     || ((derivatives.contains(&i) || states.contains(&i)) && not_exact)
             })
+            .map(canonical)
             .collect();
-        if listed(&ms.initial_unknowns) != expected_initial {
-            p.push(format!(
-                "ModelStructure/InitialUnknowns lists {:?}, expected {:?} (outputs with initial approx or calculated, calculated parameters, and the states and derivatives of Derivatives with initial approx or calculated)",
-                listed(&ms.initial_unknowns),
-                expected_initial
-            ));
-        }
+        compare(Rule::StructureInitialUnknowns, listed(&ms.initial_unknowns), &initial, f);
+
         let kinds = ["dependent", "constant", "fixed", "tunable", "discrete"];
         for (what, u) in
             [("Outputs", &ms.outputs), ("Derivatives", &ms.derivatives), ("InitialUnknowns", &ms.initial_unknowns)]
@@ -822,32 +950,47 @@ impl ModelDescription {
             for unknown in u.iter().flat_map(|u| u.unknowns.iter()) {
                 let deps: Vec<&str> = unknown.dependencies.iter().flat_map(|d| d.split_whitespace()).collect();
                 for dep in &deps {
-                    match dep.parse::<usize>() {
-                        Ok(i) if (1..=vars.len()).contains(&i) => {}
-                        _ => p.push(format!(
-                            "ModelStructure/{what}: dependency '{dep}' of index {} is not a variable index",
-                            unknown.index
-                        )),
+                    if !dep.parse::<usize>().is_ok_and(valid) {
+                        f.add(
+                            Rule::StructureDependencies,
+                            format!(
+                                "{what}: dependency '{}' of index {} is not a variable index",
+                                cut(dep, 20),
+                                unknown.index
+                            ),
+                        );
                     }
                 }
                 let Some(kind) = &unknown.dependencies_kind else { continue };
                 let listed_kinds: Vec<&str> = kind.split_whitespace().collect();
                 if unknown.dependencies.is_none() || listed_kinds.len() != deps.len() {
-                    p.push(format!(
-                        "ModelStructure/{what}: index {} gives {} dependenciesKind for {} dependencies (they must pair up)",
-                        unknown.index,
-                        listed_kinds.len(),
-                        deps.len()
-                    ));
+                    f.add(
+                        Rule::StructureDependencies,
+                        format!(
+                            "{what}: index {} gives {} dependenciesKind for {} dependencies",
+                            unknown.index,
+                            listed_kinds.len(),
+                            deps.len()
+                        ),
+                    );
                 }
                 for k in listed_kinds.iter().filter(|k| !kinds.contains(k)) {
-                    p.push(format!(
-                        "ModelStructure/{what}: dependenciesKind '{k}' of index {} is not one of {kinds:?}",
-                        unknown.index
-                    ));
+                    f.add(
+                        Rule::StructureDependencies,
+                        format!("{what}: dependenciesKind '{}' of index {}", cut(k, 20), unknown.index),
+                    );
                 }
             }
         }
+    }
+}
+
+/// The value-reference space of a base type: Enumerations share the Integer accessors.
+pub fn reference_space(t: BaseType) -> BaseType {
+    if t == BaseType::Enumeration {
+        BaseType::Integer
+    } else {
+        t
     }
 }
 
@@ -885,12 +1028,90 @@ mod tests {
         ModelDescription::parse_checked(&doc(vars, outputs, initial)).unwrap_err().to_string()
     }
 
+    fn rules(vars: &str, outputs: &str, initial: &str) -> Vec<Rule> {
+        ModelDescription::parse(&doc(vars, outputs, initial)).unwrap().check().iter().map(|b| b.rule).collect()
+    }
+
+    /// Aliases of every base type, as exporters write them after alias elimination: one value,
+    /// several names, one start value (or the same one twice).
+    const ALIASES: &str = r#"
+    <ScalarVariable name="x" valueReference="7" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="x_alias" valueReference="7" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="gain" valueReference="8" causality="parameter" variability="fixed"><Real start="2"/></ScalarVariable>
+    <ScalarVariable name="gain_copy" valueReference="8" causality="parameter" variability="fixed"><Real start="2"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="7" causality="parameter" variability="fixed"><Integer start="1"/></ScalarVariable>
+    <ScalarVariable name="e" valueReference="7" variability="discrete"><Enumeration declaredType="E"/></ScalarVariable>
+    <ScalarVariable name="b" valueReference="7" causality="input" variability="discrete"><Boolean start="true"/></ScalarVariable>
+    <ScalarVariable name="b2" valueReference="7" variability="discrete"><Boolean/></ScalarVariable>
+    <ScalarVariable name="s" valueReference="7" causality="parameter" variability="fixed"><String start="a"/></ScalarVariable>
+    <ScalarVariable name="s2" valueReference="7" variability="discrete"><String/></ScalarVariable>"#;
+
     #[test]
-    fn duplicate_value_reference_is_named() {
+    fn aliases_of_every_type_are_one_value_and_no_breach() {
+        let xml = doc(ALIASES, r#"<Unknown index="1"/>"#, r#"<Unknown index="1"/>"#).replace(
+            "<ModelVariables>",
+            r#"<TypeDefinitions><SimpleType name="E"/></TypeDefinitions><ModelVariables>"#,
+        );
+        // The same start twice is against the letter of section 2.2.7, not against the run.
+        let (_, warned) = ModelDescription::parse_lenient(&xml).unwrap();
+        assert_eq!(warned.len(), 1, "{warned:?}");
+        assert_eq!(warned[0].rule, Rule::AliasOneStart);
+        assert_eq!(warned[0].cases, ["Real value reference 8: 'gain' and 'gain_copy' both give it"]);
+        let xml = xml.replace(
+            r#"name="gain_copy" valueReference="8" causality="parameter" variability="fixed"><Real start="2"/>"#,
+            r#"name="gain_copy" valueReference="8" variability="fixed" initial="calculated"><Real/>"#,
+        );
+        let md = ModelDescription::parse_checked(&xml).unwrap();
+        assert_eq!(md.variable("x_alias").unwrap().value_reference, 7);
+        // Listing every name of an output alias set is as good as listing one.
+        ModelDescription::parse_checked(
+            &xml.replace(r#"<Outputs><Unknown index="1"/>"#, r#"<Outputs><Unknown index="1"/><Unknown index="2"/>"#),
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn aliases_that_conflict_are_refused() {
+        let differ = r#"
+        <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+        <ScalarVariable name="u2" valueReference="0" causality="input"><Real start="1"/></ScalarVariable>
+        <ScalarVariable name="c" valueReference="1" causality="output" variability="constant"><Real start="3"/></ScalarVariable>
+        <ScalarVariable name="p" valueReference="1" causality="parameter" variability="fixed"><Real start="3"/></ScalarVariable>"#;
+        let e = ModelDescription::parse_lenient(&doc(differ, r#"<Unknown index="3"/>"#, "")).unwrap_err().to_string();
+        assert!(e.contains("Real value reference 0: 'u' starts at 0, 'u2' at 1"), "{e}");
+        assert!(e.contains("Real value reference 1: 'c' is constant, 'p' is not"), "{e}");
+        assert!(e.contains("(FMI 2.0 section 2.2.7)"), "{e}");
+    }
+
+    #[test]
+    fn a_name_used_twice_is_refused() {
         let vars = GOOD.to_string()
-            + r#"<ScalarVariable name="z" valueReference="0" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
-        let e = problems(&vars, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#);
-        assert!(e.contains("value reference 0 of Real variable 'z' is already used by 'u'"), "{e}");
+            + r#"<ScalarVariable name="u" valueReference="9" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
+        let e = ModelDescription::parse_lenient(&doc(&vars, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("variable names must be unique (FMI 2.0 section 2.2.7): 1 case: 'u'"), "{e}");
+    }
+
+    #[test]
+    fn metadata_slips_warn_and_run() {
+        // Undefined unit, missing start of an input, empty ModelStructure lists.
+        let vars = r#"<ScalarVariable name="u" valueReference="0" causality="input"><Real unit="m"/></ScalarVariable>
+        <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>"#;
+        let (md, warnings) = ModelDescription::parse_lenient(&doc(vars, "", "")).unwrap();
+        assert_eq!(md.variables().len(), 2);
+        let warned: Vec<Rule> = warnings.iter().map(|b| b.rule).collect();
+        assert_eq!(
+            warned,
+            [Rule::StartNeeded, Rule::UnitDefined, Rule::StructureOutputs, Rule::StructureInitialUnknowns]
+        );
+        assert!(warnings.iter().all(|b| b.rule.severity() == Severity::Warn));
+        let strict = ModelDescription::parse_checked(&doc(vars, "", "")).unwrap_err();
+        assert_eq!(strict.problems().len(), 4, "{strict}");
+        assert!(strict.to_string().contains(
+            "ModelStructure/InitialUnknowns must list exactly the outputs with initial approx or calculated"
+        ));
+        assert!(strict.to_string().contains("'y' (index 2) is missing"), "{strict}");
     }
 
     #[test]
@@ -898,25 +1119,22 @@ mod tests {
         let vars = r#"<ScalarVariable name="p" valueReference="0" causality="parameter" variability="continuous"><Real start="1"/></ScalarVariable>
         <ScalarVariable name="q" valueReference="1" causality="parameter" variability="fixed" initial="calculated"><Real/></ScalarVariable>"#;
         let e = problems(vars, "", "");
-        assert!(e.contains("variable 'p': causality Parameter with variability Continuous is not allowed"), "{e}");
-        assert!(e.contains("variable 'q': initial Calculated is not allowed"), "{e}");
+        assert!(e.contains("'p' is Parameter and Continuous"), "{e}");
+        assert!(e.contains("'q': initial Calculated with Parameter and Fixed"), "{e}");
     }
 
     #[test]
     fn missing_start_and_undefined_unit_are_named() {
         let vars = r#"<ScalarVariable name="u" valueReference="0" causality="input"><Real unit="m"/></ScalarVariable>"#;
         let e = problems(vars, "", "");
-        assert!(e.contains("variable 'u' needs a start value"), "{e}");
-        assert!(e.contains("unit 'm'"), "{e}");
+        assert!(e.contains("'u' has none"), "{e}");
+        assert!(e.contains("'u' uses unit 'm'"), "{e}");
     }
 
     #[test]
     fn incomplete_model_structure_is_named() {
         let e = problems(GOOD, "", r#"<Unknown index="3"/>"#);
-        assert!(
-            e.contains("ModelStructure/Outputs lists [], but the variables with causality 'output' are [3]"),
-            "{e}"
-        );
+        assert!(e.contains("ModelStructure/Outputs must list exactly the outputs (FMI 2.0 section 2.2.8): 1 case: 'y' (index 3) is missing"), "{e}");
     }
 
     /// A bouncing ball's structure: h (state, exact), der(h) (calculated), v (state, exact),
@@ -938,7 +1156,7 @@ mod tests {
         let derivatives = r#"<Unknown index="2" dependencies="3" dependenciesKind="constant"/><Unknown index="4" dependencies="5" dependenciesKind="dependent"/>"#;
         ModelDescription::parse_checked(&ball(derivatives, r#"<Unknown index="2"/><Unknown index="4"/>"#)).unwrap();
         let e = ModelDescription::parse_checked(&ball(derivatives, "")).unwrap_err().to_string();
-        assert!(e.contains("InitialUnknowns lists [], expected [2, 4]"), "{e}");
+        assert!(e.contains("2 cases: 'der(h)' (index 2) is missing; 'der(v)' (index 4) is missing"), "{e}");
         // Without Derivatives (allowed for Co-Simulation) nothing of (3) is expected.
         ModelDescription::parse_checked(&ball("", "")).unwrap();
     }
@@ -946,20 +1164,48 @@ mod tests {
     #[test]
     fn derivatives_and_dependency_kinds_are_checked() {
         let e = ModelDescription::parse_checked(&ball(r#"<Unknown index="5"/>"#, "")).unwrap_err().to_string();
-        assert!(e.contains("'g' (index 5) is not a state derivative"), "{e}");
+        assert!(e.contains("'g' (index 5) has no derivative attribute"), "{e}");
         let bad_kinds = r#"<Unknown index="2" dependencies="3" dependenciesKind="linear"/><Unknown index="4" dependenciesKind="constant"/>"#;
         let e = ModelDescription::parse_checked(&ball(bad_kinds, r#"<Unknown index="2"/><Unknown index="4"/>"#))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("dependenciesKind 'linear' of index 2 is not one of"), "{e}");
+        assert!(e.contains("dependenciesKind 'linear' of index 2"), "{e}");
         assert!(e.contains("index 4 gives 1 dependenciesKind for 0 dependencies"), "{e}");
         let e = problems(&BALL.replace(r#"derivative="3""#, r#"derivative="9""#), "", "");
-        assert!(e.contains("variable 'der(v)': derivative=\"9\" is not the index of a Real variable"), "{e}");
+        assert!(e.contains("'der(v)': derivative=\"9\""), "{e}");
     }
 
     #[test]
-    fn unreadable_xml_is_rejected() {
+    fn the_refused_and_the_warned_rules() {
+        assert_eq!(rules(GOOD, r#"<Unknown index="3"/>"#, r#"<Unknown index="3"/>"#), []);
+        let refused: Vec<Rule> = [
+            Rule::FmiVersion,
+            Rule::CoSimulation,
+            Rule::ModelIdentifier,
+            Rule::UniqueNames,
+            Rule::OneType,
+            Rule::AliasStarts,
+            Rule::AliasConstant,
+        ]
+        .into();
+        for r in &refused {
+            assert_eq!(r.severity(), Severity::Refuse, "{r:?}");
+        }
+        for r in [Rule::Guid, Rule::Range, Rule::StructureOutputs, Rule::StructureInitialUnknowns, Rule::UnitDefined] {
+            assert_eq!(r.severity(), Severity::Warn, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn unreadable_xml_and_other_versions_are_named() {
         let e = ModelDescription::parse("<fmiModelDescription").unwrap_err().to_string();
-        assert!(e.contains("not a readable FMI 2.0 description"), "{e}");
+        assert!(e.starts_with("not a readable FMI 2.0 model description"), "{e}");
+        let fmi1 = r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="1.0" modelName="m" modelIdentifier="m" guid="{1}" numberOfContinuousStates="0" numberOfEventIndicators="0"><ModelVariables/></fmiModelDescription>"#;
+        let e = ModelDescription::parse(fmi1).unwrap_err().to_string();
+        assert_eq!(e, "fmiVersion=\"1.0\": FMI 1.0 is not supported (this master imports FMI 2.0 Co-Simulation FMUs)");
+        let e = ModelDescription::parse(&doc(GOOD, "", "").replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\""))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("FMI 3.0 is not supported yet"), "{e}");
     }
 }

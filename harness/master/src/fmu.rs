@@ -4,12 +4,34 @@
 use crate::archive::{unpack, Limits, Unpacked};
 use anyhow::{bail, Context, Result};
 use fmi2_import::{Instance, Library};
-use model_description::{ModelDescription, ScalarVariable};
+use model_description::{Breach, ModelDescription, ScalarVariable};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
 /// The largest modelDescription.xml read, in bytes (large generated models reach tens of MB).
 const MAX_MODEL_DESCRIPTION_BYTES: u64 = 256 << 20;
+
+/// How strictly an FMU's model description is held to the standard.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Conformance {
+    /// Refuse what would make a run wrong or unsafe, warn about the rest (what fmpy, libcosim and
+    /// FMI Library run, this master runs).
+    #[default]
+    Lenient,
+    /// Refuse every rule broken (`--strict`).
+    Strict,
+}
+
+impl Conformance {
+    /// [`Conformance::Strict`] when `strict`, else the default.
+    pub fn strict_if(strict: bool) -> Conformance {
+        if strict {
+            Conformance::Strict
+        } else {
+            Conformance::Lenient
+        }
+    }
+}
 
 /// One imported FMU, shared by all its instances.
 pub struct Fmu {
@@ -19,6 +41,8 @@ pub struct Fmu {
     pub description: ModelDescription,
     /// Its Co-Simulation model identifier, the binary's name.
     pub model_identifier: String,
+    /// The rules of FMI 2.0 its description breaks that the master does not act on.
+    pub warnings: Vec<Breach>,
     binary: PathBuf,
     library: OnceLock<Arc<Library>>,
     // Declared last so it is removed after the library is closed.
@@ -27,13 +51,16 @@ pub struct Fmu {
 
 impl Fmu {
     /// Unpacks and checks an FMU without running any of its code.
-    pub fn read(path: &Path) -> Result<Fmu> {
+    pub fn read(path: &Path, conformance: Conformance) -> Result<Fmu> {
         let dir = unpack(path, Limits::default())?;
         let md_path = dir.path().join("modelDescription.xml");
         let xml = crate::ssp::read_bounded(&md_path, MAX_MODEL_DESCRIPTION_BYTES)
             .with_context(|| format!("{} has no readable modelDescription.xml", path.display()))?;
-        let description = ModelDescription::parse_checked(&xml)
-            .with_context(|| format!("{}: modelDescription.xml", path.display()))?;
+        let (description, warnings) = match conformance {
+            Conformance::Lenient => ModelDescription::parse_lenient(&xml),
+            Conformance::Strict => ModelDescription::parse_checked(&xml).map(|md| (md, Vec::new())),
+        }
+        .with_context(|| format!("{}: modelDescription.xml is refused", path.display()))?;
         let cs = description.co_simulation.as_ref().context("checked: CoSimulation present")?;
         if cs.needs_execution_tool {
             bail!("{}: needs an execution tool, which this master cannot provide", path.display());
@@ -43,7 +70,15 @@ impl Fmu {
         if !std::fs::symlink_metadata(&binary).is_ok_and(|m| m.is_file()) {
             bail!("{}: no binaries/linux64/{model_identifier}.so", path.display());
         }
-        Ok(Fmu { path: path.to_path_buf(), description, model_identifier, binary, library: OnceLock::new(), dir })
+        Ok(Fmu {
+            path: path.to_path_buf(),
+            description,
+            model_identifier,
+            warnings,
+            binary,
+            library: OnceLock::new(),
+            dir,
+        })
     }
 
     /// Loads the FMU's binary (runs its code: library constructors) and checks what it reports.
@@ -64,10 +99,28 @@ impl Fmu {
     }
 
     /// [`Fmu::read`], then [`Fmu::load`].
-    pub fn open(path: &Path) -> Result<Fmu> {
-        let fmu = Fmu::read(path)?;
+    pub fn open(path: &Path, conformance: Conformance) -> Result<Fmu> {
+        let fmu = Fmu::read(path, conformance)?;
         fmu.load()?;
         Ok(fmu)
+    }
+
+    /// Its warnings as one line for a person (none if there are none), naming the file and, per
+    /// rule broken, the rule, its section and how many cases there are, with the first few.
+    pub fn warning_lines(&self) -> Vec<String> {
+        if self.warnings.is_empty() {
+            return Vec::new();
+        }
+        let file =
+            self.path.file_name().map_or_else(|| self.path.display().to_string(), |f| f.to_string_lossy().into());
+        let n = self.warnings.len();
+        let rules: Vec<String> = self.warnings.iter().map(Breach::brief).collect();
+        vec![format!(
+            "{file} runs, although its modelDescription.xml breaks {n} rule{} of FMI 2.0 that the master does not act \
+             on (--strict refuses it): {}",
+            if n == 1 { "" } else { "s" },
+            rules.join(" | ")
+        )]
     }
 
     /// `file://` URI of the unpacked `resources/` folder, as fmi2Instantiate expects.

@@ -13,7 +13,7 @@ pub mod system;
 pub mod trace;
 
 pub use algorithm::{Algorithm, Coarse, Ended, GaussSeidel, Jacobi};
-pub use fmu::Fmu;
+pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};
 pub use observer::{Flow, Observer, Progress, StopWhen};
 pub use ssp::Value;

@@ -236,6 +236,7 @@ mod tests {
             stop_time: None,
             step_size: None,
             input_derivatives: false,
+            warnings: Vec::new(),
             _archive: None,
         }
     }

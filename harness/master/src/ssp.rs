@@ -3,7 +3,9 @@
 //!
 //! What is read: components with their FMU source, connectors and parameter bindings;
 //! connections; the default experiment with the OSP fixed-step annotation libcosim uses for the
-//! step size. Namespace prefixes are not significant to the reader.
+//! step size. Every other annotation is named in one warning ([`SystemFile::warnings`]), and a
+//! connection that transforms its value is refused, since passing the value unchanged would be
+//! wrong. Namespace prefixes are not significant to the reader.
 
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
@@ -24,6 +26,9 @@ pub struct SystemStructureDescription {
     /// Its `DefaultExperiment` child element(s).
     #[serde(rename = "DefaultExperiment", default)]
     pub default_experiment: Option<DefaultExperiment>,
+    /// Its `Annotations` child element(s).
+    #[serde(rename = "Annotations", default)]
+    pub annotations: Option<Annotations>,
 }
 
 /// The `<ssd:System>` element.
@@ -38,6 +43,9 @@ pub struct System {
     /// Its `Connections` child element(s).
     #[serde(rename = "Connections", default)]
     pub connections: Connections,
+    /// Its `Annotations` child element(s).
+    #[serde(rename = "Annotations", default)]
+    pub annotations: Option<Annotations>,
 }
 
 /// The `<ssd:Elements>` element.
@@ -69,6 +77,9 @@ pub struct Component {
     /// Its `ParameterBindings` child element(s).
     #[serde(rename = "ParameterBindings", default)]
     pub parameter_bindings: ParameterBindings,
+    /// Its `Annotations` child element(s).
+    #[serde(rename = "Annotations", default)]
+    pub annotations: Option<Annotations>,
 }
 
 /// The `<ssd:Connectors>` element.
@@ -103,6 +114,9 @@ pub struct Connector {
     /// Its `Enumeration` child element(s).
     #[serde(rename = "Enumeration", default)]
     pub enumeration: Option<serde::de::IgnoredAny>,
+    /// Its `Annotations` child element(s).
+    #[serde(rename = "Annotations", default)]
+    pub annotations: Option<Annotations>,
 }
 
 impl Connector {
@@ -249,6 +263,35 @@ pub struct Connection {
     /// Its `endConnector` attribute.
     #[serde(rename = "@endConnector")]
     pub end_connector: String,
+    /// Its `LinearTransformation` child element.
+    #[serde(rename = "LinearTransformation", default)]
+    pub linear_transformation: Option<serde::de::IgnoredAny>,
+    /// Its `BooleanMappingTransformation` child element.
+    #[serde(rename = "BooleanMappingTransformation", default)]
+    pub boolean_mapping: Option<serde::de::IgnoredAny>,
+    /// Its `IntegerMappingTransformation` child element.
+    #[serde(rename = "IntegerMappingTransformation", default)]
+    pub integer_mapping: Option<serde::de::IgnoredAny>,
+    /// Its `EnumerationMappingTransformation` child element.
+    #[serde(rename = "EnumerationMappingTransformation", default)]
+    pub enumeration_mapping: Option<serde::de::IgnoredAny>,
+    /// Its `Annotations` child element(s).
+    #[serde(rename = "Annotations", default)]
+    pub annotations: Option<Annotations>,
+}
+
+impl Connection {
+    /// The transformation the connection applies to its value (SSP 1.0 section 5.3.3), if any.
+    pub fn transformation(&self) -> Option<&'static str> {
+        [
+            (self.linear_transformation.is_some(), "LinearTransformation"),
+            (self.boolean_mapping.is_some(), "BooleanMappingTransformation"),
+            (self.integer_mapping.is_some(), "IntegerMappingTransformation"),
+            (self.enumeration_mapping.is_some(), "EnumerationMappingTransformation"),
+        ]
+        .into_iter()
+        .find_map(|(present, t)| present.then_some(t))
+    }
 }
 
 /// The `<ssd:DefaultExperiment>` element.
@@ -306,10 +349,52 @@ impl DefaultExperiment {
         self.annotations
             .iter()
             .flat_map(|a| &a.annotations)
-            .filter(|a| a.kind == "com.opensimulationplatform")
+            .filter(|a| a.kind == OSP)
             .find_map(|a| a.algorithm.as_ref().and_then(|al| al.fixed_step.as_ref()).map(|f| f.base_step_size))
     }
 }
+
+impl SystemStructureDescription {
+    /// Every annotation the master does not act on, as `type` and where it sits, in document
+    /// order: all but the OSP fixed-step algorithm of the default experiment.
+    pub fn ignored_annotations(&self) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        let mut add = |a: &Option<Annotations>, place: String| {
+            for x in a.iter().flat_map(|a| &a.annotations) {
+                out.push((x.kind.clone(), place.clone()));
+            }
+        };
+        add(&self.annotations, "the description".into());
+        let s = &self.system;
+        add(&s.annotations, format!("system '{}'", s.name));
+        for c in &s.elements.components {
+            add(&c.annotations, format!("component '{}'", c.name));
+            for k in &c.connectors.connectors {
+                add(&k.annotations, format!("connector {}.{}", c.name, k.name));
+            }
+        }
+        for k in &s.connections.connections {
+            add(
+                &k.annotations,
+                format!(
+                    "connection {}.{} -> {}.{}",
+                    k.start_element, k.start_connector, k.end_element, k.end_connector
+                ),
+            );
+        }
+        if let Some(e) = &self.default_experiment {
+            for x in e.annotations.iter().flat_map(|a| &a.annotations) {
+                if !(x.kind == OSP && x.algorithm.as_ref().is_some_and(|a| a.fixed_step.is_some())) {
+                    out.push((x.kind.clone(), "DefaultExperiment".into()));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The annotation type of the Open Simulation Platform (libcosim).
+const OSP: &str = "com.opensimulationplatform";
 
 /// A system description read from disk, with the directory every path it names must stay in.
 #[derive(Debug)]
@@ -320,6 +405,10 @@ pub struct SystemFile {
     pub root: PathBuf,
     /// Holds an unpacked `.ssp` for as long as the description is used.
     pub unpacked: Option<crate::archive::Unpacked>,
+    /// The file as the user named it.
+    pub path: PathBuf,
+    /// The other `.ssd` files at the root of an `.ssp`, which are not run.
+    pub other_descriptions: Vec<String>,
 }
 
 /// The largest `.ssd` or `.ssv` read, in bytes; real ones are a few hundred kilobytes.
@@ -396,9 +485,29 @@ impl SystemFile {
     /// Reads a `.ssd`, or the `SystemStructure.ssd` of a `.ssp` archive.
     pub fn open(path: &Path) -> Result<SystemFile> {
         let is_archive = path.extension().is_some_and(|e| e == "ssp");
+        let mut other_descriptions = Vec::new();
         let (ssd_path, unpacked) = if is_archive {
             let dir = crate::archive::unpack(path, crate::archive::Limits::default())?;
-            (dir.path().join("SystemStructure.ssd"), Some(dir))
+            for entry in std::fs::read_dir(dir.path()).with_context(|| format!("cannot list {}", path.display()))? {
+                let name = entry?.file_name().to_string_lossy().into_owned();
+                if name.ends_with(".ssd") && name != "SystemStructure.ssd" {
+                    other_descriptions.push(name);
+                }
+            }
+            other_descriptions.sort();
+            let ssd = dir.path().join("SystemStructure.ssd");
+            if !ssd.is_file() {
+                bail!(
+                    "{}: no SystemStructure.ssd, the system SSP 1.0 has every archive hold at its root{}",
+                    path.display(),
+                    if other_descriptions.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" (it holds {})", other_descriptions.join(", "))
+                    }
+                );
+            }
+            (ssd, Some(dir))
         } else {
             (path.to_path_buf(), None)
         };
@@ -414,7 +523,53 @@ impl SystemFile {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        Ok(SystemFile { description, root, unpacked })
+        for k in &description.system.connections.connections {
+            if let Some(t) = k.transformation() {
+                bail!(
+                    "{}: connection {}.{} -> {}.{} has an ssc:{t}, which this master does not apply (the value would pass \
+                     unchanged, and the run would be wrong)",
+                    path.display(),
+                    k.start_element,
+                    k.start_connector,
+                    k.end_element,
+                    k.end_connector
+                );
+            }
+        }
+        Ok(SystemFile { description, root, unpacked, path: path.to_path_buf(), other_descriptions })
+    }
+
+    /// What of the file the master does not act on, one line each: the other `.ssd` files of an
+    /// archive, and the annotations it does not understand (by type, with where they sit).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let file = self.path.display();
+        if !self.other_descriptions.is_empty() {
+            out.push(format!(
+                "{file}: runs SystemStructure.ssd, the archive's system as SSP 1.0 names it; not run: {}",
+                self.other_descriptions.join(", ")
+            ));
+        }
+        let ignored = self.description.ignored_annotations();
+        if !ignored.is_empty() {
+            let mut kinds: Vec<(String, Vec<String>)> = Vec::new();
+            for (kind, place) in ignored {
+                match kinds.iter_mut().find(|(k, _)| *k == kind) {
+                    Some((_, places)) => places.push(place),
+                    None => kinds.push((kind, vec![place])),
+                }
+            }
+            let named: Vec<String> = kinds
+                .iter()
+                .map(|(kind, places)| {
+                    let more = if places.len() > 3 { format!(" and {} more", places.len() - 3) } else { String::new() };
+                    let kind: String = kind.chars().take(80).collect();
+                    format!("\"{kind}\" on {}{more}", places[..places.len().min(3)].join(", "))
+                })
+                .collect();
+            out.push(format!("{file}: annotations not understood, ignored: {}", named.join("; ")));
+        }
+        out
     }
 
     /// The parameter values bound to a component, inline or from `.ssv` files inside the system,
@@ -490,6 +645,65 @@ mod tests {
         assert_eq!(f.description.system.connections.connections[0].end_connector, "u");
         let e = f.description.default_experiment.as_ref().unwrap();
         assert_eq!((e.stop_time, e.step_size()), (Some(10.0), Some(0.01)));
+    }
+
+    #[test]
+    fn annotations_not_understood_are_named_and_transformations_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.ssd");
+        let annotated = SSD.replace(
+            "</ssd:ParameterBindings>",
+            "</ssd:ParameterBindings><ssd:Annotations><ssc:Annotation type=\"com.example.layout\"><x/></ssc:Annotation>\
+             <ssc:Annotation type=\"com.opensimulationplatform\"><osp:StepSizeHint value=\"0.1\"/></ssc:Annotation>\
+             </ssd:Annotations>",
+        );
+        std::fs::write(&path, &annotated).unwrap();
+        let warnings = SystemFile::open(&path).unwrap().warnings();
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0].ends_with(
+                "annotations not understood, ignored: \"com.example.layout\" on component 'a'; \
+                 \"com.opensimulationplatform\" on component 'a'"
+            ),
+            "{warnings:?}"
+        );
+        let transformed = SSD.replace(
+            "endConnector=\"u\"/>",
+            "endConnector=\"u\"><ssc:LinearTransformation factor=\"2\"/></ssd:Connection>",
+        );
+        std::fs::write(&path, transformed).unwrap();
+        let e = SystemFile::open(&path).unwrap_err().to_string();
+        assert!(
+            e.contains("connection a.y -> b.u has an ssc:LinearTransformation, which this master does not apply"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn an_archive_runs_system_structure_ssd_and_names_the_others() {
+        let dir = tempfile::tempdir().unwrap();
+        let ssp = dir.path().join("t.ssp");
+        let write = |names: &[&str]| {
+            let mut zip = zip::ZipWriter::new(std::fs::File::create(&ssp).unwrap());
+            for name in names {
+                zip.start_file(*name, zip::write::SimpleFileOptions::default()).unwrap();
+                std::io::Write::write_all(&mut zip, SSD.as_bytes()).unwrap();
+            }
+            zip.finish().unwrap();
+        };
+        write(&["SystemStructure.ssd", "Variant.ssd"]);
+        let f = SystemFile::open(&ssp).unwrap();
+        assert_eq!(f.other_descriptions, ["Variant.ssd"]);
+        assert!(f.warnings()[0]
+            .ends_with("runs SystemStructure.ssd, the archive's system as SSP 1.0 names it; not run: Variant.ssd"));
+        write(&["Variant.ssd"]);
+        let e = SystemFile::open(&ssp).unwrap_err().to_string();
+        assert!(
+            e.ends_with(
+                "no SystemStructure.ssd, the system SSP 1.0 has every archive hold at its root (it holds Variant.ssd)"
+            ),
+            "{e}"
+        );
     }
 
     #[test]

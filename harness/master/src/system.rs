@@ -1,11 +1,11 @@
 //! A system of FMU instances built from an SSP description, every name, type and connection
 //! checked against the FMUs' own model descriptions before anything is simulated.
 
-use crate::fmu::Fmu;
+use crate::fmu::{Conformance, Fmu};
 use crate::ssp::{SystemFile, Value};
 use anyhow::{bail, Context, Result};
 use fmi2_import::Instance;
-use model_description::{BaseType, Causality, ScalarVariable};
+use model_description::{reference_space, BaseType, Causality, ScalarVariable};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -64,6 +64,9 @@ pub struct System {
     /// Pass first derivatives along the connections that can carry them. Off by default: masters
     /// that do not (libcosim, Ecos, fmpy's) then get the very same answer from the same file.
     pub input_derivatives: bool,
+    /// What the import noticed but runs anyway, one line each: rules of FMI 2.0 an FMU breaks
+    /// (once per FMU), what of the system file is not acted on, inputs left unconnected.
+    pub warnings: Vec<String>,
     /// The unpacked `.ssp` the FMUs were read from, kept so that [`System::write_ssp`] can pack
     /// them again.
     pub(crate) _archive: Option<crate::archive::Unpacked>,
@@ -197,9 +200,13 @@ impl System {
     /// instantiated. A component whose FMU is missing from the system is an error, unless
     /// `fmu_dirs` (the user's `--fmu-dir`) holds a file of that name, which is then used and
     /// named on stderr.
-    pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String]) -> Result<System> {
+    ///
+    /// With [`Conformance::Lenient`] an FMU whose description breaks only rules the master does
+    /// not act on runs, and each rule is one line of [`System::warnings`].
+    pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String], conformance: Conformance) -> Result<System> {
         let file = SystemFile::open(path)?;
         let d = &file.description;
+        let mut warnings = file.warnings();
         let mut fmus: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
         let mut planned: Vec<Planned> = Vec::new();
         let mut index = HashMap::new();
@@ -214,7 +221,9 @@ impl System {
             let fmu = match fmus.get(&source) {
                 Some(f) => f.clone(),
                 None => {
-                    let f = Arc::new(Fmu::read(&source).with_context(|| format!("component '{}'", c.name))?);
+                    let f =
+                        Arc::new(Fmu::read(&source, conformance).with_context(|| format!("component '{}'", c.name))?);
+                    warnings.extend(f.warning_lines());
                     fmus.insert(source.clone(), f.clone());
                     f
                 }
@@ -223,7 +232,8 @@ impl System {
         }
 
         // Connectors: each must be a variable of the FMU with that causality and type.
-        let mut inputs: HashMap<(usize, String), usize> = HashMap::new();
+        // Every declared input connector, with the value it sets (aliases set one value).
+        let mut inputs: Vec<(usize, String, (BaseType, u32))> = Vec::new();
         for (ci, c) in d.system.elements.components.iter().enumerate() {
             for k in &c.connectors.connectors {
                 let v =
@@ -256,11 +266,12 @@ impl System {
                     }
                 }
                 if causality == Causality::Input {
-                    inputs.insert((ci, k.name.clone()), 0);
+                    inputs.push((ci, k.name.clone(), (reference_space(t), v.value_reference)));
                 }
             }
         }
         let mut connections = Vec::new();
+        let mut connected: HashMap<(usize, BaseType, u32), String> = HashMap::new();
         for conn in &d.system.connections.connections {
             let what = format!(
                 "connection {}.{} -> {}.{}",
@@ -287,10 +298,9 @@ impl System {
             if base_type_name(ft) != base_type_name(tt) {
                 bail!("{what}: type mismatch, {} to {}", base_type_name(ft), base_type_name(tt));
             }
-            let count = inputs.get_mut(&(ti, conn.end_connector.clone())).context("input connector is declared")?;
-            *count += 1;
-            if *count > 1 {
-                bail!("{what}: input {}.{} is connected twice", conn.end_element, conn.end_connector);
+            // Aliases are one value: connecting two of their names sets it twice.
+            if let Some(first) = connected.insert((ti, reference_space(tt), tv.value_reference), what.clone()) {
+                bail!("{what}: input {}.{} is already set by {first}", conn.end_element, conn.end_connector);
             }
             let capability = |ci: usize| planned[ci].fmu.description.co_simulation.as_ref();
             let continuous_real = |v: &ScalarVariable, t| {
@@ -308,18 +318,18 @@ impl System {
         }
         let mut unconnected: Vec<String> = inputs
             .iter()
-            .filter(|(_, &n)| n == 0)
-            .map(|((ci, name), _)| format!("{}.{name}", planned[*ci].name))
+            .filter(|(ci, _, (t, vr))| !connected.contains_key(&(*ci, *t, *vr)))
+            .map(|(ci, name, _)| format!("{}.{name}", planned[*ci].name))
             .collect();
         // SSP 1.0 lets an input connector stay unconnected (it keeps its start value); said, since
         // it is more often a wiring slip than meant.
         if !unconnected.is_empty() {
             unconnected.sort();
-            eprintln!(
-                "note: {}: input connectors without a connection keep their start values: {}",
+            warnings.push(format!(
+                "{}: input connectors without a connection keep their start values: {}",
                 path.display(),
                 unconnected.join(", ")
-            );
+            ));
         }
 
         for (ci, c) in d.system.elements.components.iter().enumerate() {
@@ -339,14 +349,16 @@ impl System {
             stop_time: experiment.and_then(|e| e.stop_time),
             step_size: experiment.and_then(|e| e.step_size()),
             input_derivatives: false,
+            warnings,
             _archive: file.unpacked,
         })
     }
 
     /// A system of one FMU, named after its model identifier, with the FMU's default experiment
     /// and the overrides `sets` (`<modelIdentifier>.variable=value`), checked before it is loaded.
-    pub fn single(path: &Path, sets: &[String]) -> Result<System> {
-        let fmu = Arc::new(Fmu::read(path)?);
+    pub fn single(path: &Path, sets: &[String], conformance: Conformance) -> Result<System> {
+        let fmu = Arc::new(Fmu::read(path, conformance)?);
+        let warnings = fmu.warning_lines();
         let name = fmu.model_identifier.clone();
         let experiment = fmu.description.default_experiment.clone().unwrap_or_default();
         let mut planned = vec![Planned { name: name.clone(), fmu, parameters: Vec::new() }];
@@ -359,6 +371,7 @@ impl System {
             stop_time: experiment.stop_time,
             step_size: experiment.step_size,
             input_derivatives: false,
+            warnings,
             _archive: None,
         })
     }

@@ -91,13 +91,15 @@ impl Sink for Table {
     }
 }
 
-/// Every output of every component, in component and description order.
-pub fn outputs(system: &System) -> Vec<Variable> {
+/// Every output of every component by its name (`component.variable`), in component and
+/// description order: every name of an alias set that is an output has its column.
+pub fn outputs(system: &System) -> Vec<(String, Variable)> {
     let mut out = Vec::new();
     for (ci, c) in system.components.iter().enumerate() {
         for v in c.fmu.description.variables() {
             if let (Causality::Output, Ok(t)) = (v.causality, v.base_type()) {
-                out.push(Variable { component: ci, value_reference: v.value_reference, base_type: t })
+                let variable = Variable { component: ci, value_reference: v.value_reference, base_type: t };
+                out.push((format!("{}.{}", c.name, v.name), variable))
             }
         }
     }
@@ -108,9 +110,9 @@ impl Trace<Csv> {
     /// A trace to a CSV file that records one row every `every` steps.
     pub fn create(path: &Path, system: &System, every: u64) -> Result<Trace<Csv>> {
         let mut writer = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
-        let variables = outputs(system);
+        let (names, variables): (Vec<String>, Vec<Variable>) = outputs(system).into_iter().unzip();
         let mut header = vec!["time".to_string()];
-        header.extend(variables.iter().map(|v| system.name_of(v)));
+        header.extend(names);
         writer.write_record(&header)?;
         Ok(Trace::new(Csv(writer), variables, every))
     }
@@ -119,17 +121,18 @@ impl Trace<Csv> {
 impl Trace<Table> {
     /// A trace in memory that records one row every `every` steps.
     pub fn table(system: &System, every: u64) -> Trace<Table> {
-        let variables = outputs(system);
-        let columns = variables
-            .iter()
-            .map(|v| {
+        let (names, variables): (Vec<String>, Vec<Variable>) = outputs(system).into_iter().unzip();
+        let columns = names
+            .into_iter()
+            .zip(&variables)
+            .map(|(name, v)| {
                 let column = match v.base_type {
                     BaseType::Real => Column::Real(Vec::new()),
                     BaseType::Integer | BaseType::Enumeration => Column::Integer(Vec::new()),
                     BaseType::Boolean => Column::Boolean(Vec::new()),
                     BaseType::String => Column::String(Vec::new()),
                 };
-                (system.name_of(v), column)
+                (name, column)
             })
             .collect();
         Trace::new(Table { time: Vec::new(), columns }, variables, every)
