@@ -77,7 +77,16 @@ fn instantiation_checks_guid_and_callbacks() {
         let c = (f.instantiate)(name.as_ptr(), ffi::FMI2_CO_SIMULATION, wrong.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert!(c.is_null());
         let log = book.take();
-        assert!(log[0].message.contains("does not match"), "{:?}", log);
+        assert!(
+            log[0].message.starts_with(
+                "fmi2Instantiate: fmuGUID \"{00000000-0000-0000-0000-000000000000}\" does not match this binary's"
+            ),
+            "{:?}",
+            log
+        );
+        assert!((f.instantiate)(name.as_ptr(), ffi::FMI2_CO_SIMULATION, std::ptr::null(), std::ptr::null(), &cb, 0, 0)
+            .is_null());
+        assert_eq!(book.take()[0].message, "fmi2Instantiate: fmuGUID is NULL");
         assert!((f.instantiate)(
             name.as_ptr(),
             ffi::FMI2_CO_SIMULATION,

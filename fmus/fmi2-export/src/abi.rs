@@ -376,11 +376,14 @@ pub unsafe fn instantiate<M: Model>(
         }
         match string_arg(guid) {
             Some(g) if g == M::Variables::GUID => {}
-            g => {
+            None => return refuse("fmuGUID is NULL".into()),
+            Some(g) => {
+                // The importer's text, shown cut short: it may be anything.
+                let shown: String = g.chars().take(64).collect();
                 return refuse(format!(
-                    "GUID {g:?} does not match this binary's {} (modelDescription.xml and binary differ)",
+                    "fmuGUID \"{shown}\" does not match this binary's {} (modelDescription.xml and binary differ)",
                     M::Variables::GUID
-                ))
+                ));
             }
         }
         let handle = Handle::<M>::new(Logger::new(c_string(&instance_name), logger, env), logging_on != FMI2_FALSE);
@@ -398,14 +401,28 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         for s in inst.states.drain() {
             drop(Box::from_raw(s as *mut Snapshot<M>));
         }
+        // Retired while this call still holds the instance: a call arriving from now on is
+        // refused without entering.
+        if let Some(handle) = Handle::<M>::from_ptr(c) {
+            handle.retire();
+        }
         free = true;
         Ok(status::OK)
     });
     if free {
-        // SAFETY: `c` came from Box::into_raw in instantiate and was just checked to be live and
-        // not in use.
+        // SAFETY: `c` came from Box::into_raw in instantiate and was just checked to be live.
+        let handle = &*(c as *const Handle<M>);
+        // A call that found the instance live before it was retired may have entered since: the
+        // memory goes only once no call is inside, and the flag is then kept, so none enters.
+        let entered = loop {
+            match handle.enter() {
+                Some(e) => break e,
+                None => std::hint::spin_loop(),
+            }
+        };
+        std::mem::forget(entered);
+        // SAFETY: as above; no other call is inside or can enter, and this is the last use.
         let handle = Box::from_raw(c as *mut Handle<M>);
-        handle.retire();
         let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
     }
 }

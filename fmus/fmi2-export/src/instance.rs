@@ -305,10 +305,14 @@ impl<M: Model> Handle<M> {
 
     /// The instance, if no other thread is inside a call on it.
     pub fn enter(&self) -> Option<Entered<'_, M>> {
-        self.busy
-            .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
-            .is_ok()
-            .then_some(Entered { handle: self })
+        // The guard is made only once the flag is ours: a guard made and dropped on a failed
+        // attempt would clear the flag of the thread inside (an eager `bool::then_some` did, and
+        // two threads then shared the instance).
+        if self.busy.compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed).is_ok() {
+            Some(Entered { handle: self })
+        } else {
+            None
+        }
     }
 
     /// Marks the handle dead so a later call through a dangling pointer is more likely refused.
