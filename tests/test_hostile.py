@@ -287,15 +287,65 @@ def test_nonsense_on_the_command_line_is_refused_naming_the_option(tmp_path, arg
     assert "panicked" not in run.stderr and "internal error" not in run.stderr
 
 
-@pytest.mark.parametrize("option", ["--trace"])
-def test_an_output_over_the_input_is_refused(tmp_path, option):
+@pytest.mark.parametrize("given", ["copy.ssp", "./copy.ssp", "hard.ssp", "soft.ssp"])
+def test_an_output_that_is_an_input_is_refused_by_identity(tmp_path, given):
+    copy = tmp_path / "copy.ssp"
+    shutil.copy(FMU_DIR / "arm.ssp", copy)
+    os.link(copy, tmp_path / "hard.ssp")
+    os.symlink(copy, tmp_path / "soft.ssp")
+    before = copy.read_bytes()
+    run = lisa_acq("simulate", str(copy), "--stop", "0.1", "--trace", str(tmp_path / given))
+    assert run.returncode == 1 and "is a file this command reads" in run.stderr, run.stderr
+    assert copy.read_bytes() == before
+
+
+def test_a_trace_onto_an_fmu_the_system_reads_is_refused(tmp_path):
     fmu = tmp_path / "AttitudeControl.fmu"
     shutil.copy(fmu_path("AttitudeControl"), fmu)
     before = fmu.read_bytes()
-    for given in [str(fmu), str(tmp_path / "." / "AttitudeControl.fmu")]:
-        run = lisa_acq("simulate", str(fmu), option, given)
-        assert run.returncode == 1 and "is the input file" in run.stderr, run.stderr
+    (tmp_path / "s.ssd").write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n<ssd:SystemStructureDescription '
+        'xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" name="s" version="1.0">'
+        '<ssd:System name="s"><ssd:Elements><ssd:Component name="a" source="AttitudeControl.fmu"/>'
+        '</ssd:Elements></ssd:System></ssd:SystemStructureDescription>')
+    run = lisa_acq("simulate", str(tmp_path / "s.ssd"), "--stop", "0.2", "--step", "0.1", "--trace", str(fmu))
+    assert run.returncode == 1 and "is a file this command reads" in run.stderr, run.stderr
     assert fmu.read_bytes() == before
+
+
+def test_two_outputs_on_one_file_are_refused(tmp_path):
+    out = tmp_path / "both.out"
+    run = lisa_acq("run", "--stop", "1", "--trace", str(out), "--plot", str(out))
+    assert run.returncode == 1 and "--trace and --plot name the same file" in run.stderr, run.stderr
+    assert "wrote" not in run.stdout and not out.exists()
+
+
+def test_an_output_directory_that_is_a_file_is_refused_before_any_work(tmp_path):
+    taken = tmp_path / "taken"
+    taken.write_text("x")
+    for args in (["steps", "--out", str(taken)], ["design", "--quick", "--out", str(taken)],
+                 ["reproduce", "--quick", "--out", str(taken)]):
+        started = time.monotonic()
+        run = lisa_acq(*args)
+        assert run.returncode == 1 and f"--out {taken}: is a file; give a directory" in run.stderr, run.stderr
+        assert time.monotonic() - started < 5, args
+    assert taken.read_text() == "x"
+
+
+def test_an_interrupted_simulate_leaves_the_old_trace_whole(tmp_path):
+    trace = tmp_path / "t.csv"
+    trace.write_text("the old trace\n")
+    p = subprocess.Popen([LISA_ACQ, "simulate", str(FMU_DIR / "constellation.ssp"), "--trace", str(trace)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not [f for f in tmp_path.iterdir() if f.name.endswith(".partial")] and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode == 130, err
+    assert trace.read_text() == "the old trace\n"
+    assert [f.name for f in tmp_path.iterdir()] == ["t.csv"]
 
 
 # --- Every accepted value has a bounded cost ---------------------------------------------------
@@ -403,3 +453,45 @@ def test_an_fmus_whole_life_under_valgrind_has_no_leak_or_invalid_access(model, 
     assert run.returncode == 0, run.stderr[-4000:]
     assert "definitely lost: 0 bytes in 0 blocks" in run.stderr, run.stderr[-2000:]
     assert "ERROR SUMMARY: 0 errors" in run.stderr, run.stderr[-2000:]
+
+
+def test_a_campaign_resumed_with_another_system_of_the_same_name_is_refused_naming_it(tmp_path):
+    first, second = tmp_path / "a", tmp_path / "b"
+    first.mkdir(), second.mkdir()
+    shutil.copy(FMU_DIR / "single_scan.ssp", first / "single_scan.ssp")
+    shutil.copy(FMU_DIR / "single_scan.ssp", second / "single_scan.ssp")
+    with zipfile.ZipFile(second / "single_scan.ssp", "a") as z:
+        z.writestr("resources/another.txt", "not the same system")
+    results = tmp_path / "r.jsonl"
+    base = ["mc", "exact", "--speed", "200", "--jitter", "none", "--results", str(results)]
+    done = lisa_acq(*base, "--runs", "3", "--system", str(first / "single_scan.ssp"))
+    assert done.returncode == 0, done.stderr
+    before = results.read_text()
+    resumed = lisa_acq(*base, "--runs", "6", "--system", str(second / "single_scan.ssp"))
+    assert resumed.returncode == 1, resumed.stderr
+    assert "holds the results of another campaign (its system_identity is \"sha256:" in resumed.stderr, resumed.stderr
+    assert results.read_text() == before
+
+
+@pytest.mark.parametrize("name", ["shadow", "shadow.ssd"])
+def test_a_file_that_is_not_a_system_is_named_never_echoed(tmp_path, name):
+    secret = tmp_path / name
+    secret.write_text("root:$6$secrethash:19000:0:99999:7:::\ndaemon:*:19000:0:99999:7:::\n")
+    run = lisa_acq("simulate", str(secret), "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1, run.stderr
+    assert f"{secret} is not a readable SSP 1.0 file" in run.stderr, run.stderr
+    assert "secrethash" not in run.stderr and "daemon" not in run.stderr, run.stderr
+
+
+def test_an_input_the_physics_cannot_compute_is_an_error_naming_the_variable(tmp_path):
+    run = lisa_acq("simulate", str(fmu_path("AcquisitionCamera")), "--set", "AcquisitionCamera.sensor_power=1e300",
+                   "--stop", "0.1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1, run.stderr
+    assert "came out NaN for the inputs and parameters given" in run.stderr or "came out inf" in run.stderr, run.stderr
+    assert not (tmp_path / "t.csv").exists()
+
+
+@pytest.mark.parametrize("runs", ["1000000000000", "18446744073709551615", "0"])
+def test_a_campaign_count_beyond_the_limit_is_refused_up_front(runs):
+    run = lisa_acq("mc", "hsm", "--runs", runs)
+    assert run.returncode == 2 and "--runs" in run.stderr and "100000000" in run.stderr, run.stderr

@@ -232,6 +232,31 @@ def test_a_campaign_refuses_what_it_cannot_run(tmp_path):
         lisa_acq.campaign("hsm", runs=10, seed=2, results=path)
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    ({"track_width": -1e-6}, "track_width: -1 urad is not a finite number greater than 0"),
+    ({"track_width": float("nan")}, "track_width: NaN urad"),
+    ({"sigma_uc": 0.0}, "sigma_uc: 0 urad is not a finite number greater than 0"),
+    ({"confidence": -1.0}, "confidence: -1 is not a finite number greater than 0"),
+    ({"speed": 0.0, "track_width": 5e-6}, "speed: 0 urad/s is not a finite number greater than 0"),
+    ({"runs": 0}, "runs: 0 is not an integer from 1"),
+    ({"runs": -1}, "runs: -1 is not an integer from 1"),
+    ({"runs": 10**12}, "runs: 1000000000000 is not between 1 and 100000000"),
+    ({"seed": -1}, "seed: -1 is not an integer from 0"),
+    ({"threads": 10**6}, "threads: 1000000 is not between 1 and 1024"),
+    ({"shard_size": 0}, "shard_size: 0 is not an integer from 1"),
+    ({"shard_size": -1}, "shard_size: -1 is not an integer from 1"),
+])
+def test_python_refuses_the_campaign_options_the_cli_refuses_naming_them(kwargs, message):
+    with pytest.raises(ValueError) as e:
+        lisa_acq.campaign("hsm", **kwargs)
+    assert message in str(e.value), str(e.value)
+
+
+def test_run_refuses_an_unknown_algorithm():
+    with pytest.raises(ValueError, match="algorithm 'x': expected 'jacobi' or 'gauss-seidel'"):
+        lisa_acq.run("arm", algorithm="x")
+
+
 @pytest.mark.parametrize("shard_size", [None, 333])
 def test_dask_gives_the_local_numbers_for_the_hsm(client, shard_size):
     local = lisa_acq.campaign("hsm", runs=12_000, seed=3, threads=2, frame=False)

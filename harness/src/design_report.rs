@@ -21,8 +21,8 @@ pub fn run(o: &Options, out: &Path) -> Result<()> {
         seconds / 60.0,
         o.threads
     );
-    std::fs::write(out.join("report.md"), report).with_context(|| format!("cannot write {}", out.display()))?;
-    std::fs::write(out.join("design.json"), serde_json::to_string_pretty(&design)?)?;
+    output_files::write(&out.join("report.md"), report)?;
+    output_files::write(&out.join("design.json"), serde_json::to_string_pretty(&design)?)?;
     let figures = design.svgs(out)?;
     print!("{body}");
     println!("wrote {} ({} figures, report.md, design.json) in {seconds:.0} s", out.display(), figures.len());

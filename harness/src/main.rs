@@ -17,6 +17,7 @@ use studies::single_scan::Campaign;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
+use output_files::Existing;
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -198,7 +199,7 @@ enum Command {
         /// How the platform jitter enters
         #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
         jitter: JitterChoice,
-        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..))]
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=campaign::MAX_RUNS))]
         runs: u64,
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -515,25 +516,6 @@ fn figures_dir() -> Result<PathBuf> {
     target_dir("figures")
 }
 
-/// Refuses to write an output over an input: `simulate x.fmu --trace x.fmu` would destroy it.
-fn distinct(outputs: &[(&str, &std::path::Path)], inputs: &[&std::path::Path]) -> Result<()> {
-    // The path a file has or would have once written, whether or not it exists yet.
-    let resolved = |p: &std::path::Path| -> Option<PathBuf> {
-        p.canonicalize().ok().or_else(|| {
-            let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-            Some(parent.canonicalize().ok()?.join(p.file_name()?))
-        })
-    };
-    for (option, out) in outputs {
-        for input in inputs {
-            if resolved(out).is_some_and(|o| Some(o) == resolved(input)) {
-                anyhow::bail!("{option} {} is the input file; give another path", out.display());
-            }
-        }
-    }
-    Ok(())
-}
-
 /// Prints each line as a warning on stderr.
 fn warn_all(lines: &[String]) {
     for line in lines {
@@ -568,6 +550,7 @@ fn cli() -> Result<()> {
     // flushed line by line, so nothing finished is lost.
     ctrlc::set_handler(|| {
         master::archive::remove_all();
+        output_files::remove_all();
         eprintln!("lisa-acq: interrupted");
         std::process::exit(130);
     })
@@ -637,15 +620,6 @@ fn cli() -> Result<()> {
             let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
             let system = system.unwrap_or_else(|| fmu_dir.join("constellation.ssp"));
-            let mut outputs = vec![("--trace", trace.as_path()), ("--plot", plot.as_path())];
-            outputs.extend(summary.as_deref().map(|s| ("--summary", s)));
-            outputs.extend(write_system.as_deref().map(|s| ("--write-system", s)));
-            distinct(&outputs, &[&system])?;
-            for file in [&trace, &plot] {
-                if let Some(dir) = file.parent() {
-                    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-                }
-            }
             run::run(&run::Options {
                 setup: studies::run::Setup {
                     system,
@@ -666,7 +640,6 @@ fn cli() -> Result<()> {
             })?;
         }
         Command::Simulate { path, sets, master, trace, trace_interval, trace_after_inputs, stop_when } => {
-            distinct(&[("--trace", &trace)], &[&path])?;
             simulate::simulate(&simulate::Options {
                 simulation: studies::simulate::Options {
                     path,
@@ -698,6 +671,7 @@ fn cli() -> Result<()> {
             system,
         } => {
             let out = out.map_or_else(|| target_dir("design"), Ok)?;
+            output_files::check_dir("--out", &out)?;
             let default_speeds: &[f64] =
                 if quick { &[30.0, 200.0] } else { &[1.0, 3.0, 6.0, 10.0, 30.0, 100.0, 200.0] };
             let jitter = match jitter {
@@ -780,7 +754,7 @@ fn cli() -> Result<()> {
                 )),
             };
             let system = system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp"));
-            distinct(&[("--results", &results)], &[&system])?;
+            output_files::check(&[("--results", &results, Existing::Replace)], std::slice::from_ref(&system))?;
             mc::run(&mc::Options {
                 campaign: Campaign {
                     model,
@@ -800,8 +774,10 @@ fn cli() -> Result<()> {
             })?;
         }
         Command::Reproduce { figures, runs, quick, out, seed, threads } => {
+            let out = out.map_or_else(|| target_dir("reproduce"), Ok)?;
+            output_files::check_dir("--out", &out)?;
             reproduce::run(&studies::figures::Options {
-                out: out.map_or_else(|| target_dir("reproduce"), Ok)?,
+                out,
                 quick,
                 runs,
                 figures,
@@ -833,6 +809,8 @@ fn cli() -> Result<()> {
             }
         }
         Command::Steps { out, campaigns, arm_runs, constellation_runs, scan_runs, seed, threads } => {
+            output_files::check_dir("--out", &out)?;
+            output_files::check_dir("--campaigns", &campaigns)?;
             let command = std::env::args().collect::<Vec<_>>().join(" ");
             let report = studies::step_study::run(
                 &studies::step_study::Options {
@@ -851,19 +829,19 @@ fn cli() -> Result<()> {
         }
         Command::Html { report, out } => {
             let out = out.unwrap_or_else(|| report.with_extension("html"));
-            distinct(&[("--out", &out)], &[&report])?;
+            output_files::check(&[("--out", &out, Existing::Replace)], std::slice::from_ref(&report))?;
             let markdown =
                 std::fs::read_to_string(&report).with_context(|| format!("cannot read {}", report.display()))?;
             let dir = report.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
             let page = studies::report_html::render(&markdown, "lisa-acq reproduction", dir)?;
-            std::fs::write(&out, page).with_context(|| format!("cannot write {}", out.display()))?;
+            output_files::write(&out, page)?;
             println!("wrote {}", out.display());
         }
         Command::Systems { out } => {
-            std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+            output_files::check_dir("--out", &out)?;
             for (file, text) in studies::systems::all() {
                 let path = out.join(file);
-                std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+                output_files::write(&path, text)?;
                 println!("wrote {}", path.display());
             }
         }

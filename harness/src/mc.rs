@@ -19,6 +19,7 @@ pub struct Options {
 
 pub fn run(o: &Options) -> Result<Summary> {
     let c = &o.campaign;
+    c.check(o.runs, o.threads).map_err(|e| anyhow::anyhow!(e.cli()))?;
     let experiment = c.experiment()?;
     let setup = *experiment.setup();
     let (rd, sigma_n, track_width, jitter) = (setup.rd, setup.sigma_n, setup.track_width, setup.jitter);

@@ -2,7 +2,8 @@
 //! three-arm constellation, `studies::run`), printed as a timeline per arm, with its trace, plot
 //! and summary.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
+use output_files::Existing;
 use std::path::PathBuf;
 use studies::paper::CONSTELLATION_TIME as PAPER_T_CONST;
 use studies::run::{Prepared, Setup};
@@ -26,6 +27,14 @@ pub struct Options {
 pub fn run(o: &Options) -> Result<()> {
     let mut prepared = Prepared::new(&o.setup)?;
     crate::warn_all(&prepared.system.warnings);
+    // Every output checked against every file the system was read from, and each other, before
+    // the run.
+    let mut outputs: Vec<(&str, &std::path::Path, Existing)> = Vec::new();
+    outputs.extend(o.trace.as_ref().map(|(p, _)| ("--trace", p.as_path(), Existing::Replace)));
+    outputs.extend(o.plot.as_deref().map(|p| ("--plot", p, Existing::Replace)));
+    outputs.extend(o.summary.as_deref().map(|p| ("--summary", p, Existing::Replace)));
+    outputs.extend(o.write_system.as_deref().map(|p| ("--write-system", p, Existing::Replace)));
+    output_files::check(&outputs, &prepared.system.inputs)?;
     if let Some(path) = &o.write_system {
         prepared.write_ssp(path)?;
         println!("wrote {} (the system as this run configures it)", path.display());
@@ -65,8 +74,7 @@ pub fn run(o: &Options) -> Result<()> {
         println!("wrote {}", path.display());
     }
     if let Some(path) = &o.summary {
-        std::fs::write(path, serde_json::to_string_pretty(s)?)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+        output_files::write(path, serde_json::to_string_pretty(s)?)?;
         println!("wrote {}", path.display());
     }
     Ok(())

@@ -3,6 +3,7 @@
 
 use anyhow::Result;
 use master::Trace;
+use output_files::Existing;
 use std::path::PathBuf;
 
 pub struct Options {
@@ -13,6 +14,7 @@ pub struct Options {
 pub fn simulate(o: &Options) -> Result<()> {
     let s = studies::simulate::simulate(&o.simulation, |system, every| {
         crate::warn_all(&system.warnings);
+        output_files::check(&[("--trace", &o.trace, Existing::Replace)], &system.inputs)?;
         Trace::create(&o.trace, system, every)
     })?;
     println!(

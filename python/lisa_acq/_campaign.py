@@ -10,6 +10,7 @@ client or workers die resumes from the file without recomputing what it holds, a
 """
 
 import math
+import numbers
 import os
 import tempfile
 import uuid
@@ -66,6 +67,16 @@ def _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, l
         "system": None if system is None else str(resolve_system(system)),
         "long_steps": bool(long_steps),
     }
+
+
+def _count(name, value, least):
+    """An integer argument as the Rust side takes it (u64), or a ValueError naming it: the ranges
+    themselves are checked once, by the campaign's own check, for Python and the CLI alike."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name}: {value!r} is not an integer")
+    if not least <= value < 2**64:
+        raise ValueError(f"{name}: {value} is not an integer from {least} to 2**64 - 1")
+    return int(value)
 
 
 def _on_this_machine(spec):
@@ -156,6 +167,11 @@ def campaign(
 
     Returns a :class:`Campaign`; the numbers are the same, bit for bit, however they were computed.
     """
+    runs, seed = _count("runs", runs, 1), _count("seed", seed, 0)
+    if threads is not None:
+        threads = _count("threads", threads, 1)
+    if shard_size is not None and not 1 <= _count("shard_size", shard_size, 1) <= MAX_SHARD:
+        raise ValueError(f"shard_size: {shard_size} is not between 1 and {MAX_SHARD}")
     spec = _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, long_steps, system)
     with tempfile.TemporaryDirectory(prefix="lisa-acq-") as scratch:
         path = Path(scratch) / "results.jsonl" if results is None else Path(results)

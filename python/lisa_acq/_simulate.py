@@ -32,6 +32,11 @@ def _strings(value):
     return [value] if isinstance(value, str) else list(value)
 
 
+def _check_algorithm(algorithm):
+    if algorithm not in ("jacobi", "gauss-seidel"):
+        raise ValueError(f"algorithm {algorithm!r}: expected 'jacobi' or 'gauss-seidel'")
+
+
 def simulate(
     path,
     stop=None,
@@ -65,8 +70,7 @@ def simulate(
     Returns a dict of NumPy arrays, or a pandas DataFrame when pandas is installed (``frame``
     forces one or the other); the DataFrame's ``attrs["lisa_acq"]`` says how the run ended.
     """
-    if algorithm not in ("jacobi", "gauss-seidel"):
-        raise ValueError(f"algorithm {algorithm!r}: expected 'jacobi' or 'gauss-seidel'")
+    _check_algorithm(algorithm)
     columns, info = _native.simulate(
         Path(path),
         stop=stop,
@@ -153,6 +157,7 @@ def run(
     scans. ``strict``: refuse FMUs that break any rule of FMI 2.0 (see :func:`simulate`).
     Returns an :class:`Acquisition`.
     """
+    _check_algorithm(algorithm)
     text = _native.run(
         resolve_system(system),
         seed=seed,

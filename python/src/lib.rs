@@ -321,7 +321,9 @@ fn campaign_local<'py>(
     results: PathBuf,
     threads: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let experiment = spec.campaign()?.experiment().map_err(error)?;
+    let campaign = spec.campaign()?;
+    campaign.check(runs, threads).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    let experiment = campaign.experiment().map_err(error)?;
     let mut ledger =
         py.detach(|| ResultsLedger::<ScanRecord, Records>::open(&experiment, runs, seed, &results)).map_err(error)?;
     // The campaign runs beside this thread, which looks for signals (a notebook's interrupt, Ctrl-C)
@@ -363,7 +365,10 @@ impl Ledger {
 impl Ledger {
     #[new]
     fn new(py: Python<'_>, spec: Spec, runs: u64, seed: u64, results: PathBuf) -> PyResult<Ledger> {
-        let experiment = spec.campaign()?.experiment().map_err(error)?;
+        let campaign = spec.campaign()?;
+        // The threads are the cluster's, not this process's.
+        campaign.check(runs, 1).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        let experiment = campaign.experiment().map_err(error)?;
         let ledger = py.detach(|| ResultsLedger::open(&experiment, runs, seed, &results)).map_err(error)?;
         Ok(Ledger { experiment, ledger: Some(ledger) })
     }

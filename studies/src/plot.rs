@@ -16,14 +16,19 @@ pub fn svg(
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> DrawResult,
 ) -> anyhow::Result<()> {
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    let drawn = (|| -> DrawResult {
-        root.fill(&WHITE)?;
-        draw(&root)?;
-        root.present()?;
-        Ok(())
-    })();
-    drawn.map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        let drawn = (|| -> DrawResult {
+            root.fill(&WHITE)?;
+            draw(&root)?;
+            root.present()?;
+            Ok(())
+        })();
+        drawn.map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
+    }
+    // Written whole, so that a figure is never half drawn over the last one.
+    Ok(output_files::write(path, text)?)
 }
 
 /// The frame every chart is built in: a 10 px margin, room for the axes' labels, and a caption

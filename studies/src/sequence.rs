@@ -359,10 +359,11 @@ impl campaign::Experiment for FullSequence {
     type Worker = SequenceWorker;
     type Record = Vec<Timeline>;
 
-    fn describe(&self) -> serde_json::Value {
+    fn describe(&self) -> Result<serde_json::Value> {
         let mut d = serde_json::json!({
             "model": "full-sequence",
             "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
+            "system_identity": master::identity(&self.system, &self.fmu_dirs)?,
             "sigma_n": self.sigma_n,
             "jitter": attitude::REALISATION,
         });
@@ -371,7 +372,7 @@ impl campaign::Experiment for FullSequence {
             d["step"] = step.into();
         }
         self.coupling.describe_into(&mut d);
-        d
+        Ok(d)
     }
 
     fn check(&self, _seed: u64, record: &Vec<Timeline>) -> Result<(), String> {

@@ -151,8 +151,8 @@ impl Experiment for Hsm {
         self.0.check_record(seed, record)
     }
 
-    fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": Model::Hsm.name(), "setup": self.0, "jitter": attitude::REALISATION})
+    fn describe(&self) -> Result<serde_json::Value> {
+        Ok(serde_json::json!({"model": Model::Hsm.name(), "setup": self.0, "jitter": attitude::REALISATION}))
     }
 
     fn worker(&self) -> Result<()> {
@@ -187,8 +187,8 @@ impl Experiment for HsmCamera {
         self.0.check_record(seed, record)
     }
 
-    fn describe(&self) -> serde_json::Value {
-        serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0, "jitter": attitude::REALISATION})
+    fn describe(&self) -> Result<serde_json::Value> {
+        Ok(serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0, "jitter": attitude::REALISATION}))
     }
 
     /// The camera and the distance beyond which its windows cannot fill.
@@ -308,8 +308,14 @@ impl Experiment for Exact {
         self.setup.check_record(seed, record)
     }
 
-    fn describe(&self) -> serde_json::Value {
-        let mut d = serde_json::json!({"model": Model::Exact.name(), "setup": self.setup, "jitter": attitude::REALISATION, "system": self.system.file_name().map(|f| f.to_string_lossy().to_string())});
+    fn describe(&self) -> Result<serde_json::Value> {
+        let mut d = serde_json::json!({
+            "model": Model::Exact.name(),
+            "setup": self.setup,
+            "jitter": attitude::REALISATION,
+            "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
+            "system_identity": master::identity(&self.system, &self.fmu_dirs)?,
+        });
         // Only a step other than the camera's own is named, so that earlier results still resume.
         if let Some(step) = self.step {
             d["step"] = step.into();
@@ -321,7 +327,7 @@ impl Experiment for Exact {
         if !self.sets.is_empty() {
             d["sets"] = self.sets.clone().into();
         }
-        d
+        Ok(d)
     }
 
     fn worker(&self) -> Result<ExactWorker> {
@@ -432,7 +438,70 @@ pub struct Campaign {
     pub long_steps: bool,
 }
 
+/// A campaign option outside its range, named by its field (the CLI spells it `--track-width`,
+/// Python `track_width`: see [`InvalidOption::cli`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{option}: {why}")]
+pub struct InvalidOption {
+    /// The option's field name.
+    pub option: &'static str,
+    /// What is wrong with its value.
+    pub why: String,
+}
+
+impl InvalidOption {
+    /// The message as the command line spells the option.
+    pub fn cli(&self) -> String {
+        format!("--{}: {}", self.option.replace('_', "-"), self.why)
+    }
+}
+
+/// The most worker threads a campaign starts.
+pub const MAX_THREADS: usize = 1024;
+
 impl Campaign {
+    /// Checks every option of a campaign of `runs` runs on `threads` threads against its range,
+    /// before anything runs: the one check of the command line and of Python.
+    pub fn check(&self, runs: u64, threads: usize) -> Result<(), InvalidOption> {
+        let invalid = |option, why: String| Err(InvalidOption { option, why });
+        let positive = |option, x: f64, unit: &str, scale: f64| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                invalid(option, format!("{}{unit} is not a finite number greater than 0", x / scale))
+            }
+        };
+        let info = &<fmu_variables::ifp_mirror::Variables as fmi2_export::Variables>::TABLE
+            [fmu_variables::ifp_mirror::vr::SCAN_SPEED as usize];
+        positive("speed", self.speed, " urad/s", URAD)?;
+        if !(info.min..=info.max).contains(&self.speed) {
+            return invalid(
+                "speed",
+                format!(
+                    "{} urad/s lies outside [{}, {}] urad/s, the range IfpMirror accepts",
+                    self.speed / URAD,
+                    info.min / URAD,
+                    info.max / URAD
+                ),
+            );
+        }
+        if let Some(d) = self.track_width {
+            positive("track_width", d, " urad", URAD)?;
+        }
+        positive("sigma_uc", self.sigma_uc, " urad", URAD)?;
+        positive("confidence", self.confidence, "", 1.0)?;
+        if !(1..=campaign::MAX_RUNS).contains(&runs) {
+            return invalid(
+                "runs",
+                format!("{runs} is not between 1 and {}, the most runs a campaign holds", campaign::MAX_RUNS),
+            );
+        }
+        if !(1..=MAX_THREADS).contains(&threads) {
+            return invalid("threads", format!("{threads} is not between 1 and {MAX_THREADS}"));
+        }
+        Ok(())
+    }
+
     /// The scan: the paper's design at the speed, with what the campaign changes.
     pub fn setup(&self) -> Result<ScanSetup> {
         let design = ScanSetup::design(self.controller, self.speed)?;
@@ -502,7 +571,7 @@ impl Experiment for Scan {
     type Worker = ScanWorker;
     type Record = ScanRecord;
 
-    fn describe(&self) -> serde_json::Value {
+    fn describe(&self) -> Result<serde_json::Value> {
         match self {
             Scan::Hsm(e) => e.describe(),
             Scan::HsmCamera(e) => e.describe(),

@@ -355,8 +355,8 @@ pub fn run(o: &Options, command: &str) -> Result<PathBuf> {
     let study = compute(o)?;
     std::fs::create_dir_all(&o.out)?;
     let md = o.out.join("step-size.md");
-    std::fs::write(&md, markdown(&study, o, command))?;
+    output_files::write(&md, markdown(&study, o, command))?;
     plot(&study, &o.out.join("step-size.svg"))?;
-    std::fs::write(o.out.join("step-size.json"), serde_json::to_string_pretty(&study)?)?;
+    output_files::write(&o.out.join("step-size.json"), serde_json::to_string_pretty(&study)?)?;
     Ok(md)
 }

@@ -541,6 +541,7 @@ pub unsafe fn do_step<M: Model>(
         let outcome = outcome?;
         core.time = current + step;
         model.calculate_values(&mut core.vars, core.time);
+        crate::instance::finite(&core.vars)?;
         core.dirty = false;
         let beyond = model.max_step().filter(|(max, _)| step > max * (1.0 + TIME_MATCH));
         match outcome {

@@ -2,7 +2,7 @@
 //! (everything an FMU state snapshot holds).
 
 use crate::ffi::*;
-use crate::{BaseType, Model, Variables};
+use crate::{BaseType, Causality, Model, Variables};
 use serde::{Deserialize, Serialize};
 use std::cell::UnsafeCell;
 use std::collections::HashSet;
@@ -214,11 +214,32 @@ impl<M: Model> Core<M> {
         if self.dirty {
             if let Some(model) = &self.model {
                 model.calculate_values(&mut self.vars, self.time);
+                finite(&self.vars)?;
             }
             self.dirty = false;
         }
         Ok(())
     }
+}
+
+/// Every Real the model computes (outputs, locals, calculated parameters) is finite, or the
+/// call is an error naming the first that is not: a value the description accepts for which the
+/// physics cannot be computed (a sensor power of 1e300 W gives an infinite signal) must not pass
+/// on as a NaN with fmi2OK. Inputs and parameters are checked finite when they are set.
+pub fn finite<V: Variables>(v: &V) -> Result<(), String> {
+    let computed = V::TABLE
+        .iter()
+        .filter(|i| i.base_type == BaseType::Real && !matches!(i.causality, Causality::Input | Causality::Parameter));
+    for info in computed {
+        let x = v.get_real(info.value_reference);
+        if !x.is_finite() {
+            return Err(format!(
+                "{} came out {x} for the inputs and parameters given: the model cannot be computed there",
+                info.name
+            ));
+        }
+    }
+    Ok(())
 }
 
 const MAGIC: u64 = 0x4c49_5341_2d41_4351; // "LISA-ACQ"

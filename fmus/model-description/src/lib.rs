@@ -647,6 +647,28 @@ fn cut(text: &str, chars: usize) -> String {
     text.chars().take(chars).collect()
 }
 
+/// The reason an XML reader gives, without what it quotes of the file: serde quotes the text it
+/// could not take (`invalid type: string "root:$6$...", expected struct ...`), and a file that
+/// is not XML at all (a password file named as a system) must never be echoed. What is left
+/// names the construct the reader expected; schema names (in backticks) are kept.
+pub fn reader_reason(reason: &str) -> String {
+    let mut out = String::new();
+    let mut quoted = false;
+    for c in reason.chars() {
+        match (c, quoted) {
+            ('"', false) => {
+                quoted = true;
+                out.push_str("(text of the file)");
+            }
+            ('"', true) => quoted = false,
+            (_, true) => {}
+            (c, false) if c.is_control() => out.push(' '),
+            (c, false) => out.push(c),
+        }
+    }
+    cut(&out, 160)
+}
+
 /// Only the version attribute, read when the full description cannot be.
 #[derive(Deserialize)]
 struct VersionOnly {
@@ -668,7 +690,7 @@ impl ModelDescription {
                 let other = quick_xml::de::from_str::<VersionOnly>(xml).ok().and_then(|v| v.fmi_version);
                 match other.as_deref().and_then(version) {
                     Some(e) => Err(e),
-                    None => Err(Invalid::Unreadable(cut(&e.to_string(), 120))),
+                    None => Err(Invalid::Unreadable(reader_reason(&e.to_string()))),
                 }
             }
         }
@@ -1194,6 +1216,17 @@ mod tests {
         for r in [Rule::Guid, Rule::Range, Rule::StructureOutputs, Rule::StructureInitialUnknowns, Rule::UnitDefined] {
             assert_eq!(r.severity(), Severity::Warn, "{r:?}");
         }
+    }
+
+    #[test]
+    fn what_the_reader_quotes_of_a_file_is_never_echoed() {
+        let e = ModelDescription::parse("root:$6$secrethash:19000:0:99999:7:::").unwrap_err().to_string();
+        assert!(!e.contains("secrethash"), "{e}");
+        assert!(e.starts_with("not a readable FMI 2.0 model description: "), "{e}");
+        assert_eq!(
+            reader_reason("invalid type: string \"root:$6$x\", expected struct Y"),
+            "invalid type: string (text of the file), expected struct Y"
+        );
     }
 
     #[test]

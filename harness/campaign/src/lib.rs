@@ -39,9 +39,10 @@ pub trait Experiment: Sync {
     /// What one run produces and the results file keeps, one JSON line per run.
     type Record: Serialize + DeserializeOwned + Send;
 
-    /// Everything that defines the campaign's results; a results file with another description
-    /// belongs to another campaign.
-    fn describe(&self) -> serde_json::Value;
+    /// Everything that defines the campaign's results (for a campaign through FMUs, what
+    /// identifies the system and its FMUs by content, not by name); a results file with another
+    /// description belongs to another campaign.
+    fn describe(&self) -> Result<serde_json::Value>;
     /// A fresh worker, one per thread.
     fn worker(&self) -> Result<Self::Worker>;
     /// The run of `seed`, which alone determines its record (whatever the thread or order).
@@ -66,6 +67,10 @@ impl<R: Clone> Fold<R> for BTreeMap<u64, R> {
         self.insert(run, record.clone());
     }
 }
+
+/// The most runs a campaign holds: the ledger keeps a byte per run and hands out the missing
+/// ones as a list, so a count beyond this is refused before anything is allocated.
+pub const MAX_RUNS: u64 = 100_000_000;
 
 /// The longest line a results file may hold: a record is a few hundred bytes.
 const MAX_LINE: u64 = 1 << 20;
@@ -147,9 +152,12 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     /// Opens (or creates) `results` for a campaign of `runs` runs of `e` seeded `seed`, folding
     /// the intact records it already holds; a file of another campaign is refused.
     pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self> {
-        let header = Header { campaign: e.describe(), seed };
+        let header = Header { campaign: e.describe()?, seed };
         if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        if !(1..=MAX_RUNS).contains(&runs) {
+            bail!("runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
         }
         let lock = lock(results)?;
         let mut fold = F::default();
@@ -250,6 +258,35 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     }
 }
 
+/// What differs between the campaign a results file holds and this one, named field by field:
+/// "its system_identity is sha256:.. here sha256:..".
+fn differences(found: &Header, wanted: &Header) -> String {
+    let short = |v: Option<&serde_json::Value>| -> String {
+        let text = v.map_or_else(|| "absent".to_string(), |v| v.to_string());
+        if text.chars().count() > 80 {
+            format!("{}...", text.chars().take(80).collect::<String>())
+        } else {
+            text
+        }
+    };
+    let mut out = Vec::new();
+    if found.seed != wanted.seed {
+        out.push(format!("its seed is {}, here {}", found.seed, wanted.seed));
+    }
+    match (found.campaign.as_object(), wanted.campaign.as_object()) {
+        (Some(a), Some(b)) => {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys.into_iter().filter(|k| a.get(*k) != b.get(*k)) {
+                out.push(format!("its {k} is {}, here {}", short(a.get(k)), short(b.get(k))));
+            }
+        }
+        _ => out.push(format!("it describes {}, here {}", short(Some(&found.campaign)), short(Some(&wanted.campaign)))),
+    }
+    out.join("; ")
+}
+
 /// Whether `l` is what its experiment can have produced: the seed the campaign derives for its
 /// run, and a record the experiment's check accepts.
 fn verify<E: Experiment>(e: &E, campaign_seed: u64, l: &Line<E::Record>) -> std::result::Result<(), String> {
@@ -295,11 +332,7 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
         serde_json::from_str(first).with_context(|| format!("{name}: line 1 is not a campaign description"))?;
     if found.campaign != header.campaign || found.seed != header.seed {
         let _ = std::fs::remove_file(&tmp);
-        bail!(
-            "{name} holds the results of another campaign ({} with seed {}); use another file",
-            found.campaign,
-            found.seed
-        );
+        bail!("{name} holds the results of another campaign ({}); use another file", differences(&found, header));
     }
     writeln!(intact, "{}", serde_json::to_string(header)?)?;
     // Runs beyond `done` (a file of a longer campaign) are kept in the file but not folded.
@@ -521,8 +554,8 @@ mod tests {
     impl Experiment for Dice {
         type Worker = ();
         type Record = u64;
-        fn describe(&self) -> serde_json::Value {
-            serde_json::json!({"dice": 6})
+        fn describe(&self) -> Result<serde_json::Value> {
+            Ok(serde_json::json!({"dice": 6}))
         }
         fn worker(&self) -> Result<()> {
             Ok(())

@@ -17,5 +17,5 @@ pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};
 pub use observer::{Flow, Observer, Progress, StopWhen};
 pub use ssp::Value;
-pub use system::{System, Variable};
+pub use system::{identity, System, Variable};
 pub use trace::Trace;

@@ -237,6 +237,7 @@ mod tests {
             step_size: None,
             input_derivatives: false,
             warnings: Vec::new(),
+            inputs: Vec::new(),
             _archive: None,
         }
     }

@@ -396,6 +396,9 @@ impl SystemStructureDescription {
 /// The annotation type of the Open Simulation Platform (libcosim).
 const OSP: &str = "com.opensimulationplatform";
 
+/// A parameter's name and the value bound to it.
+pub type Binding = (String, Value);
+
 /// A system description read from disk, with the directory every path it names must stay in.
 #[derive(Debug)]
 pub struct SystemFile {
@@ -428,9 +431,8 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<String> {
 
 fn parse<'a, T: Deserialize<'a>>(xml: &'a str, what: &Path) -> Result<T> {
     quick_xml::de::from_str(xml).map_err(|e| {
-        // The reason names the construct that failed; it is cut short so that a file that is not
-        // XML at all is never echoed back.
-        let reason: String = e.to_string().chars().take(120).collect();
+        // The reason names the construct that failed, never what the file holds.
+        let reason = model_description::reader_reason(&e.to_string());
         anyhow::anyhow!("{} is not a readable SSP 1.0 file: {reason}", what.display())
     })
 }
@@ -573,9 +575,10 @@ impl SystemFile {
     }
 
     /// The parameter values bound to a component, inline or from `.ssv` files inside the system,
-    /// in document order.
-    pub fn parameters(&self, component: &Component) -> Result<Vec<(String, Value)>> {
+    /// in document order, with the files they were read from.
+    pub fn parameters(&self, component: &Component) -> Result<(Vec<Binding>, Vec<PathBuf>)> {
         let mut out = Vec::new();
+        let mut files = Vec::new();
         for binding in &component.parameter_bindings.bindings {
             let set = match (&binding.source, &binding.values) {
                 (Some(source), None) => {
@@ -583,6 +586,7 @@ impl SystemFile {
                         .with_context(|| format!("component '{}'", component.name))?;
                     let xml = read_bounded(&path, MAX_XML_BYTES)
                         .with_context(|| format!("component '{}': parameter file '{source}'", component.name))?;
+                    files.push(path);
                     parse_parameter_set(&xml, Path::new(source))?
                 }
                 (None, Some(values)) => values.set.clone(),
@@ -595,7 +599,7 @@ impl SystemFile {
                 out.push((p.name.clone(), p.value().with_context(|| format!("component '{}'", component.name))?));
             }
         }
-        Ok(out)
+        Ok((out, files))
     }
 }
 
@@ -640,8 +644,9 @@ mod tests {
         let c = &f.description.system.elements.components[0];
         assert_eq!(c.source, "resources/A.fmu");
         assert_eq!(c.connectors.connectors[0].declared_type(), Some("Real"));
-        let p = f.parameters(c).unwrap();
+        let (p, files) = f.parameters(c).unwrap();
         assert_eq!(p, vec![("k".into(), Value::Real(2.5)), ("n".into(), Value::Integer(3))]);
+        assert!(files.is_empty());
         assert_eq!(f.description.system.connections.connections[0].end_connector, "u");
         let e = f.description.default_experiment.as_ref().unwrap();
         assert_eq!((e.stop_time, e.step_size()), (Some(10.0), Some(0.01)));

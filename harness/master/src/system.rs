@@ -67,6 +67,9 @@ pub struct System {
     /// What the import noticed but runs anyway, one line each: rules of FMI 2.0 an FMU breaks
     /// (once per FMU), what of the system file is not acted on, inputs left unconnected.
     pub warnings: Vec<String>,
+    /// Every file the system was read from (the system file, and the FMUs and parameter files
+    /// a bare `.ssd` names): what no output of a run may overwrite.
+    pub inputs: Vec<PathBuf>,
     /// The unpacked `.ssp` the FMUs were read from, kept so that [`System::write_ssp`] can pack
     /// them again.
     pub(crate) _archive: Option<crate::archive::Unpacked>,
@@ -332,8 +335,12 @@ impl System {
             ));
         }
 
+        let mut read: Vec<PathBuf> = vec![path.to_path_buf()];
+        read.extend(fmus.keys().cloned());
         for (ci, c) in d.system.elements.components.iter().enumerate() {
-            for (name, value) in file.parameters(c)? {
+            let (values, files) = file.parameters(c)?;
+            read.extend(files);
+            for (name, value) in values {
                 let p = &mut planned[ci];
                 bind_checked(&mut p.parameters, ci, &p.name, &p.fmu, &name, value)?;
             }
@@ -350,6 +357,7 @@ impl System {
             step_size: experiment.and_then(|e| e.step_size()),
             input_derivatives: false,
             warnings,
+            inputs: read,
             _archive: file.unpacked,
         })
     }
@@ -372,6 +380,7 @@ impl System {
             step_size: experiment.step_size,
             input_derivatives: false,
             warnings,
+            inputs: vec![path.to_path_buf()],
             _archive: None,
         })
     }
@@ -500,19 +509,58 @@ impl System {
     }
 }
 
-/// The FMU a component's `source` names: inside the system, or (only when the user gave
-/// `fmu_dirs`) a file of the same name there, which is then said on stderr.
-fn resolve(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
+/// What defines a system's runs, as a text that differs whenever they may: the SHA-256 of every
+/// file it is read from, in order (the `.ssp`, which holds its FMUs; or the `.ssd` with each FMU
+/// and parameter file it names, as [`System::load`] would take them), read without loading any
+/// FMU. A campaign's results file records it, and a resume with another system is refused.
+pub fn identity(path: &Path, fmu_dirs: &[PathBuf]) -> Result<String> {
+    use sha2::Digest as _;
+    let mut files = vec![path.to_path_buf()];
+    if path.extension().is_some_and(|e| e != "ssp" && e != "fmu") {
+        let file = SystemFile::open(path)?;
+        for c in &file.description.system.elements.components {
+            files.push(
+                resolve_quietly(&file.root, &c.source, fmu_dirs).with_context(|| format!("component '{}'", c.name))?,
+            );
+            for b in &c.parameter_bindings.bindings {
+                if let Some(source) = &b.source {
+                    files.push(crate::ssp::confined(&file.root, "ParameterBinding source", source)?);
+                }
+            }
+        }
+    }
+    let mut all = sha2::Sha256::new();
+    for f in &files {
+        let mut hasher = sha2::Sha256::new();
+        let mut reader = std::fs::File::open(f).with_context(|| format!("cannot read {}", f.display()))?;
+        std::io::copy(&mut reader, &mut hasher).with_context(|| format!("cannot read {}", f.display()))?;
+        all.update(hasher.finalize());
+    }
+    Ok(format!("sha256:{:x}", all.finalize()))
+}
+
+/// [`resolve`] without saying where a component's FMU came from.
+fn resolve_quietly(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
     let inside = crate::ssp::confined(root, "Component source", source)?;
     if inside.is_file() {
         return Ok(inside);
     }
     let name = Path::new(source).file_name().context("source names no file")?;
-    if let Some(found) = fmu_dirs.iter().map(|d| d.join(name)).find(|p| p.is_file()) {
+    fmu_dirs
+        .iter()
+        .map(|d| d.join(name))
+        .find(|p| p.is_file())
+        .with_context(|| format!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)"))
+}
+
+/// The FMU a component's `source` names: inside the system, or (only when the user gave
+/// `fmu_dirs`) a file of the same name there, which is then said on stderr.
+fn resolve(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
+    let found = resolve_quietly(root, source, fmu_dirs)?;
+    if !found.starts_with(root) {
         eprintln!("note: '{source}' is not in the system; using {} from --fmu-dir", found.display());
-        return Ok(found);
     }
-    bail!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)")
+    Ok(found)
 }
 
 /// Sets one variable of an instance to a value of its type.

@@ -32,11 +32,13 @@ pub trait Sink {
     }
 }
 
-/// A CSV file, numbers with full round-trip precision.
-pub struct Csv(csv::Writer<std::fs::File>);
+/// A CSV file, numbers with full round-trip precision, written whole: it replaces the file at
+/// its path only once the run has finished.
+pub struct Csv(Option<csv::Writer<output_files::Output>>);
 
 impl Sink for Csv {
     fn row(&mut self, time: f64, values: Vec<Value>) -> Result<()> {
+        let Some(writer) = &mut self.0 else { anyhow::bail!("the trace is already complete") };
         let mut row = Vec::with_capacity(values.len() + 1);
         row.push(time.to_string());
         row.extend(values.into_iter().map(|v| match v {
@@ -45,11 +47,15 @@ impl Sink for Csv {
             Value::Boolean(b) => (b as i32).to_string(),
             Value::String(s) => s,
         }));
-        Ok(self.0.write_record(&row)?)
+        Ok(writer.write_record(&row)?)
     }
 
     fn flush(&mut self) -> Result<()> {
-        Ok(self.0.flush()?)
+        if let Some(writer) = self.0.take() {
+            let output = writer.into_inner().map_err(|e| anyhow::anyhow!("cannot write the trace: {}", e.error()))?;
+            output.commit()?;
+        }
+        Ok(())
     }
 }
 
@@ -109,12 +115,12 @@ pub fn outputs(system: &System) -> Vec<(String, Variable)> {
 impl Trace<Csv> {
     /// A trace to a CSV file that records one row every `every` steps.
     pub fn create(path: &Path, system: &System, every: u64) -> Result<Trace<Csv>> {
-        let mut writer = csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+        let mut writer = csv::Writer::from_writer(output_files::Output::create(path)?);
         let (names, variables): (Vec<String>, Vec<Variable>) = outputs(system).into_iter().unzip();
         let mut header = vec!["time".to_string()];
         header.extend(names);
-        writer.write_record(&header)?;
-        Ok(Trace::new(Csv(writer), variables, every))
+        writer.write_record(&header).with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(Trace::new(Csv(Some(writer)), variables, every))
     }
 }
 

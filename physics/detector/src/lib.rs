@@ -127,10 +127,16 @@ impl Detector {
         self.read_noise.powi(2) * self.frame_rate + self.background_rate()
     }
 
-    /// The paper's Eq. SNR for `signal_photons` integrated over `t_int` seconds.
+    /// The paper's Eq. SNR for `signal_photons` integrated over `t_int` seconds; 0 where there is
+    /// neither signal nor noise (a noiseless detector in the dark), not 0/0.
     pub fn snr(&self, signal_photons: f64, t_int: f64) -> f64 {
         let e = signal_photons * self.quantum_efficiency;
-        e / (e + self.roi_pixels() * t_int * self.noise_variance_rate()).sqrt()
+        let noise = (e + self.roi_pixels() * t_int * self.noise_variance_rate()).sqrt();
+        if noise == 0.0 {
+            0.0
+        } else {
+            e / noise
+        }
     }
 
     /// Photons needed for a given SNR: the inverse of Eq. SNR,
@@ -244,6 +250,13 @@ mod tests {
             psf_fwhm: 3.75e-6,
             field_of_view: 400e-6,
         }
+    }
+
+    #[test]
+    fn a_noiseless_detector_in_the_dark_has_snr_zero_not_nan() {
+        let dark = Detector { read_noise: 0.0, dark_current: 0.0, stray_radiant_intensity: 0.0, ..lisa() };
+        assert_eq!(dark.snr(0.0, 0.01), 0.0);
+        assert_eq!(dark.snr(100.0, 0.01), (100.0f64 * 0.7).sqrt());
     }
 
     #[test]

@@ -335,7 +335,7 @@ impl Reproduction {
         ];
         for (name, text) in files {
             let path = out.join(name);
-            std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+            output_files::write(&path, text)?;
             written.push(path);
         }
         Ok(written)
