@@ -196,6 +196,28 @@ def test_a_local_campaign_is_the_cli_s_and_either_resumes_the_other(tmp_path):
     assert ours.read_text() == before
 
 
+def test_an_exact_campaign_started_in_python_resumes_in_the_cli_with_the_system_it_names(tmp_path):
+    path = tmp_path / "exact.jsonl"
+    first = lisa_acq.campaign("exact", speed=200 * URAD, jitter="none", runs=2, seed=3, results=path, frame=False)
+    assert first.computed == 2
+    run = subprocess.run([LISA_ACQ, "mc", "exact", "--speed", "200", "--jitter", "none", "--runs", "4", "--seed", "3",
+                          "--results", str(path)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert "(the one " in run.stderr and "single_scan.ssp" in run.stderr, run.stderr
+    assert len(result_lines(path)) == 4
+
+
+def test_the_cli_and_python_name_a_campaign_s_default_results_file_alike():
+    from lisa_acq import _native
+
+    name = _native.results_name("exact", "mid", 30.0, None, "platform", 16, 1, True)
+    assert name == "exact-cmid-g30-dauto-jplatform-n16-s1-base.jsonl"
+    default = ROOT / "target" / "mc" / _native.results_name("hsm", "low", 200.0, None, "platform", 3, 77, False)
+    default.unlink(missing_ok=True)
+    cli("mc", "hsm", "--runs", 3, "--speed", 200, "--seed", 77)
+    assert default.is_file()
+
+
 INTERRUPTED = """
 import os, signal, sys, threading
 import lisa_acq
@@ -250,6 +272,13 @@ def test_python_refuses_the_campaign_options_the_cli_refuses_naming_them(kwargs,
     with pytest.raises(ValueError) as e:
         lisa_acq.campaign("hsm", **kwargs)
     assert message in str(e.value), str(e.value)
+
+
+def test_python_m_lisa_acq_refuses_a_bad_count_before_starting_a_cluster():
+    run = subprocess.run([sys.executable, "-m", "lisa_acq", "mc", "exact", "--runs", "-5"], capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode == 2, run.stderr
+    assert "runs: -5 is not an integer from 1" in run.stderr and "Traceback" not in run.stderr, run.stderr
 
 
 def test_run_refuses_an_unknown_algorithm():

@@ -747,13 +747,29 @@ fn cli() -> Result<()> {
             };
             let results = match results {
                 Some(r) => r,
-                None => target_dir("mc")?.join(format!(
-                    "{model}-c{controller}-g{speed}-d{}-j{jitter}-n{runs}-s{seed}{}.jsonl",
-                    track_width.map_or("auto".into(), |d| d.to_string()),
-                    if base_steps && model == Model::Exact { "-base" } else { "" }
+                None => target_dir("mc")?.join(studies::single_scan::results_name(
+                    model,
+                    controller,
+                    speed,
+                    track_width,
+                    jitter,
+                    runs,
+                    seed,
+                    base_steps,
                 )),
             };
-            let system = system.unwrap_or_else(|| fmu_dir.join("single_scan.ssp"));
+            // The system a results file was started with (in Python, say), if it is still there;
+            // else the packaged one.
+            let system = match system {
+                Some(s) => s,
+                None => match campaign::recorded_system(&results).filter(|s| s.is_file()) {
+                    Some(recorded) => {
+                        eprintln!("note: system {} (the one {} names)", recorded.display(), results.display());
+                        recorded
+                    }
+                    None => fmu_dir.join("single_scan.ssp"),
+                },
+            };
             output_files::check(&[("--results", &results, Existing::Replace)], std::slice::from_ref(&system))?;
             mc::run(&mc::Options {
                 campaign: Campaign {

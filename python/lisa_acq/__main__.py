@@ -8,8 +8,8 @@ import os
 import sys
 from pathlib import Path
 
-from . import URAD, analytic
-from ._campaign import MODELS, campaign
+from . import URAD, _native, analytic
+from ._campaign import MODELS, campaign, checked
 
 
 def _positive(text):
@@ -51,12 +51,20 @@ def _arguments(a):
     )
 
 
-def _mc(a):
+def _mc(a, parser):
     from distributed import Client, LocalCluster
 
-    results = a.results or Path(
-        f"mc/{a.model}-c{a.controller}-g{a.speed:g}-d{'auto' if a.track_width is None else f'{a.track_width:g}'}"
-        f"-j{a.jitter}-n{a.runs}-s{a.seed}{'-base' if a.base_steps and a.model == 'exact' else ''}.jsonl"
+    # Every option checked before a cluster starts, as lisa-acq mc checks them.
+    options = _arguments(a)
+    try:
+        checked(**{k: options.pop(k) for k in ("model", "controller", "speed", "track_width", "runs", "seed")},
+                shard_size=a.shard_size, threads=None, **options)
+    except ValueError as e:
+        parser.error(str(e))
+
+    # The CLI's default, target/mc/ of this directory (a clone's root: where lisa-acq mc puts it).
+    results = a.results or Path("target/mc") / _native.results_name(
+        a.model, a.controller, a.speed, a.track_width, a.jitter, a.runs, a.seed, a.base_steps
     )
     if a.scheduler:
         client = Client(a.scheduler)
@@ -92,7 +100,7 @@ def main(argv=None):
     bench.add_argument("--rounds", type=int, default=7, help="timings per way; the fastest counts")
     a = parser.parse_args(argv)
     if a.command == "mc":
-        _mc(a)
+        _mc(a, parser)
     else:
         from ._bench import bench
 

@@ -79,6 +79,20 @@ def _count(name, value, least):
     return int(value)
 
 
+def checked(model, controller, speed, track_width, runs, seed, shard_size, *, sigma_uc, confidence, jitter,
+            long_steps, system, threads):
+    """The arguments of :func:`campaign`, checked before anything runs (the ranges by the same
+    check as ``lisa-acq mc``'s), as (spec, runs, seed, threads); a ValueError names the first
+    argument out of its range."""
+    runs, seed = _count("runs", runs, 1), _count("seed", seed, 0)
+    threads = (os.cpu_count() or 1) if threads is None else _count("threads", threads, 1)
+    if shard_size is not None and not 1 <= _count("shard_size", shard_size, 1) <= MAX_SHARD:
+        raise ValueError(f"shard_size: {shard_size} is not between 1 and {MAX_SHARD}")
+    spec = _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, long_steps, system)
+    _native.check_campaign(_on_this_machine(spec), runs, threads)
+    return spec, runs, seed, threads
+
+
 def _on_this_machine(spec):
     """The spec with the bundled single-scan system of this machine's package where none is given."""
     if spec["system"] is not None:
@@ -167,16 +181,13 @@ def campaign(
 
     Returns a :class:`Campaign`; the numbers are the same, bit for bit, however they were computed.
     """
-    runs, seed = _count("runs", runs, 1), _count("seed", seed, 0)
-    if threads is not None:
-        threads = _count("threads", threads, 1)
-    if shard_size is not None and not 1 <= _count("shard_size", shard_size, 1) <= MAX_SHARD:
-        raise ValueError(f"shard_size: {shard_size} is not between 1 and {MAX_SHARD}")
-    spec = _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, long_steps, system)
+    spec, runs, seed, threads = checked(model, controller, speed, track_width, runs, seed, shard_size,
+                                        sigma_uc=sigma_uc, confidence=confidence, jitter=jitter,
+                                        long_steps=long_steps, system=system, threads=threads)
     with tempfile.TemporaryDirectory(prefix="lisa-acq-") as scratch:
         path = Path(scratch) / "results.jsonl" if results is None else Path(results)
         if client is None:
-            out = _native.campaign_local(_on_this_machine(spec), runs, seed, path, threads or os.cpu_count() or 1)
+            out = _native.campaign_local(_on_this_machine(spec), runs, seed, path, threads)
         else:
             out = _distributed(spec, runs, seed, path, client, shard_size)
     p, outside = out["p_fail"], out["outside"]

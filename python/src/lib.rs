@@ -438,6 +438,41 @@ fn forget_worker() {
     WORKER.with(|cell| *cell.borrow_mut() = None);
 }
 
+/// Checks a campaign's options as `lisa-acq mc` does (`Campaign::check`), naming the first out of
+/// its range as Python spells it; nothing runs.
+#[pyfunction]
+fn check_campaign(spec: Spec, runs: u64, threads: usize) -> PyResult<()> {
+    spec.campaign()?.check(runs, threads).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+}
+
+/// The default name of a campaign's results file, as `lisa-acq mc` names it (speed in urad/s,
+/// track width in urad).
+#[pyfunction]
+#[pyo3(signature = (model, controller, speed_urad, track_width_urad, jitter, runs, seed, base_steps))]
+#[allow(clippy::too_many_arguments)]
+fn results_name(
+    model: &str,
+    controller: &str,
+    speed_urad: f64,
+    track_width_urad: Option<f64>,
+    jitter: &str,
+    runs: u64,
+    seed: u64,
+    base_steps: bool,
+) -> PyResult<String> {
+    let bad = pyo3::exceptions::PyValueError::new_err;
+    Ok(studies::single_scan::results_name(
+        model.parse::<Model>().map_err(bad)?,
+        controller.parse::<Controller>().map_err(bad)?,
+        speed_urad,
+        track_width_urad,
+        jitter.parse::<Jitter>().map_err(bad)?,
+        runs,
+        seed,
+        base_steps,
+    ))
+}
+
 /// The seed of run `index` of a campaign seeded `seed`.
 #[pyfunction]
 fn run_seed(seed: u64, index: u64) -> u64 {
@@ -462,6 +497,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(campaign_local, m)?)?;
     m.add_function(wrap_pyfunction!(compute_shard, m)?)?;
     m.add_function(wrap_pyfunction!(run_seed, m)?)?;
+    m.add_function(wrap_pyfunction!(check_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(results_name, m)?)?;
     m.add_function(wrap_pyfunction!(forget_worker, m)?)?;
     for f in [
         wrap_pyfunction!(p_fail_two_track, m)?,

@@ -249,8 +249,7 @@ pub fn configure(
         design(system, arms, sigma_n, sets)?
     };
     for s in sets {
-        let (path, value) =
-            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
+        let (path, value) = s.split_once('=').with_context(|| format!("set {s}: expected component.variable=value"))?;
         system.set(path, value)?;
     }
     Ok(chosen)
@@ -386,6 +385,10 @@ impl campaign::Experiment for FullSequence {
             Some(t) => Err(format!("time {t} s is not a finite time after the start")),
             None => Ok(()),
         }
+    }
+
+    fn system(&self) -> Option<&std::path::Path> {
+        Some(&self.system)
     }
 
     fn worker(&self) -> Result<SequenceWorker> {

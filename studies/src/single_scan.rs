@@ -330,6 +330,10 @@ impl Experiment for Exact {
         Ok(d)
     }
 
+    fn system(&self) -> Option<&Path> {
+        Some(&self.system)
+    }
+
     fn worker(&self) -> Result<ExactWorker> {
         let system = System::load(&self.system, &self.fmu_dirs, &self.sets, master::Conformance::default())?;
         let n = SingleScan::names();
@@ -456,6 +460,29 @@ impl InvalidOption {
     }
 }
 
+/// The default name of a campaign's results file, the same for `lisa-acq mc` and
+/// `python -m lisa_acq mc` (each puts it under `target/mc/`), so either finds the other's:
+/// `MODEL-cCONTROLLER-gSPEED-dWIDTH-jJITTER-nRUNS-sSEED[-base].jsonl`, the speed in urad/s and the
+/// width in urad as given ("auto" for the design width).
+#[allow(clippy::too_many_arguments)]
+pub fn results_name(
+    model: Model,
+    controller: Controller,
+    speed_urad: f64,
+    track_width_urad: Option<f64>,
+    jitter: Jitter,
+    runs: u64,
+    seed: u64,
+    base_steps: bool,
+) -> String {
+    format!(
+        "{model}-c{}-g{speed_urad}-d{}-j{jitter}-n{runs}-s{seed}{}.jsonl",
+        controller.name(),
+        track_width_urad.map_or("auto".into(), |d| d.to_string()),
+        if base_steps && model == Model::Exact { "-base" } else { "" }
+    )
+}
+
 /// The most worker threads a campaign starts.
 pub const MAX_THREADS: usize = 1024;
 
@@ -576,6 +603,13 @@ impl Experiment for Scan {
             Scan::Hsm(e) => e.describe(),
             Scan::HsmCamera(e) => e.describe(),
             Scan::Exact(e) => e.describe(),
+        }
+    }
+
+    fn system(&self) -> Option<&Path> {
+        match self {
+            Scan::Exact(e) => e.system(),
+            _ => None,
         }
     }
 

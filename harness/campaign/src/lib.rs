@@ -43,6 +43,11 @@ pub trait Experiment: Sync {
     /// identifies the system and its FMUs by content, not by name); a results file with another
     /// description belongs to another campaign.
     fn describe(&self) -> Result<serde_json::Value>;
+    /// The system file the runs read, for a campaign through FMUs: recorded beside the
+    /// description, so that a resume that names none takes it.
+    fn system(&self) -> Option<&Path> {
+        None
+    }
     /// A fresh worker, one per thread.
     fn worker(&self) -> Result<Self::Worker>;
     /// The run of `seed`, which alone determines its record (whatever the thread or order).
@@ -87,6 +92,19 @@ pub fn run_seed(campaign_seed: u64, index: u64) -> u64 {
 struct Header {
     campaign: serde_json::Value,
     seed: u64,
+    /// Where the system was read from when the file was last opened: not part of what the
+    /// campaign is (its content is, in `campaign`), but where a resume finds it by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    system_path: Option<PathBuf>,
+}
+
+/// The system a results file was last run with ([`Experiment::system`]), if its first line
+/// names one: the default of a resume that gives none.
+pub fn recorded_system(results: &Path) -> Option<PathBuf> {
+    let file = std::fs::File::open(results).ok()?;
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(std::io::Read::take(file, MAX_LINE)), &mut first).ok()?;
+    serde_json::from_str::<Header>(&first).ok()?.system_path
 }
 
 /// One finished run, as a results file holds it (one JSON line each).
@@ -152,7 +170,8 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     /// Opens (or creates) `results` for a campaign of `runs` runs of `e` seeded `seed`, folding
     /// the intact records it already holds; a file of another campaign is refused.
     pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self> {
-        let header = Header { campaign: e.describe()?, seed };
+        let system_path = e.system().and_then(|p| p.canonicalize().ok());
+        let header = Header { campaign: e.describe()?, seed, system_path };
         if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
         }

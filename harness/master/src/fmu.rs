@@ -43,6 +43,8 @@ pub struct Fmu {
     pub model_identifier: String,
     /// The rules of FMI 2.0 its description breaks that the master does not act on.
     pub warnings: Vec<Breach>,
+    /// What messages call it: the path the user gave, or its place in a system archive.
+    pub shown: String,
     binary: PathBuf,
     library: OnceLock<Arc<Library>>,
     // Declared last so it is removed after the library is closed.
@@ -52,29 +54,36 @@ pub struct Fmu {
 impl Fmu {
     /// Unpacks and checks an FMU without running any of its code.
     pub fn read(path: &Path, conformance: Conformance) -> Result<Fmu> {
-        let dir = unpack(path, Limits::default())?;
+        Fmu::read_as(path, &path.display().to_string(), conformance)
+    }
+
+    /// [`Fmu::read`] of an FMU that messages call `shown` (`system.ssp:resources/X.fmu` for one
+    /// unpacked from a system, rather than its temporary path).
+    pub fn read_as(path: &Path, shown: &str, conformance: Conformance) -> Result<Fmu> {
+        let dir = unpack(path, Limits::default()).with_context(|| shown.to_string())?;
         let md_path = dir.path().join("modelDescription.xml");
         let xml = crate::ssp::read_bounded(&md_path, MAX_MODEL_DESCRIPTION_BYTES)
-            .with_context(|| format!("{} has no readable modelDescription.xml", path.display()))?;
+            .with_context(|| format!("{shown} has no readable modelDescription.xml"))?;
         let (description, warnings) = match conformance {
             Conformance::Lenient => ModelDescription::parse_lenient(&xml),
             Conformance::Strict => ModelDescription::parse_checked(&xml).map(|md| (md, Vec::new())),
         }
-        .with_context(|| format!("{}: modelDescription.xml is refused", path.display()))?;
+        .with_context(|| format!("{shown}: modelDescription.xml is refused"))?;
         let cs = description.co_simulation.as_ref().context("checked: CoSimulation present")?;
         if cs.needs_execution_tool {
-            bail!("{}: needs an execution tool, which this master cannot provide", path.display());
+            bail!("{shown}: needs an execution tool, which this master cannot provide");
         }
         let model_identifier = cs.model_identifier.clone();
         let binary = dir.path().join("binaries").join("linux64").join(format!("{model_identifier}.so"));
         if !std::fs::symlink_metadata(&binary).is_ok_and(|m| m.is_file()) {
-            bail!("{}: no binaries/linux64/{model_identifier}.so", path.display());
+            bail!("{shown}: no binaries/linux64/{model_identifier}.so");
         }
         Ok(Fmu {
             path: path.to_path_buf(),
             description,
             model_identifier,
             warnings,
+            shown: shown.to_string(),
             binary,
             library: OnceLock::new(),
             dir,
@@ -91,7 +100,7 @@ impl Fmu {
         if version != "2.0" || platform != "default" {
             bail!(
                 "{}: binary reports FMI version '{version}' and platform '{platform}', expected 2.0 and default",
-                self.path.display()
+                self.shown
             );
         }
         let _ = self.library.set(Arc::new(library));
@@ -111,8 +120,7 @@ impl Fmu {
         if self.warnings.is_empty() {
             return Vec::new();
         }
-        let file =
-            self.path.file_name().map_or_else(|| self.path.display().to_string(), |f| f.to_string_lossy().into());
+        let file = &self.shown;
         let n = self.warnings.len();
         let rules: Vec<String> = self.warnings.iter().map(Breach::brief).collect();
         vec![format!(

@@ -161,7 +161,7 @@ fn bind_text(
     text: &str,
 ) -> Result<()> {
     let t = fmu.variable(name)?.base_type().map_err(anyhow::Error::msg)?;
-    let value = parse_value(text, t).with_context(|| format!("--set {component_name}.{name}"))?;
+    let value = parse_value(text, t).with_context(|| format!("set {component_name}.{name}"))?;
     bind_checked(parameters, component, component_name, fmu, name, value)
 }
 
@@ -169,13 +169,13 @@ fn bind_text(
 fn apply_sets(planned: &mut [Planned], sets: &[String]) -> Result<()> {
     for s in sets {
         let (target, text) =
-            s.split_once('=').with_context(|| format!("--set {s}: expected component.variable=value"))?;
+            s.split_once('=').with_context(|| format!("set {s}: expected component.variable=value"))?;
         let (component, name) =
-            target.split_once('.').with_context(|| format!("--set {s}: '{target}' is not component.variable"))?;
+            target.split_once('.').with_context(|| format!("set {s}: '{target}' is not component.variable"))?;
         let ci = planned
             .iter()
             .position(|p| p.name == component)
-            .with_context(|| format!("--set {s}: the system has no component '{component}'"))?;
+            .with_context(|| format!("set {s}: the system has no component '{component}'"))?;
         let p = &mut planned[ci];
         bind_text(&mut p.parameters, ci, &p.name, &p.fmu, name, text)?;
     }
@@ -224,8 +224,15 @@ impl System {
             let fmu = match fmus.get(&source) {
                 Some(f) => f.clone(),
                 None => {
-                    let f =
-                        Arc::new(Fmu::read(&source, conformance).with_context(|| format!("component '{}'", c.name))?);
+                    // An FMU unpacked from the archive is named by its place there, not its temporary path.
+                    let shown = match (&file.unpacked, source.strip_prefix(&file.root)) {
+                        (Some(_), Ok(inside)) => format!("{}:{}", path.display(), inside.display()),
+                        _ => source.display().to_string(),
+                    };
+                    let f = Arc::new(
+                        Fmu::read_as(&source, &shown, conformance)
+                            .with_context(|| format!("component '{}'", c.name))?,
+                    );
                     warnings.extend(f.warning_lines());
                     fmus.insert(source.clone(), f.clone());
                     f
@@ -516,7 +523,8 @@ impl System {
 pub fn identity(path: &Path, fmu_dirs: &[PathBuf]) -> Result<String> {
     use sha2::Digest as _;
     let mut files = vec![path.to_path_buf()];
-    if path.extension().is_some_and(|e| e != "ssp" && e != "fmu") {
+    // What is not an archive is read as a bare .ssd, as System::load reads it.
+    if !path.extension().is_some_and(|e| e == "ssp" || e == "fmu") {
         let file = SystemFile::open(path)?;
         for c in &file.description.system.elements.components {
             files.push(
@@ -709,5 +717,34 @@ impl System {
         zip.finish()?;
         file.persist(path).with_context(|| format!("cannot write {}", path.display()))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_identity_of_a_bare_ssd_covers_every_file_it_names() {
+        let dir = tempfile::tempdir().unwrap();
+        let ssd = dir.path().join("s.ssd");
+        std::fs::write(
+            &ssd,
+            r#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" name="s" version="1.0">
+  <ssd:System name="s"><ssd:Elements>
+    <ssd:Component name="a" source="A.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="a.ssv"/></ssd:ParameterBindings></ssd:Component>
+  </ssd:Elements></ssd:System></ssd:SystemStructureDescription>"#,
+        )
+        .unwrap();
+        std::fs::write(dir.path().join("A.fmu"), "one").unwrap();
+        std::fs::write(dir.path().join("a.ssv"), "values").unwrap();
+        let first = identity(&ssd, &[]).unwrap();
+        assert!(first.starts_with("sha256:") && first.len() == 7 + 64, "{first}");
+        assert_eq!(identity(&ssd, &[]).unwrap(), first);
+        std::fs::write(dir.path().join("A.fmu"), "two").unwrap();
+        let second = identity(&ssd, &[]).unwrap();
+        assert_ne!(second, first);
+        std::fs::write(dir.path().join("a.ssv"), "other values").unwrap();
+        assert_ne!(identity(&ssd, &[]).unwrap(), second);
     }
 }
