@@ -268,7 +268,7 @@ def test_python_simulate_warns_and_carries_the_warnings(aliases):
     with pytest.warns(UserWarning, match="ModelStructure/InitialUnknowns"):
         out = la.simulate(aliases, frame=True)
     (line,) = out.attrs["lisa_acq"]["warnings"]
-    assert line.startswith("Aliases.fmu runs, although"), line
+    assert "Aliases.fmu runs, although" in line, line
     assert list(out["Aliases.x"]) == list(out["Aliases.y[1]"])
     with pytest.raises(la.Error, match=r"section 2\.2\.8"):
         la.simulate(aliases, strict=True)

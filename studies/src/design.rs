@@ -37,6 +37,14 @@ impl Controller {
     pub fn name(self) -> &'static str {
         self.paper().controller
     }
+
+    /// As the CLI and the Python package spell it ([`std::str::FromStr`]): "low" or "mid".
+    pub fn key(self) -> &'static str {
+        match self {
+            Controller::Low => "low",
+            Controller::Mid => "mid",
+        }
+    }
 }
 
 /// As the CLI and the Python package spell it: "low" (50 mHz) or "mid" (250 mHz).

@@ -477,7 +477,7 @@ pub fn results_name(
 ) -> String {
     format!(
         "{model}-c{}-g{speed_urad}-d{}-j{jitter}-n{runs}-s{seed}{}.jsonl",
-        controller.name(),
+        controller.key(),
         track_width_urad.map_or("auto".into(), |d| d.to_string()),
         if base_steps && model == Model::Exact { "-base" } else { "" }
     )
