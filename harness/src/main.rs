@@ -17,7 +17,6 @@ use studies::single_scan::Campaign;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use output_files::Existing;
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -770,7 +769,7 @@ fn cli() -> Result<()> {
                     None => fmu_dir.join("single_scan.ssp"),
                 },
             };
-            output_files::check(&[("--results", &results, Existing::Replace)], std::slice::from_ref(&system))?;
+            output_files::check(&[("--results", &results)], std::slice::from_ref(&system))?;
             mc::run(&mc::Options {
                 campaign: Campaign {
                     model,
@@ -845,7 +844,7 @@ fn cli() -> Result<()> {
         }
         Command::Html { report, out } => {
             let out = out.unwrap_or_else(|| report.with_extension("html"));
-            output_files::check(&[("--out", &out, Existing::Replace)], std::slice::from_ref(&report))?;
+            output_files::check(&[("--out", &out)], std::slice::from_ref(&report))?;
             let markdown =
                 std::fs::read_to_string(&report).with_context(|| format!("cannot read {}", report.display()))?;
             let dir = report.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));

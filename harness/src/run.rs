@@ -3,7 +3,6 @@
 //! and summary.
 
 use anyhow::Result;
-use output_files::Existing;
 use std::path::PathBuf;
 use studies::paper::CONSTELLATION_TIME as PAPER_T_CONST;
 use studies::run::{Prepared, Setup};
@@ -29,11 +28,11 @@ pub fn run(o: &Options) -> Result<()> {
     crate::warn_all(&prepared.system.warnings);
     // Every output checked against every file the system was read from, and each other, before
     // the run.
-    let mut outputs: Vec<(&str, &std::path::Path, Existing)> = Vec::new();
-    outputs.extend(o.trace.as_ref().map(|(p, _)| ("--trace", p.as_path(), Existing::Replace)));
-    outputs.extend(o.plot.as_deref().map(|p| ("--plot", p, Existing::Replace)));
-    outputs.extend(o.summary.as_deref().map(|p| ("--summary", p, Existing::Replace)));
-    outputs.extend(o.write_system.as_deref().map(|p| ("--write-system", p, Existing::Replace)));
+    let mut outputs: Vec<(&str, &std::path::Path)> = Vec::new();
+    outputs.extend(o.trace.as_ref().map(|(p, _)| ("--trace", p.as_path())));
+    outputs.extend(o.plot.as_deref().map(|p| ("--plot", p)));
+    outputs.extend(o.summary.as_deref().map(|p| ("--summary", p)));
+    outputs.extend(o.write_system.as_deref().map(|p| ("--write-system", p)));
     output_files::check(&outputs, &prepared.system.inputs)?;
     if let Some(path) = &o.write_system {
         prepared.write_ssp(path)?;

@@ -3,7 +3,6 @@
 
 use anyhow::Result;
 use master::Trace;
-use output_files::Existing;
 use std::path::PathBuf;
 
 pub struct Options {
@@ -14,7 +13,7 @@ pub struct Options {
 pub fn simulate(o: &Options) -> Result<()> {
     let s = studies::simulate::simulate(&o.simulation, |system, every| {
         crate::warn_all(&system.warnings);
-        output_files::check(&[("--trace", &o.trace, Existing::Replace)], &system.inputs)?;
+        output_files::check(&[("--trace", &o.trace)], &system.inputs)?;
         Trace::create(&o.trace, system, every)
     })?;
     println!(

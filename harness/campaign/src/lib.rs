@@ -170,13 +170,13 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     /// Opens (or creates) `results` for a campaign of `runs` runs of `e` seeded `seed`, folding
     /// the intact records it already holds; a file of another campaign is refused.
     pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self> {
+        if !(1..=MAX_RUNS).contains(&runs) {
+            bail!("runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
+        }
         let system_path = e.system().and_then(|p| p.canonicalize().ok());
         let header = Header { campaign: e.describe()?, seed, system_path };
         if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-        }
-        if !(1..=MAX_RUNS).contains(&runs) {
-            bail!("runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
         }
         let lock = lock(results)?;
         let mut fold = F::default();

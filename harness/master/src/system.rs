@@ -695,11 +695,8 @@ impl System {
     /// Writes [`System::to_ssd`] and every FMU the system uses into an `.ssp` archive.
     pub fn write_ssp(&self, path: &Path, step: f64) -> Result<()> {
         use std::io::Write as _;
-        // Written beside the target and renamed, so that a failure leaves no half archive.
-        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let mut file =
-            tempfile::NamedTempFile::new_in(dir).with_context(|| format!("cannot write in {}", dir.display()))?;
-        let mut zip = zip::ZipWriter::new(file.as_file_mut());
+        // Packed in memory (the zip writer seeks) and written whole, as every output is.
+        let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
         let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
         zip.start_file("SystemStructure.ssd", zip::write::SimpleFileOptions::default())?;
         zip.write_all(self.to_ssd(step).as_bytes())?;
@@ -714,9 +711,7 @@ impl System {
                 packed.push(name);
             }
         }
-        zip.finish()?;
-        file.persist(path).with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(())
+        Ok(output_files::write(path, zip.finish()?.into_inner())?)
     }
 }
 

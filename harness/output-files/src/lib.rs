@@ -37,14 +37,6 @@ pub enum Error {
         /// The file.
         path: PathBuf,
     },
-    /// The output exists and the command does not overwrite.
-    #[error("{option} {} exists; remove it or give another path", .path.display())]
-    Exists {
-        /// The option that names it.
-        option: String,
-        /// The file.
-        path: PathBuf,
-    },
     /// The output is a directory, or its directory is not one.
     #[error("{option} {}: {why}", .path.display())]
     NotAFile {
@@ -96,26 +88,13 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// How an output may treat a file already there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Existing {
-    /// Replace it (once the new one is complete).
-    Replace,
-    /// Refuse: the command never overwrites this output.
-    Refuse,
-}
-
-/// Checks every output (its option, path, and whether it may replace a file) before any work:
-/// none is an input, none is another output, none is a directory, and each one's directory
-/// exists or is created.
-pub fn check(outputs: &[(&str, &Path, Existing)], inputs: &[PathBuf]) -> Result<(), Error> {
-    for (i, (option, path, existing)) in outputs.iter().enumerate() {
+/// Checks every output (its option and path) before any work: none is an input, none is another
+/// output, none is a directory, and each one's directory exists or is created.
+pub fn check(outputs: &[(&str, &Path)], inputs: &[PathBuf]) -> Result<(), Error> {
+    for (i, (option, path)) in outputs.iter().enumerate() {
         let not_a_file = |why| Error::NotAFile { option: option.to_string(), path: path.to_path_buf(), why };
         if path.file_name().is_none() || path.is_dir() {
             return Err(not_a_file("is a directory, not a file"));
-        }
-        if *existing == Existing::Refuse && std::fs::symlink_metadata(path).is_ok() {
-            return Err(Error::Exists { option: option.to_string(), path: path.to_path_buf() });
         }
         if let Some(input) = inputs.iter().find(|input| same_file(path, input)) {
             return Err(Error::IsInput {
@@ -124,7 +103,7 @@ pub fn check(outputs: &[(&str, &Path, Existing)], inputs: &[PathBuf]) -> Result<
                 input: input.clone(),
             });
         }
-        if let Some((other, _, _)) = outputs[..i].iter().find(|(_, p, _)| same_file(path, p)) {
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, p)| same_file(path, p)) {
             return Err(Error::Twice {
                 first: other.to_string(),
                 second: option.to_string(),
@@ -242,24 +221,20 @@ mod tests {
         std::os::unix::fs::symlink(&input, dir.path().join("soft.ssp")).unwrap();
         for name in ["hard.ssp", "soft.ssp", "copy.ssp", "./copy.ssp"] {
             let out = dir.path().join(name);
-            let e =
-                check(&[("--trace", &out, Existing::Replace)], std::slice::from_ref(&input)).unwrap_err().to_string();
+            let e = check(&[("--trace", &out)], std::slice::from_ref(&input)).unwrap_err().to_string();
             assert!(e.contains("is a file this command reads"), "{name}: {e}");
         }
-        check(&[("--trace", &dir.path().join("new.csv"), Existing::Replace)], std::slice::from_ref(&input)).unwrap();
+        check(&[("--trace", &dir.path().join("new.csv"))], std::slice::from_ref(&input)).unwrap();
         assert_eq!(std::fs::read_to_string(&input).unwrap(), "x");
     }
 
     #[test]
-    fn two_outputs_on_one_file_and_refused_overwrites_are_named() {
+    fn two_outputs_on_one_file_and_a_directory_are_named() {
         let dir = tempfile::tempdir().unwrap();
         let a = dir.path().join("a.out");
-        let e = check(&[("--trace", &a, Existing::Replace), ("--plot", &a, Existing::Replace)], &[]).unwrap_err();
+        let e = check(&[("--trace", &a), ("--plot", &a)], &[]).unwrap_err();
         assert!(e.to_string().starts_with("--trace and --plot name the same file"), "{e}");
-        std::fs::write(&a, "old").unwrap();
-        let e = check(&[("--out", &a, Existing::Refuse)], &[]).unwrap_err();
-        assert!(e.to_string().ends_with("a.out exists; remove it or give another path"), "{e}");
-        let e = check(&[("--out", dir.path(), Existing::Replace)], &[]).unwrap_err();
+        let e = check(&[("--out", dir.path())], &[]).unwrap_err();
         assert!(e.to_string().contains("is a directory"), "{e}");
     }
 
