@@ -6,8 +6,8 @@
 
 use anyhow::Result;
 use attitude::{AxisDynamics, Jitter};
+use attitude_control_variables as attitude_control;
 use campaign::Experiment;
-use fmu_variables::attitude_control;
 use nalgebra::SVector;
 use std::path::Path;
 use std::time::Instant;

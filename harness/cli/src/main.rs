@@ -358,7 +358,7 @@ fn positive(text: &str) -> Result<f64, String> {
 
 /// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
 fn speed(text: &str) -> Result<f64, String> {
-    use fmu_variables::ifp_mirror::{vr, Variables};
+    use ifp_mirror_variables::{vr, Variables};
     let x = positive(text)?;
     let info = &<Variables as fmi2_export::Variables>::TABLE[vr::SCAN_SPEED as usize];
     let (min, max) = (info.min * 1e6, info.max * 1e6);

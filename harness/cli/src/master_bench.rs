@@ -14,9 +14,9 @@ use std::process::Command;
 use std::time::Instant;
 use zip::write::SimpleFileOptions;
 
-const PASSTHROUGH_C: &str = include_str!("../../tests/foreign/passthrough.c");
-const REFUSED_H: &str = include_str!("../../tests/foreign/refused.h");
-const PASSTHROUGH_XML: &str = include_str!("../../tests/foreign/passthrough.xml");
+const PASSTHROUGH_C: &str = include_str!("../../../tests/foreign/passthrough.c");
+const REFUSED_H: &str = include_str!("../../../tests/foreign/refused.h");
+const PASSTHROUGH_XML: &str = include_str!("../../../tests/foreign/passthrough.xml");
 const LIBCOSIM_PEER: &str = include_str!("master_bench/libcosim_peer.py");
 const FMPY_PEER: &str = include_str!("master_bench/fmpy_peer.py");
 

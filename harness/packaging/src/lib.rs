@@ -11,11 +11,43 @@ pub mod portable;
 
 use crate::portable::{platform_element, Needs};
 use anyhow::{bail, Context, Result};
-use fmu_variables::ModelFiles;
 use model_description::{ModelDescription, ScalarVariable};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
+
+/// The files that make up one FMU, from its model's variables crate (which checked the
+/// description when it was built).
+#[derive(Debug, Clone, Copy)]
+pub struct ModelFiles {
+    /// The Co-Simulation model identifier.
+    pub model_identifier: &'static str,
+    /// `modeldescriptions/<modelIdentifier>.xml`, verbatim.
+    pub model_description: &'static str,
+    /// `modeldescriptions/<modelIdentifier>.html`, the model's documentation fragment.
+    pub documentation: &'static str,
+    /// The cdylib cargo builds for the model crate: `lib<snake_case>.so`.
+    pub library: &'static str,
+}
+
+macro_rules! model_files {
+    ($($variables:ident),*) => {
+        [$(ModelFiles {
+            model_identifier: <$variables::Variables as fmi2_export::Variables>::MODEL_IDENTIFIER,
+            model_description: $variables::MODEL_DESCRIPTION,
+            documentation: $variables::DOCUMENTATION,
+            library: $variables::LIBRARY,
+        }),*]
+    };
+}
+
+/// Every model of the project.
+pub const MODELS: [ModelFiles; 4] = model_files!(
+    acquisition_camera_variables,
+    attitude_control_variables,
+    far_field_link_variables,
+    ifp_mirror_variables
+);
 
 /// An archive written, with what its binary needs of the host (none for a system).
 pub struct Packed {
@@ -28,8 +60,7 @@ pub struct Packed {
 /// Packs every model of the project, then the systems; returns the archives written.
 pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<Packed>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut written: Vec<Packed> =
-        fmu_variables::MODELS.iter().map(|m| package_one(m, lib_dir, out)).collect::<Result<_>>()?;
+    let mut written: Vec<Packed> = MODELS.iter().map(|m| package_one(m, lib_dir, out)).collect::<Result<_>>()?;
     for (name, ssd) in SYSTEMS {
         written.push(Packed { path: package_system(name, ssd, out)?, needs: None });
     }
@@ -51,7 +82,7 @@ fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
         let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", deflate)?;
         zip.write_all(ssd.as_bytes())?;
-        for m in fmu_variables::MODELS {
+        for m in MODELS {
             let resource = format!("resources/{}.fmu", m.model_identifier);
             if ssd.contains(&format!("source=\"{resource}\"")) {
                 let bytes = std::fs::read(out.join(format!("{}.fmu", m.model_identifier)))?;
@@ -183,13 +214,13 @@ mod tests {
 
     #[test]
     fn library_names_follow_cargo() {
-        let ffl = fmu_variables::MODELS.iter().find(|m| m.model_identifier == "FarFieldLink").unwrap();
+        let ffl = MODELS.iter().find(|m| m.model_identifier == "FarFieldLink").unwrap();
         assert_eq!(ffl.library, "libfar_field_link.so");
     }
 
     #[test]
     fn documentation_lists_every_variable() {
-        for m in fmu_variables::MODELS {
+        for m in MODELS {
             let md = ModelDescription::parse_checked(m.model_description).unwrap();
             let html = documentation(&md, m.documentation, "");
             for v in md.variables() {

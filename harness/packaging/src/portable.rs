@@ -150,23 +150,14 @@ pub fn build(workspace: &Path) -> Result<PathBuf> {
     Ok(target.join("portable").join(TRIPLE).join("release"))
 }
 
-/// Builds the four model cdylibs natively (they need the build machine's glibc) in
-/// `<workspace>/target/native-fmus`, where the portable build cannot be made, and returns the
-/// directory holding them.
-pub fn build_native(workspace: &Path) -> Result<PathBuf> {
-    let target = workspace.join("target").join("native-fmus");
-    run(cargo(workspace, &["build", "--release", "--locked"]).arg("--target-dir").arg(&target))?;
-    Ok(target.join("release"))
-}
-
-/// `cargo args`, in the workspace, for the model packages. Run from a build script (the Python
-/// package's), it would inherit what cargo passes build scripts and reads itself: the target's
-/// flags, which would override the ones cargo-zigbuild sets, and the wrapper `cargo clippy` runs
-/// rustc through; neither is meant for these libraries.
+/// `cargo args`, in the workspace, for the model packages. Run under cargo (`cargo run`, a test
+/// of this crate), it would inherit variables cargo reads itself: the target's flags, which would
+/// override the ones cargo-zigbuild sets, and the wrapper `cargo clippy` runs rustc through;
+/// neither is meant for these libraries.
 fn cargo(workspace: &Path, args: &[&str]) -> Command {
     let mut cargo = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
     cargo.current_dir(workspace).env_remove("CARGO_ENCODED_RUSTFLAGS").env_remove("RUSTC_WORKSPACE_WRAPPER").args(args);
-    for m in fmu_variables::MODELS {
+    for m in crate::MODELS {
         cargo.args(["-p", &package_of(m.library)]);
     }
     cargo
@@ -247,7 +238,7 @@ mod tests {
 
     #[test]
     fn every_model_description_states_the_floor_once() {
-        for m in fmu_variables::MODELS {
+        for m in crate::MODELS {
             assert_eq!(m.model_description.matches(&platform_element(None)).count(), 1, "{}", m.model_identifier);
         }
     }

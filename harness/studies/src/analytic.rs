@@ -13,7 +13,8 @@ use acquisition::analytic::{
 };
 use acquisition::Configuration;
 use anyhow::{Context, Result};
-use fmu_variables::{far_field_link, ifp_mirror};
+use far_field_link_variables as far_field_link;
+use ifp_mirror_variables as ifp_mirror;
 use serde::Serialize;
 use std::path::PathBuf;
 use units::URAD;

@@ -4,7 +4,7 @@
 //! width.
 
 pub use acquisition::analytic::{design_track_width, DESIGN_PAIRS, DESIGN_P_FAIL};
-use fmu_variables::ifp_mirror::Variables;
+use ifp_mirror_variables::Variables;
 use std::fmt;
 
 /// The paper's two attitude controllers (section "Spacecraft control").

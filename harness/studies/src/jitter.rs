@@ -4,7 +4,7 @@
 
 use crate::design::Controller;
 use anyhow::{Context, Result};
-use fmu_variables::attitude_control::Variables;
+use attitude_control_variables::Variables;
 use master::{Flow, Jacobi, Master, Observer, System, Variable};
 use std::path::Path;
 

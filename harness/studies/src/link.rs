@@ -27,15 +27,13 @@ const PROFILE_CHECK_ANGLE: f64 = 3.3e-6;
 
 /// Runs the FarFieldLink binary in `lib_dir` on its defaults and collects the report.
 pub fn rows(lib_dir: &Path) -> Result<Vec<Row>> {
-    let files = fmu_variables::MODELS
-        .iter()
-        .find(|m| m.model_identifier == "FarFieldLink")
-        .context("FarFieldLink is not among the project's models")?;
-    let md = ModelDescription::parse_checked(files.model_description)?;
+    let md = ModelDescription::parse_checked(far_field_link_variables::MODEL_DESCRIPTION)?;
     let vr = |name: &str| -> Result<u32> {
         Ok(md.variable(name).with_context(|| format!("FarFieldLink has no variable {name}"))?.value_reference)
     };
-    let lib = std::sync::Arc::new(Library::open(&lib_dir.join(files.library)).map_err(anyhow::Error::msg)?);
+    let lib = std::sync::Arc::new(
+        Library::open(&lib_dir.join(far_field_link_variables::LIBRARY)).map_err(anyhow::Error::msg)?,
+    );
     let read = |start: &[(u32, f64)], names: &[&str]| -> Result<Vec<f64>> {
         let mut i = Instance::new(lib.clone(), "link_report", &md.guid, "", false)?;
         i.setup_experiment(0.0, None)?;

@@ -4,9 +4,10 @@
 //! field and power chain, all on the FMUs' own default parameters.
 
 use acquisition::{radius_of_detection, track_width_for, Sweep};
+use acquisition_camera_variables as acquisition_camera;
 use anyhow::{Context, Result};
 use far_field::FarField;
-use fmu_variables::{acquisition_camera, far_field_link};
+use far_field_link_variables as far_field_link;
 use units::URAD;
 
 /// The acquisition sensor as the FMUs' defaults configure it: everything R_d depends on.

@@ -14,8 +14,8 @@ use acquisition::design_track_width;
 use acquisition::hsm::{scan_once, Detection, RadialJitter};
 use anyhow::{bail, Context, Result};
 use attitude::JitterConfig;
+use attitude_control_variables as attitude_control;
 use campaign::{clopper_pearson, Experiment, Proportion};
-use fmu_variables::attitude_control;
 use master::{Master, Outcome, StopWhen, System, Variable};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -257,7 +257,7 @@ fn long_step_reach(system: &System, setup: &ScanSetup) -> Result<f64> {
     let n = SingleScan::names();
     let sensor =
         Sensor::new(&set_in(system, &n.link, "FarFieldLink")?, &set_in(system, &n.camera, "AcquisitionCamera")?)?;
-    let mirror: fmu_variables::ifp_mirror::Variables = set_in(system, &n.mirror, "IfpMirror")?;
+    let mirror: ifp_mirror_variables::Variables = set_in(system, &n.mirror, "IfpMirror")?;
     let jitter = (setup.sigma_n.powi(2) + mirror.mirror_jitter_rms.powi(2)).sqrt();
     Ok(sensor.window_reach(setup.camera_window()) + 6.0 * jitter)
 }
@@ -498,8 +498,8 @@ impl Campaign {
                 invalid(option, format!("{}{unit} is not a finite number greater than 0", x / scale))
             }
         };
-        let info = &<fmu_variables::ifp_mirror::Variables as fmi2_export::Variables>::TABLE
-            [fmu_variables::ifp_mirror::vr::SCAN_SPEED as usize];
+        let info = &<ifp_mirror_variables::Variables as fmi2_export::Variables>::TABLE
+            [ifp_mirror_variables::vr::SCAN_SPEED as usize];
         positive("speed", self.speed, " urad/s", URAD)?;
         if !(info.min..=info.max).contains(&self.speed) {
             return invalid(

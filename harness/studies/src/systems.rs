@@ -315,7 +315,7 @@ mod tests {
 
     #[test]
     fn the_committed_systems_are_current() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../systems");
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../systems");
         for (file, text) in all() {
             let committed = std::fs::read_to_string(dir.join(file)).unwrap();
             assert!(committed == text, "systems/{file} is stale: run `lisa-acq systems --out systems`");

@@ -3,13 +3,14 @@
 //! causality/variability/initial table, aliases, units, ModelStructure), each sorted into what
 //! an importer refuses and what it only warns about ([`rules`]).
 //!
-//! One parser serves both sides of the project: `build.rs` reads our own descriptions with it,
-//! strictly, to generate the FMUs' variable tables, and the `lisa-acq` importer reads foreign FMUs
-//! with it, as leniently as a correct run allows.
+//! One parser serves both sides of the project: the code generator (`fmu-codegen`) reads our own
+//! descriptions with it, strictly, to generate the FMUs' variable tables, and the `lisa-acq`
+//! importer reads foreign FMUs with it, as leniently as a correct run allows.
 
 #![warn(missing_docs)]
 pub mod rules;
 
+pub use fmi2_variable_kinds::{BaseType, Causality, Initial, Variability};
 use rules::Findings;
 pub use rules::{Breach, Rule, Severity};
 use serde::Deserialize;
@@ -297,73 +298,6 @@ pub struct ModelVariables {
     /// Its `<ScalarVariable>` child element(s).
     #[serde(rename = "ScalarVariable", default)]
     pub variables: Vec<ScalarVariable>,
-}
-
-/// A variable's `causality` (FMI 2.0 section 2.2.7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Causality {
-    /// Set by the user, fixed or tunable.
-    Parameter,
-    /// Computed from parameters.
-    CalculatedParameter,
-    /// Set by the environment between steps.
-    Input,
-    /// Read by the environment.
-    Output,
-    /// Internal.
-    Local,
-    /// The independent variable, time.
-    Independent,
-}
-
-/// A variable's `variability`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Variability {
-    /// Never changes.
-    Constant,
-    /// Fixed after initialization.
-    Fixed,
-    /// Changes only when a parameter is set between steps.
-    Tunable,
-    /// Changes at events, in co-simulation at communication points.
-    Discrete,
-    /// May change at any time (Reals only).
-    Continuous,
-}
-
-/// A variable's `initial`: how its start value is meant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Initial {
-    /// The start value is the initial value.
-    Exact,
-    /// The start value is an iteration start.
-    Approx,
-    /// Computed during initialization; no start value.
-    Calculated,
-}
-
-/// Which of the five types a variable is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum BaseType {
-    /// `<Real>`.
-    Real,
-    /// `<Integer>`.
-    Integer,
-    /// `<Boolean>`.
-    Boolean,
-    /// `<String>`.
-    String,
-    /// `<Enumeration>`.
-    Enumeration,
-}
-
-impl fmt::Display for BaseType {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        fmt::Debug::fmt(self, f)
-    }
 }
 
 /// The `<ScalarVariable>` element.
@@ -697,7 +631,7 @@ impl ModelDescription {
     }
 
     /// Parses and checks a description strictly: every rule broken refuses it. The form
-    /// `build.rs` reads our own descriptions with, and the importer's under `--strict`.
+    /// the code generator reads our own descriptions with, and the importer's under `--strict`.
     pub fn parse_checked(xml: &str) -> Result<Self, Invalid> {
         let md = Self::parse(xml)?;
         match md.check() {

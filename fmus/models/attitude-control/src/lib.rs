@@ -4,8 +4,8 @@
 
 #![warn(missing_docs)]
 use attitude::{Controller, Jitter};
+use attitude_control_variables::Variables;
 use fmi2_export::{Model, StepOutcome};
-use fmu_variables::attitude_control::Variables;
 use serde::{Deserialize, Serialize};
 
 /// The model's state between steps: the two-axis jitter generator and the loop figures.

@@ -2,7 +2,7 @@
 //! independent continuous-time evaluation of the same loops (tau_0, tau_1/2).
 
 use attitude::Jitter;
-use fmu_variables::attitude_control;
+use attitude_control_variables as attitude_control;
 
 /// RMS, tau_0 and tau_1/2 of axis x over 40 000 s with the AttitudeControl FMU's defaults.
 fn stats(controller: i32, seed: i32) -> (f64, f64, f64) {

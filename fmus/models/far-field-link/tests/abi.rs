@@ -1,10 +1,10 @@
 //! The export layer through its C ABI, exactly as an importer sees it: the built
 //! `libfar_field_link.so` is loaded with dlopen and driven through its FMI 2.0 functions.
 
+use far_field_link_variables::{vr, Variables};
 use fmi2_export::ffi::{self, status, Fmi2Component};
 use fmi2_export::Variables as _;
 use fmi2_import::{callbacks, Instance, Library, LogBook};
-use fmu_variables::far_field_link::{vr, Variables};
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};

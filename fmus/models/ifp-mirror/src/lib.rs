@@ -12,7 +12,7 @@
 
 #![warn(missing_docs)]
 use fmi2_export::{Model, StepOutcome};
-use fmu_variables::ifp_mirror::Variables;
+use ifp_mirror_variables::Variables;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -265,7 +265,7 @@ impl Model for IfpMirror {
     /// is an input and the mirror jitter is held between its draws), so a master can pass the
     /// beam's motion within the next step to the link.
     fn output_derivative(&self, _v: &Variables, vr: u32, order: i32, time: f64) -> Option<f64> {
-        use fmu_variables::ifp_mirror::vr;
+        use ifp_mirror_variables::vr;
         let rate = self.deflection_rate(time);
         match (vr, order) {
             (vr::POINT_X | vr::DEFLECT_X, 1) => Some(rate[0]),

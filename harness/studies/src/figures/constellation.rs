@@ -67,8 +67,8 @@ pub fn compute(c: &Context) -> Result<Constellation> {
             paper,
         });
     }
-    let light_time = fmu_variables::far_field_link::Variables::default().geometry().light_time();
-    let constant_time = 3.0 * light_time + 2.0 * fmu_variables::ifp_mirror::Variables::default().reorient_time;
+    let light_time = far_field_link_variables::Variables::default().geometry().light_time();
+    let constant_time = 3.0 * light_time + 2.0 * ifp_mirror_variables::Variables::default().reorient_time;
     Ok(Constellation { systems, light_time, constant_time })
 }
 

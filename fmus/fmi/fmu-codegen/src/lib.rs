@@ -1,8 +1,9 @@
-//! Turns every `modeldescriptions/<modelIdentifier>.xml` into Rust: a variables struct with a
+//! Turns one `modeldescriptions/<modelIdentifier>.xml` into Rust: a variables struct with a
 //! field per variable, its start values, value-reference constants and the table the FMI export
 //! layer checks calls against. The XML stays the single source of truth; a description that is
 //! inconsistent fails the build with every problem named.
 
+#![forbid(unsafe_code)]
 use model_description::{BaseType, ModelDescription, ScalarVariable, Start};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -10,65 +11,45 @@ use std::path::{Path, PathBuf};
 /// Log categories the export layer writes in, so every description must declare them.
 const REQUIRED_CATEGORIES: [&str; 2] = ["logStatusError", "logCalls"];
 
-fn main() {
+/// Generates `$OUT_DIR/variables.rs` for the model `model_identifier` from
+/// `modeldescriptions/<model_identifier>.xml`: the variables struct, its start values, the
+/// value-reference constants, the table the export layer checks calls against, and the files
+/// packaging puts into the `.fmu`. Called from a build script; a description that breaks a rule
+/// of the standard or of this project panics with every problem named, which fails the build.
+pub fn variables(model_identifier: &str) {
     // The descriptions live at the workspace root, beside the FMUs' documentation fragments.
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../modeldescriptions")
+        .join("../../../modeldescriptions")
         .canonicalize()
         .expect("modeldescriptions/ at the workspace root");
-    println!("cargo:rerun-if-changed={}", dir.display());
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
-        .map(|e| e.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
-        .collect();
-    files.sort();
-
-    let mut index = String::from(
-        "/// Every model of the project, one entry per description.\npub const MODELS: &[ModelFiles] = &[\n",
-    );
-    let mut failures = Vec::new();
-    let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
-    for file in &files {
-        println!("cargo:rerun-if-changed={}", file.display());
-        let xml = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
-        let md = match ModelDescription::parse_checked(&xml).map_err(|e| e.problems()).and_then(|md| {
-            let p = project_rules(&md, file);
-            if p.is_empty() {
-                Ok(md)
-            } else {
-                Err(p)
-            }
-        }) {
-            Ok(md) => md,
-            Err(problems) => {
-                failures.push(format!("{}:\n  - {}", file.display(), problems.join("\n  - ")));
-                continue;
-            }
-        };
-        let id = md.co_simulation.as_ref().expect("checked").model_identifier.clone();
-        let module = snake_case(&id);
-        std::fs::write(out.join(format!("{module}.rs")), generate(&md)).expect("write generated code");
-        let doc = dir.join(format!("{id}.html"));
-        println!("cargo:rerun-if-changed={}", doc.display());
-        let doc_expr =
-            if doc.exists() { format!("include_str!({:?})", doc.display().to_string()) } else { "\"\"".to_string() };
-        writeln!(
-            index,
-            "    ModelFiles {{ model_identifier: {id:?}, model_description: include_str!({:?}), documentation: {doc_expr}, library: \"lib{module}.so\" }},",
-            file.display().to_string()
-        )
+    let file = dir.join(format!("{model_identifier}.xml"));
+    println!("cargo:rerun-if-changed={}", file.display());
+    let xml = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
+    let md = ModelDescription::parse_checked(&xml).map_err(|e| e.problems()).and_then(|md| {
+        let p = project_rules(&md, &file);
+        if p.is_empty() {
+            Ok(md)
+        } else {
+            Err(p)
+        }
+    });
+    let md = md.unwrap_or_else(|problems| {
+        panic!("inconsistent model description {}:\n  - {}", file.display(), problems.join("\n  - "))
+    });
+    let doc = dir.join(format!("{model_identifier}.html"));
+    println!("cargo:rerun-if-changed={}", doc.display());
+    let mut code = generate(&md);
+    let doc_expr =
+        if doc.exists() { format!("include_str!({:?})", doc.display().to_string()) } else { "\"\"".to_string() };
+    writeln!(code, "\n/// `modeldescriptions/{model_identifier}.xml`, verbatim.").unwrap();
+    writeln!(code, "pub const MODEL_DESCRIPTION: &str = include_str!({:?});", file.display().to_string()).unwrap();
+    writeln!(code, "/// `modeldescriptions/{model_identifier}.html`, the model's documentation fragment.").unwrap();
+    writeln!(code, "pub const DOCUMENTATION: &str = {doc_expr};").unwrap();
+    writeln!(code, "/// The cdylib cargo builds for the model crate, named after the identifier in snake case.")
         .unwrap();
-        let mut m = String::new();
-        writeln!(m, "/// The variables of {id}, from `modeldescriptions/{id}.xml`.").unwrap();
-        writeln!(m, "pub mod {module} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\")); }}").unwrap();
-        index.insert_str(0, &m);
-    }
-    if !failures.is_empty() {
-        panic!("inconsistent model descriptions:\n{}", failures.join("\n"));
-    }
-    index.push_str("];\n");
-    std::fs::write(out.join("models.rs"), index).expect("write models.rs");
+    writeln!(code, "pub const LIBRARY: &str = \"lib{}.so\";", snake_case(model_identifier)).unwrap();
+    let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
+    std::fs::write(out.join("variables.rs"), code).expect("write generated code");
 }
 
 /// Conventions of this project on top of the standard's rules.

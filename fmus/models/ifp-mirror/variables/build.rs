@@ -1,0 +1,5 @@
+//! The variables of IfpMirror from its description: the XML stays the single source of truth.
+
+fn main() {
+    fmu_codegen::variables("IfpMirror");
+}

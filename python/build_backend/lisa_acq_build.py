@@ -1,0 +1,46 @@
+"""The Python package's build backend: maturin's, after one step of its own.
+
+The wheel carries the four FMUs and the ``.ssp`` systems in ``lisa_acq/data/``. They are the
+archives ``lisa-acq package`` makes (the portable build, or the native libraries with a warning
+where it cannot be made), so the step runs that command from this workspace before maturin builds
+the extension module and packs ``lisa_acq/data/*``. Packing here, not in a cargo build script,
+keeps ``cargo build`` of the workspace free of nested builds and of writes into the source tree.
+"""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import maturin
+from maturin import (  # noqa: F401  (the rest of the PEP 517 interface, as maturin has it)
+    build_sdist,
+    get_requires_for_build_editable,
+    get_requires_for_build_sdist,
+    get_requires_for_build_wheel,
+    prepare_metadata_for_build_editable,
+    prepare_metadata_for_build_wheel,
+)
+
+_PACKAGE = Path(__file__).resolve().parents[1]
+_WORKSPACE = _PACKAGE.parent
+
+
+def _pack_data():
+    data = _PACKAGE / "lisa_acq" / "data"
+    if not (_WORKSPACE / "Cargo.toml").is_file() or not (_WORKSPACE / "modeldescriptions").is_dir():
+        raise RuntimeError(f"{_PACKAGE} is not inside the lisa-acq workspace: the FMUs cannot be built")
+    cargo = os.environ.get("CARGO", "cargo")
+    command = [cargo, "run", "--release", "--locked", "--quiet", "-p", "lisa-acq", "--", "package", "--out", str(data)]
+    # cargo's and package's lines go to stderr, where pip shows them with -v.
+    subprocess.run(command, cwd=_WORKSPACE, check=True, stdout=sys.stderr)
+
+
+def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
+    _pack_data()
+    return maturin.build_wheel(wheel_directory, config_settings, metadata_directory)
+
+
+def build_editable(wheel_directory, config_settings=None, metadata_directory=None):
+    _pack_data()
+    return maturin.build_editable(wheel_directory, config_settings, metadata_directory)
