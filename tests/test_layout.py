@@ -28,8 +28,8 @@ LAYERS = [
 
 # What each FMU computes with, beside its own crates and the FMI export layer.
 FMU_PHYSICS = {
-    "far-field-link": {"far-field"},
-    "attitude-control": {"attitude"},
+    "far-field-link": {"far-field", "bounded-cache"},
+    "attitude-control": {"attitude", "bounded-cache"},
     "acquisition-camera": {"detector"},
     "ifp-mirror": {"scan"},
 }

@@ -41,7 +41,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, OnceLock};
 
 type State = SVector<f64, 5>;
 type Transition = SMatrix<f64, 5, 5>;
@@ -262,34 +262,16 @@ struct Tables {
     between: Between,
 }
 
-/// The tables built so far, per configuration (seed aside).
-static BUILT: Mutex<Vec<(JitterConfig, Arc<Tables>)>> = Mutex::new(Vec::new());
-
-/// Empties [`BUILT`] when the library is unloaded (dlclose) or the process exits, so that no
-/// table outlives the code that owns it.
-#[dtor::dtor(unsafe)]
-fn free_tables() {
-    // try_lock: at exit another thread may still hold the lock, and then the OS reclaims all.
-    if let Ok(mut built) = BUILT.try_lock() {
-        *built = Vec::new();
-    }
+bounded_cache::bounded_cache! {
+    /// The tables built so far, per configuration (seed aside): a few configurations per process
+    /// are the rule, a sweep over a parameter keeps the last ones.
+    static BUILT: BoundedCache<JitterConfig, Arc<Tables>> = 16;
 }
 
 impl Tables {
     /// The tables of `config` (its seed aside), built once per configuration and process.
     fn of(config: &JitterConfig) -> Result<Arc<Tables>, String> {
-        let key = JitterConfig { seed: 0, ..*config };
-        let mut built = BUILT.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        if let Some((_, t)) = built.iter().find(|(k, _)| *k == key) {
-            return Ok(t.clone());
-        }
-        let tables = Arc::new(Tables::new(&key)?);
-        // A few configurations per process are the rule; a sweep over a parameter keeps the last.
-        if built.len() >= 16 {
-            built.remove(0);
-        }
-        built.push((key, tables.clone()));
-        Ok(tables)
+        BUILT.get_or_try_insert_with(JitterConfig { seed: 0, ..*config }, |key| Tables::new(key).map(Arc::new))
     }
 
     fn new(config: &JitterConfig) -> Result<Tables, String> {
@@ -937,30 +919,5 @@ mod tests {
         // Over one second the loop barely reacts: theta ~ a t^2 / 2.
         assert!((x - 0.5e-6).abs() < 0.05e-6, "{x}");
         assert_eq!(y, 0.0);
-    }
-}
-#[cfg(test)]
-mod timing_probe {
-    use super::*;
-    #[test]
-    fn probe() {
-        let c = tests::config(Controller::LOW);
-        let t0 = std::time::Instant::now();
-        for seed in 0..1000 {
-            let mut j = Jitter::new(&JitterConfig { seed, ..c }, 0.0).unwrap();
-            j.advance_to(0.01);
-        }
-        println!("new: {:?} per", t0.elapsed() / 1000);
-        let t0 = std::time::Instant::now();
-        let _ = Tables::new(&c).unwrap();
-        println!("tables: {:?}", t0.elapsed());
-        let mut j = Jitter::new(&c, 0.0).unwrap();
-        let t0 = std::time::Instant::now();
-        for k in 0..10000 {
-            let t = k as f64 / 12.0;
-            j.advance_to(t);
-            let _ = j.at(t);
-        }
-        println!("step: {:?} per", t0.elapsed() / 10000);
     }
 }

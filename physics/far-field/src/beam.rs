@@ -14,7 +14,7 @@
 //! and the intensity relative to the beam axis is F(theta) = (g(v) / g(0))^2.
 
 use serde::{Deserialize, Serialize};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// Speed of light in vacuum [m/s] (exact, SI definition).
 pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
@@ -54,22 +54,12 @@ pub fn aperture_integral_on_axis(alpha: f64) -> f64 {
     (1.0 - (-alpha * alpha).exp()) / (2.0 * alpha * alpha)
 }
 
-/// The profiles computed most recently, so that an instance reset and initialized again (every
-/// run of a Monte Carlo worker) reuses its table instead of computing it anew.
-static PROFILES: Mutex<Vec<Arc<Profile>>> = Mutex::new(Vec::new());
-
-/// Profiles kept by [`PROFILES`]: a sweep over truncation ratios must not grow memory without
-/// bound (48 kB a profile); instances keep theirs alive however many there are.
-const CACHED_PROFILES: usize = 16;
-
-/// Empties the cache when the library is unloaded (dlclose) or the process exits, so that no
-/// table outlives the code that owns it.
-#[dtor::dtor(unsafe)]
-fn free_profiles() {
-    // try_lock: at exit another thread may still hold the lock, and then the OS reclaims all.
-    if let Ok(mut cache) = PROFILES.try_lock() {
-        *cache = Vec::new();
-    }
+bounded_cache::bounded_cache! {
+    /// The profiles computed most recently, by truncation ratio, so that an instance reset and
+    /// initialized again (every run of a Monte Carlo worker) reuses its table instead of computing
+    /// it anew; 16 of them (48 kB each) so that a sweep over truncation ratios does not grow
+    /// memory without bound (instances keep theirs alive however many there are).
+    static PROFILES: BoundedCache<u64, Arc<Profile>> = 16;
 }
 
 /// Tabulated normalised intensity F(v) for one truncation ratio, linearly interpolated.
@@ -101,27 +91,8 @@ impl Profile {
 
     /// The profile for `alpha`, shared by every far field that uses it.
     pub fn shared(alpha: f64) -> Arc<Profile> {
-        let take = |cache: &mut Vec<Arc<Profile>>| {
-            let k = cache.iter().position(|p| p.alpha == alpha)?;
-            // Most recently used last: eviction takes the front.
-            let p = cache.remove(k);
-            cache.push(p.clone());
-            Some(p)
-        };
-        if let Some(p) = take(&mut PROFILES.lock().expect("profile cache")) {
-            return p;
-        }
-        // Computed outside the lock so that other truncation ratios are not held up.
-        let p = Arc::new(Profile::compute(alpha));
-        let mut cache = PROFILES.lock().expect("profile cache");
-        if let Some(existing) = take(&mut cache) {
-            return existing;
-        }
-        if cache.len() == CACHED_PROFILES {
-            cache.remove(0);
-        }
-        cache.push(p.clone());
-        p
+        // Keyed by the bits: the same ratio, exactly, shares a table.
+        PROFILES.get_or_insert_with(alpha.to_bits(), |_| Arc::new(Profile::compute(alpha)))
     }
 
     /// F(v) = I(v) / I(0).

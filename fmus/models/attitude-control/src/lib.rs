@@ -49,38 +49,25 @@ impl Model for AttitudeControl {
     }
 }
 
-/// The loop figures found so far, per controller.
-static FOUND: std::sync::Mutex<Vec<(Controller, [f64; 3])>> = std::sync::Mutex::new(Vec::new());
-
-/// Empties [`FOUND`] when the library is unloaded, so that nothing it allocated outlives it.
-#[dtor::dtor(unsafe)]
-fn free_figures() {
-    if let Ok(mut found) = FOUND.try_lock() {
-        *found = Vec::new();
-    }
+bounded_cache::bounded_cache! {
+    /// The loop figures found so far, per controller: a handful of controllers per process is the
+    /// rule, a sweep keeps the last ones.
+    static FOUND: BoundedCache<Controller, [f64; 3]> = 16;
 }
 
 /// Bandwidth [Hz], crossover [Hz] and phase margin [rad] of the loop closed by `k`: searched
 /// along the frequency response once per controller and process, since every run of a campaign
 /// initializes the FMU again with the same controller.
 fn loop_figures(k: &Controller) -> Result<[f64; 3], String> {
-    let mut found = FOUND.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    if let Some((_, f)) = found.iter().find(|(c, _)| c == k) {
-        return Ok(*f);
-    }
-    let figure =
-        |x: Option<f64>, what: &str| x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"));
-    let f = [
-        figure(k.bandwidth(), "bandwidth")?,
-        figure(k.crossover_frequency(), "crossover")?,
-        figure(k.phase_margin(), "crossover")?,
-    ];
-    // A handful of controllers per process is the rule; a sweep keeps the last ones.
-    if found.len() >= 16 {
-        found.remove(0);
-    }
-    found.push((*k, f));
-    Ok(f)
+    FOUND.get_or_try_insert_with(*k, |k| {
+        let figure =
+            |x: Option<f64>, what: &str| x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"));
+        Ok([
+            figure(k.bandwidth(), "bandwidth")?,
+            figure(k.crossover_frequency(), "crossover")?,
+            figure(k.phase_margin(), "crossover")?,
+        ])
+    })
 }
 
 fmi2_export::export_fmi2!(AttitudeControl);
