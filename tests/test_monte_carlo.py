@@ -103,7 +103,7 @@ def test_the_open_loop_scan_finds_the_same_receivers_with_and_without_the_light_
 
 @pytest.mark.parametrize("controller, speed, runs", [("low", "6", 1000), ("mid", "30", 1000), ("low", "200", 400)])
 def test_long_steps_find_what_the_base_step_finds(tmp_path, controller, speed, runs):
-    """The exact campaign with long steps (master::Coarse on the IfpMirror's reach_time and the
+    """The exact campaign with long steps (master::LongSteps on the IfpMirror's reach_time and the
     camera's window_end) against the same seeds at the base step throughout, as a master that
     ignores the hints steps: the same receivers found for at least 99.9 % of them, at the same
     times within one camera window."""

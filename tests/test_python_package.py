@@ -244,7 +244,7 @@ def test_an_interrupted_local_campaign_stops_keeps_its_runs_and_resumes(tmp_path
 def test_a_campaign_refuses_what_it_cannot_run(tmp_path):
     with pytest.raises(ValueError, match="expected one of hsm, hsm-camera, exact"):
         lisa_acq.campaign("sphere")
-    with pytest.raises(ValueError, match="'low' \\(50 mHz\\) or 'mid'"):
+    with pytest.raises(ValueError, match="controller 'high': expected 'low' \\(the 50 mHz design\\), 'mid'"):
         lisa_acq.campaign("hsm", controller="high")
     with pytest.raises(lisa_acq.Error, match="hsm-camera runs the platform jitter only"):
         lisa_acq.campaign("hsm-camera", jitter="none", runs=10)

@@ -13,7 +13,7 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use studies::design::{Controller, Jitter, Model};
+use studies::design::{JitterMode, PaperController, ScanModel};
 use studies::single_scan::{Campaign, Scan, ScanRecord, ScanWorker, Tally};
 
 pyo3::create_exception!(
@@ -51,7 +51,7 @@ fn simulate<'py>(
     input_derivatives: bool,
     strict: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let o = studies::simulate::Options {
+    let o = studies::simulate::SimulationOptions {
         path,
         fmu_dirs,
         sets,
@@ -122,7 +122,7 @@ fn run(
         sets,
         seed,
         as_written,
-        sigma_n: sigma_n.unwrap_or(Controller::Low.paper().rms),
+        sigma_n: sigma_n.unwrap_or(PaperController::Low.paper().rms),
         coupling: coupling(gauss_seidel, input_derivatives),
         step,
         stop,
@@ -167,7 +167,7 @@ fn analyse(
     arms: u32,
 ) -> PyResult<String> {
     let inputs = studies::analytic::Inputs {
-        controller: controller.parse::<Controller>().map_err(pyo3::exceptions::PyValueError::new_err)?,
+        controller: controller.parse::<PaperController>().map_err(pyo3::exceptions::PyValueError::new_err)?,
         speed,
         sigma_n,
         track_width,
@@ -262,13 +262,13 @@ impl Spec {
     fn campaign(&self) -> PyResult<Campaign> {
         let bad = pyo3::exceptions::PyValueError::new_err;
         Ok(Campaign {
-            model: self.model.parse::<Model>().map_err(bad)?,
-            controller: self.controller.parse::<Controller>().map_err(bad)?,
+            model: self.model.parse::<ScanModel>().map_err(bad)?,
+            controller: self.controller.parse::<PaperController>().map_err(bad)?,
             speed: self.speed,
             track_width: self.track_width,
             sigma_uc: self.sigma_uc,
             confidence: self.confidence,
-            jitter: self.jitter.parse::<Jitter>().map_err(bad)?,
+            jitter: self.jitter.parse::<JitterMode>().map_err(bad)?,
             system: self.system.clone(),
             long_steps: self.long_steps,
         })
@@ -462,11 +462,11 @@ fn results_name(
 ) -> PyResult<String> {
     let bad = pyo3::exceptions::PyValueError::new_err;
     Ok(studies::single_scan::results_name(
-        model.parse::<Model>().map_err(bad)?,
-        controller.parse::<Controller>().map_err(bad)?,
+        model.parse::<ScanModel>().map_err(bad)?,
+        controller.parse::<PaperController>().map_err(bad)?,
         speed_urad,
         track_width_urad,
-        jitter.parse::<Jitter>().map_err(bad)?,
+        jitter.parse::<JitterMode>().map_err(bad)?,
         runs,
         seed,
         base_steps,
@@ -488,7 +488,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DESIGN_PAIRS", acquisition::analytic::DESIGN_PAIRS)?;
     m.add("SIGMA_UC", studies::design::sigma_uc())?;
     m.add("CONFIDENCE", studies::design::confidence())?;
-    m.add("PAPER_SIGMA_N", (Controller::Low.paper().rms, Controller::Mid.paper().rms))?;
+    m.add("PAPER_SIGMA_N", (PaperController::Low.paper().rms, PaperController::Mid.paper().rms))?;
     m.add_class::<Ledger>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;

@@ -13,7 +13,7 @@ use std::path::Path;
 use std::time::Instant;
 use studies::single_scan::{Exact, Hsm, HsmCamera, ScanSetup};
 
-use studies::design::Controller;
+use studies::design::PaperController;
 use units::URAD;
 
 struct Way<'a> {
@@ -88,7 +88,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     //    200 urad/s, where the wait is longest in steps.
     let exact = |s: ScanSetup| Exact::new(s, fmu_dir.join("single_scan.ssp"), false);
     let runs = 20u64;
-    let fast = exact(ScanSetup::design(Controller::Low, 200.0 * URAD)?);
+    let fast = exact(ScanSetup::design(PaperController::Low, 200.0 * URAD)?);
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
     delayed
         .system
@@ -107,7 +107,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     )?;
 
     // 3. The exact model against the HSM on the same receivers, at Fig. 4's 50 mHz point.
-    let s = ScanSetup::design(Controller::Low, 6.0 * URAD)?;
+    let s = ScanSetup::design(PaperController::Low, 6.0 * URAD)?;
     let (e, h) = (exact(s), Hsm(s));
     let mut worker = e.worker()?;
     compare(
@@ -148,7 +148,7 @@ pub fn campaigns(fmu_dir: &Path, exe: &Path, scale: f64) -> Result<()> {
     );
     let n = |runs: f64| ((runs * scale).round() as u64).max(5);
     for g in [0.2, 6.0, 30.0, 200.0] {
-        let s = ScanSetup::design(Controller::Low, g * URAD)?;
+        let s = ScanSetup::design(PaperController::Low, g * URAD)?;
         let exact = |long_steps| Exact::new(s, fmu_dir.join("single_scan.ssp"), long_steps);
         let hsm = runs_per_second(&Hsm(s), n(2000.0))?;
         let camera = runs_per_second(&HsmCamera(s), n(2000.0))?;
@@ -158,7 +158,7 @@ pub fn campaigns(fmu_dir: &Path, exe: &Path, scale: f64) -> Result<()> {
         println!("{g:>14} {hsm:>10.0} {camera:>14.0} {long:>14.0} {base:>14.0} {:>9.1}", long / base);
     }
 
-    let s = ScanSetup::design(Controller::Low, 6.0 * URAD)?;
+    let s = ScanSetup::design(PaperController::Low, 6.0 * URAD)?;
     let e = Exact::new(s, fmu_dir.join("single_scan.ssp"), true);
     let dir = tempfile::tempdir()?;
     let runs = n(4000.0);

@@ -4,9 +4,9 @@
 use anyhow::{Context, Result};
 use std::path::Path;
 use std::time::Instant;
-use studies::scan_design::{compute, Options};
+use studies::scan_design::{compute, DesignOptions};
 
-pub fn run(o: &Options, out: &Path) -> Result<()> {
+pub fn run(o: &DesignOptions, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let started = Instant::now();
     let design = compute(o)?;

@@ -4,14 +4,14 @@
 
 use anyhow::{Context, Result};
 use std::path::Path;
-use studies::design::Controller;
+use studies::design::PaperController;
 use studies::figures::fig2::{Fig2, FILE};
 use studies::figures::Figure;
 use units::URAD;
 
 /// Measures `controllers` on the AttitudeControl FMU at `fmu`, prints their statistics beside
 /// the paper's and draws Fig. 2 into `out`.
-pub fn run(fmu: &Path, controllers: &[Controller], duration: f64, seed: i32, out: &Path) -> Result<()> {
+pub fn run(fmu: &Path, controllers: &[PaperController], duration: f64, seed: i32, out: &Path) -> Result<()> {
     let fig = Fig2::measure(fmu, controllers, duration, seed)?;
     println!(
         "Platform jitter per axis over {duration} s (seed {seed}), AttitudeControl FMU {}; angles in urad",

@@ -12,7 +12,7 @@ mod reproduce;
 mod run;
 mod simulate;
 
-use studies::design::{Controller, Jitter, Model};
+use studies::design::{Choice, JitterMode, PaperController, ScanModel};
 use studies::single_scan::Campaign;
 
 use anyhow::{Context, Result};
@@ -48,8 +48,8 @@ enum Command {
     /// Platform jitter of the attitude controllers: RMS, PSD, auto-correlation widths, Fig. 2
     Jitter {
         /// Controller to analyse [default: both]
-        #[arg(long, value_enum)]
-        controller: Option<ControllerChoice>,
+        #[arg(long, value_parser = choice::<PaperController>())]
+        controller: Option<PaperController>,
         /// Length of the simulated series [s]
         #[arg(long, default_value_t = 20000.0, value_parser = duration, allow_negative_numbers = true)]
         duration: f64,
@@ -123,8 +123,8 @@ enum Command {
     /// exact P_fail's upper bound stays at or below the target, beside the paper's analytic design
     Design {
         /// Only this controller [default: both]
-        #[arg(long, value_enum)]
-        controller: Option<ControllerChoice>,
+        #[arg(long, value_parser = choice::<PaperController>())]
+        controller: Option<PaperController>,
         /// The allowed P_fail
         #[arg(long, default_value_t = acquisition::analytic::DESIGN_P_FAIL, value_parser = positive, allow_negative_numbers = true)]
         p_fail: f64,
@@ -137,8 +137,8 @@ enum Command {
         #[command(flatten)]
         region: RegionArgs,
         /// How the platform jitter enters: platform, or none (then the design approaches 2 R_d)
-        #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
-        jitter: JitterChoice,
+        #[arg(long, value_parser = choice::<JitterMode>(), default_value = "platform")]
+        jitter: JitterMode,
         /// Small sample sizes and two speeds, for CI
         #[arg(long)]
         quick: bool,
@@ -160,8 +160,8 @@ enum Command {
     /// Analytical acquisition models: P_fail, T_1s, T_uc, T_ms and its optimum, gamma_-/gamma_+, arm times
     Analytic {
         /// Attitude controller, for sigma_n and the jitter's correlation widths
-        #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
-        controller: ControllerChoice,
+        #[arg(long, value_parser = choice::<PaperController>(), default_value = "low")]
+        controller: PaperController,
         /// Scan speed gamma [urad/s]
         #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
         speed: f64,
@@ -183,10 +183,10 @@ enum Command {
     /// Single-scan Monte Carlo campaign of the failure probability (Hard Sphere Model or exact, through the FMUs)
     Mc {
         /// The model of the scan
-        #[arg(value_enum)]
-        model: ModelChoice,
-        #[arg(long, value_enum, default_value_t = ControllerChoice::Low)]
-        controller: ControllerChoice,
+        #[arg(value_parser = choice::<ScanModel>())]
+        model: ScanModel,
+        #[arg(long, value_parser = choice::<PaperController>(), default_value = "low")]
+        controller: PaperController,
         /// Scan speed gamma [urad/s]
         #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
         speed: f64,
@@ -196,8 +196,8 @@ enum Command {
         #[command(flatten)]
         region: RegionArgs,
         /// How the platform jitter enters
-        #[arg(long, value_enum, default_value_t = JitterChoice::Platform)]
-        jitter: JitterChoice,
+        #[arg(long, value_parser = choice::<JitterMode>(), default_value = "platform")]
+        jitter: JitterMode,
         #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=campaign::MAX_RUNS))]
         runs: u64,
         #[arg(long, default_value_t = 1)]
@@ -467,41 +467,12 @@ impl MasterArgs {
     }
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum ControllerChoice {
-    Low,
-    Mid,
-}
-
-impl ControllerChoice {
-    fn controller(self) -> Controller {
-        match self {
-            ControllerChoice::Low => Controller::Low,
-            ControllerChoice::Mid => Controller::Mid,
-        }
-    }
-}
-
-/// The single-scan models, as the CLI spells them.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum ModelChoice {
-    /// hard sphere of radius R_d
-    Hsm,
-    /// the HSM seen through the camera's window integration
-    HsmCamera,
-    /// through the FMUs
-    Exact,
-}
-
-/// How the jitter enters a single scan, as the CLI spells it.
-#[derive(Clone, Copy, clap::ValueEnum)]
-enum JitterChoice {
-    /// the AttitudeControl jitter
-    Platform,
-    /// constant per pass, HSM only
-    Frozen,
-    /// no jitter
-    None,
+/// Parses a choice the studies library spells, listing its keys and their help as clap does for
+/// its own enums.
+fn choice<T: Choice + Send + Sync>() -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(T::ALL.iter().map(|c| PossibleValue::new(c.key()).help(c.help())))
+        .try_map(|key| T::from_key(&key))
 }
 
 /// A directory beside target/release: `target/<name>`.
@@ -595,9 +566,9 @@ fn cli() -> Result<()> {
             }
         }
         Command::Jitter { controller, duration, seed, out } => {
-            let controllers: Vec<Controller> = match controller {
-                None => Controller::ALL.to_vec(),
-                Some(c) => vec![c.controller()],
+            let controllers: Vec<PaperController> = match controller {
+                None => PaperController::ALL.to_vec(),
+                Some(c) => vec![c],
             };
             let fmu = target_dir("fmu")?.join("AttitudeControl.fmu");
             jitter_report::run(&fmu, &controllers, duration, seed, &out.map_or_else(figures_dir, Ok)?)?;
@@ -619,7 +590,7 @@ fn cli() -> Result<()> {
             let trace = trace.map_or_else(|| target_dir("run").map(|d| d.join("trace.csv")), Ok)?;
             let plot = plot.map_or_else(|| figures_dir().map(|d| d.join("run.svg")), Ok)?;
             let system = system.unwrap_or_else(|| fmu_dir.join("constellation.ssp"));
-            run::run(&run::Options {
+            run::run(&run::RunCommand {
                 setup: studies::run::Setup {
                     system,
                     coupling: master.coupling(),
@@ -639,8 +610,8 @@ fn cli() -> Result<()> {
             })?;
         }
         Command::Simulate { path, sets, master, trace, trace_interval, trace_after_inputs, stop_when } => {
-            simulate::simulate(&simulate::Options {
-                simulation: studies::simulate::Options {
+            simulate::simulate(&simulate::SimulateCommand {
+                simulation: studies::simulate::SimulationOptions {
                     path,
                     coupling: master.coupling(),
                     fmu_dirs: master.fmu_dir.into_iter().collect(),
@@ -673,14 +644,12 @@ fn cli() -> Result<()> {
             output_files::check_dir("--out", &out)?;
             let default_speeds: &[f64] =
                 if quick { &[30.0, 200.0] } else { &[1.0, 3.0, 6.0, 10.0, 30.0, 100.0, 200.0] };
-            let jitter = match jitter {
-                JitterChoice::Platform => Jitter::Platform,
-                JitterChoice::None => Jitter::Off,
-                JitterChoice::Frozen => anyhow::bail!("the exact model runs the platform jitter or none"),
-            };
+            if jitter == JitterMode::Frozen {
+                anyhow::bail!("--jitter frozen: the exact model runs the platform jitter or none");
+            }
             design_report::run(
-                &studies::scan_design::Options {
-                    controllers: controller.map_or(Controller::ALL.to_vec(), |c| vec![c.controller()]),
+                &studies::scan_design::DesignOptions {
+                    controllers: controller.map_or(PaperController::ALL.to_vec(), |c| vec![c]),
                     target: p_fail,
                     level: confidence_level,
                     speeds: if speeds.is_empty() { default_speeds.to_vec() } else { speeds }
@@ -707,7 +676,7 @@ fn cli() -> Result<()> {
         }
         Command::Analytic { controller, speed, sigma_n, track_width, rd, region, arms } => {
             analytic_report::run(&studies::analytic::Inputs {
-                controller: controller.controller(),
+                controller,
                 speed: urad(speed),
                 sigma_n: sigma_n.map(urad),
                 track_width: track_width.map(urad),
@@ -733,17 +702,6 @@ fn cli() -> Result<()> {
             base_steps,
         } => {
             let fmu_dir = target_dir("fmu")?;
-            let controller = controller.controller();
-            let model = match model {
-                ModelChoice::Hsm => Model::Hsm,
-                ModelChoice::HsmCamera => Model::HsmCamera,
-                ModelChoice::Exact => Model::Exact,
-            };
-            let jitter = match jitter {
-                JitterChoice::Platform => Jitter::Platform,
-                JitterChoice::Frozen => Jitter::Frozen,
-                JitterChoice::None => Jitter::Off,
-            };
             let results = match results {
                 Some(r) => r,
                 None => target_dir("mc")?.join(studies::single_scan::results_name(
@@ -770,7 +728,7 @@ fn cli() -> Result<()> {
                 },
             };
             output_files::check(&[("--results", &results)], std::slice::from_ref(&system))?;
-            mc::run(&mc::Options {
+            mc::run(&mc::McCommand {
                 campaign: Campaign {
                     model,
                     controller,
@@ -791,7 +749,7 @@ fn cli() -> Result<()> {
         Command::Reproduce { figures, runs, quick, out, seed, threads } => {
             let out = out.map_or_else(|| target_dir("reproduce"), Ok)?;
             output_files::check_dir("--out", &out)?;
-            reproduce::run(&studies::figures::Options {
+            reproduce::run(&studies::figures::ReproduceOptions {
                 out,
                 quick,
                 runs,
@@ -814,7 +772,7 @@ fn cli() -> Result<()> {
                 bench::campaigns(&target_dir("fmu")?, &std::env::current_exe()?, scale)?;
             }
             if matches!(what, BenchChoice::All | BenchChoice::Master) {
-                master_bench::run(&master_bench::Options {
+                master_bench::run(&master_bench::MasterBench {
                     components: components as usize,
                     seconds,
                     step,
@@ -828,7 +786,7 @@ fn cli() -> Result<()> {
             output_files::check_dir("--campaigns", &campaigns)?;
             let command = std::env::args().collect::<Vec<_>>().join(" ");
             let report = studies::step_study::run(
-                &studies::step_study::Options {
+                &studies::step_study::StepStudyOptions {
                     fmu_dir: target_dir("fmu")?,
                     out,
                     campaigns,

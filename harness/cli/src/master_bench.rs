@@ -20,7 +20,7 @@ const PASSTHROUGH_XML: &str = include_str!("../../../tests/foreign/passthrough.x
 const LIBCOSIM_PEER: &str = include_str!("master_bench/libcosim_peer.py");
 const FMPY_PEER: &str = include_str!("master_bench/fmpy_peer.py");
 
-pub struct Options {
+pub struct MasterBench {
     /// Pass-through FMUs in the chain.
     pub components: usize,
     /// Simulated time of lisa-acq's and libcosim's runs [s]; fmpy's loop runs a tenth of it.
@@ -32,7 +32,7 @@ pub struct Options {
     pub python: PathBuf,
 }
 
-pub fn run(o: &Options) -> Result<()> {
+pub fn run(o: &MasterBench) -> Result<()> {
     if o.components < 2 {
         bail!("a chain needs at least 2 components, got {}", o.components);
     }
@@ -103,7 +103,7 @@ fn build_passthrough(dir: &Path, python: &Path) -> Result<PathBuf> {
 }
 
 /// `chain.ssp`: p1.y -> p2.u -> ... -> pN, with the step as an OSP annotation libcosim reads.
-fn chain(dir: &Path, fmu: &Path, o: &Options) -> Result<PathBuf> {
+fn chain(dir: &Path, fmu: &Path, o: &MasterBench) -> Result<PathBuf> {
     let mut ssd = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription \
          xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \

@@ -5,11 +5,11 @@ use acquisition::hsm::frozen_p_fail;
 use acquisition::p_tot;
 use anyhow::Result;
 use std::path::PathBuf;
-use studies::design::Jitter;
+use studies::design::JitterMode;
 use studies::single_scan::{Campaign, Summary, Tally};
 use units::URAD;
 
-pub struct Options {
+pub struct McCommand {
     pub campaign: Campaign,
     pub runs: u64,
     pub seed: u64,
@@ -17,7 +17,7 @@ pub struct Options {
     pub results: PathBuf,
 }
 
-pub fn run(o: &Options) -> Result<Summary> {
+pub fn run(o: &McCommand) -> Result<Summary> {
     let c = &o.campaign;
     c.check(o.runs, o.threads).map_err(|e| anyhow::anyhow!(e.cli()))?;
     let experiment = c.experiment()?;
@@ -44,7 +44,7 @@ pub fn run(o: &Options) -> Result<Summary> {
         s.p_fail.trials
     );
     println!("  analytical (Eq. P_tot, N = 3, sigma_n {} urad): {:.4} %", sigma_n / URAD, 100.0 * analytic);
-    if jitter == Jitter::Frozen {
+    if jitter == JitterMode::Frozen {
         let geometric = frozen_p_fail(&setup.spiral(), rd, sigma_n, setup.sigma_uc, 200, 64);
         println!("  expected with frozen passes on this spiral (integrated, not sampled): {:.4} %", 100.0 * geometric);
     }

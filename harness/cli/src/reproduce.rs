@@ -2,10 +2,10 @@
 //! (`studies::figures`), written as a report with every number the paper states beside ours.
 
 use anyhow::Result;
-use studies::figures::{compute, Options};
+use studies::figures::{compute, ReproduceOptions};
 
 /// Computes what `o` asks for and writes the report, the figures and the data.
-pub fn run(o: &Options) -> Result<()> {
+pub fn run(o: &ReproduceOptions) -> Result<()> {
     let reproduction = compute(o)?;
     for path in reproduction.write(&o.out)? {
         println!("wrote {}", path.display());

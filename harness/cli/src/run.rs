@@ -10,7 +10,7 @@ use studies::sequence::Timeline;
 use units::URAD;
 
 /// What to run and which files to write.
-pub struct Options {
+pub struct RunCommand {
     /// The run.
     pub setup: Setup,
     /// Where the trace goes, and every how many seconds.
@@ -23,7 +23,7 @@ pub struct Options {
     pub write_system: Option<PathBuf>,
 }
 
-pub fn run(o: &Options) -> Result<()> {
+pub fn run(o: &RunCommand) -> Result<()> {
     let mut prepared = Prepared::new(&o.setup)?;
     crate::warn_all(&prepared.system.warnings);
     // Every output checked against every file the system was read from, and each other, before

@@ -5,12 +5,12 @@ use anyhow::Result;
 use master::Trace;
 use std::path::PathBuf;
 
-pub struct Options {
-    pub simulation: studies::simulate::Options,
+pub struct SimulateCommand {
+    pub simulation: studies::simulate::SimulationOptions,
     pub trace: PathBuf,
 }
 
-pub fn simulate(o: &Options) -> Result<()> {
+pub fn simulate(o: &SimulateCommand) -> Result<()> {
     let s = studies::simulate::simulate(&o.simulation, |system, every| {
         crate::warn_all(&system.warnings);
         output_files::check(&[("--trace", &o.trace)], &system.inputs)?;

@@ -55,7 +55,7 @@ pub trait Algorithm {
 /// and its period, starts and ends on boundaries, so that every window near a pass is integrated
 /// over the same base steps as without long steps. Components must accept variable
 /// communication steps.
-pub struct Coarse {
+pub struct LongSteps {
     inner: Box<dyn Algorithm>,
     /// Outputs holding "no base step is needed before this time" [s].
     hints: Vec<Variable>,
@@ -63,18 +63,18 @@ pub struct Coarse {
     boundary: Option<(Variable, f64)>,
 }
 
-impl Coarse {
+impl LongSteps {
     /// `inner` stepping, long steps up to the earliest of `hints`, landing on `boundary`'s.
     pub fn boxed(
         inner: Box<dyn Algorithm>,
         hints: Vec<Variable>,
         boundary: Option<(Variable, f64)>,
     ) -> Box<dyn Algorithm> {
-        Box::new(Coarse { inner, hints, boundary })
+        Box::new(LongSteps { inner, hints, boundary })
     }
 }
 
-impl Algorithm for Coarse {
+impl Algorithm for LongSteps {
     fn name(&self) -> &'static str {
         self.inner.name()
     }

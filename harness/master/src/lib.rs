@@ -12,10 +12,10 @@ pub mod ssp;
 pub mod system;
 pub mod trace;
 
-pub use algorithm::{Algorithm, Coarse, Ended, GaussSeidel, Jacobi};
+pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi, LongSteps};
 pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};
-pub use observer::{Flow, Observer, Progress, StopWhen};
+pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;
 pub use system::{identity, System, Variable};
 pub use trace::Trace;

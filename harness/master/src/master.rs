@@ -8,7 +8,7 @@
 //! libcosim does.
 
 use crate::algorithm::{transfer, Algorithm, Ended};
-use crate::observer::{Flow, Observer};
+use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
 use crate::system::{write, System, Variable};
 use anyhow::{bail, Context, Result};
@@ -182,7 +182,7 @@ impl<'s> Master<'s> {
         };
         self.last = u64::MAX;
         for o in observers.iter_mut() {
-            o.finish(self)?;
+            o.finish(&mut Observed::new(self))?;
         }
         Ok(outcome)
     }
@@ -191,7 +191,7 @@ impl<'s> Master<'s> {
     fn observe(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Option<usize>> {
         let mut stop = None;
         for (i, o) in observers.iter_mut().enumerate() {
-            if o.observe(self)? == Flow::Stop && stop.is_none() {
+            if o.observe(&mut Observed::new(self))? == Flow::Stop && stop.is_none() {
                 stop = Some(i);
             }
         }
@@ -250,11 +250,11 @@ mod tests {
     }
 
     impl Observer for Count {
-        fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+        fn observe(&mut self, m: &mut Observed) -> Result<Flow> {
             self.seen.push(m.time());
             Ok(if self.seen.len() == self.stop_after { Flow::Stop } else { Flow::Continue })
         }
-        fn finish(&mut self, _m: &mut Master) -> Result<()> {
+        fn finish(&mut self, _m: &mut Observed) -> Result<()> {
             self.finished = true;
             Ok(())
         }

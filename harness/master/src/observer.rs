@@ -3,7 +3,9 @@
 //! conditions, progress bars and the acquisition timeline are all observers, so there is one
 //! step loop ([`crate::Master::run_until`]) whatever watches it.
 
+use crate::algorithm::Ended;
 use crate::master::Master;
+use crate::ssp::Value;
 use crate::system::Variable;
 use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -20,11 +22,60 @@ pub enum Flow {
 /// Whatever watches a run: traces, stop conditions, progress, a study's recording.
 pub trait Observer {
     /// Sees the system at the master's current communication point.
-    fn observe(&mut self, master: &mut Master) -> Result<Flow>;
+    fn observe(&mut self, run: &mut Observed) -> Result<Flow>;
 
     /// Sees the last point of the run, once, however the run ended.
-    fn finish(&mut self, _master: &mut Master) -> Result<()> {
+    fn finish(&mut self, _run: &mut Observed) -> Result<()> {
         Ok(())
+    }
+}
+
+/// What an observer sees of a run: the time, the steps taken, how it ended and the value of any
+/// variable, but not the means to step, set or restart it (libcosim's observers get the same
+/// read-only view). Reading takes `&mut` because an FMU's get functions do.
+pub struct Observed<'m, 's> {
+    master: &'m mut Master<'s>,
+}
+
+impl<'m, 's> Observed<'m, 's> {
+    pub(crate) fn new(master: &'m mut Master<'s>) -> Self {
+        Observed { master }
+    }
+
+    /// The current communication point [s].
+    pub fn time(&self) -> f64 {
+        self.master.time()
+    }
+
+    /// The base steps taken since the start.
+    pub fn steps(&self) -> u64 {
+        self.master.steps()
+    }
+
+    /// Which component ended the run, and when, if one did.
+    pub fn ended(&self) -> Option<&Ended> {
+        self.master.ended()
+    }
+
+    /// The value of `v` now.
+    pub fn read(&mut self, v: &Variable) -> Result<Value> {
+        self.master.read(v)
+    }
+
+    /// The value of `v` now as a number (Booleans as 0 or 1); a String is refused.
+    pub fn real(&mut self, v: &Variable) -> Result<f64> {
+        self.master.real(v)
+    }
+
+    /// The value of the Boolean `v` now.
+    pub fn boolean(&mut self, v: &Variable) -> Result<bool> {
+        self.master.boolean(v)
+    }
+
+    /// Sets, now, the inputs the next step would set ([`Master::pass_inputs_ahead`]): what the
+    /// components receive does not change.
+    pub fn pass_inputs_ahead(&mut self) -> Result<()> {
+        self.master.pass_inputs_ahead()
     }
 }
 
@@ -33,7 +84,7 @@ pub trait Observer {
 pub struct StopWhen(pub Vec<Variable>);
 
 impl Observer for StopWhen {
-    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+    fn observe(&mut self, m: &mut Observed) -> Result<Flow> {
         if self.0.is_empty() {
             return Ok(Flow::Continue);
         }
@@ -68,7 +119,7 @@ impl Progress {
 }
 
 impl Observer for Progress {
-    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+    fn observe(&mut self, m: &mut Observed) -> Result<Flow> {
         if m.steps().is_multiple_of(self.every) {
             self.bar.set_position(m.steps());
             self.bar.set_message(format!("t = {:.3} s", m.time()));
@@ -76,7 +127,7 @@ impl Observer for Progress {
         Ok(Flow::Continue)
     }
 
-    fn finish(&mut self, _m: &mut Master) -> Result<()> {
+    fn finish(&mut self, _m: &mut Observed) -> Result<()> {
         self.bar.finish_and_clear();
         Ok(())
     }

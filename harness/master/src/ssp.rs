@@ -22,7 +22,7 @@ pub struct SystemStructureDescription {
     pub version: String,
     /// Its `System` child element(s).
     #[serde(rename = "System")]
-    pub system: System,
+    pub system: SsdSystem,
     /// Its `DefaultExperiment` child element(s).
     #[serde(rename = "DefaultExperiment", default)]
     pub default_experiment: Option<DefaultExperiment>,
@@ -33,7 +33,7 @@ pub struct SystemStructureDescription {
 
 /// The `<ssd:System>` element.
 #[derive(Debug, Clone, Deserialize)]
-pub struct System {
+pub struct SsdSystem {
     /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
@@ -53,7 +53,7 @@ pub struct System {
 pub struct Elements {
     /// Its `Component` child element(s).
     #[serde(rename = "Component", default)]
-    pub components: Vec<Component>,
+    pub components: Vec<SsdComponent>,
     /// Its `System` child element(s).
     #[serde(rename = "System", default)]
     pub subsystems: Vec<serde::de::IgnoredAny>,
@@ -61,7 +61,7 @@ pub struct Elements {
 
 /// The `<ssd:Component>` element.
 #[derive(Debug, Clone, Deserialize)]
-pub struct Component {
+pub struct SsdComponent {
     /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
@@ -245,12 +245,12 @@ impl Parameter {
 pub struct Connections {
     /// Its `Connection` child element(s).
     #[serde(rename = "Connection", default)]
-    pub connections: Vec<Connection>,
+    pub connections: Vec<SsdConnection>,
 }
 
 /// The `<ssd:Connection>` element.
 #[derive(Debug, Clone, Deserialize)]
-pub struct Connection {
+pub struct SsdConnection {
     /// Its `startElement` attribute.
     #[serde(rename = "@startElement")]
     pub start_element: String,
@@ -280,7 +280,7 @@ pub struct Connection {
     pub annotations: Option<Annotations>,
 }
 
-impl Connection {
+impl SsdConnection {
     /// The transformation the connection applies to its value (SSP 1.0 section 5.3.3), if any.
     pub fn transformation(&self) -> Option<&'static str> {
         [
@@ -576,7 +576,7 @@ impl SystemFile {
 
     /// The parameter values bound to a component, inline or from `.ssv` files inside the system,
     /// in document order, with the files they were read from.
-    pub fn parameters(&self, component: &Component) -> Result<(Vec<Binding>, Vec<PathBuf>)> {
+    pub fn parameters(&self, component: &SsdComponent) -> Result<(Vec<Binding>, Vec<PathBuf>)> {
         let mut out = Vec::new();
         let mut files = Vec::new();
         for binding in &component.parameter_bindings.bindings {

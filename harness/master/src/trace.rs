@@ -2,8 +2,7 @@
 //! 0/1, Strings as text), numbers written with full round-trip precision so traces of two
 //! masters can be compared exactly.
 
-use crate::master::Master;
-use crate::observer::{Flow, Observer};
+use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
 use crate::system::{System, Variable};
 use anyhow::{Context, Result};
@@ -164,7 +163,7 @@ impl<S: Sink> Trace<S> {
         self.sink
     }
 
-    fn write_row(&mut self, master: &mut Master) -> Result<()> {
+    fn write_row(&mut self, master: &mut Observed) -> Result<()> {
         if self.after_inputs {
             master.pass_inputs_ahead()?;
         }
@@ -176,7 +175,7 @@ impl<S: Sink> Trace<S> {
 
 impl<S: Sink> Observer for Trace<S> {
     /// Writes a row at every `every`-th step.
-    fn observe(&mut self, master: &mut Master) -> Result<Flow> {
+    fn observe(&mut self, master: &mut Observed) -> Result<Flow> {
         if master.steps().is_multiple_of(self.every) {
             self.write_row(master)?;
         }
@@ -184,7 +183,7 @@ impl<S: Sink> Observer for Trace<S> {
     }
 
     /// Writes the row of the last point unless it was just written, and flushes the file.
-    fn finish(&mut self, master: &mut Master) -> Result<()> {
+    fn finish(&mut self, master: &mut Observed) -> Result<()> {
         if self.written != Some(master.time()) {
             self.write_row(master)?;
         }

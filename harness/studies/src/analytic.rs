@@ -5,7 +5,7 @@
 //! R_d comes from the camera (`crate::radius`) unless given, the correlation widths from the
 //! AttitudeControl FMU's jitter (`crate::jitter`), the delays from the FMUs' defaults.
 
-use crate::design::{design_track_width, Controller, DESIGN_PAIRS};
+use crate::design::{design_track_width, PaperController, DESIGN_PAIRS};
 use crate::radius::Sensor;
 use acquisition::analytic::{
     gamma_minus, gamma_plus, harmonic, p_fail_two_track, parallel_search_time, regime, scan_region_time,
@@ -23,7 +23,7 @@ use units::URAD;
 #[derive(Debug, Clone)]
 pub struct Inputs {
     /// The attitude controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// gamma [rad/s].
     pub speed: f64,
     /// sigma_n [rad]; `None`: the paper's for the controller.

@@ -9,27 +9,27 @@ use std::fmt;
 
 /// The paper's two attitude controllers (section "Spacecraft control").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Controller {
+pub enum PaperController {
     /// The 50 mHz design.
     Low,
     /// The 250 mHz design.
     Mid,
 }
 
-impl Controller {
+impl PaperController {
     /// Both, in the order of the FMU's parameter.
-    pub const ALL: [Controller; 2] = [Controller::Low, Controller::Mid];
+    pub const ALL: [PaperController; 2] = [PaperController::Low, PaperController::Mid];
 
     /// The AttitudeControl FMU's `controller` parameter.
     pub fn fmu_value(self) -> i32 {
         match self {
-            Controller::Low => 0,
-            Controller::Mid => 1,
+            PaperController::Low => 0,
+            PaperController::Mid => 1,
         }
     }
 
     /// What the paper states of its jitter.
-    pub fn paper(self) -> &'static crate::paper::Jitter {
+    pub fn paper(self) -> &'static crate::paper::JitterFigures {
         &crate::paper::JITTER[self.fmu_value() as usize]
     }
 
@@ -37,45 +37,68 @@ impl Controller {
     pub fn name(self) -> &'static str {
         self.paper().controller
     }
+}
 
-    /// As the CLI and the Python package spell it ([`std::str::FromStr`]): "low" or "mid".
-    pub fn key(self) -> &'static str {
-        match self {
-            Controller::Low => "low",
-            Controller::Mid => "mid",
-        }
+/// A choice of the studies that the CLI and Python spell by a key: every value, its key and a
+/// line of help, so that both list, parse and refuse it the same way ([`std::str::FromStr`] of
+/// each is [`Choice::from_key`]).
+pub trait Choice: Copy + PartialEq + 'static {
+    /// What is chosen, as messages name it.
+    const WHAT: &'static str;
+    /// Every value, in the order help lists them.
+    const ALL: &'static [Self];
+    /// How the CLI, Python, campaign descriptions and file names spell it.
+    fn key(self) -> &'static str;
+    /// What it means, in a few words.
+    fn help(self) -> &'static str;
+    /// The value spelled `key`, or a message naming the argument and listing every key.
+    fn from_key(key: &str) -> Result<Self, String> {
+        Self::ALL.iter().copied().find(|c| c.key() == key).ok_or_else(|| {
+            let keys: Vec<String> = Self::ALL.iter().map(|c| format!("'{}' ({})", c.key(), c.help())).collect();
+            format!("{} '{key}': expected {}", Self::WHAT, keys.join(", "))
+        })
     }
 }
 
-/// As the CLI and the Python package spell it: "low" (50 mHz) or "mid" (250 mHz).
-impl std::str::FromStr for Controller {
-    type Err = String;
-    fn from_str(choice: &str) -> Result<Controller, String> {
-        match choice {
-            "low" => Ok(Controller::Low),
-            "mid" => Ok(Controller::Mid),
-            other => Err(format!("controller '{other}': expected 'low' (50 mHz) or 'mid' (250 mHz)")),
+macro_rules! choice_from_str {
+    ($($choice:ty),*) => {$(
+        impl std::str::FromStr for $choice {
+            type Err = String;
+            fn from_str(key: &str) -> Result<$choice, String> {
+                <$choice as Choice>::from_key(key)
+            }
+        }
+    )*};
+}
+choice_from_str!(PaperController, JitterMode, ScanModel);
+
+impl Choice for PaperController {
+    const WHAT: &'static str = "controller";
+    const ALL: &'static [PaperController] = &PaperController::ALL;
+    fn key(self) -> &'static str {
+        match self {
+            PaperController::Low => "low",
+            PaperController::Mid => "mid",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            PaperController::Low => "the 50 mHz design",
+            PaperController::Mid => "the 250 mHz design",
         }
     }
 }
 
 /// Written as the FMU's parameter, as campaign descriptions always have been.
-impl serde::Serialize for Controller {
+impl serde::Serialize for PaperController {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_i32(self.fmu_value())
     }
 }
 
-/// The FMU's parameter, as campaign file names carry it.
-impl fmt::Display for Controller {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "{}", self.fmu_value())
-    }
-}
-
 /// How the platform jitter enters a single-scan campaign.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
-pub enum Jitter {
+pub enum JitterMode {
     /// The AttitudeControl jitter, continuous in time.
     #[serde(rename = "platform")]
     Platform,
@@ -87,36 +110,34 @@ pub enum Jitter {
     Off,
 }
 
-impl Jitter {
-    /// As campaign descriptions, file names and the CLI spell it.
-    pub fn name(self) -> &'static str {
+impl Choice for JitterMode {
+    const WHAT: &'static str = "jitter";
+    const ALL: &'static [JitterMode] = &[JitterMode::Platform, JitterMode::Frozen, JitterMode::Off];
+    fn key(self) -> &'static str {
         match self {
-            Jitter::Platform => "platform",
-            Jitter::Frozen => "frozen",
-            Jitter::Off => "none",
+            JitterMode::Platform => "platform",
+            JitterMode::Frozen => "frozen",
+            JitterMode::Off => "none",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            JitterMode::Platform => "the AttitudeControl jitter",
+            JitterMode::Frozen => "constant per pass, HSM only",
+            JitterMode::Off => "no jitter",
         }
     }
 }
 
-impl std::str::FromStr for Jitter {
-    type Err = String;
-    fn from_str(name: &str) -> Result<Jitter, String> {
-        [Jitter::Platform, Jitter::Frozen, Jitter::Off]
-            .into_iter()
-            .find(|j| j.name() == name)
-            .ok_or_else(|| format!("jitter '{name}': expected 'platform', 'frozen' or 'none'"))
-    }
-}
-
-impl fmt::Display for Jitter {
+impl fmt::Display for JitterMode {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(self.name())
+        f.write_str(self.key())
     }
 }
 
 /// The three models of a single scan's failure probability.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Model {
+pub enum ScanModel {
     /// The Hard Sphere Model: detection within R_d of the receiver.
     Hsm,
     /// The HSM seen through the camera's window integration.
@@ -125,30 +146,28 @@ pub enum Model {
     Exact,
 }
 
-impl Model {
-    /// As campaign descriptions, file names and the CLI spell it.
-    pub fn name(self) -> &'static str {
+impl Choice for ScanModel {
+    const WHAT: &'static str = "model";
+    const ALL: &'static [ScanModel] = &[ScanModel::Hsm, ScanModel::HsmCamera, ScanModel::Exact];
+    fn key(self) -> &'static str {
         match self {
-            Model::Hsm => "hsm",
-            Model::HsmCamera => "hsm-camera",
-            Model::Exact => "exact",
+            ScanModel::Hsm => "hsm",
+            ScanModel::HsmCamera => "hsm-camera",
+            ScanModel::Exact => "exact",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            ScanModel::Hsm => "hard sphere of radius R_d",
+            ScanModel::HsmCamera => "the HSM seen through the camera's window integration",
+            ScanModel::Exact => "through the FMUs",
         }
     }
 }
 
-impl std::str::FromStr for Model {
-    type Err = String;
-    fn from_str(name: &str) -> Result<Model, String> {
-        [Model::Hsm, Model::HsmCamera, Model::Exact]
-            .into_iter()
-            .find(|m| m.name() == name)
-            .ok_or_else(|| format!("model '{name}': expected 'hsm', 'hsm-camera' or 'exact'"))
-    }
-}
-
-impl fmt::Display for Model {
+impl fmt::Display for ScanModel {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(self.name())
+        f.write_str(self.key())
     }
 }
 
@@ -173,22 +192,21 @@ mod tests {
 
     #[test]
     fn choices_keep_the_spelling_of_earlier_campaigns() {
-        assert_eq!(serde_json::to_string(&Controller::Mid).unwrap(), "1");
-        assert_eq!(serde_json::to_string(&Jitter::Off).unwrap(), "\"none\"");
-        assert_eq!(serde_json::to_string(&Jitter::Platform).unwrap(), "\"platform\"");
-        assert_eq!(Controller::Low.to_string(), "0");
-        assert_eq!(Jitter::Off.to_string(), "none");
-        assert_eq!(Model::HsmCamera.to_string(), "hsm-camera");
-        assert_eq!(Controller::Mid.paper().rms, 1.4 * URAD);
-        for m in [Model::Hsm, Model::HsmCamera, Model::Exact] {
-            assert_eq!(m.name().parse::<Model>(), Ok(m));
+        assert_eq!(serde_json::to_string(&PaperController::Mid).unwrap(), "1");
+        assert_eq!(serde_json::to_string(&JitterMode::Off).unwrap(), "\"none\"");
+        assert_eq!(serde_json::to_string(&JitterMode::Platform).unwrap(), "\"platform\"");
+        assert_eq!(JitterMode::Off.to_string(), "none");
+        assert_eq!(ScanModel::HsmCamera.to_string(), "hsm-camera");
+        assert_eq!(PaperController::Mid.paper().rms, 1.4 * URAD);
+        for m in [ScanModel::Hsm, ScanModel::HsmCamera, ScanModel::Exact] {
+            assert_eq!(m.key().parse::<ScanModel>(), Ok(m));
         }
-        for j in [Jitter::Platform, Jitter::Frozen, Jitter::Off] {
-            assert_eq!(j.name().parse::<Jitter>(), Ok(j));
+        for j in [JitterMode::Platform, JitterMode::Frozen, JitterMode::Off] {
+            assert_eq!(j.key().parse::<JitterMode>(), Ok(j));
         }
-        assert_eq!("mid".parse::<Controller>(), Ok(Controller::Mid));
-        assert!("high".parse::<Controller>().unwrap_err().contains("'low'"));
-        assert!("hsm2".parse::<Model>().unwrap_err().contains("'hsm-camera'"));
+        assert_eq!("mid".parse::<PaperController>(), Ok(PaperController::Mid));
+        assert!("high".parse::<PaperController>().unwrap_err().contains("'low'"));
+        assert!("hsm2".parse::<ScanModel>().unwrap_err().contains("'hsm-camera'"));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! imported and stepped by the master on its default parameters: RMS, PSD, auto-correlation and
 //! its widths (paper section "Spacecraft control", Fig. 2).
 
-use crate::design::Controller;
+use crate::design::PaperController;
 use anyhow::{Context, Result};
 use attitude_control_variables::Variables;
 use master::{Flow, Jacobi, Master, Observer, System, Variable};
@@ -46,7 +46,7 @@ struct Series {
 }
 
 impl Observer for Series {
-    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+    fn observe(&mut self, m: &mut master::Observed) -> Result<Flow> {
         if m.steps() > 0 {
             for (v, s) in self.variables.iter().zip(&mut self.samples) {
                 s.push(m.real(v)?);
@@ -57,7 +57,7 @@ impl Observer for Series {
 }
 
 /// Runs the jitter of `controller` for `duration` seconds.
-pub fn measure(fmu: &Path, controller: Controller, duration: f64, seed: i32) -> Result<Statistics> {
+pub fn measure(fmu: &Path, controller: PaperController, duration: f64, seed: i32) -> Result<Statistics> {
     let sets =
         [format!("AttitudeControl.controller={}", controller.fmu_value()), format!("AttitudeControl.seed={seed}")];
     let mut system = System::single(fmu, &sets, master::Conformance::Strict)?;

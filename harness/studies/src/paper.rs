@@ -6,12 +6,12 @@
 //! The design inputs the paper chooses (sigma_uc, F, the 4.55 % design failure rate) are what a
 //! study starts from, not what it finds: they are in [`crate::design`].
 
-use crate::design::Controller;
+use crate::design::PaperController;
 use crate::URAD;
 
 /// The platform jitter of one attitude controller (section "Spacecraft control", Fig. 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Jitter {
+pub struct JitterFigures {
     /// How the paper names the controller.
     pub controller: &'static str,
     /// RMS jitter per axis, sigma_n [rad].
@@ -24,9 +24,9 @@ pub struct Jitter {
 
 /// The jitter of the low (50 mHz) and mid (250 mHz) controllers, in the order of the FMU's
 /// `controller` parameter (0, 1).
-pub const JITTER: [Jitter; 2] = [
-    Jitter { controller: "low (50 mHz design)", rms: 0.7 * URAD, tau_0: 13.2, tau_half: 5.5 },
-    Jitter { controller: "mid (250 mHz design)", rms: 1.4 * URAD, tau_0: 2.4, tau_half: 0.9 },
+pub const JITTER: [JitterFigures; 2] = [
+    JitterFigures { controller: "low (50 mHz design)", rms: 0.7 * URAD, tau_0: 13.2, tau_half: 5.5 },
+    JitterFigures { controller: "mid (250 mHz design)", rms: 1.4 * URAD, tau_0: 2.4, tau_half: 0.9 },
 ];
 
 /// R_d read off Fig. 3 at the scan speeds the text quotes: (gamma [rad/s], R_d [rad]).
@@ -37,7 +37,7 @@ pub const RADIUS_OF_DETECTION: [(f64, f64); 4] =
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
     /// The attitude controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// Scan speed gamma [rad/s].
     pub speed: f64,
     /// R_d at that speed (Fig. 3) [rad].
@@ -49,8 +49,8 @@ pub struct OperatingPoint {
 
 /// Fig. 4: the mid controller at 30 urad/s and the low one at 6 urad/s.
 pub const FIG4: [OperatingPoint; 2] = [
-    OperatingPoint { controller: Controller::Mid, speed: 30.0 * URAD, rd: 2.7 * URAD, track_width: 3.5 * URAD },
-    OperatingPoint { controller: Controller::Low, speed: 6.0 * URAD, rd: 3.0 * URAD, track_width: 5.7 * URAD },
+    OperatingPoint { controller: PaperController::Mid, speed: 30.0 * URAD, rd: 2.7 * URAD, track_width: 3.5 * URAD },
+    OperatingPoint { controller: PaperController::Low, speed: 6.0 * URAD, rd: 3.0 * URAD, track_width: 5.7 * URAD },
 ];
 
 /// Fig. 5: the speeds gamma_- and gamma_+ that bound the regime where jitter decorrelates from

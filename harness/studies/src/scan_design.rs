@@ -16,7 +16,7 @@
 //! their upper bound lies within `Sampling::precision` of the estimate. Peeking at the interval
 //! at every doubling makes a decision's error a little larger than the interval's nominal 2.5 %.
 
-use crate::design::{Controller, Jitter, Model};
+use crate::design::{JitterMode, PaperController, ScanModel};
 use crate::plot::Pattern;
 use crate::radius::Sensor;
 use crate::single_scan::{Campaign, Exact, ScanSetup, Tally};
@@ -33,9 +33,9 @@ use units::URAD;
 
 /// What to design.
 #[derive(Debug, Clone)]
-pub struct Options {
+pub struct DesignOptions {
     /// The controllers to design for.
-    pub controllers: Vec<Controller>,
+    pub controllers: Vec<PaperController>,
     /// The allowed P_fail.
     pub target: f64,
     /// The two-sided level of the Clopper-Pearson interval whose upper bound must stay at or
@@ -58,7 +58,7 @@ pub struct Options {
     /// Where the campaigns are kept (resumable).
     pub campaigns: PathBuf,
     /// How the jitter enters (the platform's; off for the check against 2 R_d).
-    pub jitter: Jitter,
+    pub jitter: JitterMode,
     /// Whether the sensitivity of the best design is computed.
     pub sensitivity: bool,
 }
@@ -194,7 +194,7 @@ pub struct Sensitivity {
 #[derive(Debug, Clone, Serialize)]
 pub struct ControllerDesign {
     /// The controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// Per speed.
     pub speeds: Vec<SpeedDesign>,
     /// The speed of least exact T_ms: the design to fly.
@@ -455,7 +455,7 @@ fn knobs() -> Vec<Knob> {
 /// width: a worker holds the loaded system, its overrides and the long steps' reach (which
 /// depend on the speed, not on the width); a run sets the width.
 struct ExactTrials<'a> {
-    o: &'a Options,
+    o: &'a DesignOptions,
     computed: &'a Cell<u64>,
     setup: ScanSetup,
     sets: Vec<String>,
@@ -469,7 +469,7 @@ impl Trials for ExactTrials<'_> {
         let e = Exact { sets: self.sets.clone(), ..Exact::new(setup, self.o.system.clone(), true) };
         let name = format!(
             "design-c{}-g{:.4}-d{:.6}-u{:.4}-f{}-j{}{}-s{}.jsonl",
-            setup.controller,
+            setup.controller.fmu_value(),
             setup.speed / URAD,
             track_width / URAD,
             setup.sigma_uc / URAD,
@@ -487,9 +487,9 @@ impl Trials for ExactTrials<'_> {
 }
 
 /// The scan of a speed: the paper's design there, with the options' sigma_uc, F and jitter.
-fn setup(o: &Options, controller: Controller, speed: f64) -> Result<ScanSetup> {
+fn setup(o: &DesignOptions, controller: PaperController, speed: f64) -> Result<ScanSetup> {
     Campaign {
-        model: Model::Exact,
+        model: ScanModel::Exact,
         controller,
         speed,
         track_width: None,
@@ -502,15 +502,15 @@ fn setup(o: &Options, controller: Controller, speed: f64) -> Result<ScanSetup> {
     .setup()
 }
 
-fn scan(o: &Options, speed: f64, sigma_uc: f64) -> Objective {
+fn scan(o: &DesignOptions, speed: f64, sigma_uc: f64) -> Objective {
     Objective { speed, sigma_uc, confidence: o.confidence, target: o.target, level: o.level }
 }
 
 /// The design at one speed.
-fn design_at(o: &Options, computed: &Cell<u64>, controller: Controller, speed: f64) -> Result<SpeedDesign> {
+fn design_at(o: &DesignOptions, computed: &Cell<u64>, controller: PaperController, speed: f64) -> Result<SpeedDesign> {
     let s = setup(o, controller, speed)?;
     let sc = scan(o, speed, s.sigma_uc);
-    let sigma_n = if o.jitter == Jitter::Off { 0.0 } else { s.sigma_n };
+    let sigma_n = if o.jitter == JitterMode::Off { 0.0 } else { s.sigma_n };
     let analytic_width = if sigma_n > 0.0 { s.track_width } else { 2.0 * s.rd };
     let mut trials = ExactTrials { o, computed, setup: s, sets: Vec::new(), tag: String::new(), workers: Vec::new() };
     let (largest_allowed, exact, mut evaluations) = search(&mut trials, sc, o.sampling, analytic_width)?;
@@ -542,9 +542,9 @@ fn design_at(o: &Options, computed: &Cell<u64>, controller: Controller, speed: f
 
 /// The chosen design's sensitivity: each knob at 0.9 and 1.1.
 fn sensitivity(
-    o: &Options,
+    o: &DesignOptions,
     computed: &Cell<u64>,
-    controller: Controller,
+    controller: PaperController,
     best: &SpeedDesign,
 ) -> Result<Vec<Sensitivity>> {
     // The values the knobs scale are the system's (its parameters, or its FMUs' start values).
@@ -582,7 +582,7 @@ fn sensitivity(
 }
 
 /// Designs every controller at every speed.
-pub fn compute(o: &Options) -> Result<Design> {
+pub fn compute(o: &DesignOptions) -> Result<Design> {
     let fraction = |x: f64| x > 0.0 && x < 1.0;
     if !fraction(o.target) || !fraction(o.level) {
         bail!("the target P_fail ({}) and the confidence level ({}) lie between 0 and 1", o.target, o.level);
@@ -643,7 +643,7 @@ impl Design {
             self.computed
         );
         for c in &self.controllers {
-            let _ = writeln!(m, "## Controller {}\n", c.controller.name());
+            let _ = writeln!(m, "## PaperController {}\n", c.controller.name());
             let _ = writeln!(
                 m,
                 "| gamma | R_d | analytic D_t | P_tot | exact P_fail there [{level} %] | within target | T_ms analytic | T_ms with exact P_fail | exact D_t | exact P_fail [{level} %] | exact T_ms | saved | effective R_d [interval] |"

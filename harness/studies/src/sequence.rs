@@ -197,7 +197,7 @@ pub struct Recording<'a> {
 impl master::Observer for Recording<'_> {
     /// Reads the event outputs. The link counts as established once the receiver sees the beam
     /// the scanner sent after re-pointing, one light time after it.
-    fn observe(&mut self, m: &mut Master) -> Result<Flow> {
+    fn observe(&mut self, m: &mut master::Observed) -> Result<Flow> {
         let t = m.time();
         for (k, arm) in self.arms.iter().enumerate() {
             let v = &arm.vars;

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 /// What to simulate.
 #[derive(Debug, Clone, Default)]
-pub struct Options {
+pub struct SimulationOptions {
     /// A `.fmu`, or an `.ssp`/`.ssd` system.
     pub path: PathBuf,
     /// Where FMUs a system names but does not hold are taken from.
@@ -62,7 +62,10 @@ pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String], conformance: Con
 }
 
 /// Runs `o`, its trace made by `trace` from the loaded system and the steps between rows.
-pub fn simulate<S: Sink>(o: &Options, trace: impl FnOnce(&System, u64) -> Result<Trace<S>>) -> Result<Simulated<S>> {
+pub fn simulate<S: Sink>(
+    o: &SimulationOptions,
+    trace: impl FnOnce(&System, u64) -> Result<Trace<S>>,
+) -> Result<Simulated<S>> {
     let mut system = load(&o.path, &o.fmu_dirs, &o.sets, o.conformance)?;
     o.coupling.apply(&mut system);
     let step = o

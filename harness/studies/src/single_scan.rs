@@ -1,12 +1,13 @@
 //! Single-scan Monte Carlo campaigns of the acquisition failure probability, with the Hard
-//! Sphere Model, the HSM seen through the camera's windows, or exactly, through the FMUs stepped
+//! Sphere ScanModel, the HSM seen through the camera's windows, or exactly, through the FMUs stepped
 //! by the master.
 //!
 //! Every run draws the receiver from the pointing uncertainty (N(0, sigma_uc^2) per axis) and
 //! scans once. P_fail counts misses among receivers inside R_uc; the share outside is reported
 //! separately.
 
-use crate::design::{Controller, Jitter, Model};
+use crate::design::Choice as _;
+use crate::design::{JitterMode, PaperController, ScanModel};
 use crate::naming::variable;
 use crate::radius::Sensor;
 use crate::systems::SingleScan;
@@ -42,7 +43,7 @@ pub struct ScanRecord {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ScanSetup {
     /// The attitude controller whose jitter the platform has.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// Scan speed gamma [rad/s].
     pub speed: f64,
     /// Track width D_t [rad].
@@ -54,7 +55,7 @@ pub struct ScanSetup {
     /// Radius of detection R_d of the HSM [rad].
     pub rd: f64,
     /// How the jitter enters.
-    pub jitter: Jitter,
+    pub jitter: JitterMode,
     /// Jitter sigma_n of the frozen-per-pass HSM and the analytical model [rad].
     pub sigma_n: f64,
 }
@@ -63,7 +64,7 @@ impl ScanSetup {
     /// The paper's design at one speed: R_d from the camera, the paper's sigma_n of the
     /// controller, the track width for an analytical 4.55 % (Eq. P_tot, N = 3), sigma_uc 14.5
     /// urad, F = 3.44 and the platform jitter.
-    pub fn design(controller: Controller, speed: f64) -> Result<ScanSetup> {
+    pub fn design(controller: PaperController, speed: f64) -> Result<ScanSetup> {
         let rd = Sensor::defaults()?.rd(speed, 1.0 * URAD)?;
         let sigma_n = controller.paper().rms;
         let track_width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
@@ -74,7 +75,7 @@ impl ScanSetup {
             sigma_uc: crate::design::sigma_uc(),
             confidence: crate::design::confidence(),
             rd,
-            jitter: Jitter::Platform,
+            jitter: JitterMode::Platform,
             sigma_n,
         })
     }
@@ -152,7 +153,7 @@ impl Experiment for Hsm {
     }
 
     fn describe(&self) -> Result<serde_json::Value> {
-        Ok(serde_json::json!({"model": Model::Hsm.name(), "setup": self.0, "jitter": attitude::REALISATION}))
+        Ok(serde_json::json!({"model": ScanModel::Hsm.key(), "setup": self.0, "jitter": attitude::REALISATION}))
     }
 
     fn worker(&self) -> Result<()> {
@@ -163,9 +164,9 @@ impl Experiment for Hsm {
         let s = &self.0;
         let receiver = s.receiver(seed)?;
         let jitter = match s.jitter {
-            Jitter::Platform => RadialJitter::Platform(s.jitter_config()?),
-            Jitter::Frozen => RadialJitter::FrozenPerPass { sigma: s.sigma_n },
-            Jitter::Off => RadialJitter::None,
+            JitterMode::Platform => RadialJitter::Platform(s.jitter_config()?),
+            JitterMode::Frozen => RadialJitter::FrozenPerPass { sigma: s.sigma_n },
+            JitterMode::Off => RadialJitter::None,
         };
         // Ten samples while the beam crosses the detection radius.
         let detection = Detection::Sphere { rd: s.rd, dt: s.rd / s.speed / 10.0 };
@@ -188,7 +189,7 @@ impl Experiment for HsmCamera {
     }
 
     fn describe(&self) -> Result<serde_json::Value> {
-        Ok(serde_json::json!({"model": Model::HsmCamera.name(), "setup": self.0, "jitter": attitude::REALISATION}))
+        Ok(serde_json::json!({"model": ScanModel::HsmCamera.key(), "setup": self.0, "jitter": attitude::REALISATION}))
     }
 
     /// The camera and the distance beyond which its windows cannot fill.
@@ -224,7 +225,7 @@ pub struct Exact {
     pub step: Option<f64>,
     /// How the master couples the FMUs.
     pub coupling: crate::coupling::Coupling,
-    /// Long steps wherever the beam cannot come near the receiver (`master::Coarse`, on the
+    /// Long steps wherever the beam cannot come near the receiver (`master::LongSteps`, on the
     /// IfpMirror's `reach_time` and the camera's `window_end`), the base step near it; `false`:
     /// the base step throughout, as any master would take it.
     pub long_steps: bool,
@@ -310,7 +311,7 @@ impl Experiment for Exact {
 
     fn describe(&self) -> Result<serde_json::Value> {
         let mut d = serde_json::json!({
-            "model": Model::Exact.name(),
+            "model": ScanModel::Exact.key(),
             "setup": self.setup,
             "jitter": attitude::REALISATION,
             "system": self.system.file_name().map(|f| f.to_string_lossy().to_string()),
@@ -361,7 +362,7 @@ impl Experiment for Exact {
         w.fresh = false;
         let step = self.step.unwrap_or_else(|| s.camera_step());
         let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
-        let quiet = s.jitter == Jitter::Off;
+        let quiet = s.jitter == JitterMode::Off;
         let n = SingleScan::names();
         let sets = [
             (&n.attitude, "controller", s.controller.fmu_value().to_string()),
@@ -396,7 +397,7 @@ impl Experiment for Exact {
                 for (name, value) in [("watch_x", receiver[0]), ("watch_y", receiver[1]), ("watch_reach", reach)] {
                     w.system.set(&variable(&n.mirror, name), &value.to_string())?;
                 }
-                master::Coarse::boxed(
+                master::LongSteps::boxed(
                     self.coupling.algorithm(),
                     vec![reach_time],
                     Some((window_end, s.camera_window())),
@@ -423,9 +424,9 @@ impl Experiment for Exact {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Campaign {
     /// The model of the scan.
-    pub model: Model,
+    pub model: ScanModel,
     /// The attitude controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// Scan speed gamma [rad/s].
     pub speed: f64,
     /// Track width D_t [rad]; `None`: the design width (an analytical 4.55 %).
@@ -435,7 +436,7 @@ pub struct Campaign {
     /// Confidence factor F of the scan region.
     pub confidence: f64,
     /// How the platform jitter enters.
-    pub jitter: Jitter,
+    pub jitter: JitterMode,
     /// The single-scan system of the exact model.
     pub system: PathBuf,
     /// Exact model: long steps where the beam cannot come near the receiver.
@@ -466,11 +467,11 @@ impl InvalidOption {
 /// width in urad as given ("auto" for the design width).
 #[allow(clippy::too_many_arguments)]
 pub fn results_name(
-    model: Model,
-    controller: Controller,
+    model: ScanModel,
+    controller: PaperController,
     speed_urad: f64,
     track_width_urad: Option<f64>,
-    jitter: Jitter,
+    jitter: JitterMode,
     runs: u64,
     seed: u64,
     base_steps: bool,
@@ -479,7 +480,7 @@ pub fn results_name(
         "{model}-c{}-g{speed_urad}-d{}-j{jitter}-n{runs}-s{seed}{}.jsonl",
         controller.key(),
         track_width_urad.map_or("auto".into(), |d| d.to_string()),
-        if base_steps && model == Model::Exact { "-base" } else { "" }
+        if base_steps && model == ScanModel::Exact { "-base" } else { "" }
     )
 }
 
@@ -571,16 +572,16 @@ pub enum ScanWorker {
 impl Scan {
     /// `model` on `exact.setup`, the exact model stepping `exact`'s system; refused where the
     /// model cannot run the setup's jitter.
-    pub fn new(model: Model, exact: Exact) -> Result<Scan> {
+    pub fn new(model: ScanModel, exact: Exact) -> Result<Scan> {
         let jitter = exact.setup.jitter;
         Ok(match model {
-            Model::Hsm => Scan::Hsm(Hsm(exact.setup)),
-            Model::HsmCamera if jitter != Jitter::Platform => bail!("hsm-camera runs the platform jitter only"),
-            Model::HsmCamera => Scan::HsmCamera(HsmCamera(exact.setup)),
-            Model::Exact if jitter == Jitter::Frozen => {
+            ScanModel::Hsm => Scan::Hsm(Hsm(exact.setup)),
+            ScanModel::HsmCamera if jitter != JitterMode::Platform => bail!("hsm-camera runs the platform jitter only"),
+            ScanModel::HsmCamera => Scan::HsmCamera(HsmCamera(exact.setup)),
+            ScanModel::Exact if jitter == JitterMode::Frozen => {
                 bail!("the exact model runs the AttitudeControl FMU: jitter platform or none")
             }
-            Model::Exact => Scan::Exact(exact),
+            ScanModel::Exact => Scan::Exact(exact),
         })
     }
 
@@ -641,7 +642,14 @@ impl Experiment for Scan {
 /// Runs, or resumes from `results`, a campaign of `runs` scans of `model` on `exact.setup`, the
 /// run seeds derived from `seed`, and returns its statistics; the exact model steps `exact`'s
 /// system, the HSMs read only its setup.
-pub fn execute(model: Model, exact: Exact, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<Summary> {
+pub fn execute(
+    model: ScanModel,
+    exact: Exact,
+    runs: u64,
+    seed: u64,
+    results: &Path,
+    threads: usize,
+) -> Result<Summary> {
     campaign::execute::<_, Tally>(&Scan::new(model, exact)?, runs, seed, results, threads).map(|t| t.summary())
 }
 
@@ -696,10 +704,10 @@ mod tests {
     use acquisition::hsm::frozen_p_fail;
     use acquisition::p_tot;
 
-    fn setup(jitter: Jitter) -> ScanSetup {
+    fn setup(jitter: JitterMode) -> ScanSetup {
         let rd = 2.7 * URAD;
         ScanSetup {
-            controller: Controller::Mid,
+            controller: PaperController::Mid,
             speed: 30.0 * URAD,
             track_width: design_track_width(rd, 1.4 * URAD).unwrap(),
             sigma_uc: crate::design::sigma_uc(),
@@ -713,7 +721,7 @@ mod tests {
     #[test]
     fn hsm_with_frozen_jitter_reproduces_the_analytical_model() {
         let dir = tempfile::tempdir().unwrap();
-        let s = setup(Jitter::Frozen);
+        let s = setup(JitterMode::Frozen);
         let summary =
             campaign::execute::<_, Tally>(&Hsm(s), 4000, 3, &dir.path().join("r.jsonl"), 2).unwrap().summary();
         // Eq. P_tot, and the same assumption on the true spiral.
@@ -732,7 +740,7 @@ mod tests {
     #[test]
     fn hsm_without_jitter_finds_every_receiver_inside_when_tracks_overlap() {
         let dir = tempfile::tempdir().unwrap();
-        let s = campaign::execute::<_, Tally>(&Hsm(setup(Jitter::Off)), 300, 5, &dir.path().join("r.jsonl"), 2)
+        let s = campaign::execute::<_, Tally>(&Hsm(setup(JitterMode::Off)), 300, 5, &dir.path().join("r.jsonl"), 2)
             .unwrap()
             .summary();
         assert_eq!(s.p_fail.successes, 0);

@@ -25,7 +25,7 @@ pub const STEPS: [f64; 8] = [0.001, 0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
 pub const SPEEDS: [f64; 2] = [6.0 * URAD, 200.0 * URAD];
 
 /// What the study runs and where it writes.
-pub struct Options {
+pub struct StepStudyOptions {
     /// The packaged FMUs and systems.
     pub fmu_dir: PathBuf,
     /// Where step-size.md, .svg and .json go.
@@ -135,7 +135,7 @@ fn advise(sequences: &[SequencePoint], scans: &[ScanPoint], input_derivatives: b
 }
 
 /// Runs (or resumes) every campaign of the study.
-pub fn compute(o: &Options) -> Result<Study> {
+pub fn compute(o: &StepStudyOptions) -> Result<Study> {
     let mut sequences = Vec::new();
     for (system, runs) in [("arm", o.arm_runs), ("constellation", o.constellation_runs)] {
         for coupling in Coupling::ALL {
@@ -162,7 +162,7 @@ pub fn compute(o: &Options) -> Result<Study> {
     }
     let mut scans = Vec::new();
     for speed in SPEEDS {
-        let setup = ScanSetup::design(crate::design::Controller::Low, speed)?;
+        let setup = ScanSetup::design(crate::design::PaperController::Low, speed)?;
         let own = setup.camera_step();
         // Steps the scan can take in a reasonable time: at 6 urad/s a scan lasts minutes.
         let mut steps: Vec<f64> = STEPS.iter().copied().filter(|&h| h >= own / 10.0).chain([own]).collect();
@@ -196,7 +196,7 @@ pub fn compute(o: &Options) -> Result<Study> {
 }
 
 /// docs/step-size.md: the tables and what they tell a user choosing a step.
-pub fn markdown(study: &Study, o: &Options, command: &str) -> String {
+pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
     let mut m = String::new();
     let _ = writeln!(
         m,
@@ -351,7 +351,7 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
 
 /// Computes the study and writes docs/step-size.md, its plot and data into `o.out`; returns the
 /// report's path.
-pub fn run(o: &Options, command: &str) -> Result<PathBuf> {
+pub fn run(o: &StepStudyOptions, command: &str) -> Result<PathBuf> {
     let study = compute(o)?;
     std::fs::create_dir_all(&o.out)?;
     let md = o.out.join("step-size.md");

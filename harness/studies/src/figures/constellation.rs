@@ -4,7 +4,7 @@
 
 use super::{Comparison, Context, Figure, Unit};
 use crate::coupling::Coupling;
-use crate::design::Controller;
+use crate::design::PaperController;
 use crate::sequence::{EstablishedTimes, FullSequence};
 use anyhow::Result;
 use serde::Serialize;
@@ -52,7 +52,7 @@ pub fn compute(c: &Context) -> Result<Constellation> {
         let e = FullSequence {
             system: o.fmu_dir.join(format!("{name}.ssp")),
             fmu_dirs: Vec::new(),
-            sigma_n: Controller::Low.paper().rms,
+            sigma_n: PaperController::Low.paper().rms,
             step: None,
             coupling: Coupling::default(),
         };

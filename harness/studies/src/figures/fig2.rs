@@ -3,7 +3,7 @@
 //! tau_0 and tau_1/2 (paper section "Spacecraft control").
 
 use super::{Comparison, Context, Figure};
-use crate::design::Controller;
+use crate::design::PaperController;
 use crate::jitter::Statistics;
 use crate::plot::Pattern;
 use anyhow::Result;
@@ -24,18 +24,18 @@ pub struct Fig2 {
     /// The AttitudeControl seed.
     pub seed: i32,
     /// Each controller with its measured statistics.
-    pub controllers: Vec<(Controller, Statistics)>,
+    pub controllers: Vec<(PaperController, Statistics)>,
 }
 
 /// Both controllers' jitter from the reproduction's measurements.
 pub fn compute(c: &mut Context) -> Result<Fig2> {
-    let controllers = Controller::ALL.iter().map(|&k| Ok((k, c.jitter(k)?))).collect::<Result<_>>()?;
+    let controllers = PaperController::ALL.iter().map(|&k| Ok((k, c.jitter(k)?))).collect::<Result<_>>()?;
     Ok(Fig2 { duration: c.jitter_duration(), seed: super::JITTER_SEED, controllers })
 }
 
 impl Fig2 {
     /// Measures `controllers` on the AttitudeControl FMU at `fmu` for `duration` seconds.
-    pub fn measure(fmu: &Path, controllers: &[Controller], duration: f64, seed: i32) -> Result<Fig2> {
+    pub fn measure(fmu: &Path, controllers: &[PaperController], duration: f64, seed: i32) -> Result<Fig2> {
         let controllers = controllers
             .iter()
             .map(|&k| Ok((k, crate::jitter::measure(fmu, k, duration, seed)?)))
@@ -102,7 +102,7 @@ impl Figure for Fig2 {
     /// The PSD (as ASD) with the cumulative RMS on top, the auto-correlation below.
     fn svg(&self, path: &Path) -> Result<()> {
         const COLOURS: [RGBColor; 2] = [RGBColor(200, 30, 30), RGBColor(30, 60, 200)];
-        let colour = |k: &Controller| COLOURS[k.fmu_value() as usize];
+        let colour = |k: &PaperController| COLOURS[k.fmu_value() as usize];
         crate::plot::svg(path, (900, 900), |root| {
             let (top, bottom) = root.split_vertically(470);
             let mut psd = crate::plot::chart(&top, "Fig. 2 (top): jitter ASD (solid) and cumulative RMS (dashed)")

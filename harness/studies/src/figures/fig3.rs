@@ -3,7 +3,7 @@
 //! (paper section "Radius of detection"); with the widths at the two operating points of Fig. 4.
 
 use super::{speed_text, Comparison, Figure};
-use crate::design::Controller;
+use crate::design::PaperController;
 use crate::paper::{FIG4, RADIUS_OF_DETECTION};
 use crate::plot::Pattern;
 use crate::radius::{table, Row, Sensor, PAIRS, TARGETS};
@@ -41,7 +41,7 @@ pub struct Quoted {
 #[derive(Debug, Clone, Serialize)]
 pub struct OperatingPoint {
     /// The controller (its paper sigma_n).
-    pub controller: Controller,
+    pub controller: PaperController,
     /// gamma [rad/s].
     pub speed: f64,
     /// Whose R_d: ours (`false`) or the paper's (`true`).

@@ -4,7 +4,7 @@
 //! controlled experiment that separates sigma_n from the jitter's correlation between passes.
 
 use super::{interval, pct, Comparison, Context, Figure, Point};
-use crate::design::{self, design_track_width, Controller, Jitter, Model, DESIGN_P_FAIL};
+use crate::design::{self, design_track_width, JitterMode, PaperController, ScanModel, DESIGN_P_FAIL};
 use crate::paper::FIG4;
 use crate::plot::Pattern;
 use crate::single_scan::{ScanSetup, Summary};
@@ -48,7 +48,7 @@ pub struct WidthPoint {
 #[derive(Debug, Clone, Serialize)]
 pub struct Panel {
     /// The controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// gamma [rad/s].
     pub speed: f64,
     /// Our R_d at gamma [rad].
@@ -106,11 +106,14 @@ pub fn compute(c: &mut Context) -> Result<Fig4> {
         let mut points = Vec::new();
         for &d in &grid {
             let setup = c.scan(controller, speed, d, rd);
-            let hsm = c.campaign(Model::Hsm, setup, runs)?;
-            let frozen =
-                c.campaign(Model::Hsm, ScanSetup { jitter: Jitter::Frozen, sigma_n: our_sigma, ..setup }, runs)?;
-            let exact = c.campaign(Model::Exact, setup, runs)?;
-            let camera = c.campaign(Model::HsmCamera, setup, runs)?;
+            let hsm = c.campaign(ScanModel::Hsm, setup, runs)?;
+            let frozen = c.campaign(
+                ScanModel::Hsm,
+                ScanSetup { jitter: JitterMode::Frozen, sigma_n: our_sigma, ..setup },
+                runs,
+            )?;
+            let exact = c.campaign(ScanModel::Exact, setup, runs)?;
+            let camera = c.campaign(ScanModel::HsmCamera, setup, runs)?;
             points.push(WidthPoint {
                 track_width: d,
                 p_tot: p_tot(d, rd, sigma, 3),
@@ -145,7 +148,7 @@ pub fn compute(c: &mut Context) -> Result<Fig4> {
 
 impl Fig4 {
     /// The panel of `controller`.
-    pub fn panel(&self, controller: Controller) -> Option<&Panel> {
+    pub fn panel(&self, controller: PaperController) -> Option<&Panel> {
         self.panels.iter().find(|p| p.controller == controller)
     }
 }

@@ -4,7 +4,7 @@
 //! P_fail = P_lim E_r[1 - r_xx(2 pi r / gamma)] from our jitter's auto-correlation.
 
 use super::{interval, pct, speed_text, Comparison, Context, Figure};
-use crate::design::{self, design_track_width, Controller, Model, DESIGN_P_FAIL};
+use crate::design::{self, design_track_width, PaperController, ScanModel, DESIGN_P_FAIL};
 use crate::plot::Pattern;
 use crate::single_scan::Summary;
 use acquisition::analytic::{correlated_p_fail, gamma_minus, gamma_plus};
@@ -22,7 +22,7 @@ pub const FILE: &str = "fig5_p_fail_speed.svg";
 #[derive(Debug, Clone, Serialize)]
 pub struct SpeedPoint {
     /// The controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// gamma [rad/s].
     pub speed: f64,
     /// R_d at gamma [rad].
@@ -43,7 +43,7 @@ pub struct SpeedPoint {
 #[derive(Debug, Clone, Serialize)]
 pub struct Regime {
     /// The controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// gamma_- = 2 R_d / tau_1/2 [rad/s], R_d taken at gamma_- itself.
     pub gamma_minus: f64,
     /// gamma_+ [rad/s].
@@ -64,7 +64,7 @@ pub struct Fig5 {
     /// Per controller.
     pub regimes: Vec<Regime>,
     /// The correlated-passes approximation against gamma [rad/s], per controller.
-    pub curves: Vec<(Controller, Vec<(f64, f64)>)>,
+    pub curves: Vec<(PaperController, Vec<(f64, f64)>)>,
 }
 
 /// The jitter measured on our AttitudeControl FMU as its normalised auto-correlation, a function
@@ -90,7 +90,7 @@ pub fn compute(c: &mut Context) -> Result<Fig5> {
         &[0.2, 0.5, 1.0, 2.0, 4.0, 6.0, 10.0, 20.0, 30.0, 60.0, 100.0, 200.0, 500.0]
     };
     let mut fig = Fig5 { runs, points: Vec::new(), regimes: Vec::new(), curves: Vec::new() };
-    for controller in Controller::ALL {
+    for controller in PaperController::ALL {
         let sigma = controller.paper().rms;
         let stats = c.jitter(controller)?;
         let (tau_0, tau_half) = (stats.tau_0, stats.tau_half);
@@ -110,9 +110,9 @@ pub fn compute(c: &mut Context) -> Result<Fig5> {
             let rd = c.rd(speed)?;
             let track_width = design_track_width(rd, sigma).context("design width")?;
             let setup = c.scan(controller, speed, track_width, rd);
-            let exact = c.campaign(Model::Exact, setup, runs)?;
-            let hsm = c.campaign(Model::Hsm, setup, runs)?;
-            let camera = c.campaign(Model::HsmCamera, setup, runs)?;
+            let exact = c.campaign(ScanModel::Exact, setup, runs)?;
+            let hsm = c.campaign(ScanModel::Hsm, setup, runs)?;
+            let camera = c.campaign(ScanModel::HsmCamera, setup, runs)?;
             fig.points.push(SpeedPoint {
                 controller,
                 speed,
@@ -130,7 +130,7 @@ pub fn compute(c: &mut Context) -> Result<Fig5> {
 
 impl Fig5 {
     /// The points of `controller`, slowest first.
-    pub fn of(&self, controller: Controller) -> impl Iterator<Item = &SpeedPoint> {
+    pub fn of(&self, controller: PaperController) -> impl Iterator<Item = &SpeedPoint> {
         self.points.iter().filter(move |p| p.controller == controller)
     }
 }
@@ -162,7 +162,7 @@ impl Figure for Fig5 {
                 WHY,
             ));
         }
-        for controller in Controller::ALL {
+        for controller in PaperController::ALL {
             let name = controller.name();
             let mine: Vec<&SpeedPoint> = self.of(controller).collect();
             let Some(peak) = mine.iter().max_by(|a, b| a.exact.p_fail.value.total_cmp(&b.exact.p_fail.value)) else {

@@ -3,7 +3,7 @@
 
 use super::fig5::Fig5;
 use super::{speed_text, Comparison, Figure};
-use crate::design::{self, Controller, DESIGN_P_FAIL};
+use crate::design::{self, PaperController, DESIGN_P_FAIL};
 use crate::plot::Pattern;
 use acquisition::analytic::{multi_scan_time, single_scan_time};
 use anyhow::Result;
@@ -20,7 +20,7 @@ pub const FILE: &str = "fig6_search_time_speed.svg";
 #[derive(Debug, Clone, Serialize)]
 pub struct SearchTime {
     /// The controller.
-    pub controller: Controller,
+    pub controller: PaperController,
     /// gamma [rad/s].
     pub speed: f64,
     /// T_ms with the exact P_fail [s].
@@ -69,7 +69,7 @@ impl Figure for Fig6 {
                 let p = self
                     .points
                     .iter()
-                    .find(|p| p.controller == Controller::Low && (p.speed - speed).abs() < 1e-9 * URAD)?;
+                    .find(|p| p.controller == PaperController::Low && (p.speed - speed).abs() < 1e-9 * URAD)?;
                 Some(Comparison::value(
                     format!("Fig. 6, low: T_ms at {} urad/s [s]", speed_text(speed)),
                     paper,
@@ -114,7 +114,7 @@ impl Figure for Fig6 {
                 ("scan speed gamma [urad/s]", crate::plot::plain),
                 ("T_ms [s]", crate::plot::plain),
             )?;
-            for controller in Controller::ALL {
+            for controller in PaperController::ALL {
                 let colour = [RGBColor(30, 60, 200), RGBColor(200, 30, 30)][controller.fmu_value() as usize];
                 let name = controller.name();
                 let mine: Vec<&SearchTime> = self.points.iter().filter(|p| p.controller == controller).collect();

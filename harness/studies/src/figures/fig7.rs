@@ -5,7 +5,7 @@
 
 use super::fig4::Fig4;
 use super::{pct, Comparison, Context, Figure, Point};
-use crate::design::{self, Controller, DESIGN_PAIRS, WIDER_CONFIDENCE};
+use crate::design::{self, PaperController, DESIGN_PAIRS, WIDER_CONFIDENCE};
 use crate::paper::FIG7;
 use crate::plot::Pattern;
 use acquisition::analytic::{multi_scan_time, single_scan_time};
@@ -72,12 +72,12 @@ fn confidences() -> [f64; 2] {
 
 /// The figure from the analytical model and the 50 mHz exact points of Fig. 4.
 pub fn compute(c: &Context, fig4: &Fig4) -> Result<Fig7> {
-    let low = fig4.panel(Controller::Low).context("Fig. 7 needs Fig. 4's 50 mHz panel")?;
+    let low = fig4.panel(PaperController::Low).context("Fig. 7 needs Fig. 4's 50 mHz panel")?;
     let speed = low.speed;
     let rd = c.rd(speed)?;
     let base = Configuration {
         rd,
-        sigma_n: Controller::Low.paper().rms,
+        sigma_n: PaperController::Low.paper().rms,
         sigma_uc: design::sigma_uc(),
         speed,
         confidence: design::confidence(),

@@ -17,7 +17,7 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig7;
 
-use crate::design::{self, Controller, Jitter, Model};
+use crate::design::{self, JitterMode, PaperController, ScanModel};
 use crate::jitter::Statistics;
 use crate::radius::Sensor;
 use crate::single_scan::{Exact, ScanSetup, Summary};
@@ -29,7 +29,7 @@ use units::URAD;
 
 /// What to reproduce, and where.
 #[derive(Debug, Clone)]
-pub struct Options {
+pub struct ReproduceOptions {
     /// The directory the report, the figures and the campaigns go to.
     pub out: PathBuf,
     /// Small grids and samples (for CI) instead of the paper's.
@@ -46,7 +46,7 @@ pub struct Options {
     pub fmu_dir: PathBuf,
 }
 
-impl Options {
+impl ReproduceOptions {
     fn wants(&self, figure: u32) -> bool {
         self.figures.is_empty() || self.figures.contains(&figure)
     }
@@ -63,7 +63,7 @@ pub const JITTER_SEED: i32 = 1;
 /// controller's jitter as our AttitudeControl FMU produces it, measured once.
 pub struct Context<'a> {
     /// The options.
-    pub options: &'a Options,
+    pub options: &'a ReproduceOptions,
     /// The acquisition sensor on the FMUs' defaults.
     pub sensor: Sensor,
     jitter: [Option<Statistics>; 2],
@@ -71,7 +71,7 @@ pub struct Context<'a> {
 
 impl<'a> Context<'a> {
     /// A context for `options`, nothing measured yet.
-    pub fn new(options: &'a Options) -> Result<Context<'a>> {
+    pub fn new(options: &'a ReproduceOptions) -> Result<Context<'a>> {
         Ok(Context { options, sensor: Sensor::defaults()?, jitter: [None, None] })
     }
 
@@ -90,7 +90,7 @@ impl<'a> Context<'a> {
     }
 
     /// The jitter statistics of `controller`, measured on first use.
-    pub fn jitter(&mut self, controller: Controller) -> Result<Statistics> {
+    pub fn jitter(&mut self, controller: PaperController) -> Result<Statistics> {
         let slot = controller.fmu_value() as usize;
         if self.jitter[slot].is_none() {
             let fmu = self.options.fmu_dir.join("AttitudeControl.fmu");
@@ -100,7 +100,7 @@ impl<'a> Context<'a> {
     }
 
     /// The design's scan at one point, with the platform jitter at the paper's sigma_n.
-    pub fn scan(&self, controller: Controller, speed: f64, track_width: f64, rd: f64) -> ScanSetup {
+    pub fn scan(&self, controller: PaperController, speed: f64, track_width: f64, rd: f64) -> ScanSetup {
         ScanSetup {
             controller,
             speed,
@@ -108,17 +108,17 @@ impl<'a> Context<'a> {
             sigma_uc: design::sigma_uc(),
             confidence: design::confidence(),
             rd,
-            jitter: Jitter::Platform,
+            jitter: JitterMode::Platform,
             sigma_n: controller.paper().rms,
         }
     }
 
     /// P_fail of one configuration by one model, resumable under `campaigns/`.
-    pub fn campaign(&self, model: Model, setup: ScanSetup, runs: u64) -> Result<Summary> {
+    pub fn campaign(&self, model: ScanModel, setup: ScanSetup, runs: u64) -> Result<Summary> {
         let o = self.options;
         let name = format!(
             "{model}-c{}-g{:.4}-d{:.4}-f{}-j{}{:.4}-n{runs}-s{}.jsonl",
-            setup.controller,
+            setup.controller.fmu_value(),
             setup.speed / URAD,
             setup.track_width / URAD,
             setup.confidence,
@@ -243,7 +243,7 @@ pub struct Reproduction {
 }
 
 /// Computes the figures `o` asks for (Figs. 4 and 5 also when only Fig. 7 or 6 needs them).
-pub fn compute(o: &Options) -> Result<Reproduction> {
+pub fn compute(o: &ReproduceOptions) -> Result<Reproduction> {
     let started = std::time::Instant::now();
     let mut c = Context::new(o)?;
     let fig2 = o.wants(2).then(|| fig2::compute(&mut c)).transpose()?;
