@@ -3,6 +3,8 @@
 //! Every call that steps FMUs or runs campaigns releases the GIL, so that a Dask worker's event
 //! loop and heartbeats go on while a shard computes.
 
+#![forbid(unsafe_code)]
+
 use anyhow::Context;
 use campaign::{Ledger as ResultsLedger, Proportion};
 use master::trace::{Column, Table, Trace};

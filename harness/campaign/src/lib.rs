@@ -19,17 +19,20 @@
 //!   same whatever the order, and memory stays flat in the number of runs (a byte per run for
 //!   which are done). A `BTreeMap<u64, Record>` keeps every record, by run.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::{de::DeserializeOwned, Deserialize, Serialize};
-use statrs::distribution::{Beta, ContinuousCDF};
+use serde::{Deserialize, Serialize, de::DeserializeOwned};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
+
+mod proportion;
+pub use proportion::{Proportion, clopper_pearson, clopper_pearson_at};
 
 /// One kind of Monte Carlo run.
 pub trait Experiment: Sync {
@@ -282,11 +285,7 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
 fn differences(found: &Header, wanted: &Header) -> String {
     let short = |v: Option<&serde_json::Value>| -> String {
         let text = v.map_or_else(|| "absent".to_string(), |v| v.to_string());
-        if text.chars().count() > 80 {
-            format!("{}...", text.chars().take(80).collect::<String>())
-        } else {
-            text
-        }
+        if text.chars().count() > 80 { format!("{}...", text.chars().take(80).collect::<String>()) } else { text }
     };
     let mut out = Vec::new();
     if found.seed != wanted.seed {
@@ -369,11 +368,7 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
             .and_then(|l| verify(e, header.seed, &l).map(|_| l))
             .and_then(|l| {
                 let seen = done.get(l.run as usize).copied().unwrap_or_else(|| beyond.contains(&l.run));
-                if seen {
-                    Err(format!("run {} is recorded twice", l.run))
-                } else {
-                    Ok(l)
-                }
+                if seen { Err(format!("run {} is recorded twice", l.run)) } else { Ok(l) }
             });
         match verdict {
             Ok(l) => {
@@ -528,36 +523,6 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
         }
         outcome
     })
-}
-
-/// A proportion with its 95 % Clopper-Pearson interval.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Proportion {
-    /// The runs that counted.
-    pub successes: u64,
-    /// The runs.
-    pub trials: u64,
-    /// successes / trials (0 without trials).
-    pub value: f64,
-    /// The interval's lower bound.
-    pub low: f64,
-    /// The interval's upper bound.
-    pub high: f64,
-}
-
-/// k of n with the exact (Clopper-Pearson) two-sided 95 % interval.
-pub fn clopper_pearson(k: u64, n: u64) -> Proportion {
-    clopper_pearson_at(k, n, 0.95)
-}
-
-/// k of n with the exact (Clopper-Pearson) two-sided interval of confidence `level` (0.95: each
-/// bound is exceeded with probability 2.5 %).
-pub fn clopper_pearson_at(k: u64, n: u64, level: f64) -> Proportion {
-    let alpha = 1.0 - level;
-    let (kf, nf) = (k as f64, n as f64);
-    let low = if k == 0 { 0.0 } else { Beta::new(kf, nf - kf + 1.0).expect("valid").inverse_cdf(alpha / 2.0) };
-    let high = if k == n { 1.0 } else { Beta::new(kf + 1.0, nf - kf).expect("valid").inverse_cdf(1.0 - alpha / 2.0) };
-    Proportion { successes: k, trials: n, value: if n == 0 { f64::NAN } else { kf / nf }, low, high }
 }
 
 #[cfg(test)]
@@ -729,15 +694,5 @@ mod tests {
         assert!(ledger.add(&e, &good[..1]).unwrap_err().to_string().contains("done already"));
         assert_eq!(ledger.missing(), vec![0, 1, 4, 5, 6, 7, 8, 9]);
         assert!(ledger.finish().unwrap_err().to_string().contains("8 of the campaign's 10 runs are not done"));
-    }
-
-    #[test]
-    fn clopper_pearson_matches_known_values() {
-        // 5 of 100: the exact interval is [1.64 %, 11.28 %].
-        let p = clopper_pearson(5, 100);
-        assert!((p.low - 0.01643).abs() < 2e-5 && (p.high - 0.11284).abs() < 2e-5, "{p:?}");
-        let z = clopper_pearson(0, 60_000);
-        assert_eq!(z.low, 0.0);
-        assert!((z.high - 6.148e-5).abs() < 1e-7, "{z:?}");
     }
 }

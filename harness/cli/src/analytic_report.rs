@@ -2,7 +2,7 @@
 //! (`studies::analytic`), printed.
 
 use anyhow::Result;
-use studies::analytic::{analyse, Inputs};
+use studies::analytic::{Inputs, analyse};
 use units::URAD;
 
 pub fn run(i: &Inputs) -> Result<()> {

@@ -4,7 +4,7 @@
 use anyhow::{Context, Result};
 use std::path::Path;
 use std::time::Instant;
-use studies::scan_design::{compute, DesignOptions};
+use studies::scan_design::{DesignOptions, compute};
 
 pub fn run(o: &DesignOptions, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;

@@ -5,8 +5,8 @@
 use anyhow::{Context, Result};
 use std::path::Path;
 use studies::design::PaperController;
-use studies::figures::fig2::{Fig2, FILE};
 use studies::figures::Figure;
+use studies::figures::fig2::{FILE, Fig2};
 use units::URAD;
 
 /// Measures `controllers` on the AttitudeControl FMU at `fmu`, prints their statistics beside

@@ -11,11 +11,7 @@ pub fn print(lib_dir: &Path) -> Result<()> {
     println!("FarFieldLink FMU on its default (paper LISA) parameters; angles in urad on sky");
     println!("{:<42} {:>14} {:>10}  unit", "quantity", "lisa-acq", "paper");
     let number = |x: f64| {
-        if x.abs() < 1e-3 {
-            format!("{x:.4e}")
-        } else {
-            format!("{x:.4}")
-        }
+        if x.abs() < 1e-3 { format!("{x:.4e}") } else { format!("{x:.4}") }
     };
     for r in rows(lib_dir)? {
         let paper = r.paper.map(number).unwrap_or_else(|| "-".into());

@@ -358,7 +358,7 @@ fn positive(text: &str) -> Result<f64, String> {
 
 /// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
 fn speed(text: &str) -> Result<f64, String> {
-    use ifp_mirror_variables::{vr, Variables};
+    use ifp_mirror_variables::{Variables, vr};
     let x = positive(text)?;
     let info = &<Variables as fmi2_export::Variables>::TABLE[vr::SCAN_SPEED as usize];
     let (min, max) = (info.min * 1e6, info.max * 1e6);
@@ -498,8 +498,9 @@ fn main() -> std::process::ExitCode {
     // programs read, happens to be set: anyhow reads RUST_LIB_BACKTRACE first.
     let verbose = std::env::args_os().skip(1).take_while(|a| a != "--").any(|a| a == "-v" || a == "--verbose")
         || std::env::var_os("LISA_ACQ_BACKTRACE").is_some_and(|v| v == "1");
-    // Set before any thread starts, so no other thread reads the environment meanwhile.
-    std::env::set_var("RUST_LIB_BACKTRACE", if verbose { "1" } else { "0" });
+    // SAFETY: the first statement of main that touches the environment, before any thread starts,
+    // so no other thread reads or writes it meanwhile.
+    unsafe { std::env::set_var("RUST_LIB_BACKTRACE", if verbose { "1" } else { "0" }) };
     // A bug must still end with a message and a plain failure status, never a raw panic.
     std::panic::set_hook(Box::new(|info| eprintln!("lisa-acq: internal error (a bug; please report it): {info}")));
     match std::panic::catch_unwind(cli) {
@@ -543,10 +544,10 @@ fn cli() -> Result<()> {
                         Ok(dir) => dir,
                         Err(e) => {
                             eprintln!(
-                            "warning: the portable build failed: {e:#}\nwarning: packing the native libraries of {} instead; \
+                                "warning: the portable build failed: {e:#}\nwarning: packing the native libraries of {} instead; \
                              each FMU's line below says which glibc it needs",
-                            exe_dir.display()
-                        );
+                                exe_dir.display()
+                            );
                             exe_dir.clone()
                         }
                     }

@@ -6,7 +6,7 @@
 //! are printed as nanoseconds per FMU step and as ratios to lisa-acq's.
 
 use crate::bench::median;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use master::{Jacobi, Master, System};
 use std::io::Write;
 use std::path::{Path, PathBuf};

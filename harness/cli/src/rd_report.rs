@@ -3,9 +3,9 @@
 
 use anyhow::{Context, Result};
 use std::path::Path;
-use studies::figures::fig3::{speeds, Fig3, FILE};
 use studies::figures::Figure;
-use studies::radius::{Sensor, PAIRS, TARGETS};
+use studies::figures::fig3::{FILE, Fig3, speeds};
+use studies::radius::{PAIRS, Sensor, TARGETS};
 use units::URAD;
 
 /// Prints Fig. 3's numbers for `sigmas` [rad] at the speeds `at` [rad/s] (by default the figure's

@@ -2,7 +2,7 @@
 //! (`studies::figures`), written as a report with every number the paper states beside ours.
 
 use anyhow::Result;
-use studies::figures::{compute, ReproduceOptions};
+use studies::figures::{ReproduceOptions, compute};
 
 /// Computes what `o` asks for and writes the report, the figures and the data.
 pub fn run(o: &ReproduceOptions) -> Result<()> {

@@ -92,12 +92,12 @@ fn print_timeline(scanner: u8, waiter: u8, receiver: &[f64; 2], t: &Timeline, li
     println!("  scanner detects return beam   {}", show(t.scanner_detects));
     println!("  scanner re-pointed            {}", show(t.scanner_pointed));
     println!("  link established              {}", show(t.established));
-    if let (Some(detects), Some(pointed)) = (t.scanner_detects, t.receiver_pointed) {
-        if detects < pointed {
-            println!(
-                "  (the scanner lies within the waiter's beam at its nominal pointing: it saw the waiter before the scan found the waiter)"
-            );
-        }
+    if let (Some(detects), Some(pointed)) = (t.scanner_detects, t.receiver_pointed)
+        && detects < pointed
+    {
+        println!(
+            "  (the scanner lies within the waiter's beam at its nominal pointing: it saw the waiter before the scan found the waiter)"
+        );
     }
     if let (Some(hit), Some(done)) = (t.receiver_hit, t.established) {
         let search = hit - light_time;

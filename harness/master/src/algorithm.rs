@@ -7,7 +7,7 @@
 //! the master or to the other algorithms.
 
 use crate::system::{System, Variable};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 
 /// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
 /// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.

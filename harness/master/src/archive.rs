@@ -1,7 +1,7 @@
 //! Unpacking `.fmu` and `.ssp` archives into a private temporary directory, refusing anything
 //! that could escape it or exhaust the disk.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

@@ -1,8 +1,8 @@
 //! Importing an FMU archive: unpack it safely, read and check its model description, and only
 //! when the importer has checked everything else too, load its linux64 binary.
 
-use crate::archive::{unpack, Limits, Unpacked};
-use anyhow::{bail, Context, Result};
+use crate::archive::{Limits, Unpacked, unpack};
+use anyhow::{Context, Result, bail};
 use fmi2_import::{Instance, Library};
 use model_description::{Breach, ModelDescription, ScalarVariable};
 use std::path::{Path, PathBuf};
@@ -25,11 +25,7 @@ pub enum Conformance {
 impl Conformance {
     /// [`Conformance::Strict`] when `strict`, else the default.
     pub fn strict_if(strict: bool) -> Conformance {
-        if strict {
-            Conformance::Strict
-        } else {
-            Conformance::Lenient
-        }
+        if strict { Conformance::Strict } else { Conformance::Lenient }
     }
 }
 

@@ -2,6 +2,7 @@
 //! builds systems from SSP 1.0 descriptions and steps them with one step loop, a pluggable
 //! algorithm (Jacobi, Gauss-Seidel) and observers (traces, stop conditions, progress).
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 pub mod algorithm;
 pub mod archive;
@@ -17,5 +18,5 @@ pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;
-pub use system::{identity, System, Variable};
+pub use system::{System, Variable, identity};
 pub use trace::Trace;

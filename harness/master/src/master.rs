@@ -7,11 +7,11 @@
 //! propagated through the connections in initialization mode, one pass per component as
 //! libcosim does.
 
-use crate::algorithm::{transfer, Algorithm, Ended};
+use crate::algorithm::{Algorithm, Ended, transfer};
 use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
-use crate::system::{write, System, Variable};
-use anyhow::{bail, Context, Result};
+use crate::system::{System, Variable, write};
+use anyhow::{Context, Result, bail};
 
 /// The step loop over one system: integer time, one algorithm, observers.
 pub struct Master<'s> {

@@ -7,7 +7,7 @@
 //! connection that transforms its value is refused, since passing the value unchanged would be
 //! wrong. Namespace prefixes are not significant to the reader.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -699,8 +699,10 @@ mod tests {
         write(&["SystemStructure.ssd", "Variant.ssd"]);
         let f = SystemFile::open(&ssp).unwrap();
         assert_eq!(f.other_descriptions, ["Variant.ssd"]);
-        assert!(f.warnings()[0]
-            .ends_with("runs SystemStructure.ssd, the archive's system as SSP 1.0 names it; not run: Variant.ssd"));
+        assert!(
+            f.warnings()[0]
+                .ends_with("runs SystemStructure.ssd, the archive's system as SSP 1.0 names it; not run: Variant.ssd")
+        );
         write(&["Variant.ssd"]);
         let e = SystemFile::open(&ssp).unwrap_err().to_string();
         assert!(

@@ -3,9 +3,9 @@
 
 use crate::fmu::{Conformance, Fmu};
 use crate::ssp::{SystemFile, Value};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use fmi2_import::Instance;
-use model_description::{reference_space, BaseType, Causality, ScalarVariable};
+use model_description::{BaseType, Causality, ScalarVariable, reference_space};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -5,12 +5,13 @@
 //! binary keeps to the platform floor the file states), `binaries/linux64/<modelIdentifier>.so`
 //! and `documentation/index.html`, generated from the description, the model's documentation
 //! fragment and what the binary was measured to need of its host ([`portable`]).
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod portable;
 
-use crate::portable::{platform_element, Needs};
-use anyhow::{bail, Context, Result};
+use crate::portable::{Needs, platform_element};
+use anyhow::{Context, Result, bail};
 use model_description::{ModelDescription, ScalarVariable};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -7,7 +7,7 @@
 //! `Needs` reads what a binary actually asks of its host, from its ELF dynamic section and
 //! version-needs table, so nothing is assumed about how it was built.
 
-use anyhow::{bail, ensure, Context, Result};
+use anyhow::{Context, Result, bail, ensure};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -212,9 +212,9 @@ mod tests {
 
     #[test]
     fn versions_compare_as_numbers() {
-        assert!(needs(&["GLIBC_2.9", "GLIBC_2.17", "GCC_4.2.0"], &["libc.so.6", "libgcc_s.so.1"])
-            .beyond_floor()
-            .is_empty());
+        assert!(
+            needs(&["GLIBC_2.9", "GLIBC_2.17", "GCC_4.2.0"], &["libc.so.6", "libgcc_s.so.1"]).beyond_floor().is_empty()
+        );
         let beyond = needs(&["GLIBC_2.2.5", "GLIBC_2.18"], &["libc.so.6"]).beyond_floor();
         assert_eq!(beyond, ["GLIBC_2.18 (floor GLIBC_2.17)"]);
         assert_eq!(needs(&["GLIBC_2.34"], &[]).glibc().as_deref(), Some("2.34"));

@@ -5,13 +5,13 @@
 //! R_d comes from the camera (`crate::radius`) unless given, the correlation widths from the
 //! AttitudeControl FMU's jitter (`crate::jitter`), the delays from the FMUs' defaults.
 
-use crate::design::{design_track_width, PaperController, DESIGN_PAIRS};
+use crate::design::{DESIGN_PAIRS, PaperController, design_track_width};
 use crate::radius::Sensor;
+use acquisition::Configuration;
 use acquisition::analytic::{
     gamma_minus, gamma_plus, harmonic, p_fail_two_track, parallel_search_time, regime, scan_region_time,
     single_scan_time,
 };
-use acquisition::Configuration;
 use anyhow::{Context, Result};
 use far_field_link_variables as far_field_link;
 use ifp_mirror_variables as ifp_mirror;

@@ -24,21 +24,13 @@ impl Coupling {
 
     /// A fresh instance of the master's algorithm.
     pub fn algorithm(self) -> Box<dyn Algorithm> {
-        if self.gauss_seidel {
-            master::GaussSeidel::boxed()
-        } else {
-            master::Jacobi::boxed()
-        }
+        if self.gauss_seidel { master::GaussSeidel::boxed() } else { master::Jacobi::boxed() }
     }
 
     /// For reports: "Jacobi", "Gauss-Seidel + derivatives".
     pub fn name(self) -> String {
         let algorithm = if self.gauss_seidel { "Gauss-Seidel" } else { "Jacobi" };
-        if self.input_derivatives {
-            format!("{algorithm} + derivatives")
-        } else {
-            algorithm.to_string()
-        }
+        if self.input_derivatives { format!("{algorithm} + derivatives") } else { algorithm.to_string() }
     }
 
     /// For file names: "jacobi", "gs-d".

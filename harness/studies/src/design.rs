@@ -3,7 +3,7 @@
 //! model description is the one source of its defaults), and the design rule for the track
 //! width.
 
-pub use acquisition::analytic::{design_track_width, DESIGN_PAIRS, DESIGN_P_FAIL};
+pub use acquisition::analytic::{DESIGN_P_FAIL, DESIGN_PAIRS, design_track_width};
 use ifp_mirror_variables::Variables;
 use std::fmt;
 

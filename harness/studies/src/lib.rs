@@ -2,6 +2,7 @@
 //! systems are wired and named ([`naming`], [`systems`]), the design a study starts from
 //! ([`design`]) and the numbers the paper states ([`paper`]). The command line is argument parsing
 //! and printing over this crate.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod analytic;

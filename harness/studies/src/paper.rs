@@ -6,8 +6,8 @@
 //! The design inputs the paper chooses (sigma_uc, F, the 4.55 % design failure rate) are what a
 //! study starts from, not what it finds: they are in [`crate::design`].
 
-use crate::design::PaperController;
 use crate::URAD;
+use crate::design::PaperController;
 
 /// The platform jitter of one attitude controller (section "Spacecraft control", Fig. 2).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,7 +3,7 @@
 //! `detector::Detector::snr` the AcquisitionCamera FMU evaluates, fed by the FarFieldLink far
 //! field and power chain, all on the FMUs' own default parameters.
 
-use acquisition::{radius_of_detection, track_width_for, Sweep};
+use acquisition::{Sweep, radius_of_detection, track_width_for};
 use acquisition_camera_variables as acquisition_camera;
 use anyhow::{Context, Result};
 use far_field::FarField;

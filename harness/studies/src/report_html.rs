@@ -3,7 +3,7 @@
 //! is named, so the page can be mailed or opened offline without its directory.
 
 use anyhow::{Context, Result};
-use pulldown_cmark::{html, Options, Parser};
+use pulldown_cmark::{Options, Parser, html};
 use std::path::Path;
 
 /// The page's style: readable line length, tables that scroll rather than overflow, figures

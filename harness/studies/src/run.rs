@@ -9,7 +9,7 @@
 //! counterpart `m<j><i>`.
 
 use crate::coupling::Coupling;
-use crate::sequence::{acquire, arms, configure, delays, real, Arm, Light, Timeline};
+use crate::sequence::{Arm, Light, Timeline, acquire, arms, configure, delays, real};
 use anyhow::{Context, Result};
 use master::System;
 use plotters::prelude::*;

@@ -6,7 +6,7 @@
 use crate::coupling::Coupling;
 use crate::design::design_track_width;
 use crate::radius::Sensor;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result, bail};
 use master::{Algorithm, Flow, Master, System, Value, Variable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

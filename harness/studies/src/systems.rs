@@ -3,8 +3,8 @@
 //! an IFP acquisition with the names of [`crate::naming`]. `lisa-acq systems` writes them; a test
 //! checks the committed files are what this module writes, so edit this, not the files.
 
-use crate::naming::{attitude, camera, link, mirror};
 use crate::URAD;
+use crate::naming::{attitude, camera, link, mirror};
 
 /// The files of `systems/` and their text.
 pub fn all() -> [(&'static str, String); 3] {

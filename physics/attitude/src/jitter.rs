@@ -502,11 +502,7 @@ impl Cursor {
                 (self.boundaries[0], self.boundaries[1])
             } else {
                 let [l, m, r] = self.ends[j];
-                if index & 1 == 0 {
-                    (l, m)
-                } else {
-                    (m, r)
-                }
+                if index & 1 == 0 { (l, m) } else { (m, r) }
             };
             let level = &t.levels[j - 1];
             let node = (block << LEVELS) + (1u64 << (LEVELS - j)) + index;
@@ -516,11 +512,7 @@ impl Cursor {
         }
         self.depth = LEVELS;
         let [l, m, r] = self.ends[0];
-        if local & 1 == 0 {
-            (l, m)
-        } else {
-            (m, r)
-        }
+        if local & 1 == 0 { (l, m) } else { (m, r) }
     }
 
     /// Draws unit `k`'s noises given its ends and steps through it.
@@ -565,11 +557,7 @@ struct TorqueResponse {
 
 impl TorqueResponse {
     fn external_for(&self, n: u64) -> [f64; 2] {
-        if n >= self.external_from {
-            self.external
-        } else {
-            self.previous_external
-        }
+        if n >= self.external_from { self.external } else { self.previous_external }
     }
 
     fn inputs(&self, k: usize, n: u64) -> SVector<f64, 2> {
@@ -718,11 +706,7 @@ impl Jitter {
             let nanoseconds = ns(self.grid_time(n));
             std::array::from_fn(|axis| {
                 let c = &e.cursors[axis];
-                if nanoseconds == 0 {
-                    c.steps[i]
-                } else {
-                    t.between.propagate(&c.steps[i], &c.inputs[i], nanoseconds)
-                }
+                if nanoseconds == 0 { c.steps[i] } else { t.between.propagate(&c.steps[i], &c.inputs[i], nanoseconds) }
             })
         };
         let mut x = match self.evaluation.get() {

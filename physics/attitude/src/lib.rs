@@ -2,6 +2,7 @@
 //! figures ([`controller`]) and the seeded two-axis jitter generator ([`jitter`]) that the
 //! AttitudeControl FMU wraps and the Monte Carlo campaigns call directly.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 pub mod controller;
 pub mod jitter;

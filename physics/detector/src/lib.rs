@@ -9,6 +9,7 @@
 //! D_dark, and stray light S_sl = I_rad Omega / (h nu) photons per pixel and second from the
 //! radiant intensity I_rad through the pixel's solid angle Omega = (pixel scale * M)^2.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 use rand::Rng;
 use rand_distr::{Distribution, Normal, Poisson};
@@ -132,11 +133,7 @@ impl Detector {
     pub fn snr(&self, signal_photons: f64, t_int: f64) -> f64 {
         let e = signal_photons * self.quantum_efficiency;
         let noise = (e + self.roi_pixels() * t_int * self.noise_variance_rate()).sqrt();
-        if noise == 0.0 {
-            0.0
-        } else {
-            e / noise
-        }
+        if noise == 0.0 { 0.0 } else { e / noise }
     }
 
     /// Photons needed for a given SNR: the inverse of Eq. SNR,

@@ -2,6 +2,7 @@
 //! power budget to the acquisition sensor ([`budget`]) and the one-way light-time delay
 //! ([`delay`]). Plain functions, shared by the FarFieldLink FMU and the `lisa-acq` harness.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 pub mod beam;
 pub mod budget;

@@ -10,6 +10,7 @@
 //! method, which converges monotonically from above because s is convex), including near the
 //! centre where the small-angle forms r ~ sqrt(2 b gamma t) do not hold.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

@@ -2,9 +2,10 @@
 //! cumulative integral, and the normalised auto-correlation with the two widths the paper uses
 //! (peak-to-zero tau_0 and half-maximum tau_1/2, section "Spacecraft control").
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
-use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
+use rustfft::num_complex::Complex;
 
 /// A one-sided PSD: frequencies [Hz] and densities [unit^2/Hz].
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -10,17 +10,17 @@
 //! this model's `instantiate` (or NULL, which is refused), arrays of the stated length, and
 //! NUL-terminated strings. That is the importer's side of the contract; this layer checks all
 //! that can be checked (NULLs, the component's identity, references, types, states).
-#![allow(clippy::missing_safety_doc)]
 
 use crate::ffi::*;
 pub use crate::instance::Call;
-use crate::instance::{c_string, emit, Core, Handle, Instance, Logger, State};
+use crate::instance::{Core, Handle, Instance, Logger, State, c_string, emit};
+use crate::serialized_state::{decode, encode};
 use crate::{
-    BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables, MAX_TIME, MIN_STEP,
+    BaseType, Causality, Initial, MAX_TIME, MIN_STEP, Model, StepOutcome, Variability, VariableInfo, Variables,
 };
 use std::ffi::CStr;
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// The body of `fmi2GetTypesPlatform`.
 pub fn types_platform() -> *const c_char {
@@ -40,14 +40,14 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic payload".to_string())
 }
 
-/// Runs `body` on the instance behind `c` if `call` is legal in its state.
-unsafe fn guarded<M: Model>(
-    c: Fmi2Component,
+/// Runs `body` on the instance behind `handle` if `call` is legal in its state.
+fn guarded<M: Model>(
+    handle: Option<&Handle<M>>,
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> Result<Fmi2Status, String>,
 ) -> Fmi2Status {
     // Without a valid instance there is no logger to report to.
-    let Some(handle) = Handle::<M>::from_ptr(c) else {
+    let Some(handle) = handle else {
         return status::ERROR;
     };
     let Some(mut inst) = handle.enter() else {
@@ -84,28 +84,43 @@ fn count<V: Variables>(n: usize) -> Result<usize, String> {
 }
 
 /// A slice argument; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// A non-NULL `ptr` points to `n` initialised elements that nothing writes during the call.
 unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     if n == 0 {
         Ok(&[])
     } else if ptr.is_null() {
         Err(format!("{what} is NULL for {n} elements"))
     } else {
-        Ok(std::slice::from_raw_parts(ptr, n))
+        // SAFETY: not NULL, and `n` elements there (this function's contract).
+        Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
     }
 }
 
+/// An array the call writes into; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// A non-NULL `ptr` points to `n` writable elements that nothing else reads or writes during the
+/// call.
 unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
         Err(format!("{what} is NULL for {n} elements"))
     } else {
-        Ok(std::slice::from_raw_parts_mut(ptr, n))
+        // SAFETY: not NULL, and `n` writable elements there, ours alone (this function's contract).
+        Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
     }
 }
 
+/// A string argument, or `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `s` points to a NUL-terminated string.
 unsafe fn string_arg(s: Fmi2String) -> Option<String> {
-    (!s.is_null()).then(|| CStr::from_ptr(s).to_string_lossy().into_owned())
+    // SAFETY: not NULL, and NUL-terminated (this function's contract).
+    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
 }
 
 /// The table entry for `vr`, checked to be of base type `ty`.
@@ -143,18 +158,24 @@ fn settable(info: &VariableInfo, state: State) -> Result<(), String> {
     }
 }
 
+/// The body of the fmi2GetXXX functions but fmi2GetString.
+///
+/// # Safety
+/// `vr` and `out` are arrays of `n` elements as [`slice`] and [`slice_mut`] say.
 unsafe fn get<M: Model, C>(
-    c: Fmi2Component,
+    handle: Option<&Handle<M>>,
     ty: BaseType,
     vr: *const Fmi2ValueReference,
     n: usize,
     out: *mut C,
     read: impl Fn(&M::Variables, u32) -> C,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::Get(ty), |inst| {
+    guarded(handle, Call::Get(ty), |inst| {
         let n = count::<M::Variables>(n)?;
-        let vrs = slice(vr, n, "vr")?;
-        let out = slice_mut(out, n, "value")?;
+        // SAFETY: `vr` holds `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: `out` has room for `n` values (this function's contract).
+        let out = unsafe { slice_mut(out, n, "value") }?;
         for &r in vrs {
             variable::<M::Variables>(r, ty)?;
         }
@@ -166,8 +187,12 @@ unsafe fn get<M: Model, C>(
     })
 }
 
+/// The body of the fmi2SetXXX functions.
+///
+/// # Safety
+/// `vr` and `values` are arrays of `n` elements as [`slice`] says.
 unsafe fn set<M: Model, C: Copy, T>(
-    c: Fmi2Component,
+    handle: Option<&Handle<M>>,
     ty: BaseType,
     vr: *const Fmi2ValueReference,
     n: usize,
@@ -175,10 +200,12 @@ unsafe fn set<M: Model, C: Copy, T>(
     convert: impl Fn(&VariableInfo, C) -> Result<T, String>,
     write: impl Fn(&mut M::Variables, u32, T),
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::Set(ty), |inst| {
+    guarded(handle, Call::Set(ty), |inst| {
         let n = count::<M::Variables>(n)?;
-        let vrs = slice(vr, n, "vr")?;
-        let values = slice(values, n, "value")?;
+        // SAFETY: `vr` holds `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: `values` holds `n` values (this function's contract).
+        let values = unsafe { slice(values, n, "value") }?;
         let state = inst.core.state;
         // Check all before changing any, so a refused call leaves the variables as they were.
         let mut converted = Vec::with_capacity(n);
@@ -198,7 +225,7 @@ unsafe fn set<M: Model, C: Copy, T>(
     })
 }
 
-fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
+pub(crate) fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
     if x.is_nan() || x.is_infinite() {
         return Err(format!("value {x} for '{}' is not a finite number", info.name));
     }
@@ -209,46 +236,75 @@ fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
 }
 
 /// The body of `fmi2GetReal`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_real<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *mut Fmi2Real,
 ) -> Fmi2Status {
-    get::<M, _>(c, BaseType::Real, vr, n, v, |vars, r| vars.get_real(r))
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe { get::<M, _>(handle, BaseType::Real, vr, n, v, |vars, r| vars.get_real(r)) }
 }
 
 /// The body of `fmi2GetInteger`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    get::<M, _>(c, BaseType::Integer, vr, n, v, |vars, r| vars.get_integer(r))
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe { get::<M, _>(handle, BaseType::Integer, vr, n, v, |vars, r| vars.get_integer(r)) }
 }
 
 /// The body of `fmi2GetBoolean`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_boolean<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    get::<M, _>(c, BaseType::Boolean, vr, n, v, |vars, r| vars.get_boolean(r) as Fmi2Boolean)
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe { get::<M, _>(handle, BaseType::Boolean, vr, n, v, |vars, r| vars.get_boolean(r) as Fmi2Boolean) }
 }
 
 /// The body of `fmi2GetString`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_string<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *mut Fmi2String,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::Get(BaseType::String), |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::Get(BaseType::String), |inst| {
         let n = count::<M::Variables>(n)?;
-        let vrs = slice(vr, n, "vr")?;
-        let out = slice_mut(v, n, "value")?;
+        // SAFETY: `vr` holds `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: `v` has room for `n` strings (this function's contract).
+        let out = unsafe { slice_mut(v, n, "value") }?;
         for &r in vrs {
             variable::<M::Variables>(r, BaseType::String)?;
         }
@@ -262,82 +318,115 @@ pub unsafe fn get_string<M: Model>(
 }
 
 /// The body of `fmi2SetReal`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_real<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *const Fmi2Real,
 ) -> Fmi2Status {
-    set::<M, _, _>(
-        c,
-        BaseType::Real,
-        vr,
-        n,
-        v,
-        |info, x| in_range(info, x).map(|_| x),
-        |vars, r, x| vars.set_real(r, x),
-    )
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe {
+        set::<M, _, _>(
+            handle,
+            BaseType::Real,
+            vr,
+            n,
+            v,
+            |info, x| in_range(info, x).map(|_| x),
+            |vars, r, x| vars.set_real(r, x),
+        )
+    }
 }
 
 /// The body of `fmi2SetInteger`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_integer<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *const Fmi2Integer,
 ) -> Fmi2Status {
-    set::<M, _, _>(
-        c,
-        BaseType::Integer,
-        vr,
-        n,
-        v,
-        |info, x| in_range(info, x as f64).map(|_| x),
-        |vars, r, x| vars.set_integer(r, x),
-    )
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe {
+        set::<M, _, _>(
+            handle,
+            BaseType::Integer,
+            vr,
+            n,
+            v,
+            |info, x| in_range(info, x as f64).map(|_| x),
+            |vars, r, x| vars.set_integer(r, x),
+        )
+    }
 }
 
 /// The body of `fmi2SetBoolean`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_boolean<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    set::<M, _, _>(
-        c,
-        BaseType::Boolean,
-        vr,
-        n,
-        v,
-        |info, x| match x {
-            FMI2_TRUE => Ok(true),
-            FMI2_FALSE => Ok(false),
-            other => Err(format!("value {other} for '{}' is neither fmi2True (1) nor fmi2False (0)", info.name)),
-        },
-        |vars, r, x| vars.set_boolean(r, x),
-    )
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe {
+        set::<M, _, _>(
+            handle,
+            BaseType::Boolean,
+            vr,
+            n,
+            v,
+            |info, x| match x {
+                FMI2_TRUE => Ok(true),
+                FMI2_FALSE => Ok(false),
+                other => Err(format!("value {other} for '{}' is neither fmi2True (1) nor fmi2False (0)", info.name)),
+            },
+            |vars, r, x| vars.set_boolean(r, x),
+        )
+    }
 }
 
 /// The body of `fmi2SetString`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_string<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
     n: usize,
     v: *const Fmi2String,
 ) -> Fmi2Status {
-    set::<M, _, _>(
-        c,
-        BaseType::String,
-        vr,
-        n,
-        v,
-        |info, x| string_arg(x).ok_or_else(|| format!("string value for '{}' is NULL", info.name)),
-        |vars, r, x| vars.set_string(r, x),
-    )
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    let convert = |info: &VariableInfo, x| {
+        // SAFETY: each of the `n` strings is NULL or NUL-terminated (the module's contract).
+        unsafe { string_arg(x) }.ok_or_else(|| format!("string value for '{}' is NULL", info.name))
+    };
+    // SAFETY: `vr` and `v` hold `n` elements (the module's contract).
+    unsafe { set::<M, _, _>(handle, BaseType::String, vr, n, v, convert, |vars, r, x| vars.set_string(r, x)) }
 }
 
 /// The body of `fmi2Instantiate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
     name: Fmi2String,
@@ -349,10 +438,12 @@ pub unsafe fn instantiate<M: Model>(
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
     let result = catch_unwind(|| {
-        let functions = functions.as_ref()?;
+        // SAFETY: `functions` is NULL or points to the callbacks struct (the module's contract).
+        let functions = unsafe { functions.as_ref() }?;
         let logger = functions.logger?;
         let env = functions.component_environment;
-        let instance_name = string_arg(name);
+        // SAFETY: `name` is NULL or NUL-terminated (the module's contract).
+        let instance_name = unsafe { string_arg(name) };
         let display = c_string(instance_name.as_deref().unwrap_or(""));
         let refuse = |why: String| {
             emit(
@@ -374,7 +465,8 @@ pub unsafe fn instantiate<M: Model>(
                 M::Variables::MODEL_IDENTIFIER
             ));
         }
-        match string_arg(guid) {
+        // SAFETY: `guid` is NULL or NUL-terminated (the module's contract).
+        match unsafe { string_arg(guid) } {
             Some(g) if g == M::Variables::GUID => {}
             None => return refuse("fmuGUID is NULL".into()),
             Some(g) => {
@@ -394,16 +486,25 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// The body of `fmi2FreeInstance`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     let mut free = false;
-    guarded::<M>(c, Call::FreeInstance, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::FreeInstance, |inst| {
         // States not freed by the importer go with their instance.
         for s in inst.states.drain() {
-            drop(Box::from_raw(s as *mut Snapshot<M>));
+            // SAFETY: every recorded state came from Box::into_raw in `store` and is freed once,
+            // here or in fmi2FreeFMUstate, which removes it from the record.
+            drop(unsafe { Box::from_raw(s as *mut Snapshot<M>) });
         }
         // Retired while this call still holds the instance: a call arriving from now on is
         // refused without entering.
-        if let Some(handle) = Handle::<M>::from_ptr(c) {
+        // SAFETY: `c` was just found live by `guarded`.
+        if let Some(handle) = unsafe { Handle::<M>::from_ptr(c) } {
             handle.retire();
         }
         free = true;
@@ -411,7 +512,7 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
     });
     if free {
         // SAFETY: `c` came from Box::into_raw in instantiate and was just checked to be live.
-        let handle = &*(c as *const Handle<M>);
+        let handle = unsafe { &*(c as *const Handle<M>) };
         // A call that found the instance live before it was retired may have entered since: the
         // memory goes only once no call is inside, and the flag is then kept, so none enters.
         let entered = loop {
@@ -422,22 +523,30 @@ pub unsafe fn free_instance<M: Model>(c: Fmi2Component) {
         };
         std::mem::forget(entered);
         // SAFETY: as above; no other call is inside or can enter, and this is the last use.
-        let handle = Box::from_raw(c as *mut Handle<M>);
+        let handle = unsafe { Box::from_raw(c as *mut Handle<M>) };
         let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
     }
 }
 
 /// The body of `fmi2SetDebugLogging`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_debug_logging<M: Model>(
     c: Fmi2Component,
     on: Fmi2Boolean,
     n: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::SetDebugLogging, |inst| {
-        let names = slice(categories, n, "categories")?
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::SetDebugLogging, |inst| {
+        // SAFETY: `categories` holds `n` strings, each NULL or NUL-terminated (the module's
+        // contract).
+        let names = unsafe { slice(categories, n, "categories") }?
             .iter()
-            .map(|&s| string_arg(s).ok_or_else(|| "a category name is NULL".to_string()))
+            .map(|&s| unsafe { string_arg(s) }.ok_or_else(|| "a category name is NULL".to_string()))
             .collect::<Result<Vec<_>, _>>()?;
         inst.set_debug_logging(on != FMI2_FALSE, &names)?;
         Ok(status::OK)
@@ -445,6 +554,9 @@ pub unsafe fn set_debug_logging<M: Model>(
 }
 
 /// The body of `fmi2SetupExperiment`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn setup_experiment<M: Model>(
     c: Fmi2Component,
     _tolerance_defined: Fmi2Boolean,
@@ -453,15 +565,18 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time_defined: Fmi2Boolean,
     stop_time: Fmi2Real,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::SetupExperiment, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::SetupExperiment, |inst| {
         if !(start_time.abs() <= MAX_TIME) {
             return Err(format!("startTime {start_time} lies outside [-{MAX_TIME:e}, {MAX_TIME:e}] s"));
         }
         let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
-        if let Some(s) = stop {
-            if !(s >= start_time && s <= MAX_TIME) {
-                return Err(format!("stopTime {s} is not between startTime {start_time} and {MAX_TIME:e} s"));
-            }
+        if let Some(s) = stop
+            && !(s >= start_time && s <= MAX_TIME)
+        {
+            return Err(format!("stopTime {s} is not between startTime {start_time} and {MAX_TIME:e} s"));
         }
         let core = &mut inst.core;
         core.start_time = start_time;
@@ -473,16 +588,28 @@ pub unsafe fn setup_experiment<M: Model>(
 }
 
 /// The body of `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn enter_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guarded::<M>(c, Call::EnterInitializationMode, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::EnterInitializationMode, |inst| {
         inst.core.state = State::InitializationMode;
         Ok(status::OK)
     })
 }
 
 /// The body of `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guarded::<M>(c, Call::ExitInitializationMode, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::ExitInitializationMode, |inst| {
         inst.core.refresh()?;
         inst.core.state = State::StepComplete;
         Ok(status::OK)
@@ -490,16 +617,28 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi2Component) -> Fmi2Status
 }
 
 /// The body of `fmi2Terminate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn terminate<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guarded::<M>(c, Call::Terminate, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::Terminate, |inst| {
         inst.core.state = State::Terminated;
         Ok(status::OK)
     })
 }
 
 /// The body of `fmi2Reset`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
-    guarded::<M>(c, Call::Reset, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::Reset, |inst| {
         inst.core = Core::new();
         Ok(status::OK)
     })
@@ -510,13 +649,19 @@ pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
 const TIME_MATCH: f64 = 1e-9;
 
 /// The body of `fmi2DoStep`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn do_step<M: Model>(
     c: Fmi2Component,
     current: Fmi2Real,
     step: Fmi2Real,
     _no_set_prior: Fmi2Boolean,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::DoStep, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::DoStep, |inst| {
         let core = &mut inst.core;
         if !(step >= MIN_STEP && current + step <= MAX_TIME && current + step > current) {
             return Err(format!(
@@ -526,10 +671,10 @@ pub unsafe fn do_step<M: Model>(
         if !((current - core.time).abs() <= TIME_MATCH * core.time.abs().max(1.0)) {
             return Err(format!("currentCommunicationPoint {current} does not match the model time {}", core.time));
         }
-        if let Some(stop) = core.stop_time {
-            if current + step > stop + TIME_MATCH * stop.abs().max(1.0) {
-                return Err(format!("step to {} goes beyond stopTime {stop}", current + step));
-            }
+        if let Some(stop) = core.stop_time
+            && current + step > stop + TIME_MATCH * stop.abs().max(1.0)
+        {
+            return Err(format!("step to {} goes beyond stopTime {stop}", current + step));
         }
         let model = core.model.as_mut().ok_or("model not initialized")?;
         let outcome = model.do_step(&mut core.vars, &inst.input_rates, current, step);
@@ -584,7 +729,7 @@ struct Snapshot<M: Model> {
 
 /// The snapshot behind a state pointer the importer passed back, used only if this instance
 /// handed it out and has not freed it, so a foreign, stale or made-up pointer is never read.
-unsafe fn snapshot<'a, M: Model>(inst: &Instance<M>, s: Fmi2FmuState) -> Result<&'a mut Snapshot<M>, String> {
+fn snapshot<'a, M: Model>(inst: &Instance<M>, s: Fmi2FmuState) -> Result<&'a mut Snapshot<M>, String> {
     if s.is_null() {
         return Err("FMUstate is NULL".to_string());
     }
@@ -594,7 +739,10 @@ unsafe fn snapshot<'a, M: Model>(inst: &Instance<M>, s: Fmi2FmuState) -> Result<
             M::Variables::MODEL_IDENTIFIER
         ));
     }
-    let snap = &mut *(s as *mut Snapshot<M>);
+    // SAFETY: `s` is a live state of this instance: made by Box::into_raw in `store` and not freed
+    // (freeing removes it from `states`); calls on an instance are serialised, so nothing else
+    // holds it now.
+    let snap = unsafe { &mut *(s as *mut Snapshot<M>) };
     if snap.guid != M::Variables::GUID {
         return Err(format!("FMUstate {s:p} carries the GUID {}, not this FMU's", snap.guid));
     }
@@ -603,7 +751,7 @@ unsafe fn snapshot<'a, M: Model>(inst: &Instance<M>, s: Fmi2FmuState) -> Result<
 
 /// Stores `core` in the slot: into the state already there (which must be one of ours), or in a
 /// new state the instance records as handed out.
-unsafe fn store<M: Model>(inst: &mut Instance<M>, slot: &mut Fmi2FmuState, core: Core<M>) -> Result<(), String> {
+fn store<M: Model>(inst: &mut Instance<M>, slot: &mut Fmi2FmuState, core: Core<M>) -> Result<(), String> {
     if slot.is_null() {
         let p = Box::into_raw(Box::new(Snapshot { guid: M::Variables::GUID, core }));
         inst.states.insert(p as usize);
@@ -615,9 +763,17 @@ unsafe fn store<M: Model>(inst: &mut Instance<M>, slot: &mut Fmi2FmuState, core:
 }
 
 /// The body of `fmi2GetFMUstate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    guarded::<M>(c, Call::GetFmuState, |inst| {
-        let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetFmuState, |inst| {
+        // SAFETY: `state` is NULL or points to the importer's FMUstate variable (the module's
+        // contract).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
         let core = inst.core.clone();
         store(inst, slot, core)?;
         Ok(status::OK)
@@ -625,138 +781,106 @@ pub unsafe fn get_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState
 }
 
 /// The body of `fmi2SetFMUstate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_fmu_state<M: Model>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    guarded::<M>(c, Call::SetFmuState, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::SetFmuState, |inst| {
         inst.core = snapshot::<M>(inst, state)?.core.clone();
         Ok(status::OK)
     })
 }
 
 /// The body of `fmi2FreeFMUstate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn free_fmu_state<M: Model>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    guarded::<M>(c, Call::FreeFmuState, |inst| {
-        let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::FreeFmuState, |inst| {
+        // SAFETY: `state` is NULL or points to the importer's FMUstate variable (the module's
+        // contract).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
         if !slot.is_null() {
             snapshot::<M>(inst, *slot)?;
             inst.states.remove(&(*slot as usize));
-            drop(Box::from_raw(*slot as *mut Snapshot<M>));
+            // SAFETY: `snapshot` found it a live state of this instance, made by Box::into_raw; it
+            // is no longer recorded, so this is its only release.
+            drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });
             *slot = std::ptr::null_mut();
         }
         Ok(status::OK)
     })
 }
 
-/// First bytes of every serialized state.
-pub const STATE_MAGIC: &[u8; 8] = b"LISAACQS";
-/// Version of the serialized layout; bumped whenever `Core` or a model's state changes shape.
-const STATE_FORMAT: u32 = 1;
-
-/// Serialized form: `STATE_MAGIC`, then (format version, model identifier, GUID, core) in
-/// postcard, then the CRC-32 of everything before it, so that a state is never restored into a
-/// different model, layout or version, and a damaged buffer is refused before it is decoded.
-fn encode<M: Model>(core: &Core<M>) -> Result<Vec<u8>, String> {
-    let mut out = STATE_MAGIC.to_vec();
-    out = postcard::to_extend(&(STATE_FORMAT, M::Variables::MODEL_IDENTIFIER, M::Variables::GUID, core), out)
-        .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
-    let crc = crc32fast::hash(&out);
-    out.extend_from_slice(&crc.to_le_bytes());
-    Ok(out)
-}
-
-/// The inverse of [`encode`], with every check made before the core is trusted.
-fn decode<M: Model>(bytes: &[u8]) -> Result<Core<M>, String> {
-    let body_len = bytes.len().checked_sub(4).filter(|&n| n >= STATE_MAGIC.len());
-    let Some(body_len) = body_len.filter(|_| bytes.starts_with(STATE_MAGIC)) else {
-        return Err("not a serialized state of a lisa-acq FMU (no header)".to_string());
-    };
-    let (body, crc) = bytes.split_at(body_len);
-    if crc32fast::hash(body).to_le_bytes() != crc {
-        return Err("serialized state is damaged (checksum mismatch)".to_string());
-    }
-    let (format, id, guid, core): (u32, String, String, Core<M>) = postcard::from_bytes(&body[STATE_MAGIC.len()..])
-        .map_err(|e| format!("serialized state cannot be decoded: {e}"))?;
-    if format != STATE_FORMAT {
-        return Err(format!("serialized state has format {format}, this FMU reads {STATE_FORMAT}"));
-    }
-    if id != M::Variables::MODEL_IDENTIFIER || guid != M::Variables::GUID {
-        return Err(format!("state was serialized by {id} {guid}, not by this FMU"));
-    }
-    check_core(&core)?;
-    Ok(core)
-}
-
-/// Decodes and checks a serialized state of model `M` as fmi2DeSerializeFMUstate does, without an
-/// instance: the entry point of the fuzzer's state targets.
-pub fn check_serialized_state<M: Model>(bytes: &[u8]) -> Result<(), String> {
-    decode::<M>(bytes).map(|_| ())
-}
-
-/// What a decoded core must satisfy to be used: the times the layer accepts and every parameter
-/// and input within its declared range.
-fn check_core<M: Model>(core: &Core<M>) -> Result<(), String> {
-    let times = [Some(core.time), Some(core.start_time), core.stop_time];
-    if times.iter().flatten().any(|t| !(t.abs() <= MAX_TIME)) || core.time < core.start_time {
-        return Err(format!("serialized state has times outside the accepted range ({} s)", core.time));
-    }
-    if matches!(core.state, State::StepInProgress | State::StepCanceled) {
-        return Err(format!("serialized state is in state {:?}, which this FMU never enters", core.state));
-    }
-    for info in M::Variables::TABLE {
-        if !matches!(info.causality, Causality::Parameter | Causality::Input) {
-            continue;
-        }
-        match info.base_type {
-            BaseType::Real => in_range(info, core.vars.get_real(info.value_reference)),
-            BaseType::Integer | BaseType::Enumeration => {
-                in_range(info, core.vars.get_integer(info.value_reference) as f64)
-            }
-            BaseType::Boolean | BaseType::String => Ok(()),
-        }
-        .map_err(|e| format!("serialized state: {e}"))?;
-    }
-    Ok(())
-}
-
 /// The body of `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: Fmi2Component,
     state: Fmi2FmuState,
     size: *mut usize,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::SerializedFmuStateSize, |inst| {
-        let size = size.as_mut().ok_or("size is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::SerializedFmuStateSize, |inst| {
+        // SAFETY: `size` is NULL or points to the importer's size_t (the module's contract).
+        let size = unsafe { size.as_mut() }.ok_or("size is NULL")?;
         *size = encode(&snapshot::<M>(inst, state)?.core)?.len();
         Ok(status::OK)
     })
 }
 
 /// The body of `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: Fmi2Component,
     state: Fmi2FmuState,
     bytes: *mut Fmi2Byte,
     size: usize,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::SerializeFmuState, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::SerializeFmuState, |inst| {
         let encoded = encode(&snapshot::<M>(inst, state)?.core)?;
         if encoded.len() != size {
             return Err(format!("buffer holds {size} bytes, the state needs {}", encoded.len()));
         }
-        slice_mut(bytes as *mut u8, size, "serializedState")?.copy_from_slice(&encoded);
+        // SAFETY: `bytes` has room for `size` bytes (the module's contract).
+        unsafe { slice_mut(bytes as *mut u8, size, "serializedState") }?.copy_from_slice(&encoded);
         Ok(status::OK)
     })
 }
 
 /// The body of `fmi2DeSerializeFMUstate`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: Fmi2Component,
     bytes: *const Fmi2Byte,
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::DeSerializeFmuState, |inst| {
-        let bytes = slice(bytes as *const u8, size, "serializedState")?;
-        let slot = state.as_mut().ok_or("FMUstate pointer is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::DeSerializeFmuState, |inst| {
+        // SAFETY: `bytes` holds `size` bytes (the module's contract).
+        let bytes = unsafe { slice(bytes as *const u8, size, "serializedState") }?;
+        // SAFETY: `state` is NULL or points to the importer's FMUstate variable (the module's
+        // contract).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
         let core = decode::<M>(bytes)?;
         store(inst, slot, core)?;
         Ok(status::OK)
@@ -787,6 +911,9 @@ fn derivative_of<V: Variables>(
 /// Input derivatives for the next step. First derivatives are used; higher orders, which a
 /// master may pass when the connected output provides them, are checked and left unused
 /// (linear interpolation), as the standard allows.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -795,11 +922,17 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     value: *const Fmi2Real,
 ) -> Fmi2Status {
     if !M::Variables::CAN_INTERPOLATE_INPUTS {
-        return unsupported::<M>(c, Call::SetRealInputDerivatives);
+        // SAFETY: as for this function.
+        return unsafe { unsupported::<M>(c, Call::SetRealInputDerivatives) };
     }
-    guarded::<M>(c, Call::SetRealInputDerivatives, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::SetRealInputDerivatives, |inst| {
         let n = count::<M::Variables>(n)?;
-        let (vrs, orders, values) = (slice(vr, n, "vr")?, slice(order, n, "order")?, slice(value, n, "value")?);
+        // SAFETY: `vr`, `order` and `value` hold `n` elements each (the module's contract).
+        let (vrs, orders, values) =
+            unsafe { (slice(vr, n, "vr")?, slice(order, n, "order")?, slice(value, n, "value")?) };
         // Check all before changing any.
         for ((&r, &k), &x) in vrs.iter().zip(orders).zip(values) {
             let info = derivative_of::<M::Variables>(r, k, Causality::Input, i32::MAX)?;
@@ -817,6 +950,9 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
 }
 
 /// The body of `fmi2GetRealOutputDerivatives`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: Fmi2Component,
     vr: *const Fmi2ValueReference,
@@ -825,11 +961,18 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
     if M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER < 1 {
-        return unsupported::<M>(c, Call::GetRealOutputDerivatives);
+        // SAFETY: as for this function.
+        return unsafe { unsupported::<M>(c, Call::GetRealOutputDerivatives) };
     }
-    guarded::<M>(c, Call::GetRealOutputDerivatives, |inst| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetRealOutputDerivatives, |inst| {
         let n = count::<M::Variables>(n)?;
-        let (vrs, orders, out) = (slice(vr, n, "vr")?, slice(order, n, "order")?, slice_mut(value, n, "value")?);
+        // SAFETY: `vr` and `order` hold `n` elements each, `value` has room for `n` (the module's
+        // contract).
+        let (vrs, orders, out) =
+            unsafe { (slice(vr, n, "vr")?, slice(order, n, "order")?, slice_mut(value, n, "value")?) };
         for (&r, &k) in vrs.iter().zip(orders) {
             derivative_of::<M::Variables>(r, k, Causality::Output, M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER)?;
         }
@@ -847,8 +990,14 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 
 /// The functions whose capability flags are false in every lisa-acq model description (or, for
 /// the derivative functions, in this one).
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call) -> Fmi2Status {
-    guarded::<M>(c, call, |_| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, call, |_| {
         Err(match call {
             Call::GetDirectionalDerivative => "not supported (providesDirectionalDerivative=\"false\")",
             Call::SetRealInputDerivatives => "not supported (canInterpolateInputs=\"false\")",
@@ -864,9 +1013,16 @@ fn unknown_kind(kind: Fmi2StatusKind) -> String {
 }
 
 /// The body of `fmi2GetStatus`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Status) -> Fmi2Status {
-    guarded::<M>(c, Call::GetDoStepStatus, |inst| {
-        let value = value.as_mut().ok_or("value is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetDoStepStatus, |inst| {
+        // SAFETY: `value` is NULL or points to the importer's variable (the module's contract).
+        let value = unsafe { value.as_mut() }.ok_or("value is NULL")?;
         match kind {
             status_kind::DO_STEP_STATUS => *value = inst.core.last_step_status,
             _ => return Err(unknown_kind(kind)),
@@ -876,9 +1032,16 @@ pub unsafe fn get_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value
 }
 
 /// The body of `fmi2GetRealStatus`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status {
-    guarded::<M>(c, Call::GetStatus(BaseType::Real), |inst| {
-        let value = value.as_mut().ok_or("value is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetStatus(BaseType::Real), |inst| {
+        // SAFETY: `value` is NULL or points to the importer's variable (the module's contract).
+        let value = unsafe { value.as_mut() }.ok_or("value is NULL")?;
         match kind {
             status_kind::LAST_SUCCESSFUL_TIME => *value = inst.core.time,
             _ => return Err(unknown_kind(kind)),
@@ -888,22 +1051,35 @@ pub unsafe fn get_real_status<M: Model>(c: Fmi2Component, kind: Fmi2StatusKind, 
 }
 
 /// The body of `fmi2GetIntegerStatus`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_integer_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
     _value: *mut Fmi2Integer,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::GetStatus(BaseType::Integer), |_| Err(unknown_kind(kind)))
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetStatus(BaseType::Integer), |_| Err(unknown_kind(kind)))
 }
 
 /// The body of `fmi2GetBooleanStatus`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_boolean_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::GetStatus(BaseType::Boolean), |inst| {
-        let value = value.as_mut().ok_or("value is NULL")?;
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetStatus(BaseType::Boolean), |inst| {
+        // SAFETY: `value` is NULL or points to the importer's variable (the module's contract).
+        let value = unsafe { value.as_mut() }.ok_or("value is NULL")?;
         match kind {
             status_kind::TERMINATED => *value = inst.core.terminated as Fmi2Boolean,
             _ => return Err(unknown_kind(kind)),
@@ -913,12 +1089,18 @@ pub unsafe fn get_boolean_status<M: Model>(
 }
 
 /// The body of `fmi2GetStringStatus`.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn get_string_status<M: Model>(
     c: Fmi2Component,
     kind: Fmi2StatusKind,
     _value: *mut Fmi2String,
 ) -> Fmi2Status {
-    guarded::<M>(c, Call::GetStatus(BaseType::String), |_| {
+    // SAFETY: `c` is NULL or an instance of this model (the module's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's.
+    let handle = unsafe { Handle::<M>::from_ptr(c) };
+    guarded(handle, Call::GetStatus(BaseType::String), |_| {
         Err(match kind {
             status_kind::PENDING_STATUS => {
                 "no asynchronous step is pending (canRunAsynchronuously=\"false\")".to_string()

@@ -320,7 +320,9 @@ impl<M: Model> Handle<M> {
     /// # Safety
     /// `c` must be NULL or a pointer returned by this model's fmi2Instantiate.
     pub unsafe fn from_ptr<'a>(c: Fmi2Component) -> Option<&'a Self> {
-        let handle = (c as *const Self).as_ref()?;
+        // SAFETY: `c` is NULL or a Handle this model made (this function's contract); the tag is
+        // then read to refuse one that was retired.
+        let handle = unsafe { (c as *const Self).as_ref() }?;
         (handle.magic.load(Ordering::Acquire) == MAGIC).then_some(handle)
     }
 

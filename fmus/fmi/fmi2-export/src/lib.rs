@@ -12,14 +12,17 @@
 //! panics, and implements get/set/serialize of the FMU state for rollback-capable masters.
 
 #![warn(missing_docs)]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(clippy::undocumented_unsafe_blocks)]
 pub mod abi;
 pub use fmi2_ffi as ffi;
 mod instance;
+pub mod serialized_state;
 
 pub use fmi2_variable_kinds::{BaseType, Causality, Initial, Variability};
 pub use serde;
 
-use serde::{de::DeserializeOwned, Serialize};
+use serde::{Serialize, de::DeserializeOwned};
 
 /// The largest |time| (start, stop, any communication point) the layer accepts, in seconds:
 /// about 32 years, where an f64 still resolves 119 ns, so the finest internal period the model
@@ -143,272 +146,130 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
 }
 
 /// Emits the FMI 2.0 common and Co-Simulation C functions for one [`Model`] type; use it once in
-/// the model's `cdylib` crate.
+/// the model's `cdylib` crate. Each function's type is checked at compile time against its
+/// `fmi2FunctionTypes.h` typedef in [`ffi::functions`].
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
         mod fmi2_exports {
             use super::*;
             use std::os::raw::c_char;
-            use $crate::abi;
+            use $crate::abi::{self, Call};
             use $crate::ffi::*;
             type M = $model;
 
-            #[no_mangle]
+            // SAFETY: the names are the standard's, exported once per binary (one model a cdylib).
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
                 abi::types_platform()
             }
-            #[no_mangle]
+            const _: functions::GetTypesPlatform = fmi2GetTypesPlatform;
+            // SAFETY: as above.
+            #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetVersion() -> *const c_char {
                 abi::version()
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: Fmi2Component,
-                on: Fmi2Boolean,
-                n: usize,
-                categories: *const Fmi2String,
-            ) -> Fmi2Status {
-                abi::set_debug_logging::<M>(c, on, n, categories)
+            const _: functions::GetVersion = fmi2GetVersion;
+
+            $crate::__export_fmi2_functions! {
+                fmi2SetDebugLogging: SetDebugLogging = set_debug_logging(
+                    c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2Status;
+                fmi2Instantiate: Instantiate = instantiate(
+                    name: Fmi2String, fmu_type: Fmi2Type, guid: Fmi2String, resources: Fmi2String,
+                    functions: *const Fmi2CallbackFunctions, visible: Fmi2Boolean, logging_on: Fmi2Boolean)
+                    -> Fmi2Component;
+                fmi2FreeInstance: FreeInstance = free_instance(c: Fmi2Component) -> ();
+                fmi2SetupExperiment: SetupExperiment = setup_experiment(
+                    c: Fmi2Component, tolerance_defined: Fmi2Boolean, tolerance: Fmi2Real, start_time: Fmi2Real,
+                    stop_time_defined: Fmi2Boolean, stop_time: Fmi2Real) -> Fmi2Status;
+                fmi2EnterInitializationMode: ComponentOnly = enter_initialization_mode(c: Fmi2Component) -> Fmi2Status;
+                fmi2ExitInitializationMode: ComponentOnly = exit_initialization_mode(c: Fmi2Component) -> Fmi2Status;
+                fmi2Terminate: ComponentOnly = terminate(c: Fmi2Component) -> Fmi2Status;
+                fmi2Reset: ComponentOnly = reset(c: Fmi2Component) -> Fmi2Status;
+                fmi2GetReal: GetReal = get_real(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2Real) -> Fmi2Status;
+                fmi2GetInteger: GetInteger = get_integer(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2Integer) -> Fmi2Status;
+                fmi2GetBoolean: GetBoolean = get_boolean(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2Boolean) -> Fmi2Status;
+                fmi2GetString: GetString = get_string(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *mut Fmi2String) -> Fmi2Status;
+                fmi2SetReal: SetReal = set_real(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2Real) -> Fmi2Status;
+                fmi2SetInteger: SetInteger = set_integer(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2Integer)
+                    -> Fmi2Status;
+                fmi2SetBoolean: SetBoolean = set_boolean(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2Boolean)
+                    -> Fmi2Status;
+                fmi2SetString: SetString = set_string(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, value: *const Fmi2String) -> Fmi2Status;
+                fmi2GetFMUstate: GetFmuState = get_fmu_state(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status;
+                fmi2SetFMUstate: SetFmuState = set_fmu_state(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status;
+                fmi2FreeFMUstate: FreeFmuState = free_fmu_state(c: Fmi2Component, state: *mut Fmi2FmuState)
+                    -> Fmi2Status;
+                fmi2SerializedFMUstateSize: SerializedFmuStateSize = serialized_fmu_state_size(
+                    c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status;
+                fmi2SerializeFMUstate: SerializeFmuState = serialize_fmu_state(
+                    c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: usize) -> Fmi2Status;
+                fmi2DeSerializeFMUstate: DeSerializeFmuState = deserialize_fmu_state(
+                    c: Fmi2Component, bytes: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status;
+                fmi2SetRealInputDerivatives: SetRealInputDerivatives = set_real_input_derivatives(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, order: *const Fmi2Integer,
+                    value: *const Fmi2Real) -> Fmi2Status;
+                fmi2GetRealOutputDerivatives: GetRealOutputDerivatives = get_real_output_derivatives(
+                    c: Fmi2Component, vr: *const Fmi2ValueReference, n: usize, order: *const Fmi2Integer,
+                    value: *mut Fmi2Real) -> Fmi2Status;
+                fmi2DoStep: DoStep = do_step(
+                    c: Fmi2Component, current: Fmi2Real, step: Fmi2Real, no_set_prior: Fmi2Boolean) -> Fmi2Status;
+                fmi2GetStatus: GetStatus = get_status(c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Status)
+                    -> Fmi2Status;
+                fmi2GetRealStatus: GetRealStatus = get_real_status(
+                    c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Real) -> Fmi2Status;
+                fmi2GetIntegerStatus: GetIntegerStatus = get_integer_status(
+                    c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Integer) -> Fmi2Status;
+                fmi2GetBooleanStatus: GetBooleanStatus = get_boolean_status(
+                    c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2Boolean) -> Fmi2Status;
+                fmi2GetStringStatus: GetStringStatus = get_string_status(
+                    c: Fmi2Component, kind: Fmi2StatusKind, value: *mut Fmi2String) -> Fmi2Status;
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Instantiate(
-                name: Fmi2String,
-                fmu_type: Fmi2Type,
-                guid: Fmi2String,
-                resources: Fmi2String,
-                functions: *const Fmi2CallbackFunctions,
-                visible: Fmi2Boolean,
-                logging_on: Fmi2Boolean,
-            ) -> Fmi2Component {
-                abi::instantiate::<M>(name, fmu_type, guid, resources, functions, visible, logging_on)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
-                abi::free_instance::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Fmi2Component,
-                tolerance_defined: Fmi2Boolean,
-                tolerance: Fmi2Real,
-                start_time: Fmi2Real,
-                stop_time_defined: Fmi2Boolean,
-                stop_time: Fmi2Real,
-            ) -> Fmi2Status {
-                abi::setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                abi::enter_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                abi::exit_initialization_mode::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-                abi::terminate::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-                abi::reset::<M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *mut Fmi2Real,
-            ) -> Fmi2Status {
-                abi::get_real::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *mut Fmi2Integer,
-            ) -> Fmi2Status {
-                abi::get_integer::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *mut Fmi2Boolean,
-            ) -> Fmi2Status {
-                abi::get_boolean::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *mut Fmi2String,
-            ) -> Fmi2Status {
-                abi::get_string::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *const Fmi2Real,
-            ) -> Fmi2Status {
-                abi::set_real::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *const Fmi2Integer,
-            ) -> Fmi2Status {
-                abi::set_integer::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *const Fmi2Boolean,
-            ) -> Fmi2Status {
-                abi::set_boolean::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                value: *const Fmi2String,
-            ) -> Fmi2Status {
-                abi::set_string::<M>(c, vr, n, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-                abi::get_fmu_state::<M>(c, state)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-                abi::set_fmu_state::<M>(c, state)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-                abi::free_fmu_state::<M>(c, state)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: Fmi2Component,
-                state: Fmi2FmuState,
-                size: *mut usize,
-            ) -> Fmi2Status {
-                abi::serialized_fmu_state_size::<M>(c, state, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: Fmi2Component,
-                state: Fmi2FmuState,
-                bytes: *mut Fmi2Byte,
-                size: usize,
-            ) -> Fmi2Status {
-                abi::serialize_fmu_state::<M>(c, state, bytes, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: Fmi2Component,
-                bytes: *const Fmi2Byte,
-                size: usize,
-                state: *mut Fmi2FmuState,
-            ) -> Fmi2Status {
-                abi::deserialize_fmu_state::<M>(c, bytes, size, state)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: Fmi2Component,
-                _unknown: *const Fmi2ValueReference,
-                _n_unknown: usize,
-                _known: *const Fmi2ValueReference,
-                _n_known: usize,
-                _dv_known: *const Fmi2Real,
-                _dv_unknown: *mut Fmi2Real,
-            ) -> Fmi2Status {
-                abi::unsupported::<M>(c, abi::Call::GetDirectionalDerivative)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                order: *const Fmi2Integer,
-                value: *const Fmi2Real,
-            ) -> Fmi2Status {
-                abi::set_real_input_derivatives::<M>(c, vr, n, order, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: Fmi2Component,
-                vr: *const Fmi2ValueReference,
-                n: usize,
-                order: *const Fmi2Integer,
-                value: *mut Fmi2Real,
-            ) -> Fmi2Status {
-                abi::get_real_output_derivatives::<M>(c, vr, n, order, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(
-                c: Fmi2Component,
-                current: Fmi2Real,
-                step: Fmi2Real,
-                no_set_prior: Fmi2Boolean,
-            ) -> Fmi2Status {
-                abi::do_step::<M>(c, current, step, no_set_prior)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                abi::unsupported::<M>(c, abi::Call::CancelStep)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
-                c: Fmi2Component,
-                kind: Fmi2StatusKind,
-                value: *mut Fmi2Status,
-            ) -> Fmi2Status {
-                abi::get_status::<M>(c, kind, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(
-                c: Fmi2Component,
-                kind: Fmi2StatusKind,
-                value: *mut Fmi2Real,
-            ) -> Fmi2Status {
-                abi::get_real_status::<M>(c, kind, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: Fmi2Component,
-                kind: Fmi2StatusKind,
-                value: *mut Fmi2Integer,
-            ) -> Fmi2Status {
-                abi::get_integer_status::<M>(c, kind, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: Fmi2Component,
-                kind: Fmi2StatusKind,
-                value: *mut Fmi2Boolean,
-            ) -> Fmi2Status {
-                abi::get_boolean_status::<M>(c, kind, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: Fmi2Component,
-                kind: Fmi2StatusKind,
-                value: *mut Fmi2String,
-            ) -> Fmi2Status {
-                abi::get_string_status::<M>(c, kind, value)
+            $crate::__export_fmi2_functions! {
+                fmi2GetDirectionalDerivative: GetDirectionalDerivative = unsupported[Call::GetDirectionalDerivative](
+                    c: Fmi2Component, unknown: *const Fmi2ValueReference, n_unknown: usize,
+                    known: *const Fmi2ValueReference, n_known: usize, dv_known: *const Fmi2Real,
+                    dv_unknown: *mut Fmi2Real) -> Fmi2Status;
+                fmi2CancelStep: ComponentOnly = unsupported[Call::CancelStep](c: Fmi2Component) -> Fmi2Status;
             }
         }
+    };
+}
+
+/// One exported C function per entry, its body the [`abi`] function of the same arguments (an
+/// entry with `[extra]` passes only `c` and `extra`), its type checked against its typedef.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fmi2_functions {
+    ($($name:ident: $typedef:ident = $body:ident $([$extra:expr])? ($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {$(
+        // SAFETY: the names are the standard's, exported once per binary (one model a cdylib).
+        #[unsafe(no_mangle)]
+        #[allow(unused_variables)]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            // SAFETY: the importer keeps its side of FMI 2.0 for every argument: `c` NULL or from
+            // fmi2Instantiate, arrays of the stated lengths, strings NUL-terminated (the abi
+            // module's contract); the body checks all that can be checked.
+            unsafe { $crate::__export_fmi2_call!($body $([$extra])? ($($arg),*)) }
+        }
+        const _: functions::$typedef = $name;
+    )*};
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fmi2_call {
+    ($body:ident [$extra:expr] ($c:ident $(, $rest:ident)*)) => {
+        abi::$body::<M>($c, $extra)
+    };
+    ($body:ident ($($arg:ident),*)) => {
+        abi::$body::<M>($($arg),*)
     };
 }

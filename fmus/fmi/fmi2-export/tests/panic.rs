@@ -1,9 +1,9 @@
 //! A model that panics must never unwind into the importer: the call returns fmi2Error, the
 //! panic message reaches the logger, and the instance can still be reset and freed.
 
-use fmi2_export::ffi::{status, FMI2_CO_SIMULATION};
-use fmi2_export::{abi, BaseType, Causality, Model, StepOutcome, Variability, VariableInfo, Variables};
-use fmi2_import::{callbacks, LogBook};
+use fmi2_export::ffi::{FMI2_CO_SIMULATION, status};
+use fmi2_export::{BaseType, Causality, Model, StepOutcome, Variability, VariableInfo, Variables, abi};
+use fmi2_import::{LogBook, callbacks};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 

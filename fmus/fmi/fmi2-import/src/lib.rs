@@ -15,7 +15,8 @@ use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-extern "C" {
+// SAFETY: the declaration matches `logger.c`'s definition, compiled by build.rs into this crate.
+unsafe extern "C" {
     /// Defined in `logger.c`: formats the message and calls [`fmi2_import_log_sink`].
     fn fmi2_import_logger(
         environment: Fmi2ComponentEnvironment,
@@ -69,7 +70,8 @@ fn lossy(s: *const c_char) -> String {
 }
 
 /// Called by `logger.c` with the formatted message.
-#[no_mangle]
+// SAFETY: no other symbol of the process has this name; it is this crate's, for `logger.c`.
+#[unsafe(no_mangle)]
 extern "C" fn fmi2_import_log_sink(
     environment: *mut c_void,
     instance: *const c_char,
@@ -132,13 +134,18 @@ macro_rules! functions {
         pub struct Functions { $(#[doc = $name] pub $field: f::$ty,)* }
 
         impl Functions {
+            /// # Safety
+            /// `handle` is a live handle from dlopen of an FMI 2.0 binary, whose symbols of
+            /// these names have the standard's types.
             unsafe fn resolve(handle: *mut c_void, path: &Path) -> Result<Functions, String> {
                 Ok(Functions { $($field: {
-                    let sym = libc::dlsym(handle, concat!($name, "\0").as_ptr() as *const c_char);
+                    // SAFETY: `handle` is live (this function's contract), the name NUL-terminated.
+                    let sym = unsafe { libc::dlsym(handle, concat!($name, "\0").as_ptr() as *const c_char) };
                     if sym.is_null() {
                         return Err(format!("{} does not export {}", path.display(), $name));
                     }
-                    std::mem::transmute::<*mut c_void, f::$ty>(sym)
+                    // SAFETY: a non-NULL symbol of this name has this type (this function's contract).
+                    unsafe { std::mem::transmute::<*mut c_void, f::$ty>(sym) }
                 },)* })
             }
         }

@@ -27,11 +27,7 @@ pub fn variables(model_identifier: &str) {
     let xml = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()));
     let md = ModelDescription::parse_checked(&xml).map_err(|e| e.problems()).and_then(|md| {
         let p = project_rules(&md, &file);
-        if p.is_empty() {
-            Ok(md)
-        } else {
-            Err(p)
-        }
+        if p.is_empty() { Ok(md) } else { Err(p) }
     });
     let md = md.unwrap_or_else(|problems| {
         panic!("inconsistent model description {}:\n  - {}", file.display(), problems.join("\n  - "))

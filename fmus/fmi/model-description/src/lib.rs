@@ -7,6 +7,7 @@
 //! descriptions with it, strictly, to generate the FMUs' variable tables, and the `lisa-acq`
 //! importer reads foreign FMUs with it, as leniently as a correct run allows.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 pub mod rules;
 
@@ -647,11 +648,7 @@ impl ModelDescription {
         let md = Self::parse(xml)?;
         let (refused, warned): (Vec<Breach>, Vec<Breach>) =
             md.check().into_iter().partition(|b| b.rule.severity() == Severity::Refuse);
-        if refused.is_empty() {
-            Ok((md, warned))
-        } else {
-            Err(Invalid::Rules(refused))
-        }
+        if refused.is_empty() { Ok((md, warned)) } else { Err(Invalid::Rules(refused)) }
     }
 
     /// Every ScalarVariable, in order (index = position - 1 in ModelStructure).
@@ -704,13 +701,13 @@ impl ModelDescription {
             if !combination_allowed(v.causality, v.variability) {
                 f.add(Rule::CausalityVariability, format!("'{n}' is {:?} and {:?}", v.causality, v.variability));
             }
-            if let Some(i) = v.initial {
-                if !initial_allowed(v.causality, v.variability, i) {
-                    f.add(
-                        Rule::InitialAllowed,
-                        format!("'{n}': initial {i:?} with {:?} and {:?}", v.causality, v.variability),
-                    );
-                }
+            if let Some(i) = v.initial
+                && !initial_allowed(v.causality, v.variability, i)
+            {
+                f.add(
+                    Rule::InitialAllowed,
+                    format!("'{n}': initial {i:?} with {:?} and {:?}", v.causality, v.variability),
+                );
             }
             let start_needed = v.causality == Causality::Input
                 || matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx));
@@ -729,13 +726,10 @@ impl ModelDescription {
                 if let (Some(u), None) = (&r.unit, unit) {
                     f.add(Rule::UnitDefined, format!("'{n}' uses unit '{u}'"));
                 }
-                if let Some(d) = &r.display_unit {
-                    if !unit.is_some_and(|u| u.display_units.iter().any(|x| &x.name == d)) {
-                        f.add(
-                            Rule::UnitDefined,
-                            format!("'{n}' uses displayUnit '{d}', which its unit does not define"),
-                        );
-                    }
+                if let Some(d) = &r.display_unit
+                    && !unit.is_some_and(|u| u.display_units.iter().any(|x| &x.name == d))
+                {
+                    f.add(Rule::UnitDefined, format!("'{n}' uses displayUnit '{d}', which its unit does not define"));
                 }
                 if let Some(state) = r.derivative {
                     let is_real = (state as usize)
@@ -746,15 +740,15 @@ impl ModelDescription {
                         f.add(Rule::DerivativeIndex, format!("'{n}': derivative=\"{state}\""));
                     }
                 }
-                if let (Some(lo), Some(hi)) = (r.min, r.max) {
-                    if lo > hi {
-                        f.add(Rule::Range, format!("'{n}': min {lo} exceeds max {hi}"));
-                    }
+                if let (Some(lo), Some(hi)) = (r.min, r.max)
+                    && lo > hi
+                {
+                    f.add(Rule::Range, format!("'{n}': min {lo} exceeds max {hi}"));
                 }
-                if let Some(s) = r.start {
-                    if r.min.is_some_and(|lo| s < lo) || r.max.is_some_and(|hi| s > hi) {
-                        f.add(Rule::Range, format!("'{n}': start {s} lies outside [min, max]"));
-                    }
+                if let Some(s) = r.start
+                    && (r.min.is_some_and(|lo| s < lo) || r.max.is_some_and(|hi| s > hi))
+                {
+                    f.add(Rule::Range, format!("'{n}': start {s} lies outside [min, max]"));
                 }
             }
             let declared = v
@@ -763,10 +757,10 @@ impl ModelDescription {
                 .and_then(|r| r.declared_type.as_ref())
                 .or(v.integer.as_ref().and_then(|i| i.declared_type.as_ref()))
                 .or(v.enumeration.as_ref().and_then(|i| i.declared_type.as_ref()));
-            if let Some(t) = declared {
-                if !types.contains(t.as_str()) {
-                    f.add(Rule::TypeDefined, format!("'{n}' uses declaredType '{t}'"));
-                }
+            if let Some(t) = declared
+                && !types.contains(t.as_str())
+            {
+                f.add(Rule::TypeDefined, format!("'{n}' uses declaredType '{t}'"));
             }
         }
         let aliases = self.alias_sets();
@@ -943,11 +937,7 @@ impl ModelDescription {
 
 /// The value-reference space of a base type: Enumerations share the Integer accessors.
 pub fn reference_space(t: BaseType) -> BaseType {
-    if t == BaseType::Enumeration {
-        BaseType::Integer
-    } else {
-        t
-    }
+    if t == BaseType::Enumeration { BaseType::Integer } else { t }
 }
 
 #[cfg(test)]

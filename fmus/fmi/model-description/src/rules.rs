@@ -206,11 +206,7 @@ impl fmt::Display for Breach {
 }
 
 fn plural(n: usize) -> &'static str {
-    if n == 1 {
-        ""
-    } else {
-        "s"
-    }
+    if n == 1 { "" } else { "s" }
 }
 
 fn shorten(text: &str) -> String {

@@ -16,9 +16,9 @@
 //! time likewise, integrated exactly over each window's share of the step.
 
 #![warn(missing_docs)]
-use acquisition_camera_variables::{vr, Variables};
+use acquisition_camera_variables::{Variables, vr};
 use detector::{Detector, Measurement};
-use fmi2_export::{input_rate as rate, Model, StepOutcome};
+use fmi2_export::{Model, StepOutcome, input_rate as rate};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};

@@ -20,8 +20,8 @@
 
 #![warn(missing_docs)]
 use far_field::{DelayLine, FarField, Geometry};
-use far_field_link_variables::{vr, Variables};
-use fmi2_export::{input_rate as rate, Model, StepOutcome};
+use far_field_link_variables::{Variables, vr};
+use fmi2_export::{Model, StepOutcome, input_rate as rate};
 use serde::{Deserialize, Serialize};
 
 /// The model's state between steps: the derived far field and power chain, and the emitted

@@ -1,10 +1,10 @@
 //! The export layer through its C ABI, exactly as an importer sees it: the built
 //! `libfar_field_link.so` is loaded with dlopen and driven through its FMI 2.0 functions.
 
-use far_field_link_variables::{vr, Variables};
-use fmi2_export::ffi::{self, status, Fmi2Component};
+use far_field_link_variables::{Variables, vr};
 use fmi2_export::Variables as _;
-use fmi2_import::{callbacks, Instance, Library, LogBook};
+use fmi2_export::ffi::{self, Fmi2Component, status};
+use fmi2_import::{Instance, Library, LogBook, callbacks};
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
@@ -84,31 +84,29 @@ fn instantiation_checks_guid_and_callbacks() {
             "{:?}",
             log
         );
-        assert!((f.instantiate)(name.as_ptr(), ffi::FMI2_CO_SIMULATION, std::ptr::null(), std::ptr::null(), &cb, 0, 0)
-            .is_null());
+        assert!(
+            (f.instantiate)(name.as_ptr(), ffi::FMI2_CO_SIMULATION, std::ptr::null(), std::ptr::null(), &cb, 0, 0)
+                .is_null()
+        );
         assert_eq!(book.take()[0].message, "fmi2Instantiate: fmuGUID is NULL");
-        assert!((f.instantiate)(
-            name.as_ptr(),
-            ffi::FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0
-        )
-        .is_null());
+        assert!(
+            (f.instantiate)(
+                name.as_ptr(),
+                ffi::FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
+            .is_null()
+        );
         let mut no_logger = cb;
         no_logger.logger = None;
-        assert!((f.instantiate)(
-            name.as_ptr(),
-            ffi::FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &no_logger,
-            0,
-            0
-        )
-        .is_null());
+        assert!(
+            (f.instantiate)(name.as_ptr(), ffi::FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), &no_logger, 0, 0)
+                .is_null()
+        );
         let me = (f.instantiate)(name.as_ptr(), ffi::FMI2_MODEL_EXCHANGE, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
         assert!(me.is_null());
         assert!(book.take()[0].message.contains("only Co-Simulation"));

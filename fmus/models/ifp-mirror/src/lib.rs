@@ -274,11 +274,7 @@ impl Model for IfpMirror {
             (vr::SCAN_RADIUS_NOW, 1) => Some(match self.phase {
                 Phase::Scanning { since } => {
                     let (d, r) = self.spiral.position(time - since);
-                    if r > 0.0 {
-                        (d[0] * rate[0] + d[1] * rate[1]) / r
-                    } else {
-                        self.spiral.speed
-                    }
+                    if r > 0.0 { (d[0] * rate[0] + d[1] * rate[1]) / r } else { self.spiral.speed }
                 }
                 _ => 0.0,
             }),

@@ -2,11 +2,11 @@
 //! give an analytical P_fail (Eq. P_tot) of 4.55 % and 0.27 % for both controllers' sigma_n
 //! (paper section "Radius of detection"); with the widths at the two operating points of Fig. 4.
 
-use super::{speed_text, Comparison, Figure};
+use super::{Comparison, Figure, speed_text};
 use crate::design::PaperController;
 use crate::paper::{FIG4, RADIUS_OF_DETECTION};
 use crate::plot::Pattern;
-use crate::radius::{table, Row, Sensor, PAIRS, TARGETS};
+use crate::radius::{PAIRS, Row, Sensor, TARGETS, table};
 use acquisition::track_width_for;
 use anyhow::Result;
 use plotters::prelude::*;

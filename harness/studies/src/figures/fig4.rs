@@ -3,8 +3,8 @@
 //! HSM, the HSM detected through the camera's windows and the exact model (the FMUs); with the
 //! controlled experiment that separates sigma_n from the jitter's correlation between passes.
 
-use super::{interval, pct, Comparison, Context, Figure, Point};
-use crate::design::{self, design_track_width, JitterMode, PaperController, ScanModel, DESIGN_P_FAIL};
+use super::{Comparison, Context, Figure, Point, interval, pct};
+use crate::design::{self, DESIGN_P_FAIL, JitterMode, PaperController, ScanModel, design_track_width};
 use crate::paper::FIG4;
 use crate::plot::Pattern;
 use crate::single_scan::{ScanSetup, Summary};

@@ -3,8 +3,8 @@
 //! regime limits gamma_- and gamma_+ and the paper's correlated-passes approximation
 //! P_fail = P_lim E_r[1 - r_xx(2 pi r / gamma)] from our jitter's auto-correlation.
 
-use super::{interval, pct, speed_text, Comparison, Context, Figure};
-use crate::design::{self, design_track_width, PaperController, ScanModel, DESIGN_P_FAIL};
+use super::{Comparison, Context, Figure, interval, pct, speed_text};
+use crate::design::{self, DESIGN_P_FAIL, PaperController, ScanModel, design_track_width};
 use crate::plot::Pattern;
 use crate::single_scan::Summary;
 use acquisition::analytic::{correlated_p_fail, gamma_minus, gamma_plus};

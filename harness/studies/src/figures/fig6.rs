@@ -2,8 +2,8 @@
 //! model's P_fail of Fig. 5 and with the design's 4.55 %.
 
 use super::fig5::Fig5;
-use super::{speed_text, Comparison, Figure};
-use crate::design::{self, PaperController, DESIGN_P_FAIL};
+use super::{Comparison, Figure, speed_text};
+use crate::design::{self, DESIGN_P_FAIL, PaperController};
 use crate::plot::Pattern;
 use acquisition::analytic::{multi_scan_time, single_scan_time};
 use anyhow::Result;

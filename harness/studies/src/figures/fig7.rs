@@ -4,12 +4,12 @@
 //! paper's.
 
 use super::fig4::Fig4;
-use super::{pct, Comparison, Context, Figure, Point};
-use crate::design::{self, PaperController, DESIGN_PAIRS, WIDER_CONFIDENCE};
+use super::{Comparison, Context, Figure, Point, pct};
+use crate::design::{self, DESIGN_PAIRS, PaperController, WIDER_CONFIDENCE};
 use crate::paper::FIG7;
 use crate::plot::Pattern;
-use acquisition::analytic::{multi_scan_time, single_scan_time};
 use acquisition::Configuration;
+use acquisition::analytic::{multi_scan_time, single_scan_time};
 use anyhow::{Context as _, Result};
 use plotters::prelude::*;
 use serde::Serialize;

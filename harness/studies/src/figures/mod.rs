@@ -77,11 +77,7 @@ impl<'a> Context<'a> {
 
     /// The length of the jitter series every figure's statistics come from [s].
     pub fn jitter_duration(&self) -> f64 {
-        if self.options.quick {
-            4000.0
-        } else {
-            40_000.0
-        }
+        if self.options.quick { 4000.0 } else { 40_000.0 }
     }
 
     /// R_d at `speed` with the camera's 1 urad window path (Fig. 3).

@@ -12,11 +12,7 @@ use scan::Spiral;
 impl Variables {
     /// R_uc: `scan_radius`, or `scan_confidence` * `sigma_uc` when it is 0.
     pub fn scan_limit(&self) -> f64 {
-        if self.scan_radius > 0.0 {
-            self.scan_radius
-        } else {
-            self.scan_confidence * self.sigma_uc
-        }
+        if self.scan_radius > 0.0 { self.scan_radius } else { self.scan_confidence * self.sigma_uc }
     }
 
     /// The scan's spiral from the mirror's parameters.
