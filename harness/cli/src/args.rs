@@ -1,0 +1,453 @@
+//! The command line: every command, its arguments and how each is checked, as clap parses them.
+//! Units at this edge are the ones people write (urad, urad/s); `urad` turns them into SI.
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use studies::design::{Choice, JitterMode, PaperController, ScanModel};
+
+#[derive(Parser)]
+#[command(name = "lisa-acq", version, about = "Spatial acquisition of LISA's optical links with in-field pointing")]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+    /// With an error, also print where in lisa-acq it arose (a backtrace; also
+    /// LISA_ACQ_BACKTRACE=1)
+    #[arg(short, long, global = true)]
+    pub(crate) verbose: bool,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Build the model cdylibs for the manylinux2014 floor and pack them into FMI 2.0 .fmu archives
+    Package {
+        /// Directory to write the .fmu files to [default: target/fmu]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Pack the lib*.so files of this directory as they are, instead of building the
+        /// portable (manylinux2014, glibc 2.17) libraries in target/portable
+        #[arg(long, conflicts_with = "native")]
+        lib_dir: Option<PathBuf>,
+        /// Pack the native libraries next to this executable (they need this machine's glibc)
+        #[arg(long)]
+        native: bool,
+    },
+    /// Platform jitter of the attitude controllers: RMS, PSD, auto-correlation widths, Fig. 2
+    Jitter {
+        /// Controller to analyse [default: both]
+        #[arg(long, value_parser = choice::<PaperController>())]
+        controller: Option<PaperController>,
+        /// Length of the simulated series [s]
+        #[arg(long, default_value_t = 20000.0, value_parser = duration, allow_negative_numbers = true)]
+        duration: f64,
+        /// Seed of the noise realisation
+        #[arg(long, default_value_t = 1)]
+        seed: i32,
+        /// Directory for the plot [default: target/figures]
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run the complete two-way acquisition of every arm of a system and print its timeline
+    Run {
+        /// System (.ssp or .ssd) [default: target/fmu/constellation.ssp]
+        system: Option<PathBuf>,
+        /// Override a parameter: component.variable=value (SI units), repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+        sets: Vec<String>,
+        /// Seed of the receiver positions (drawn from the pointing uncertainty) and of all noise
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run the system as its file says: no drawn positions and seeds, no designed track width
+        #[arg(long)]
+        as_written: bool,
+        /// RMS jitter sigma_n the track width is designed for [urad]
+        #[arg(long, default_value_t = 0.7, value_parser = positive, allow_negative_numbers = true)]
+        sigma_n: f64,
+        #[command(flatten)]
+        master: MasterArgs,
+        /// CSV trace of every output [default: target/run/trace.csv]
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Interval between trace rows [s]
+        #[arg(long, default_value_t = 0.01, value_parser = positive, allow_negative_numbers = true)]
+        trace_interval: f64,
+        /// Plot of the scans with the receivers and the detection points [default: target/figures/run.svg]
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// JSON summary of the geometry and timeline of every arm
+        #[arg(long)]
+        summary: Option<PathBuf>,
+        /// The system as this run configures it (drawn positions and seeds, designed track width,
+        /// the --set values, the step), as an .ssp that any SSP master runs the same way
+        #[arg(long, value_name = "FILE.ssp")]
+        write_system: Option<PathBuf>,
+    },
+    /// Simulate any FMI 2.0 CS FMU or SSP system with the fixed-step master and trace its outputs
+    Simulate {
+        /// An .fmu, .ssp or .ssd
+        path: PathBuf,
+        /// Set a parameter or input start value: component.variable=value, repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+        sets: Vec<String>,
+        #[command(flatten)]
+        master: MasterArgs,
+        /// CSV trace of every output
+        #[arg(long)]
+        trace: PathBuf,
+        /// Interval between trace rows [s] [default: every step]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        trace_interval: Option<f64>,
+        /// Read each trace row after the inputs of its point are set, as Ecos does, so that outputs
+        /// with direct feedthrough show their value for those inputs [default: as the step left
+        /// them, as libcosim and fmpy do]
+        #[arg(long)]
+        trace_after_inputs: bool,
+        /// Stop once this Boolean output is true (repeat: once all are)
+        #[arg(long, value_name = "COMPONENT.VARIABLE")]
+        stop_when: Vec<String>,
+    },
+    /// The scan design found by the exact model: per speed the track width of least T_ms whose
+    /// exact P_fail's upper bound stays at or below the target, beside the paper's analytic design
+    Design {
+        /// Only this controller [default: both]
+        #[arg(long, value_parser = choice::<PaperController>())]
+        controller: Option<PaperController>,
+        /// The allowed P_fail
+        #[arg(long, default_value_t = acquisition::analytic::DESIGN_P_FAIL, value_parser = positive, allow_negative_numbers = true)]
+        p_fail: f64,
+        /// Two-sided level of the Clopper-Pearson interval whose upper bound must stay at or below the target
+        #[arg(long, default_value_t = 0.95, value_parser = positive, allow_negative_numbers = true)]
+        confidence_level: f64,
+        /// Scan speeds gamma [urad/s] [default: 1,3,6,10,30,100,200; with --quick 30,200]
+        #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
+        speeds: Vec<f64>,
+        #[command(flatten)]
+        region: RegionArgs,
+        /// How the platform jitter enters: platform, or none (then the design approaches 2 R_d)
+        #[arg(long, value_parser = choice::<JitterMode>(), default_value = "platform")]
+        jitter: JitterMode,
+        /// Small sample sizes and two speeds, for CI
+        #[arg(long)]
+        quick: bool,
+        /// Leave out the sensitivity of the best design (six parameters at -10 % and +10 %)
+        #[arg(long)]
+        no_sensitivity: bool,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+        /// Directory for the report, the plots, design.json and the campaigns [default: target/design]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Single-scan system [default: target/fmu/single_scan.ssp]
+        #[arg(long)]
+        system: Option<PathBuf>,
+    },
+    /// Analytical acquisition models: P_fail, T_1s, T_uc, T_ms and its optimum, gamma_-/gamma_+, arm times
+    Analytic {
+        /// Attitude controller, for sigma_n and the jitter's correlation widths
+        #[arg(long, value_parser = choice::<PaperController>(), default_value = "low")]
+        controller: PaperController,
+        /// Scan speed gamma [urad/s]
+        #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
+        speed: f64,
+        /// RMS jitter sigma_n [urad] [default: the paper's 0.7 or 1.4 for the controller]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        sigma_n: Option<f64>,
+        /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        track_width: Option<f64>,
+        /// Radius of detection R_d [urad] [default: from the camera and link defaults at this speed]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        rd: Option<f64>,
+        #[command(flatten)]
+        region: RegionArgs,
+        /// Arms acquired in parallel
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+        arms: u32,
+    },
+    /// Single-scan Monte Carlo campaign of the failure probability (Hard Sphere Model or exact, through the FMUs)
+    Mc {
+        /// The model of the scan
+        #[arg(value_parser = choice::<ScanModel>())]
+        model: ScanModel,
+        #[arg(long, value_parser = choice::<PaperController>(), default_value = "low")]
+        controller: PaperController,
+        /// Scan speed gamma [urad/s]
+        #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
+        speed: f64,
+        /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        track_width: Option<f64>,
+        #[command(flatten)]
+        region: RegionArgs,
+        /// How the platform jitter enters
+        #[arg(long, value_parser = choice::<JitterMode>(), default_value = "platform")]
+        jitter: JitterMode,
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(1..=campaign::MAX_RUNS))]
+        runs: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+        /// Results file (JSON lines; an interrupted campaign resumes from it) [default: target/mc/MODEL-SETTINGS.jsonl]
+        #[arg(long)]
+        results: Option<PathBuf>,
+        /// System for the exact model [default: target/fmu/single_scan.ssp]
+        #[arg(long)]
+        system: Option<PathBuf>,
+        /// Exact model: the base step (half a camera window) throughout, as a master that ignores
+        /// the FMUs' hints steps, instead of long steps wherever the beam cannot come near the
+        /// receiver
+        #[arg(long)]
+        base_steps: bool,
+    },
+    /// Regenerate the paper's Figs. 2-7 and a report with the paper's numbers beside ours
+    Reproduce {
+        /// Only these figures (repeatable) [default: all]
+        #[arg(long = "figure", value_parser = figure)]
+        figures: Vec<u32>,
+        /// Monte Carlo runs per point [default: the paper's sample sizes, or CI-sized with --quick]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: Option<u64>,
+        /// Small grids and sample sizes, for CI
+        #[arg(long)]
+        quick: bool,
+        /// Directory for the plots, the report and the campaign results [default: target/reproduce]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+    },
+    /// Radius of detection and track widths against scan speed (Fig. 3)
+    Rd {
+        /// RMS jitter levels sigma_n for the track-width curves [urad]
+        #[arg(long, value_delimiter = ',', default_values_t = [0.7, 1.4], value_parser = positive, allow_negative_numbers = true)]
+        sigma: Vec<f64>,
+        /// Path of the beam during one window, gamma * t_int [urad]
+        #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+        window_path: f64,
+        /// Tabulate only these scan speeds [urad/s] instead of the Fig. 3 range (no plot)
+        #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
+        at: Vec<f64>,
+        /// Directory for the plot [default: target/figures]
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Speed comparisons run side by side (ratios): jitter output, light-time wait, HSM vs exact
+    Bench {
+        /// models: the model comparisons; master: the master's cost per FMU step beside libcosim
+        /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy); campaigns: runs/s
+        /// of every single-scan model at 0.2, 6, 30 and 200 urad/s, long against base steps, one
+        /// against two threads, and the peak memory of campaigns of 1e4 and 1e5 runs
+        #[arg(value_enum, default_value_t = BenchChoice::All)]
+        what: BenchChoice,
+        /// Alternating rounds per model comparison
+        #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+        rounds: u64,
+        /// Alternating rounds of the master comparison
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=1000))]
+        master_rounds: u64,
+        /// Pass-through FMUs in the master comparison's chain
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(2..=1000))]
+        components: u64,
+        /// Simulated time of the master comparison [s] (fmpy's Python loop runs a tenth of it)
+        #[arg(long, default_value_t = 200.0, value_parser = seconds)]
+        seconds: f64,
+        /// Communication step of the master comparison [s]
+        #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_negative_numbers = true)]
+        step: f64,
+        /// Python with fmpy and libcosimpy for the master comparison
+        #[arg(long, default_value = "target/test-venv/bin/python")]
+        python: PathBuf,
+        /// Runs of the campaign comparison, as a multiple of its defaults
+        #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+        scale: f64,
+    },
+    /// The acquisition against the communication step (1 to 200 ms, Jacobi and Gauss-Seidel):
+    /// docs/step-size.md, its plot and data
+    Steps {
+        /// Directory for step-size.md, .svg and .json
+        #[arg(long, default_value = "docs")]
+        out: PathBuf,
+        /// Directory for the resumable campaign results
+        #[arg(long, default_value = "target/step-study")]
+        campaigns: PathBuf,
+        /// Full arm acquisitions per step and algorithm
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        arm_runs: u64,
+        /// Full constellation acquisitions per step and algorithm
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        constellation_runs: u64,
+        /// Single scans per speed and step
+        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+        scan_runs: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads [default: all cores]
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+    },
+    /// Render a report's Markdown (report.md of reproduce) as one HTML page with its SVG figures inline
+    Html {
+        /// The Markdown file; the figures it names are read beside it
+        report: PathBuf,
+        /// The page to write [default: the report's name with .html]
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write the SSP system descriptions of systems/ (arm, constellation, single scan)
+    Systems {
+        /// Directory to write the .ssd files to
+        #[arg(long, default_value = "systems")]
+        out: PathBuf,
+    },
+    /// Print the link budget and far-field figures of the FarFieldLink FMU beside the paper's
+    Link {
+        /// Directory holding the built lib*.so files [default: the directory of this executable]
+        #[arg(long)]
+        lib_dir: Option<PathBuf>,
+    },
+}
+
+/// An angle [urad] or a speed [urad/s] as the command line takes it, in SI [rad], [rad/s].
+pub(crate) fn urad(x: f64) -> f64 {
+    x * units::URAD
+}
+
+/// The default number of worker threads: one per core.
+pub(crate) fn all_cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// A finite number.
+pub(crate) fn finite(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(x) => Err(format!("{x} is not a finite number")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// A finite number greater than zero.
+pub(crate) fn positive(text: &str) -> Result<f64, String> {
+    let x = finite(text)?;
+    if !(x > 0.0) {
+        return Err(format!("{x} is not a finite number greater than 0"));
+    }
+    Ok(x)
+}
+
+/// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
+pub(crate) fn speed(text: &str) -> Result<f64, String> {
+    use ifp_mirror_variables::{Variables, vr};
+    let x = positive(text)?;
+    let info = &<Variables as fmi2_export::Variables>::TABLE[vr::SCAN_SPEED as usize];
+    let (min, max) = (info.min * 1e6, info.max * 1e6);
+    if !(min..=max).contains(&x) {
+        return Err(format!("{x} urad/s lies outside [{min}, {max}] urad/s, the range IfpMirror accepts"));
+    }
+    Ok(x)
+}
+
+/// A series length for the jitter statistics: long enough for a PSD (100 s at 20 Hz is 2000
+/// samples) and short enough to finish (1e7 s).
+pub(crate) fn duration(text: &str) -> Result<f64, String> {
+    let x = positive(text)?;
+    if !(100.0..=1e7).contains(&x) {
+        return Err(format!("{x} s lies outside [100, 1e7] s"));
+    }
+    Ok(x)
+}
+
+/// The simulated time of the master comparison: at least a second, at most a day.
+pub(crate) fn seconds(text: &str) -> Result<f64, String> {
+    let x = positive(text)?;
+    if !(1.0..=86_400.0).contains(&x) {
+        return Err(format!("{x} s lies outside [1, 86400] s"));
+    }
+    Ok(x)
+}
+
+/// The figures `reproduce` makes: 2 to 7, and 8 for the constellation times.
+pub(crate) fn figure(text: &str) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(n) if (2..=8).contains(&n) => Ok(n),
+        Ok(n) => Err(format!("figure {n} is not one of 2 to 7, or 8 (the constellation times)")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// The scan region of a single-scan study.
+#[derive(clap::Args)]
+pub(crate) struct RegionArgs {
+    /// Pointing uncertainty sigma_uc [urad]
+    #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
+    pub(crate) sigma_uc: f64,
+    /// Scan region R_uc = F sigma_uc
+    #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
+    pub(crate) confidence: f64,
+}
+
+/// How the master steps a system.
+#[derive(clap::Args)]
+pub(crate) struct MasterArgs {
+    /// Master algorithm
+    #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
+    pub(crate) algorithm: AlgorithmChoice,
+    /// Pass first time derivatives along the connections whose FMUs take them
+    /// (fmi2GetRealOutputDerivatives into fmi2SetRealInputDerivatives); off, as in libcosim and
+    /// Ecos, so that the same file gives the same answer there
+    #[arg(long)]
+    pub(crate) input_derivatives: bool,
+    /// Communication step [s] [default: the file's]
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    pub(crate) step: Option<f64>,
+    /// Stop time [s] [default: the file's]
+    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    pub(crate) stop: Option<f64>,
+    /// Directory to take FMUs from that a system names but does not hold (used only when given,
+    /// and each use is reported)
+    #[arg(long)]
+    pub(crate) fmu_dir: Option<PathBuf>,
+    /// Refuse an FMU whose model description breaks any rule of FMI 2.0 [default: refuse only
+    /// what would make the run wrong or unsafe, and warn once per FMU and rule about the rest]
+    #[arg(long)]
+    pub(crate) strict: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(crate) enum BenchChoice {
+    All,
+    Models,
+    Master,
+    Campaigns,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub(crate) enum AlgorithmChoice {
+    Jacobi,
+    GaussSeidel,
+}
+
+impl MasterArgs {
+    /// How the master couples the FMUs, as campaigns name it.
+    pub(crate) fn coupling(&self) -> studies::coupling::Coupling {
+        studies::coupling::Coupling {
+            gauss_seidel: matches!(self.algorithm, AlgorithmChoice::GaussSeidel),
+            input_derivatives: self.input_derivatives,
+        }
+    }
+}
+
+/// Parses a choice the studies library spells, listing its keys and their help as clap does for
+/// its own enums.
+pub(crate) fn choice<T: Choice + Send + Sync>() -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(T::ALL.iter().map(|c| PossibleValue::new(c.key()).help(c.help())))
+        .try_map(|key| T::from_key(&key))
+}

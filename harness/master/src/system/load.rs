@@ -1,0 +1,359 @@
+//! Reading a system: its file, its FMUs and every value it binds, all checked before any FMU's
+//! code runs; and the identity of what a run reads.
+
+use super::*;
+
+/// Parses a value given on the command line as the variable's type.
+pub fn parse_value(text: &str, t: BaseType) -> Result<Value> {
+    Ok(match t {
+        BaseType::Real => Value::Real(text.parse().with_context(|| format!("'{text}' is not a Real"))?),
+        BaseType::Integer | BaseType::Enumeration => {
+            Value::Integer(text.parse().with_context(|| format!("'{text}' is not an Integer"))?)
+        }
+        BaseType::Boolean => Value::Boolean(match text {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => bail!("'{text}' is not a Boolean (true/false)"),
+        }),
+        BaseType::String => Value::String(text.to_string()),
+    })
+}
+
+/// A component before its FMU's code is loaded: everything the system file says of it, checked.
+struct Planned {
+    name: String,
+    fmu: Arc<Fmu>,
+    parameters: Vec<(Variable, Value)>,
+}
+
+/// Checks a value for a variable against its type, causality and declared range, and adds it to
+/// `parameters` (replacing an earlier value of the same variable).
+fn bind_checked(
+    parameters: &mut Vec<(Variable, Value)>,
+    component: usize,
+    component_name: &str,
+    fmu: &Fmu,
+    name: &str,
+    value: Value,
+) -> Result<()> {
+    let v = fmu.variable(name).with_context(|| format!("parameter {component_name}.{name}"))?;
+    let t = v.base_type().map_err(anyhow::Error::msg)?;
+    if base_type_name(t) != value_type(&value) {
+        bail!("parameter {component_name}.{name}: a {} value for a {} variable", value_type(&value), base_type_name(t));
+    }
+    if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+        bail!("parameter {component_name}.{name}: a {:?} variable cannot be given a value", v.causality);
+    }
+    let x = match value {
+        Value::Real(x) => Some(x),
+        Value::Integer(i) => Some(i as f64),
+        _ => None,
+    };
+    if let Some(x) = x {
+        let (min, max) = v.range();
+        if !x.is_finite() || x < min || x > max {
+            bail!("parameter {component_name}.{name}: value {x} lies outside [{min}, {max}] or is not finite");
+        }
+    }
+    let var = Variable { component, value_reference: v.value_reference, base_type: t };
+    parameters.retain(|(p, _)| *p != var);
+    parameters.push((var, value));
+    Ok(())
+}
+
+/// [`bind_checked`] of a value given as text (`--set`), parsed as the variable's type.
+pub(super) fn bind_text(
+    parameters: &mut Vec<(Variable, Value)>,
+    component: usize,
+    component_name: &str,
+    fmu: &Fmu,
+    name: &str,
+    text: &str,
+) -> Result<()> {
+    let t = fmu.variable(name)?.base_type().map_err(anyhow::Error::msg)?;
+    let value = parse_value(text, t).with_context(|| format!("set {component_name}.{name}"))?;
+    bind_checked(parameters, component, component_name, fmu, name, value)
+}
+
+/// Applies `component.variable=value` overrides, checked as the file's own values are.
+fn apply_sets(planned: &mut [Planned], sets: &[String]) -> Result<()> {
+    for s in sets {
+        let (target, text) =
+            s.split_once('=').with_context(|| format!("set {s}: expected component.variable=value"))?;
+        let (component, name) =
+            target.split_once('.').with_context(|| format!("set {s}: '{target}' is not component.variable"))?;
+        let ci = planned
+            .iter()
+            .position(|p| p.name == component)
+            .with_context(|| format!("set {s}: the system has no component '{component}'"))?;
+        let p = &mut planned[ci];
+        bind_text(&mut p.parameters, ci, &p.name, &p.fmu, name, text)?;
+    }
+    Ok(())
+}
+
+/// Loads the binaries of checked components (their code runs from here on) and instantiates them.
+fn instantiate(planned: Vec<Planned>) -> Result<Vec<Component>> {
+    planned
+        .into_iter()
+        .map(|p| {
+            p.fmu.load().with_context(|| format!("component '{}'", p.name))?;
+            let instance = p.fmu.instantiate(&p.name, false).with_context(|| format!("component '{}'", p.name))?;
+            Ok(Component { name: p.name, fmu: p.fmu, instance, parameters: p.parameters })
+        })
+        .collect()
+}
+
+impl System {
+    /// Loads a `.ssd` or `.ssp` with the overrides `sets` (`component.variable=value`).
+    ///
+    /// Everything is checked before any FMU's code runs: every path the file names stays inside
+    /// the system, every model description is read, and connectors, connections, parameter names,
+    /// types and ranges are checked against them; only then are the binaries loaded and
+    /// instantiated. A component whose FMU is missing from the system is an error, unless
+    /// `fmu_dirs` (the user's `--fmu-dir`) holds a file of that name, which is then used and
+    /// named on stderr.
+    ///
+    /// With [`Conformance::Lenient`] an FMU whose description breaks only rules the master does
+    /// not act on runs, and each rule is one line of [`System::warnings`].
+    pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String], conformance: Conformance) -> Result<System> {
+        let file = SystemFile::open(path)?;
+        let d = &file.description;
+        let mut warnings = file.warnings();
+        let mut fmus: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
+        let mut planned: Vec<Planned> = Vec::new();
+        let mut index = HashMap::new();
+        for c in &d.system.elements.components {
+            if index.insert(c.name.clone(), planned.len()).is_some() {
+                bail!("{}: component name '{}' is used twice", path.display(), c.name);
+            }
+            if c.kind.as_deref().is_some_and(|k| k != "application/x-fmu-sharedlibrary") {
+                bail!("component '{}': type '{}' is not an FMU", c.name, c.kind.as_deref().unwrap_or(""));
+            }
+            let source = resolve(&file.root, &c.source, fmu_dirs).with_context(|| format!("component '{}'", c.name))?;
+            let fmu = match fmus.get(&source) {
+                Some(f) => f.clone(),
+                None => {
+                    // An FMU unpacked from the archive is named by its place there, not its temporary path.
+                    let shown = match (&file.unpacked, source.strip_prefix(&file.root)) {
+                        (Some(_), Ok(inside)) => format!("{}:{}", path.display(), inside.display()),
+                        _ => source.display().to_string(),
+                    };
+                    let f = Arc::new(
+                        Fmu::read_as(&source, &shown, conformance)
+                            .with_context(|| format!("component '{}'", c.name))?,
+                    );
+                    warnings.extend(f.warning_lines());
+                    fmus.insert(source.clone(), f.clone());
+                    f
+                }
+            };
+            planned.push(Planned { name: c.name.clone(), fmu, parameters: Vec::new() });
+        }
+
+        // Connectors: each must be a variable of the FMU with that causality and type.
+        // Every declared input connector, with the value it sets (aliases set one value).
+        let mut inputs: Vec<(usize, String, (BaseType, u32))> = Vec::new();
+        for (ci, c) in d.system.elements.components.iter().enumerate() {
+            for k in &c.connectors.connectors {
+                let v =
+                    planned[ci].fmu.variable(&k.name).with_context(|| format!("connector {}.{}", c.name, k.name))?;
+                let causality = match k.kind.as_str() {
+                    "input" => Causality::Input,
+                    "output" => Causality::Output,
+                    "parameter" => Causality::Parameter,
+                    "calculatedParameter" => Causality::CalculatedParameter,
+                    other => bail!("connector {}.{}: kind '{other}' is not supported", c.name, k.name),
+                };
+                if v.causality != causality {
+                    bail!(
+                        "connector {}.{} is declared {}, but the FMU's variable is {:?}",
+                        c.name,
+                        k.name,
+                        k.kind,
+                        v.causality
+                    );
+                }
+                let t = v.base_type().map_err(anyhow::Error::msg)?;
+                if let Some(declared) = k.declared_type() {
+                    let actual = if t == BaseType::Enumeration { "Enumeration" } else { base_type_name(t) };
+                    if declared != actual {
+                        bail!(
+                            "connector {}.{} is declared {declared}, but the FMU's variable is {actual}",
+                            c.name,
+                            k.name,
+                        );
+                    }
+                }
+                if causality == Causality::Input {
+                    inputs.push((ci, k.name.clone(), (reference_space(t), v.value_reference)));
+                }
+            }
+        }
+        let mut connections = Vec::new();
+        let mut connected: HashMap<(usize, BaseType, u32), String> = HashMap::new();
+        for conn in &d.system.connections.connections {
+            let what = format!(
+                "connection {}.{} -> {}.{}",
+                conn.start_element, conn.start_connector, conn.end_element, conn.end_connector
+            );
+            let endpoint = |element: &str, connector: &str| -> Result<(usize, &ScalarVariable)> {
+                let ci = *index.get(element).with_context(|| format!("{what}: no component '{element}'"))?;
+                let declared =
+                    d.system.elements.components[ci].connectors.connectors.iter().any(|k| k.name == connector);
+                if !declared {
+                    bail!("{what}: {element} declares no connector '{connector}'");
+                }
+                planned[ci].fmu.variable(connector).map(|v| (ci, v))
+            };
+            let (fi, fv) = endpoint(&conn.start_element, &conn.start_connector)?;
+            let (ti, tv) = endpoint(&conn.end_element, &conn.end_connector)?;
+            if !matches!(fv.causality, Causality::Output | Causality::CalculatedParameter) {
+                bail!("{what}: the start must be an output, {} is {:?}", conn.start_connector, fv.causality);
+            }
+            if tv.causality != Causality::Input {
+                bail!("{what}: the end must be an input, {} is {:?}", conn.end_connector, tv.causality);
+            }
+            let (ft, tt) = (fv.base_type().map_err(anyhow::Error::msg)?, tv.base_type().map_err(anyhow::Error::msg)?);
+            if base_type_name(ft) != base_type_name(tt) {
+                bail!("{what}: type mismatch, {} to {}", base_type_name(ft), base_type_name(tt));
+            }
+            // Aliases are one value: connecting two of their names sets it twice.
+            if let Some(first) = connected.insert((ti, reference_space(tt), tv.value_reference), what.clone()) {
+                bail!("{what}: input {}.{} is already set by {first}", conn.end_element, conn.end_connector);
+            }
+            let capability = |ci: usize| planned[ci].fmu.description.co_simulation.as_ref();
+            let continuous_real = |v: &ScalarVariable, t| {
+                t == BaseType::Real && v.variability == model_description::Variability::Continuous
+            };
+            let derivatives = continuous_real(fv, ft)
+                && continuous_real(tv, tt)
+                && capability(fi).is_some_and(|c| c.max_output_derivative_order >= 1)
+                && capability(ti).is_some_and(|c| c.can_interpolate_inputs);
+            connections.push(Connection {
+                from: Variable { component: fi, value_reference: fv.value_reference, base_type: ft },
+                to: Variable { component: ti, value_reference: tv.value_reference, base_type: tt },
+                derivatives,
+            });
+        }
+        let mut unconnected: Vec<String> = inputs
+            .iter()
+            .filter(|(ci, _, (t, vr))| !connected.contains_key(&(*ci, *t, *vr)))
+            .map(|(ci, name, _)| format!("{}.{name}", planned[*ci].name))
+            .collect();
+        // SSP 1.0 lets an input connector stay unconnected (it keeps its start value); said, since
+        // it is more often a wiring slip than meant.
+        if !unconnected.is_empty() {
+            unconnected.sort();
+            warnings.push(format!(
+                "{}: input connectors without a connection keep their start values: {}",
+                path.display(),
+                unconnected.join(", ")
+            ));
+        }
+
+        let mut read: Vec<PathBuf> = vec![path.to_path_buf()];
+        read.extend(fmus.keys().cloned());
+        for (ci, c) in d.system.elements.components.iter().enumerate() {
+            let (values, files) = file.parameters(c)?;
+            read.extend(files);
+            for (name, value) in values {
+                let p = &mut planned[ci];
+                bind_checked(&mut p.parameters, ci, &p.name, &p.fmu, &name, value)?;
+            }
+        }
+        apply_sets(&mut planned, sets)?;
+        let components = instantiate(planned)?;
+        let experiment = d.default_experiment.as_ref();
+        Ok(System {
+            name: d.system.name.clone(),
+            components,
+            connections,
+            start_time: experiment.and_then(|e| e.start_time).unwrap_or(0.0),
+            stop_time: experiment.and_then(|e| e.stop_time),
+            step_size: experiment.and_then(|e| e.step_size()),
+            input_derivatives: false,
+            warnings,
+            inputs: read,
+            _archive: file.unpacked,
+        })
+    }
+
+    /// A system of one FMU, named after its model identifier, with the FMU's default experiment
+    /// and the overrides `sets` (`<modelIdentifier>.variable=value`), checked before it is loaded.
+    pub fn single(path: &Path, sets: &[String], conformance: Conformance) -> Result<System> {
+        let fmu = Arc::new(Fmu::read(path, conformance)?);
+        let warnings = fmu.warning_lines();
+        let name = fmu.model_identifier.clone();
+        let experiment = fmu.description.default_experiment.clone().unwrap_or_default();
+        let mut planned = vec![Planned { name: name.clone(), fmu, parameters: Vec::new() }];
+        apply_sets(&mut planned, sets)?;
+        Ok(System {
+            name,
+            components: instantiate(planned)?,
+            connections: Vec::new(),
+            start_time: experiment.start_time.unwrap_or(0.0),
+            stop_time: experiment.stop_time,
+            step_size: experiment.step_size,
+            input_derivatives: false,
+            warnings,
+            inputs: vec![path.to_path_buf()],
+            _archive: None,
+        })
+    }
+}
+
+/// What defines a system's runs, as a text that differs whenever they may: the SHA-256 of every
+/// file it is read from, in order (the `.ssp`, which holds its FMUs; or the `.ssd` with each FMU
+/// and parameter file it names, as [`System::load`] would take them), read without loading any
+/// FMU. A campaign's results file records it, and a resume with another system is refused.
+pub fn identity(path: &Path, fmu_dirs: &[PathBuf]) -> Result<String> {
+    use sha2::Digest as _;
+    let mut files = vec![path.to_path_buf()];
+    // What is not an archive is read as a bare .ssd, as System::load reads it.
+    if !path.extension().is_some_and(|e| e == "ssp" || e == "fmu") {
+        let file = SystemFile::open(path)?;
+        for c in &file.description.system.elements.components {
+            files.push(
+                resolve_quietly(&file.root, &c.source, fmu_dirs).with_context(|| format!("component '{}'", c.name))?,
+            );
+            for b in &c.parameter_bindings.bindings {
+                if let Some(source) = &b.source {
+                    files.push(crate::ssp::confined(&file.root, "ParameterBinding source", source)?);
+                }
+            }
+        }
+    }
+    let mut all = sha2::Sha256::new();
+    for f in &files {
+        let mut hasher = sha2::Sha256::new();
+        let mut reader = std::fs::File::open(f).with_context(|| format!("cannot read {}", f.display()))?;
+        std::io::copy(&mut reader, &mut hasher).with_context(|| format!("cannot read {}", f.display()))?;
+        all.update(hasher.finalize());
+    }
+    Ok(format!("sha256:{:x}", all.finalize()))
+}
+
+/// [`resolve`] without saying where a component's FMU came from.
+fn resolve_quietly(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
+    let inside = crate::ssp::confined(root, "Component source", source)?;
+    if inside.is_file() {
+        return Ok(inside);
+    }
+    let name = Path::new(source).file_name().context("source names no file")?;
+    fmu_dirs
+        .iter()
+        .map(|d| d.join(name))
+        .find(|p| p.is_file())
+        .with_context(|| format!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)"))
+}
+
+/// The FMU a component's `source` names: inside the system, or (only when the user gave
+/// `fmu_dirs`) a file of the same name there, which is then said on stderr.
+fn resolve(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
+    let found = resolve_quietly(root, source, fmu_dirs)?;
+    if !found.starts_with(root) {
+        eprintln!("note: '{source}' is not in the system; using {} from --fmu-dir", found.display());
+    }
+    Ok(found)
+}

@@ -1,0 +1,136 @@
+//! Writing a system back: the description of the system as it stands, and the `.ssp` with its
+//! FMUs.
+
+use super::*;
+
+impl System {
+    /// The system as it stands (components, connections, every parameter bound, the time
+    /// settings) as an SSP 1.0 description whose components take their FMUs from `resources/`
+    /// under their file names; [`System::write_ssp`] packs it with the FMUs.
+    pub fn to_ssd(&self, step: f64) -> String {
+        use std::fmt::Write as _;
+        let esc = |t: &str| quick_xml::escape::escape(t).into_owned();
+        let variable_name =
+            |v: &Variable| self.name_of(v).split_once('.').map(|(_, n)| n.to_string()).unwrap_or_default();
+        let connector_type = |v: &Variable| -> String {
+            match v.base_type {
+                BaseType::Enumeration => {
+                    let name = variable_name(v);
+                    let declared = self.components[v.component]
+                        .fmu
+                        .variable(&name)
+                        .ok()
+                        .and_then(|s| s.enumeration.as_ref().and_then(|e| e.declared_type.clone()))
+                        .unwrap_or_default();
+                    format!("<ssc:Enumeration name=\"{}\"/>", esc(&declared))
+                }
+                t => format!("<ssc:{}/>", base_type_name(t)),
+            }
+        };
+        let mut x = String::new();
+        let _ = writeln!(
+            x,
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription \
+             xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+             xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
+             xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
+             xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\" name=\"{0}\" version=\"1.0\">\n  \
+             <ssd:System name=\"{0}\">\n    <ssd:Elements>",
+            esc(&self.name)
+        );
+        for (ci, c) in self.components.iter().enumerate() {
+            let file = c.fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+            let _ = writeln!(
+                x,
+                "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\">\n        \
+                 <ssd:Connectors>",
+                esc(&c.name),
+                esc(&file)
+            );
+            let ends = self.connections.iter().flat_map(|k| [(k.from, "output"), (k.to, "input")]);
+            let mut declared = Vec::new();
+            for (v, kind) in ends.filter(|(v, _)| v.component == ci) {
+                if !declared.contains(&v) {
+                    declared.push(v);
+                    let _ = writeln!(
+                        x,
+                        "          <ssd:Connector name=\"{}\" kind=\"{kind}\">{}</ssd:Connector>",
+                        esc(&variable_name(&v)),
+                        connector_type(&v)
+                    );
+                }
+            }
+            let _ = writeln!(x, "        </ssd:Connectors>");
+            if !c.parameters.is_empty() {
+                let _ = writeln!(
+                    x,
+                    "        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>\n          \
+                     <ssv:ParameterSet version=\"1.0\" name=\"initialValues\"><ssv:Parameters>"
+                );
+                for (v, value) in &c.parameters {
+                    let (kind, text) = match value {
+                        Value::Real(r) => ("Real", r.to_string()),
+                        Value::Integer(i) => ("Integer", i.to_string()),
+                        Value::Boolean(b) => ("Boolean", b.to_string()),
+                        Value::String(s) => ("String", s.clone()),
+                    };
+                    let _ = writeln!(
+                        x,
+                        "            <ssv:Parameter name=\"{}\"><ssv:{kind} value=\"{}\"/></ssv:Parameter>",
+                        esc(&variable_name(v)),
+                        esc(&text)
+                    );
+                }
+                let _ = writeln!(
+                    x,
+                    "          </ssv:Parameters></ssv:ParameterSet>\n        \
+                     </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"
+                );
+            }
+            let _ = writeln!(x, "      </ssd:Component>");
+        }
+        let _ = writeln!(x, "    </ssd:Elements>\n    <ssd:Connections>");
+        for k in &self.connections {
+            let _ = writeln!(
+                x,
+                "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"/>",
+                esc(&self.components[k.from.component].name),
+                esc(&variable_name(&k.from)),
+                esc(&self.components[k.to.component].name),
+                esc(&variable_name(&k.to))
+            );
+        }
+        let stop = self.stop_time.map_or(String::new(), |s| format!(" stopTime=\"{s}\""));
+        let _ = write!(
+            x,
+            "    </ssd:Connections>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"{}\"{stop}>\n    \
+             <ssd:Annotations><ssc:Annotation type=\"com.opensimulationplatform\"><osp:Algorithm>\
+             <osp:FixedStepAlgorithm baseStepSize=\"{step}\"/></osp:Algorithm></ssc:Annotation></ssd:Annotations>\n  \
+             </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n",
+            self.start_time
+        );
+        x
+    }
+
+    /// Writes [`System::to_ssd`] and every FMU the system uses into an `.ssp` archive.
+    pub fn write_ssp(&self, path: &Path, step: f64) -> Result<()> {
+        use std::io::Write as _;
+        // Packed in memory (the zip writer seeks) and written whole, as every output is.
+        let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+        let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        zip.start_file("SystemStructure.ssd", zip::write::SimpleFileOptions::default())?;
+        zip.write_all(self.to_ssd(step).as_bytes())?;
+        let mut packed = Vec::new();
+        for c in &self.components {
+            let name = c.fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+            if !packed.contains(&name) {
+                zip.start_file(format!("resources/{name}"), stored)?;
+                zip.write_all(
+                    &std::fs::read(&c.fmu.path).with_context(|| format!("cannot read {}", c.fmu.path.display()))?,
+                )?;
+                packed.push(name);
+            }
+        }
+        Ok(output_files::write(path, zip.finish()?.into_inner())?)
+    }
+}
