@@ -232,3 +232,60 @@ impl Model for AcquisitionCamera {
 }
 
 fmi2_export::export_fmi2!(AcquisitionCamera);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The camera stepped by `step` from 0 to `until` with the power `power` held and the spot on
+    /// axis, and its outputs at the end.
+    fn run(power: f64, step: f64, until: f64) -> Variables {
+        let mut v = Variables { sensor_power: power, ..Variables::default() };
+        let mut camera = AcquisitionCamera::initialize(&v, 0.0).unwrap();
+        let steps = (until / step).round() as usize;
+        for k in 0..steps {
+            camera.do_step(&mut v, &[], k as f64 * step, step).unwrap();
+        }
+        camera.calculate_values(&mut v, until);
+        v
+    }
+
+    /// A power that gives `times` the photons the threshold needs in one window.
+    fn power_for(times: f64) -> f64 {
+        let v = Variables::default();
+        let mut probe = v.clone();
+        AcquisitionCamera::initialize(&v, 0.0).unwrap().calculate_values(&mut probe, 0.0);
+        times * probe.photons_for_detection * v.detector().unwrap().photon_energy() / v.integration_time
+    }
+
+    #[test]
+    fn windows_do_not_depend_on_the_communication_step() {
+        let t_int = Variables::default().integration_time;
+        let power = power_for(2.0);
+        let (long, short) = (run(power, t_int / 2.0, 4.0 * t_int), run(power, t_int / 8.0, 4.0 * t_int));
+        assert_eq!(long.windows, 4);
+        assert_eq!(
+            (long.windows, long.detected, long.detection_time),
+            (short.windows, short.detected, short.detection_time)
+        );
+        assert!(long.detected && long.detection_time == t_int, "detected at the end of the first window");
+        assert!((long.snr - short.snr).abs() <= 1e-12 * long.snr, "{} against {}", long.snr, short.snr);
+    }
+
+    #[test]
+    fn below_the_threshold_nothing_is_detected_and_without_light_the_snr_is_zero() {
+        let t_int = Variables::default().integration_time;
+        let faint = run(power_for(0.5), t_int / 2.0, 4.0 * t_int);
+        assert!(!faint.detected && faint.detection_time == -1.0 && faint.snr > 0.0 && faint.snr < faint.snr_threshold);
+        let dark = run(0.0, t_int / 2.0, 4.0 * t_int);
+        assert!(!dark.detected && dark.snr == 0.0 && dark.signal_e == 0.0, "{} {}", dark.snr, dark.signal_e);
+    }
+
+    #[test]
+    fn the_integral_of_a_held_product_is_the_product_of_the_held_values() {
+        assert_eq!(integral_of_product((3.0, 0.0), (5.0, 0.0), 1.0, 1.5, 2.0), 3.0 * 0.5 * 5.0);
+        // (1 + 2 t)(3 + 4 t) over [0, 1] = 3 + 5 + 8/3.
+        let exact = 3.0 + 5.0 + 8.0 / 3.0;
+        assert!((integral_of_product((1.0, 2.0), (3.0, 4.0), 0.0, 0.0, 1.0) - exact).abs() < 1e-15);
+    }
+}
