@@ -218,9 +218,12 @@ def test_the_cli_and_python_name_a_campaign_s_default_results_file_alike():
     assert default.is_file()
 
 
+# Python's own Ctrl-C handler, installed whatever the test runner left: a shell running it in the
+# background passes SIGINT on ignored, and Python then installs none.
 INTERRUPTED = """
 import os, signal, sys, threading
 import lisa_acq
+signal.signal(signal.SIGINT, signal.default_int_handler)
 threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
 try:
     lisa_acq.campaign("hsm", runs=int(sys.argv[2]), seed=2, results=sys.argv[1], threads=2)

@@ -13,17 +13,9 @@ from ._tables import table
 
 
 def _sets(values):
-    """``{"component.variable": value}`` as the master's ``component.variable=value`` overrides."""
-    out = []
-    for name, value in (values or {}).items():
-        if isinstance(value, bool):
-            text = "true" if value else "false"
-        elif isinstance(value, (int, float, np.integer, np.floating)):
-            text = repr(float(value)) if isinstance(value, (float, np.floating)) else str(int(value))
-        else:
-            text = str(value)
-        out.append(f"{name}={text}")
-    return out
+    """``{"component.variable": value}`` as the (path, value) pairs the master takes, each value a
+    bool, int, float or str (numpy scalars as the Python values they hold)."""
+    return [(name, value.item() if isinstance(value, np.generic) else value) for name, value in (values or {}).items()]
 
 
 def _strings(value):

@@ -10,7 +10,7 @@ use campaign::{Ledger as ResultsLedger, Proportion};
 use master::trace::{Column, Table, Trace};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -34,6 +34,34 @@ fn coupling(gauss_seidel: bool, input_derivatives: bool) -> studies::coupling::C
     studies::coupling::Coupling { gauss_seidel, input_derivatives }
 }
 
+/// `set=` of the Python API as the master takes it: (`component.variable`, value) pairs, each
+/// value a bool, int, float or str, typed as Python types it (numpy scalars arrive as Python's).
+fn settings(py: Python<'_>, given: Vec<(String, Py<PyAny>)>) -> PyResult<Vec<master::Setting>> {
+    given
+        .into_iter()
+        .map(|(path, value)| {
+            let value = value.bind(py);
+            let value = if value.is_instance_of::<PyBool>() {
+                master::Value::Boolean(value.extract()?)
+            } else if value.is_instance_of::<PyInt>() {
+                master::Value::Integer(value.extract().map_err(|_| {
+                    pyo3::exceptions::PyValueError::new_err(format!("set {path}: {value} is beyond a 32-bit Integer"))
+                })?)
+            } else if value.is_instance_of::<PyFloat>() {
+                master::Value::Real(value.extract()?)
+            } else if value.is_instance_of::<PyString>() {
+                master::Value::String(value.extract()?)
+            } else {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "set {path}: a {} value; give a bool, int, float or str",
+                    value.get_type().name()?
+                )));
+            };
+            master::Setting::at(&path, value).map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("{e:#}")))
+        })
+        .collect()
+}
+
 /// Steps `path` (a `.fmu`, `.ssp` or `.ssd`) with the fixed-step master; returns the trace, the
 /// time and every output as a column, and what the run did.
 #[pyfunction]
@@ -45,7 +73,7 @@ fn simulate<'py>(
     path: PathBuf,
     stop: Option<f64>,
     step: Option<f64>,
-    sets: Vec<String>,
+    sets: Vec<(String, Py<PyAny>)>,
     stop_when: Vec<String>,
     fmu_dirs: Vec<PathBuf>,
     trace_interval: Option<f64>,
@@ -56,7 +84,7 @@ fn simulate<'py>(
     let o = studies::simulate::SimulationOptions {
         path,
         fmu_dirs,
-        sets,
+        settings: settings(py, sets)?,
         coupling: coupling(gauss_seidel, input_derivatives),
         step,
         stop,
@@ -105,7 +133,7 @@ fn run(
     py: Python<'_>,
     system: PathBuf,
     seed: u64,
-    sets: Vec<String>,
+    sets: Vec<(String, Py<PyAny>)>,
     fmu_dirs: Vec<PathBuf>,
     as_written: bool,
     sigma_n: Option<f64>,
@@ -121,7 +149,7 @@ fn run(
     let setup = studies::run::Setup {
         system,
         fmu_dirs,
-        sets,
+        settings: settings(py, sets)?,
         seed,
         as_written,
         sigma_n: sigma_n.unwrap_or(PaperController::Low.paper().rms),

@@ -2,6 +2,7 @@
 //! Units at this edge are the ones people write (urad, urad/s); `urad` turns them into SI.
 
 use clap::{Parser, Subcommand};
+use master::Setting;
 use std::path::PathBuf;
 use studies::design::{Choice, JitterMode, PaperController, ScanModel};
 
@@ -50,9 +51,10 @@ pub(crate) enum Command {
     Run {
         /// System (.ssp or .ssd) [default: target/fmu/constellation.ssp]
         system: Option<PathBuf>,
-        /// Override a parameter: component.variable=value (SI units), repeatable
-        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
-        sets: Vec<String>,
+        /// Override a parameter: component.variable=value (SI units; a String's text in double
+        /// quotes), repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE", value_parser = setting)]
+        settings: Vec<Setting>,
         /// Seed of the receiver positions (drawn from the pointing uncertainty) and of all noise
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -85,9 +87,10 @@ pub(crate) enum Command {
     Simulate {
         /// An .fmu, .ssp or .ssd
         path: PathBuf,
-        /// Set a parameter or input start value: component.variable=value, repeatable
-        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
-        sets: Vec<String>,
+        /// Set a parameter or input start value: component.variable=value (a String's text in
+        /// double quotes), repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE", value_parser = setting)]
+        settings: Vec<Setting>,
         #[command(flatten)]
         master: MasterArgs,
         /// CSV trace of every output
@@ -450,4 +453,9 @@ pub(crate) fn choice<T: Choice + Send + Sync>() -> impl clap::builder::TypedValu
     use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
     PossibleValuesParser::new(T::ALL.iter().map(|c| PossibleValue::new(c.key()).help(c.help())))
         .try_map(|key| T::from_key(&key))
+}
+
+/// A `--set`: `component.variable=value`, its value read by its form.
+pub(crate) fn setting(text: &str) -> Result<Setting, String> {
+    text.parse::<Setting>().map_err(|e| format!("{e:#}"))
 }

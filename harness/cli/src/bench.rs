@@ -92,7 +92,7 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     let (mut open, mut delayed) = (fast.worker()?, fast.worker()?);
     delayed
         .system
-        .set(&studies::naming::variable(&studies::systems::SingleScan::names().link, "propagation_delay"), "true")?;
+        .set(&studies::naming::variable(&studies::systems::SingleScan::names().link, "propagation_delay"), true)?;
     compare(
         &format!("{runs} exact single scans through the FMUs, 200 urad/s"),
         Way {

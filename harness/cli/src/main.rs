@@ -131,7 +131,7 @@ fn cli() -> Result<()> {
         }
         Command::Run {
             system,
-            sets,
+            settings,
             seed,
             as_written,
             sigma_n,
@@ -151,7 +151,7 @@ fn cli() -> Result<()> {
                     system,
                     coupling: master.coupling(),
                     fmu_dirs: master.fmu_dir.into_iter().collect(),
-                    sets,
+                    settings,
                     seed,
                     as_written,
                     sigma_n: urad(sigma_n),
@@ -165,13 +165,13 @@ fn cli() -> Result<()> {
                 write_system,
             })?;
         }
-        Command::Simulate { path, sets, master, trace, trace_interval, trace_after_inputs, stop_when } => {
+        Command::Simulate { path, settings, master, trace, trace_interval, trace_after_inputs, stop_when } => {
             simulate::simulate(&simulate::SimulateCommand {
                 simulation: studies::simulate::SimulationOptions {
                     path,
                     coupling: master.coupling(),
                     fmu_dirs: master.fmu_dir.into_iter().collect(),
-                    sets,
+                    settings,
                     step: master.step,
                     stop: master.stop,
                     trace_interval,

@@ -18,5 +18,5 @@ pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;
-pub use system::{System, Variable, identity};
+pub use system::{Setting, System, Variable, identity};
 pub use trace::Trace;

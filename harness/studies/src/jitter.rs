@@ -58,9 +58,11 @@ impl Observer for Series {
 
 /// Runs the jitter of `controller` for `duration` seconds.
 pub fn measure(fmu: &Path, controller: PaperController, duration: f64, seed: i32) -> Result<Statistics> {
-    let sets =
-        [format!("AttitudeControl.controller={}", controller.fmu_value()), format!("AttitudeControl.seed={seed}")];
-    let mut system = System::single(fmu, &sets, master::Conformance::Strict)?;
+    let settings = [
+        master::Setting::new("AttitudeControl", "controller", controller.fmu_value()),
+        master::Setting::new("AttitudeControl", "seed", seed),
+    ];
+    let mut system = System::single(fmu, &settings, master::Conformance::Strict)?;
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
     let config = Variables { controller: controller.fmu_value(), ..Variables::default() }
         .jitter_config()

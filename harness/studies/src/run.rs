@@ -11,7 +11,7 @@
 use crate::coupling::Coupling;
 use crate::sequence::{Arm, Light, Timeline, acquire, arms, configure, delays, real};
 use anyhow::{Context, Result};
-use master::System;
+use master::{Setting, System};
 use plotters::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -24,8 +24,8 @@ pub struct Setup {
     pub system: PathBuf,
     /// Where FMUs the system names but does not hold are taken from.
     pub fmu_dirs: Vec<PathBuf>,
-    /// `component.variable=value` overrides, applied last.
-    pub sets: Vec<String>,
+    /// Values for parameters, applied last.
+    pub settings: Vec<Setting>,
     /// The seed the positions and the components' seeds are drawn from.
     pub seed: u64,
     /// Run the system exactly as its file says: no drawn positions or seeds, no designed track
@@ -112,10 +112,10 @@ pub struct Acquisition {
 impl Prepared {
     /// Loads and configures `s.system`.
     pub fn new(s: &Setup) -> Result<Prepared> {
-        let mut system = System::load(&s.system, &s.fmu_dirs, &s.sets, s.conformance)?;
+        let mut system = System::load(&s.system, &s.fmu_dirs, &s.settings, s.conformance)?;
         s.coupling.apply(&mut system);
         let arms = arms(&system)?;
-        let chosen = configure(&mut system, &arms, s.seed, s.as_written, s.sigma_n, &s.sets)?;
+        let chosen = configure(&mut system, &arms, s.seed, s.as_written, s.sigma_n, &s.settings)?;
         let step =
             s.step.or(system.step_size).context("no step size: give --step or an OSP FixedStepAlgorithm annotation")?;
         let stop = s.stop.or(system.stop_time).unwrap_or(300.0);

@@ -7,7 +7,7 @@ use crate::coupling::Coupling;
 use crate::design::design_track_width;
 use crate::radius::Sensor;
 use anyhow::{Context, Result, bail};
-use master::{Algorithm, Flow, Master, System, Value, Variable};
+use master::{Algorithm, Flow, Master, Setting, System, Value, Variable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -136,10 +136,10 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
         let i_from_j = [normal.sample(&mut rng), normal.sample(&mut rng)];
         use crate::naming::link;
         for (link, rx, tx) in [(link(i, j), j_from_i, i_from_j), (link(j, i), i_from_j, j_from_i)] {
-            system.set(&format!("{link}.rx_dir_x"), &rx[0].to_string())?;
-            system.set(&format!("{link}.rx_dir_y"), &rx[1].to_string())?;
-            system.set(&format!("{link}.tx_dir_x"), &tx[0].to_string())?;
-            system.set(&format!("{link}.tx_dir_y"), &tx[1].to_string())?;
+            system.set(&format!("{link}.rx_dir_x"), rx[0])?;
+            system.set(&format!("{link}.rx_dir_y"), rx[1])?;
+            system.set(&format!("{link}.tx_dir_x"), tx[0])?;
+            system.set(&format!("{link}.tx_dir_y"), tx[1])?;
         }
     }
     let mut seeds = ChaCha8Rng::seed_from_u64(seed);
@@ -148,7 +148,7 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
     for name in names {
         let path = format!("{name}.seed");
         if system.variable(&path).is_ok() {
-            system.set(&path, &seeds.random_range(0..i32::MAX).to_string())?;
+            system.set(&path, seeds.random_range(0..i32::MAX))?;
         }
     }
     Ok(())
@@ -157,9 +157,9 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
 /// The paper's design rule for each scanner: the track width that gives an analytical P_fail
 /// of 4.55 % (Eq. P_tot, N = 3) at the scan speed's R_d, and the window gamma t_int = 1 urad.
 /// Values already given with --set are kept.
-fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> Result<Vec<(String, f64)>> {
+fn design(system: &mut System, arms: &[Arm], sigma_n: f64, settings: &[Setting]) -> Result<Vec<(String, f64)>> {
     let setup = Sensor::defaults()?;
-    let given = |path: &str| sets.iter().any(|s| s.split('=').next() == Some(path));
+    let given = |path: &str| settings.iter().any(|s| s.path() == path);
     let mut chosen = Vec::new();
     for arm in arms {
         let m = &arm.names.scanner_mirror;
@@ -167,14 +167,14 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, sets: &[String]) -> R
         let rd = setup.rd(speed, 1.0 * URAD)?;
         let width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
         if !given(&format!("{m}.track_width")) {
-            system.set(&format!("{m}.track_width"), &width.to_string())?;
+            system.set(&format!("{m}.track_width"), width)?;
             chosen.push((format!("{m}.track_width"), width));
         }
         use crate::naming::camera;
         for camera in [camera(arm.scanner, arm.waiter), camera(arm.waiter, arm.scanner)] {
             let path = format!("{camera}.integration_time");
             if !given(&path) {
-                system.set(&path, &(1.0 * URAD / speed).to_string())?;
+                system.set(&path, 1.0 * URAD / speed)?;
             }
         }
     }
@@ -240,17 +240,16 @@ pub fn configure(
     seed: u64,
     as_written: bool,
     sigma_n: f64,
-    sets: &[String],
+    settings: &[Setting],
 ) -> Result<Vec<(String, f64)>> {
     let chosen = if as_written {
         Vec::new()
     } else {
         draw(system, arms, seed)?;
-        design(system, arms, sigma_n, sets)?
+        design(system, arms, sigma_n, settings)?
     };
-    for s in sets {
-        let (path, value) = s.split_once('=').with_context(|| format!("set {s}: expected component.variable=value"))?;
-        system.set(path, value)?;
+    for s in settings {
+        system.set(&s.path(), s.value.clone())?;
     }
     Ok(chosen)
 }

@@ -5,7 +5,7 @@
 use crate::coupling::Coupling;
 use anyhow::{Context, Result};
 use master::trace::Sink;
-use master::{Conformance, Master, Outcome, Progress, StopWhen, System, Trace};
+use master::{Conformance, Master, Outcome, Progress, Setting, StopWhen, System, Trace};
 use std::path::{Path, PathBuf};
 
 /// What to simulate.
@@ -15,8 +15,8 @@ pub struct SimulationOptions {
     pub path: PathBuf,
     /// Where FMUs a system names but does not hold are taken from.
     pub fmu_dirs: Vec<PathBuf>,
-    /// `component.variable=value` overrides (a lone FMU's component is its model identifier).
-    pub sets: Vec<String>,
+    /// Values for parameters and input starts (a lone FMU's component is its model identifier).
+    pub settings: Vec<Setting>,
     /// The master's algorithm and whether it passes input derivatives.
     pub coupling: Coupling,
     /// Communication step [s]; `None`: the system's.
@@ -51,13 +51,13 @@ pub struct Simulated<S> {
     pub warnings: Vec<String>,
 }
 
-/// Loads a `.fmu` as a one-component system, anything else as an SSP system, with the overrides
-/// `sets` checked before any FMU's code is loaded.
-pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String], conformance: Conformance) -> Result<System> {
+/// Loads a `.fmu` as a one-component system, anything else as an SSP system, with `settings`
+/// checked before any FMU's code is loaded.
+pub fn load(path: &Path, fmu_dirs: &[PathBuf], settings: &[Setting], conformance: Conformance) -> Result<System> {
     if path.extension().is_some_and(|e| e == "fmu") {
-        System::single(path, sets, conformance)
+        System::single(path, settings, conformance)
     } else {
-        System::load(path, fmu_dirs, sets, conformance)
+        System::load(path, fmu_dirs, settings, conformance)
     }
 }
 
@@ -66,7 +66,7 @@ pub fn simulate<S: Sink>(
     o: &SimulationOptions,
     trace: impl FnOnce(&System, u64) -> Result<Trace<S>>,
 ) -> Result<Simulated<S>> {
-    let mut system = load(&o.path, &o.fmu_dirs, &o.sets, o.conformance)?;
+    let mut system = load(&o.path, &o.fmu_dirs, &o.settings, o.conformance)?;
     o.coupling.apply(&mut system);
     let step = o
         .step

@@ -17,7 +17,7 @@ use anyhow::{Context, Result, bail};
 use attitude::JitterConfig;
 use attitude_control_variables as attitude_control;
 use campaign::{Experiment, Proportion, clopper_pearson};
-use master::{Master, Outcome, StopWhen, System, Variable};
+use master::{Master, Outcome, Setting, StopWhen, System, Variable};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -229,9 +229,9 @@ pub struct Exact {
     /// IfpMirror's `reach_time` and the camera's `window_end`), the base step near it; `false`:
     /// the base step throughout, as any master would take it.
     pub long_steps: bool,
-    /// `component.variable=value` overrides of the system's parameters (a laser power, a read
-    /// noise, the attitude noise), applied when the system is loaded.
-    pub sets: Vec<String>,
+    /// Values over the system's parameters (a laser power, a read noise, the attitude noise),
+    /// applied when the system is loaded.
+    pub settings: Vec<Setting>,
 }
 
 impl Exact {
@@ -245,7 +245,7 @@ impl Exact {
             step: None,
             coupling: Default::default(),
             long_steps,
-            sets: Vec::new(),
+            settings: Vec::new(),
         }
     }
 }
@@ -325,8 +325,8 @@ impl Experiment for Exact {
         if self.long_steps {
             d["steps"] = "long".into();
         }
-        if !self.sets.is_empty() {
-            d["sets"] = self.sets.clone().into();
+        if !self.settings.is_empty() {
+            d["sets"] = self.settings.iter().map(Setting::to_string).collect::<Vec<_>>().into();
         }
         Ok(d)
     }
@@ -336,7 +336,7 @@ impl Experiment for Exact {
     }
 
     fn worker(&self) -> Result<ExactWorker> {
-        let system = System::load(&self.system, &self.fmu_dirs, &self.sets, master::Conformance::default())?;
+        let system = System::load(&self.system, &self.fmu_dirs, &self.settings, master::Conformance::default())?;
         let n = SingleScan::names();
         let attitude: attitude_control::Variables = set_in(&system, &n.attitude, "AttitudeControl")?;
         let detected = system.variable(&variable(&n.camera, "detected"))?;
@@ -364,21 +364,21 @@ impl Experiment for Exact {
         let seeds = [seed as u32 as i32 & i32::MAX, (seed >> 32) as u32 as i32 & i32::MAX];
         let quiet = s.jitter == JitterMode::Off;
         let n = SingleScan::names();
-        let sets = [
-            (&n.attitude, "controller", s.controller.fmu_value().to_string()),
-            (&n.attitude, "seed", seeds[0].to_string()),
-            (&n.attitude, "str_noise", if quiet { "0".into() } else { w.noise.0.to_string() }),
-            (&n.attitude, "torque_noise_asd", if quiet { "0".into() } else { w.noise.1.to_string() }),
-            (&n.mirror, "scan_speed", s.speed.to_string()),
-            (&n.mirror, "track_width", s.track_width.to_string()),
-            (&n.mirror, "sigma_uc", s.sigma_uc.to_string()),
-            (&n.mirror, "scan_confidence", s.confidence.to_string()),
-            (&n.camera, "integration_time", s.camera_window().to_string()),
-            (&n.camera, "seed", seeds[1].to_string()),
-            (&n.link, "rx_dir_x", receiver[0].to_string()),
-            (&n.link, "rx_dir_y", receiver[1].to_string()),
+        let values: [(&str, &str, master::Value); 12] = [
+            (&n.attitude, "controller", s.controller.fmu_value().into()),
+            (&n.attitude, "seed", seeds[0].into()),
+            (&n.attitude, "str_noise", if quiet { 0.0 } else { w.noise.0 }.into()),
+            (&n.attitude, "torque_noise_asd", if quiet { 0.0 } else { w.noise.1 }.into()),
+            (&n.mirror, "scan_speed", s.speed.into()),
+            (&n.mirror, "track_width", s.track_width.into()),
+            (&n.mirror, "sigma_uc", s.sigma_uc.into()),
+            (&n.mirror, "scan_confidence", s.confidence.into()),
+            (&n.camera, "integration_time", s.camera_window().into()),
+            (&n.camera, "seed", seeds[1].into()),
+            (&n.link, "rx_dir_x", receiver[0].into()),
+            (&n.link, "rx_dir_y", receiver[1].into()),
         ];
-        for (component, name, value) in &sets {
+        for (component, name, value) in values {
             w.system.set(&variable(component, name), value)?;
         }
         // single_scan.ssd turns the light-time delay off (open loop); a system that keeps it
@@ -395,7 +395,7 @@ impl Experiment for Exact {
         let algorithm = match w.hints {
             Some((reach_time, window_end, reach)) if !delayed => {
                 for (name, value) in [("watch_x", receiver[0]), ("watch_y", receiver[1]), ("watch_reach", reach)] {
-                    w.system.set(&variable(&n.mirror, name), &value.to_string())?;
+                    w.system.set(&variable(&n.mirror, name), value)?;
                 }
                 master::LongSteps::boxed(
                     self.coupling.algorithm(),

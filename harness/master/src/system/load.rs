@@ -3,22 +3,6 @@
 
 use super::*;
 
-/// Parses a value given on the command line as the variable's type.
-pub fn parse_value(text: &str, t: BaseType) -> Result<Value> {
-    Ok(match t {
-        BaseType::Real => Value::Real(text.parse().with_context(|| format!("'{text}' is not a Real"))?),
-        BaseType::Integer | BaseType::Enumeration => {
-            Value::Integer(text.parse().with_context(|| format!("'{text}' is not an Integer"))?)
-        }
-        BaseType::Boolean => Value::Boolean(match text {
-            "true" | "1" => true,
-            "false" | "0" => false,
-            _ => bail!("'{text}' is not a Boolean (true/false)"),
-        }),
-        BaseType::String => Value::String(text.to_string()),
-    })
-}
-
 /// A component before its FMU's code is loaded: everything the system file says of it, checked.
 struct Planned {
     name: String,
@@ -61,33 +45,30 @@ fn bind_checked(
     Ok(())
 }
 
-/// [`bind_checked`] of a value given as text (`--set`), parsed as the variable's type.
-pub(super) fn bind_text(
+/// [`bind_checked`] of a value a caller gives (a [`Setting`]), converted to the variable's type
+/// where that is exact.
+pub(super) fn bind_given(
     parameters: &mut Vec<(Variable, Value)>,
     component: usize,
     component_name: &str,
     fmu: &Fmu,
     name: &str,
-    text: &str,
+    value: &Value,
 ) -> Result<()> {
     let t = fmu.variable(name)?.base_type().map_err(anyhow::Error::msg)?;
-    let value = parse_value(text, t).with_context(|| format!("set {component_name}.{name}"))?;
+    let value = value.to_type(t).with_context(|| format!("set {component_name}.{name}"))?;
     bind_checked(parameters, component, component_name, fmu, name, value)
 }
 
-/// Applies `component.variable=value` overrides, checked as the file's own values are.
-fn apply_sets(planned: &mut [Planned], sets: &[String]) -> Result<()> {
-    for s in sets {
-        let (target, text) =
-            s.split_once('=').with_context(|| format!("set {s}: expected component.variable=value"))?;
-        let (component, name) =
-            target.split_once('.').with_context(|| format!("set {s}: '{target}' is not component.variable"))?;
+/// Applies the callers' settings, checked as the file's own values are.
+fn apply(planned: &mut [Planned], settings: &[Setting]) -> Result<()> {
+    for s in settings {
         let ci = planned
             .iter()
-            .position(|p| p.name == component)
-            .with_context(|| format!("set {s}: the system has no component '{component}'"))?;
+            .position(|p| p.name == s.component)
+            .with_context(|| format!("set {}: the system has no component '{}'", s.path(), s.component))?;
         let p = &mut planned[ci];
-        bind_text(&mut p.parameters, ci, &p.name, &p.fmu, name, text)?;
+        bind_given(&mut p.parameters, ci, &p.name, &p.fmu, &s.variable, &s.value)?;
     }
     Ok(())
 }
@@ -105,7 +86,7 @@ fn instantiate(planned: Vec<Planned>) -> Result<Vec<Component>> {
 }
 
 impl System {
-    /// Loads a `.ssd` or `.ssp` with the overrides `sets` (`component.variable=value`).
+    /// Loads a `.ssd` or `.ssp` with the callers' `settings` over the values the file binds.
     ///
     /// Everything is checked before any FMU's code runs: every path the file names stays inside
     /// the system, every model description is read, and connectors, connections, parameter names,
@@ -116,7 +97,7 @@ impl System {
     ///
     /// With [`Conformance::Lenient`] an FMU whose description breaks only rules the master does
     /// not act on runs, and each rule is one line of [`System::warnings`].
-    pub fn load(path: &Path, fmu_dirs: &[PathBuf], sets: &[String], conformance: Conformance) -> Result<System> {
+    pub fn load(path: &Path, fmu_dirs: &[PathBuf], settings: &[Setting], conformance: Conformance) -> Result<System> {
         let file = SystemFile::open(path)?;
         let d = &file.description;
         let mut warnings = file.warnings();
@@ -262,7 +243,7 @@ impl System {
                 bind_checked(&mut p.parameters, ci, &p.name, &p.fmu, &name, value)?;
             }
         }
-        apply_sets(&mut planned, sets)?;
+        apply(&mut planned, settings)?;
         let components = instantiate(planned)?;
         let experiment = d.default_experiment.as_ref();
         Ok(System {
@@ -280,14 +261,14 @@ impl System {
     }
 
     /// A system of one FMU, named after its model identifier, with the FMU's default experiment
-    /// and the overrides `sets` (`<modelIdentifier>.variable=value`), checked before it is loaded.
-    pub fn single(path: &Path, sets: &[String], conformance: Conformance) -> Result<System> {
+    /// and the `settings` (their component the model identifier), checked before it is loaded.
+    pub fn single(path: &Path, settings: &[Setting], conformance: Conformance) -> Result<System> {
         let fmu = Arc::new(Fmu::read(path, conformance)?);
         let warnings = fmu.warning_lines();
         let name = fmu.model_identifier.clone();
         let experiment = fmu.description.default_experiment.clone().unwrap_or_default();
         let mut planned = vec![Planned { name: name.clone(), fmu, parameters: Vec::new() }];
-        apply_sets(&mut planned, sets)?;
+        apply(&mut planned, settings)?;
         Ok(System {
             name,
             components: instantiate(planned)?,

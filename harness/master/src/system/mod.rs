@@ -11,9 +11,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 mod load;
+mod setting;
 mod ssd;
-use load::bind_text;
-pub use load::{identity, parse_value};
+use load::bind_given;
+pub use load::identity;
+pub use setting::Setting;
 
 /// One variable of one component.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -128,12 +130,13 @@ impl System {
         })
     }
 
-    /// Sets a parameter (or input start value) given as `component.variable` and text.
-    pub fn set(&mut self, path: &str, text: &str) -> Result<()> {
-        let (component, name) = path.split_once('.').with_context(|| format!("'{path}' is not component.variable"))?;
-        let ci = self.component_index(component)?;
+    /// Sets a parameter (or input start value) at `component.variable`, checked as the file's
+    /// values are (the value converted to the variable's type where that is exact).
+    pub fn set(&mut self, path: &str, value: impl Into<Value>) -> Result<()> {
+        let s = Setting::at(path, value)?;
+        let ci = self.component_index(&s.component)?;
         let c = &mut self.components[ci];
-        bind_text(&mut c.parameters, ci, &c.name, &c.fmu, name, text)
+        bind_given(&mut c.parameters, ci, &c.name, &c.fmu, &s.variable, &s.value)
     }
 
     /// The value bound to a parameter, or its start value in the model description.

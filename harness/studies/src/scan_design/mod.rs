@@ -23,6 +23,7 @@ use crate::systems::SingleScan;
 use acquisition::analytic::{DESIGN_PAIRS, multi_scan_time, p_tot, single_scan_time};
 use anyhow::{Context, Result, bail};
 use campaign::clopper_pearson_at;
+use master::Setting;
 use serde::Serialize;
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
@@ -455,7 +456,7 @@ struct ExactTrials<'a> {
     o: &'a DesignOptions,
     computed: &'a Cell<u64>,
     setup: ScanSetup,
-    sets: Vec<String>,
+    settings: Vec<Setting>,
     tag: String,
     workers: Vec<crate::single_scan::ExactWorker>,
 }
@@ -463,7 +464,7 @@ struct ExactTrials<'a> {
 impl Trials for ExactTrials<'_> {
     fn count(&mut self, track_width: f64, runs: u64) -> Result<(u64, u64)> {
         let setup = ScanSetup { track_width, ..self.setup };
-        let e = Exact { sets: self.sets.clone(), ..Exact::new(setup, self.o.system.clone(), true) };
+        let e = Exact { settings: self.settings.clone(), ..Exact::new(setup, self.o.system.clone(), true) };
         let name = format!(
             "design-c{}-g{:.4}-d{:.6}-u{:.4}-f{}-j{}{}-s{}.jsonl",
             setup.controller.fmu_value(),
@@ -509,7 +510,8 @@ fn design_at(o: &DesignOptions, computed: &Cell<u64>, controller: PaperControlle
     let sc = scan(o, speed, s.sigma_uc);
     let sigma_n = if o.jitter == JitterMode::Off { 0.0 } else { s.sigma_n };
     let analytic_width = if sigma_n > 0.0 { s.track_width } else { 2.0 * s.rd };
-    let mut trials = ExactTrials { o, computed, setup: s, sets: Vec::new(), tag: String::new(), workers: Vec::new() };
+    let mut trials =
+        ExactTrials { o, computed, setup: s, settings: Vec::new(), tag: String::new(), workers: Vec::new() };
     let (largest_allowed, exact, mut evaluations) = search(&mut trials, sc, o.sampling, analytic_width)?;
     let at_analytic = precise(&mut trials, sc, o.sampling, analytic_width)?;
     evaluations.push(at_analytic);
@@ -554,22 +556,20 @@ fn sensitivity(
     for knob in knobs() {
         for factor in [0.9, 1.1] {
             let mut s = setup(o, controller, best.speed)?;
-            let (parameter, sets, tag) = match &knob {
+            let (parameter, settings, tag) = match &knob {
                 Knob::SigmaUc => {
                     s.sigma_uc *= factor;
                     ("sigma_uc".to_string(), Vec::new(), String::new())
                 }
                 Knob::Fmu(name, paths) => {
-                    let sets = paths
-                        .iter()
-                        .map(|p| Ok(format!("{p}={:e}", value(p)? * factor)))
-                        .collect::<Result<Vec<_>>>()?;
+                    let settings =
+                        paths.iter().map(|p| Setting::at(p, value(p)? * factor)).collect::<Result<Vec<_>>>()?;
                     let variable = paths[0].split_once('.').map_or(paths[0].as_str(), |(_, v)| v);
-                    (name.to_string(), sets, format!("-{variable}{factor}"))
+                    (name.to_string(), settings, format!("-{variable}{factor}"))
                 }
             };
             let sc = scan(o, best.speed, s.sigma_uc);
-            let mut trials = ExactTrials { o, computed, setup: s, sets, tag, workers: Vec::new() };
+            let mut trials = ExactTrials { o, computed, setup: s, settings, tag, workers: Vec::new() };
             let at_design = precise(&mut trials, sc, o.sampling, best.exact.track_width)?;
             let (_, redesigned, _) = search(&mut trials, sc, o.sampling, best.exact.track_width)?;
             out.push(Sensitivity { parameter, factor, at_design, redesigned });
