@@ -1,0 +1,325 @@
+//! A campaign's results file: its header (what the campaign is), one checked JSON line per run,
+//! the lock that keeps a second writer out, and the resume that reads it back.
+
+use crate::{Experiment, Fold, MAX_RUNS, run_seed};
+use anyhow::{Context, Result, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::{Deserialize, Serialize, de::DeserializeOwned};
+use std::io::Write;
+use std::marker::PhantomData;
+use std::path::{Path, PathBuf};
+
+/// The longest line a results file may hold: a record is a few hundred bytes.
+const MAX_LINE: u64 = 1 << 20;
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    campaign: serde_json::Value,
+    seed: u64,
+    /// Where the system was read from when the file was last opened: not part of what the
+    /// campaign is (its content is, in `campaign`), but where a resume finds it by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    system_path: Option<PathBuf>,
+}
+
+/// The system a results file was last run with ([`Experiment::system`]), if its first line
+/// names one: the default of a resume that gives none.
+pub fn recorded_system(results: &Path) -> Option<PathBuf> {
+    let file = std::fs::File::open(results).ok()?;
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(std::io::Read::take(file, MAX_LINE)), &mut first).ok()?;
+    serde_json::from_str::<Header>(&first).ok()?.system_path
+}
+
+/// One finished run, as a results file holds it (one JSON line each).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Line<R> {
+    /// The run's index.
+    pub run: u64,
+    /// Its seed, [`run_seed`] of the campaign's seed and the index.
+    pub seed: u64,
+    /// What it produced.
+    pub record: R,
+}
+
+/// Lines as a results file holds them, one JSON object per line.
+pub fn to_json_lines<R: Serialize>(lines: &[Line<R>]) -> Result<String> {
+    let mut text = String::new();
+    for line in lines {
+        text.push_str(&serde_json::to_string(line)?);
+        text.push('\n');
+    }
+    Ok(text)
+}
+
+/// A campaign's results file, open: locked for as long as the ledger lives, with which runs are
+/// done and the fold of their records. Every line it takes, read back from the file or computed
+/// anywhere, is checked the same way before it counts: a run of this campaign, not yet done,
+/// carrying the seed the campaign derives for it, and a record its experiment's
+/// [`Experiment::check`] accepts.
+pub struct Ledger<R, F> {
+    header: Header,
+    path: PathBuf,
+    out: std::fs::File,
+    done: Vec<bool>,
+    fold: F,
+    computed: u64,
+    bar: ProgressBar,
+    _lock: std::fs::File,
+    _record: PhantomData<R>,
+}
+
+impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
+    /// Opens (or creates) `results` for a campaign of `runs` runs of `e` seeded `seed`, folding
+    /// the intact records it already holds; a file of another campaign is refused.
+    pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self> {
+        if !(1..=MAX_RUNS).contains(&runs) {
+            bail!("runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
+        }
+        let system_path = e.system().and_then(|p| p.canonicalize().ok());
+        let header = Header { campaign: e.describe()?, seed, system_path };
+        if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        let lock = lock(results)?;
+        let mut fold = F::default();
+        let mut done = vec![false; usize::try_from(runs).context("too many runs")?];
+        if results.exists() {
+            read_results(e, &header, results, &mut fold, &mut done)?;
+        } else {
+            std::fs::write(results, serde_json::to_string(&header)? + "\n")
+                .with_context(|| format!("cannot write {}", results.display()))?;
+        }
+        let out = std::fs::OpenOptions::new()
+            .append(true)
+            .open(results)
+            .with_context(|| format!("cannot append to {}", results.display()))?;
+        let finished = done.iter().filter(|d| **d).count() as u64;
+        let bar = ProgressBar::new(runs).with_position(finished);
+        bar.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  ETA {eta}").expect("valid template"),
+        );
+        Ok(Ledger {
+            header,
+            path: results.to_path_buf(),
+            out,
+            done,
+            fold,
+            computed: 0,
+            bar,
+            _lock: lock,
+            _record: PhantomData,
+        })
+    }
+
+    /// The runs not yet done, in ascending order.
+    pub fn missing(&self) -> Vec<u64> {
+        (0..self.done.len() as u64).filter(|&i| !self.done[i as usize]).collect()
+    }
+
+    /// The campaign's seed.
+    pub fn seed(&self) -> u64 {
+        self.header.seed
+    }
+
+    /// How many runs were added since the ledger was opened.
+    pub fn computed(&self) -> u64 {
+        self.computed
+    }
+
+    /// Adds finished runs: each is checked, then all are appended to the file and flushed, so
+    /// an interruption loses at most the runs not yet added. A line that fails its check is an
+    /// error, and nothing of the call is added.
+    pub fn add<E: Experiment<Record = R>>(&mut self, e: &E, lines: &[Line<R>]) -> Result<()> {
+        let mut seen = std::collections::BTreeSet::new();
+        for l in lines {
+            match self.done.get(l.run as usize) {
+                None => bail!("run {} is not a run of this campaign of {} runs", l.run, self.done.len()),
+                Some(true) => bail!("run {} is done already", l.run),
+                Some(false) if !seen.insert(l.run) => bail!("run {} is given twice", l.run),
+                Some(false) => verify(e, self.header.seed, l).map_err(anyhow::Error::msg)?,
+            }
+        }
+        self.out
+            .write_all(to_json_lines(lines)?.as_bytes())
+            .and_then(|_| self.out.flush())
+            .with_context(|| format!("cannot append to {}", self.path.display()))?;
+        for l in lines {
+            self.done[l.run as usize] = true;
+            self.fold.add(l.run, &l.record);
+        }
+        self.computed += lines.len() as u64;
+        self.bar.inc(lines.len() as u64);
+        Ok(())
+    }
+
+    /// Adds runs given as a results file's lines ([`to_json_lines`]), computed elsewhere.
+    pub fn add_json_lines<E: Experiment<Record = R>>(&mut self, e: &E, text: &str) -> Result<()> {
+        let lines = text
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .enumerate()
+            .map(|(k, l)| {
+                if l.len() as u64 > MAX_LINE {
+                    bail!("line {} is longer than {MAX_LINE} bytes", k + 1);
+                }
+                serde_json::from_str(l).with_context(|| format!("line {} is not a run's line", k + 1))
+            })
+            .collect::<Result<Vec<Line<R>>>>()?;
+        self.add(e, &lines)
+    }
+
+    /// The fold of every record, once the runs are done; the progress bar is cleared.
+    pub fn finish(self) -> Result<F> {
+        self.bar.finish_and_clear();
+        let missing = self.done.iter().filter(|d| !**d).count();
+        if missing > 0 {
+            bail!("{missing} of the campaign's {} runs are not done", self.done.len());
+        }
+        Ok(self.fold)
+    }
+}
+
+/// What differs between the campaign a results file holds and this one, named field by field:
+/// "its system_identity is sha256:.. here sha256:..".
+fn differences(found: &Header, wanted: &Header) -> String {
+    let short = |v: Option<&serde_json::Value>| -> String {
+        let text = v.map_or_else(|| "absent".to_string(), |v| v.to_string());
+        if text.chars().count() > 80 { format!("{}...", text.chars().take(80).collect::<String>()) } else { text }
+    };
+    let mut out = Vec::new();
+    if found.seed != wanted.seed {
+        out.push(format!("its seed is {}, here {}", found.seed, wanted.seed));
+    }
+    match (found.campaign.as_object(), wanted.campaign.as_object()) {
+        (Some(a), Some(b)) => {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys.into_iter().filter(|k| a.get(*k) != b.get(*k)) {
+                out.push(format!("its {k} is {}, here {}", short(a.get(k)), short(b.get(k))));
+            }
+        }
+        _ => out.push(format!("it describes {}, here {}", short(Some(&found.campaign)), short(Some(&wanted.campaign)))),
+    }
+    out.join("; ")
+}
+
+/// Whether `l` is what its experiment can have produced: the seed the campaign derives for its
+/// run, and a record the experiment's check accepts.
+fn verify<E: Experiment>(e: &E, campaign_seed: u64, l: &Line<E::Record>) -> std::result::Result<(), String> {
+    let expected = run_seed(campaign_seed, l.run);
+    if l.seed != expected {
+        return Err(format!("run {} carries seed {}, the campaign's seed for it is {expected}", l.run, l.seed));
+    }
+    e.check(l.seed, &l.record).map_err(|why| format!("run {}: {why}", l.run))
+}
+
+/// Folds the intact records of a results file for runs below `runs` into `fold`, marking them in
+/// `done`; what was dropped is reported on stderr and the file rewritten without it.
+fn read_results<E: Experiment, F: Fold<E::Record>>(
+    e: &E,
+    header: &Header,
+    results: &Path,
+    fold: &mut F,
+    done: &mut [bool],
+) -> Result<()> {
+    use std::io::BufRead;
+    let name = results.display();
+    let file = std::fs::File::open(results).with_context(|| format!("cannot read {name}"))?;
+    let mut reader = std::io::BufReader::new(file);
+    // The intact lines, kept in case the file must be rewritten without the others.
+    let tmp = results.with_extension("rewrite");
+    let mut intact = std::io::BufWriter::new(
+        std::fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?,
+    );
+    let mut raw = Vec::new();
+    let mut read_line = |raw: &mut Vec<u8>| -> Result<bool> {
+        raw.clear();
+        let n = std::io::Read::take(&mut reader, MAX_LINE)
+            .read_until(b'\n', raw)
+            .with_context(|| format!("cannot read {name}"))?;
+        if raw.last() == Some(&b'\n') {
+            raw.pop();
+        }
+        Ok(n > 0)
+    };
+    read_line(&mut raw)?;
+    let first = std::str::from_utf8(&raw).with_context(|| format!("{name}: line 1 is not UTF-8"))?;
+    let found: Header =
+        serde_json::from_str(first).with_context(|| format!("{name}: line 1 is not a campaign description"))?;
+    if found.campaign != header.campaign || found.seed != header.seed {
+        let _ = std::fs::remove_file(&tmp);
+        bail!("{name} holds the results of another campaign ({}); use another file", differences(&found, header));
+    }
+    writeln!(intact, "{}", serde_json::to_string(header)?)?;
+    // Runs beyond `done` (a file of a longer campaign) are kept in the file but not folded.
+    let mut beyond = std::collections::BTreeSet::new();
+    let mut dropped = 0;
+    let mut line_number = 1;
+    while read_line(&mut raw)? {
+        line_number += 1;
+        if raw.iter().all(u8::is_ascii_whitespace) {
+            continue;
+        }
+        let verdict = std::str::from_utf8(&raw)
+            .map_err(|_| "not UTF-8".to_string())
+            .and_then(|text| serde_json::from_str::<Line<E::Record>>(text).map_err(|err| err.to_string()))
+            .and_then(|l| verify(e, header.seed, &l).map(|_| l))
+            .and_then(|l| {
+                let seen = done.get(l.run as usize).copied().unwrap_or_else(|| beyond.contains(&l.run));
+                if seen { Err(format!("run {} is recorded twice", l.run)) } else { Ok(l) }
+            });
+        match verdict {
+            Ok(l) => {
+                match done.get_mut(l.run as usize) {
+                    Some(d) => {
+                        *d = true;
+                        fold.add(l.run, &l.record);
+                    }
+                    None => {
+                        beyond.insert(l.run);
+                    }
+                }
+                intact.write_all(&raw)?;
+                intact.write_all(b"\n")?;
+            }
+            Err(why) => {
+                // A run cut off mid-write leaves a partial last line, reported the same way.
+                eprintln!("{name}:{line_number}: dropped, its run is computed again: {why}");
+                dropped += 1;
+            }
+        }
+    }
+    drop(intact);
+    if dropped > 0 {
+        // Replaced by the intact lines only, through the temporary file, so that a crash now
+        // loses nothing either.
+        std::fs::rename(&tmp, results).with_context(|| format!("cannot replace {name}"))?;
+    } else {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    Ok(())
+}
+
+/// Holds `<results>.lock` exclusively for as long as it lives.
+pub(crate) fn lock(results: &Path) -> Result<std::fs::File> {
+    let mut path = results.as_os_str().to_owned();
+    path.push(".lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .with_context(|| format!("cannot create the lock file {}", Path::new(&path).display()))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => bail!(
+            "{} is being written by another process (its lock file is held); wait for it or give another results file",
+            results.display()
+        ),
+        Err(std::fs::TryLockError::Error(err)) => {
+            Err(err).with_context(|| format!("cannot lock {}", Path::new(&path).display()))
+        }
+    }
+}
