@@ -106,6 +106,31 @@ def test_simulate_sets_stops_and_refuses_what_the_fmu_lacks():
         lisa_acq.simulate(mirror, stop=1.0, step=0.1, stop_when=["IfpMirror.scan_complete", "IfpMirror.nothing"])
 
 
+def test_each_failure_raises_the_class_named_after_what_failed(tmp_path):
+    classes = [lisa_acq.FmuError, lisa_acq.SystemFileError, lisa_acq.OptionError, lisa_acq.ResultsError,
+               lisa_acq.SimulationError, lisa_acq.FileError]
+    assert all(issubclass(c, lisa_acq.Error) and c is not lisa_acq.Error for c in classes)
+    assert issubclass(lisa_acq.OptionError, ValueError) and issubclass(lisa_acq.FileError, OSError)
+    assert not any(c.__name__ in dir(__builtins__) for c in classes + [lisa_acq.Error])
+    mirror = lisa_acq.fmu_path("IfpMirror")
+    not_an_fmu = tmp_path / "x.fmu"
+    not_an_fmu.write_bytes(b"hello")
+    with pytest.raises(lisa_acq.FmuError, match="x.fmu is not a zip archive"):
+        lisa_acq.simulate(not_an_fmu, stop=1.0, step=0.1)
+    broken = tmp_path / "broken.ssd"
+    broken.write_text("<ssd:SystemStructureDescription")
+    with pytest.raises(lisa_acq.SystemFileError, match="broken.ssd is not a readable SSP 1.0 file"):
+        lisa_acq.simulate(broken, stop=1.0, step=0.1)
+    with pytest.raises(lisa_acq.OptionError, match="IfpMirror has no variable 'scan_sped'"):
+        lisa_acq.simulate(mirror, stop=1.0, step=0.1, set={"IfpMirror.scan_sped": 1e-6})
+    with pytest.raises(lisa_acq.SimulationError, match="step size 1 s is longer than the simulated interval"):
+        lisa_acq.simulate(mirror, stop=0.5, step=1.0)
+    path = tmp_path / "r.jsonl"
+    lisa_acq.campaign("hsm", runs=10, seed=1, results=path)
+    with pytest.raises(lisa_acq.ResultsError, match="holds the results of another campaign"):
+        lisa_acq.campaign("hsm", runs=10, seed=2, results=path)
+
+
 def test_run_gives_the_cli_s_acquisition(tmp_path):
     cli("run", lisa_acq.system_path("arm"), "--seed", 3, "--summary", tmp_path / "s.json",
         "--trace", tmp_path / "t.csv", "--plot", tmp_path / "p.svg")
@@ -245,7 +270,7 @@ def test_an_interrupted_local_campaign_stops_keeps_its_runs_and_resumes(tmp_path
 
 
 def test_a_campaign_refuses_what_it_cannot_run(tmp_path):
-    with pytest.raises(ValueError, match="expected one of hsm, hsm-camera, exact"):
+    with pytest.raises(lisa_acq.OptionError, match="model 'sphere': expected 'hsm'"):
         lisa_acq.campaign("sphere")
     with pytest.raises(ValueError, match="controller 'high': expected 'low' \\(the 50 mHz design\\), 'mid'"):
         lisa_acq.campaign("hsm", controller="high")

@@ -14,10 +14,10 @@ Everything is in SI units (rad, s, W, m); ``URAD`` is one micro-radian in rad.
 
 from . import _native, analytic
 from ._campaign import Campaign, campaign
+from ._errors import Error, FileError, FmuError, OptionError, ResultsError, SimulationError, SystemFileError
 from ._files import fmu_path, system_path
 from ._simulate import Acquisition, Arm, run, simulate
 
-Error = _native.Error
 URAD = _native.URAD
 __version__ = _native.__version__
 
@@ -26,6 +26,12 @@ __all__ = [
     "Arm",
     "Campaign",
     "Error",
+    "FileError",
+    "FmuError",
+    "OptionError",
+    "ResultsError",
+    "SimulationError",
+    "SystemFileError",
     "URAD",
     "analytic",
     "campaign",

@@ -18,10 +18,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import _native
+from ._errors import OptionError
 from ._files import resolve_system
 from ._tables import table
 
-MODELS = ("hsm", "hsm-camera", "exact")
+#: The models of a scan, as the library spells them.
+MODELS = _native.SCAN_MODELS
 
 #: The most runs in one shard: what a lost worker can take with it.
 MAX_SHARD = 4096
@@ -54,8 +56,6 @@ class Campaign:
 
 
 def _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, long_steps, system):
-    if model not in MODELS:
-        raise ValueError(f"model {model!r}: expected one of {', '.join(MODELS)}")
     return {
         "model": model,
         "controller": controller,
@@ -70,24 +70,24 @@ def _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, l
 
 
 def _count(name, value, least):
-    """An integer argument as the Rust side takes it (u64), or a ValueError naming it: the ranges
+    """An integer argument as the Rust side takes it (u64), or an OptionError naming it: the ranges
     themselves are checked once, by the campaign's own check, for Python and the CLI alike."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name}: {value!r} is not an integer")
+        raise OptionError(f"{name}: {value!r} is not an integer")
     if not least <= value < 2**64:
-        raise ValueError(f"{name}: {value} is not an integer from {least} to 2**64 - 1")
+        raise OptionError(f"{name}: {value} is not an integer from {least} to 2**64 - 1")
     return int(value)
 
 
 def checked(model, controller, speed, track_width, runs, seed, shard_size, *, sigma_uc, confidence, jitter,
             long_steps, system, threads):
     """The arguments of :func:`campaign`, checked before anything runs (the ranges by the same
-    check as ``lisa-acq mc``'s), as (spec, runs, seed, threads); a ValueError names the first
+    check as ``lisa-acq mc``'s), as (spec, runs, seed, threads); an OptionError names the first
     argument out of its range."""
     runs, seed = _count("runs", runs, 1), _count("seed", seed, 0)
     threads = (os.cpu_count() or 1) if threads is None else _count("threads", threads, 1)
     if shard_size is not None and not 1 <= _count("shard_size", shard_size, 1) <= MAX_SHARD:
-        raise ValueError(f"shard_size: {shard_size} is not between 1 and {MAX_SHARD}")
+        raise OptionError(f"shard_size: {shard_size} is not between 1 and {MAX_SHARD}")
     spec = _spec(model, controller, speed, track_width, sigma_uc, confidence, jitter, long_steps, system)
     _native.check_campaign(_on_this_machine(spec), runs, threads)
     return spec, runs, seed, threads

@@ -2,6 +2,8 @@
 
 from pathlib import Path
 
+from ._errors import OptionError
+
 FMUS = ("AttitudeControl", "IfpMirror", "FarFieldLink", "AcquisitionCamera")
 SYSTEMS = ("arm", "constellation", "single_scan")
 
@@ -10,7 +12,7 @@ _DATA = Path(__file__).resolve().parent / "data"
 
 def _file(name, names, suffix, kind):
     if name not in names:
-        raise ValueError(f"no {kind} '{name}': the package carries {', '.join(names)}")
+        raise OptionError(f"no {kind} '{name}': the package carries {', '.join(names)}")
     path = _DATA / f"{name}{suffix}"
     if not path.is_file():
         raise FileNotFoundError(f"{path} is missing: the package was installed without its data; reinstall it")

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _native
+from ._errors import OptionError
 from ._files import resolve_system
 from ._tables import table
 
@@ -26,7 +27,7 @@ def _strings(value):
 
 def _check_algorithm(algorithm):
     if algorithm not in ("jacobi", "gauss-seidel"):
-        raise ValueError(f"algorithm {algorithm!r}: expected 'jacobi' or 'gauss-seidel'")
+        raise OptionError(f"algorithm {algorithm!r}: expected 'jacobi' or 'gauss-seidel'")
 
 
 def simulate(

@@ -5,7 +5,6 @@
 
 #![forbid(unsafe_code)]
 
-use anyhow::Context;
 use campaign::{Ledger as ResultsLedger, Proportion};
 use master::trace::{Column, Table, Trace};
 use numpy::IntoPyArray;
@@ -15,19 +14,64 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use studies::design::{JitterMode, PaperController, ScanModel};
+use studies::design::{Choice as _, JitterMode, PaperController, ScanModel};
 use studies::single_scan::{Campaign, Scan, ScanRecord, ScanWorker, Tally};
 
-pyo3::create_exception!(
-    _native,
-    Error,
-    pyo3::exceptions::PyException,
-    "What lisa-acq refused or could not do, with the reason: a bad argument or file, a failed FMU."
-);
+/// The `lisa_acq` exception named after what failed (`lisa_acq/_errors.py` defines them): the
+/// master's, a campaign's or a study's error, looked through to the failure at its bottom.
+fn error(e: impl Into<studies::Error>) -> PyErr {
+    let e = e.into();
+    raise(class_of(&e), e.to_string())
+}
 
-/// The error with its chain of causes, as the CLI prints it.
-fn error(e: anyhow::Error) -> PyErr {
-    Error::new_err(format!("{e:#}"))
+/// An argument refused: `lisa_acq.OptionError`, also a `ValueError`.
+fn option_error(message: impl std::fmt::Display) -> PyErr {
+    raise("OptionError", message.to_string())
+}
+
+fn raise(class: &str, message: String) -> PyErr {
+    Python::attach(|py| {
+        let class = py.import("lisa_acq._errors").and_then(|m| m.getattr(class));
+        match class.and_then(|c| Ok(c.cast_into::<pyo3::types::PyType>()?)) {
+            Ok(class) => PyErr::from_type(class, message),
+            Err(missing) => missing,
+        }
+    })
+}
+
+fn class_of(e: &studies::Error) -> &'static str {
+    use studies::Error as S;
+    match e {
+        S::Master(m) => master_class(m),
+        S::Campaign(c) => campaign_class(c),
+        S::Option(_) | S::Model(_) => "OptionError",
+        S::Output(_) | S::Io { .. } => "FileError",
+        S::Study(_) => "Error",
+        S::Within { error, .. } => class_of(error),
+    }
+}
+
+fn master_class(e: &master::Error) -> &'static str {
+    use master::Error as M;
+    match e {
+        M::Fmu(_) | M::Call { .. } => "FmuError",
+        M::SystemFile(_) => "SystemFileError",
+        M::Setting(_) => "OptionError",
+        M::Run(_) => "SimulationError",
+        M::Output(_) | M::Io { .. } => "FileError",
+    }
+}
+
+fn campaign_class(e: &campaign::Error) -> &'static str {
+    use campaign::Error as C;
+    match e {
+        C::Results(_) | C::Locked(_) | C::Incomplete { .. } | C::Io { .. } => "ResultsError",
+        C::Size(_) => "OptionError",
+        C::Interrupted => "Error",
+        C::Experiment(_) | C::Run { .. } => {
+            e.experiment().and_then(|x| x.downcast_ref::<studies::Error>()).map_or("Error", class_of)
+        }
+    }
 }
 
 fn coupling(gauss_seidel: bool, input_derivatives: bool) -> studies::coupling::Coupling {
@@ -44,9 +88,11 @@ fn settings(py: Python<'_>, given: Vec<(String, Py<PyAny>)>) -> PyResult<Vec<mas
             let value = if value.is_instance_of::<PyBool>() {
                 master::Value::Boolean(value.extract()?)
             } else if value.is_instance_of::<PyInt>() {
-                master::Value::Integer(value.extract().map_err(|_| {
-                    pyo3::exceptions::PyValueError::new_err(format!("set {path}: {value} is beyond a 32-bit Integer"))
-                })?)
+                master::Value::Integer(
+                    value
+                        .extract()
+                        .map_err(|_| option_error(format!("set {path}: {value} is beyond a 32-bit Integer")))?,
+                )
             } else if value.is_instance_of::<PyFloat>() {
                 master::Value::Real(value.extract()?)
             } else if value.is_instance_of::<PyString>() {
@@ -57,7 +103,7 @@ fn settings(py: Python<'_>, given: Vec<(String, Py<PyAny>)>) -> PyResult<Vec<mas
                     value.get_type().name()?
                 )));
             };
-            master::Setting::at(&path, value).map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("{e:#}")))
+            master::Setting::at(&path, value).map_err(error)
         })
         .collect()
 }
@@ -158,7 +204,7 @@ fn run(
         stop,
         conformance: master::Conformance::strict_if(strict),
     };
-    py.detach(|| -> anyhow::Result<String> {
+    py.detach(|| -> studies::Result<String> {
         let prepared = studies::run::Prepared::new(&setup)?;
         let (step, stop) = (prepared.step, prepared.stop);
         let chosen: BTreeMap<String, f64> = prepared.chosen.iter().cloned().collect();
@@ -197,7 +243,7 @@ fn analyse(
     arms: u32,
 ) -> PyResult<String> {
     let inputs = studies::analytic::Inputs {
-        controller: controller.parse::<PaperController>().map_err(pyo3::exceptions::PyValueError::new_err)?,
+        controller: controller.parse::<PaperController>().map_err(option_error)?,
         speed,
         sigma_n,
         track_width,
@@ -290,7 +336,7 @@ struct Spec {
 
 impl Spec {
     fn campaign(&self) -> PyResult<Campaign> {
-        let bad = pyo3::exceptions::PyValueError::new_err;
+        let bad = option_error;
         Ok(Campaign {
             model: self.model.parse::<ScanModel>().map_err(bad)?,
             controller: self.controller.parse::<PaperController>().map_err(bad)?,
@@ -352,14 +398,14 @@ fn campaign_local<'py>(
     threads: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let campaign = spec.campaign()?;
-    campaign.check(runs, threads).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    campaign.check(runs, threads).map_err(error)?;
     let experiment = campaign.experiment().map_err(error)?;
     let mut ledger =
         py.detach(|| ResultsLedger::<ScanRecord, Records>::open(&experiment, runs, seed, &results)).map_err(error)?;
     // The campaign runs beside this thread, which looks for signals (a notebook's interrupt, Ctrl-C)
     // between short waits without the GIL: an interrupt stops it after the chunks under way.
     let interrupt = AtomicBool::new(false);
-    let done = std::thread::scope(|scope| -> PyResult<anyhow::Result<()>> {
+    let done = std::thread::scope(|scope| -> PyResult<Result<(), campaign::Error>> {
         let worker =
             scope.spawn(|| campaign::complete_with(&experiment, &mut ledger, threads, &mut Vec::new(), &interrupt));
         while !worker.is_finished() {
@@ -387,7 +433,7 @@ struct Ledger {
 
 impl Ledger {
     fn open(&mut self) -> PyResult<&mut ResultsLedger<ScanRecord, Records>> {
-        self.ledger.as_mut().ok_or_else(|| Error::new_err("the ledger is closed"))
+        self.ledger.as_mut().ok_or_else(|| raise("ResultsError", "the ledger is closed".into()))
     }
 }
 
@@ -397,7 +443,7 @@ impl Ledger {
     fn new(py: Python<'_>, spec: Spec, runs: u64, seed: u64, results: PathBuf) -> PyResult<Ledger> {
         let campaign = spec.campaign()?;
         // The threads are the cluster's, not this process's.
-        campaign.check(runs, 1).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        campaign.check(runs, 1).map_err(error)?;
         let experiment = campaign.experiment().map_err(error)?;
         let ledger = py.detach(|| ResultsLedger::open(&experiment, runs, seed, &results)).map_err(error)?;
         Ok(Ledger { experiment, ledger: Some(ledger) })
@@ -412,8 +458,10 @@ impl Ledger {
     /// to the file and flushed.
     fn add(&mut self, lines: &str) -> PyResult<()> {
         let experiment = &self.experiment;
-        let ledger = self.ledger.as_mut().ok_or_else(|| Error::new_err("the ledger is closed"))?;
-        ledger.add_json_lines(experiment, lines).context("a shard's lines refused").map_err(error)
+        let ledger = self.ledger.as_mut().ok_or_else(|| raise("ResultsError", "the ledger is closed".into()))?;
+        ledger
+            .add_json_lines(experiment, lines)
+            .map_err(|e| error(studies::Error::from(e).within("a shard's lines refused")))
     }
 
     /// The runs added since the ledger was opened.
@@ -424,7 +472,7 @@ impl Ledger {
 
     /// The finished campaign; the file is unlocked.
     fn finish<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let ledger = self.ledger.take().ok_or_else(|| Error::new_err("the ledger is closed"))?;
+        let ledger = self.ledger.take().ok_or_else(|| raise("ResultsError", "the ledger is closed".into()))?;
         let computed = ledger.computed();
         outcome(py, ledger.finish().map_err(error)?, computed)
     }
@@ -447,7 +495,7 @@ thread_local! {
 fn compute_shard(py: Python<'_>, spec: Spec, seed: u64, runs: Vec<u64>) -> PyResult<String> {
     let campaign = spec.campaign()?;
     py.detach(|| {
-        WORKER.with(|cell| -> anyhow::Result<String> {
+        WORKER.with(|cell| -> studies::Result<String> {
             let mut cell = cell.borrow_mut();
             if cell.as_ref().is_none_or(|(c, _, _)| *c != campaign) {
                 *cell = None;
@@ -456,7 +504,7 @@ fn compute_shard(py: Python<'_>, spec: Spec, seed: u64, runs: Vec<u64>) -> PyRes
                 *cell = Some((campaign, experiment, worker));
             }
             let (_, experiment, worker) = cell.as_mut().expect("set above");
-            campaign::to_json_lines(&campaign::compute(experiment, worker, seed, runs)?)
+            Ok(campaign::to_json_lines(&campaign::compute(experiment, worker, seed, runs)?)?)
         })
     })
     .map_err(error)
@@ -472,7 +520,7 @@ fn forget_worker() {
 /// its range as Python spells it; nothing runs.
 #[pyfunction]
 fn check_campaign(spec: Spec, runs: u64, threads: usize) -> PyResult<()> {
-    spec.campaign()?.check(runs, threads).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+    spec.campaign()?.check(runs, threads).map_err(error)
 }
 
 /// The default name of a campaign's results file, as `lisa-acq mc` names it (speed in urad/s,
@@ -490,7 +538,7 @@ fn results_name(
     seed: u64,
     base_steps: bool,
 ) -> PyResult<String> {
-    let bad = pyo3::exceptions::PyValueError::new_err;
+    let bad = option_error;
     Ok(studies::single_scan::results_name(
         model.parse::<ScanModel>().map_err(bad)?,
         controller.parse::<PaperController>().map_err(bad)?,
@@ -511,9 +559,9 @@ fn run_seed(seed: u64, index: u64) -> u64 {
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("Error", m.py().get_type::<Error>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("URAD", units::URAD)?;
+    m.add("SCAN_MODELS", ScanModel::ALL.iter().map(|m| m.key()).collect::<Vec<_>>())?;
     m.add("DESIGN_P_FAIL", acquisition::analytic::DESIGN_P_FAIL)?;
     m.add("DESIGN_PAIRS", acquisition::analytic::DESIGN_PAIRS)?;
     m.add("SIGMA_UC", studies::design::sigma_uc())?;

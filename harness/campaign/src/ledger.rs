@@ -1,8 +1,8 @@
 //! A campaign's results file: its header (what the campaign is), one checked JSON line per run,
 //! the lock that keeps a second writer out, and the resume that reads it back.
 
+use crate::error::{Error, fail, io};
 use crate::{Experiment, Fold, MAX_RUNS, run_seed};
-use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
 use std::io::Write;
@@ -43,13 +43,18 @@ pub struct Line<R> {
 }
 
 /// Lines as a results file holds them, one JSON object per line.
-pub fn to_json_lines<R: Serialize>(lines: &[Line<R>]) -> Result<String> {
+pub fn to_json_lines<R: Serialize>(lines: &[Line<R>]) -> Result<String, Error> {
     let mut text = String::new();
     for line in lines {
-        text.push_str(&serde_json::to_string(line)?);
+        text.push_str(&to_json(line).map_err(|e| Error::Results(format!("run {}: {e}", line.run)))?);
         text.push('\n');
     }
     Ok(text)
+}
+
+/// One value as a JSON text: a header or a run's line.
+fn to_json<T: Serialize>(value: &T) -> Result<String, Error> {
+    serde_json::to_string(value).map_err(|e| Error::Results(format!("cannot encode a line: {e}")))
 }
 
 /// A campaign's results file, open: locked for as long as the ledger lives, with which runs are
@@ -72,28 +77,28 @@ pub struct Ledger<R, F> {
 impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     /// Opens (or creates) `results` for a campaign of `runs` runs of `e` seeded `seed`, folding
     /// the intact records it already holds; a file of another campaign is refused.
-    pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self> {
+    pub fn open<E: Experiment<Record = R>>(e: &E, runs: u64, seed: u64, results: &Path) -> Result<Self, Error> {
         if !(1..=MAX_RUNS).contains(&runs) {
-            bail!("runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
+            fail!(Size, "runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
         }
         let system_path = e.system().and_then(|p| p.canonicalize().ok());
-        let header = Header { campaign: e.describe()?, seed, system_path };
+        let header = Header { campaign: e.describe().map_err(|e| Error::Experiment(e.into()))?, seed, system_path };
         if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            std::fs::create_dir_all(dir).map_err(io(format!("cannot create {}", dir.display())))?;
         }
         let lock = lock(results)?;
         let mut fold = F::default();
-        let mut done = vec![false; usize::try_from(runs).context("too many runs")?];
+        let mut done = vec![false; runs as usize];
         if results.exists() {
             read_results(e, &header, results, &mut fold, &mut done)?;
         } else {
-            std::fs::write(results, serde_json::to_string(&header)? + "\n")
-                .with_context(|| format!("cannot write {}", results.display()))?;
+            std::fs::write(results, to_json(&header)? + "\n")
+                .map_err(io(format!("cannot write {}", results.display())))?;
         }
         let out = std::fs::OpenOptions::new()
             .append(true)
             .open(results)
-            .with_context(|| format!("cannot append to {}", results.display()))?;
+            .map_err(io(format!("cannot append to {}", results.display())))?;
         let finished = done.iter().filter(|d| **d).count() as u64;
         let bar = ProgressBar::new(runs).with_position(finished);
         bar.set_style(
@@ -130,20 +135,20 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     /// Adds finished runs: each is checked, then all are appended to the file and flushed, so
     /// an interruption loses at most the runs not yet added. A line that fails its check is an
     /// error, and nothing of the call is added.
-    pub fn add<E: Experiment<Record = R>>(&mut self, e: &E, lines: &[Line<R>]) -> Result<()> {
+    pub fn add<E: Experiment<Record = R>>(&mut self, e: &E, lines: &[Line<R>]) -> Result<(), Error> {
         let mut seen = std::collections::BTreeSet::new();
         for l in lines {
             match self.done.get(l.run as usize) {
-                None => bail!("run {} is not a run of this campaign of {} runs", l.run, self.done.len()),
-                Some(true) => bail!("run {} is done already", l.run),
-                Some(false) if !seen.insert(l.run) => bail!("run {} is given twice", l.run),
-                Some(false) => verify(e, self.header.seed, l).map_err(anyhow::Error::msg)?,
+                None => fail!(Results, "run {} is not a run of this campaign of {} runs", l.run, self.done.len()),
+                Some(true) => fail!(Results, "run {} is done already", l.run),
+                Some(false) if !seen.insert(l.run) => fail!(Results, "run {} is given twice", l.run),
+                Some(false) => verify(e, self.header.seed, l).map_err(Error::Results)?,
             }
         }
         self.out
             .write_all(to_json_lines(lines)?.as_bytes())
             .and_then(|_| self.out.flush())
-            .with_context(|| format!("cannot append to {}", self.path.display()))?;
+            .map_err(io(format!("cannot append to {}", self.path.display())))?;
         for l in lines {
             self.done[l.run as usize] = true;
             self.fold.add(l.run, &l.record);
@@ -154,27 +159,27 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
     }
 
     /// Adds runs given as a results file's lines ([`to_json_lines`]), computed elsewhere.
-    pub fn add_json_lines<E: Experiment<Record = R>>(&mut self, e: &E, text: &str) -> Result<()> {
+    pub fn add_json_lines<E: Experiment<Record = R>>(&mut self, e: &E, text: &str) -> Result<(), Error> {
         let lines = text
             .lines()
             .filter(|l| !l.trim().is_empty())
             .enumerate()
             .map(|(k, l)| {
                 if l.len() as u64 > MAX_LINE {
-                    bail!("line {} is longer than {MAX_LINE} bytes", k + 1);
+                    fail!(Results, "line {} is longer than {MAX_LINE} bytes", k + 1);
                 }
-                serde_json::from_str(l).with_context(|| format!("line {} is not a run's line", k + 1))
+                serde_json::from_str(l).map_err(|_| Error::Results(format!("line {} is not a run's line", k + 1)))
             })
-            .collect::<Result<Vec<Line<R>>>>()?;
+            .collect::<Result<Vec<Line<R>>, Error>>()?;
         self.add(e, &lines)
     }
 
     /// The fold of every record, once the runs are done; the progress bar is cleared.
-    pub fn finish(self) -> Result<F> {
+    pub fn finish(self) -> Result<F, Error> {
         self.bar.finish_and_clear();
-        let missing = self.done.iter().filter(|d| !**d).count();
+        let missing = self.done.iter().filter(|d| !**d).count() as u64;
         if missing > 0 {
-            bail!("{missing} of the campaign's {} runs are not done", self.done.len());
+            return Err(Error::Incomplete { missing, runs: self.done.len() as u64 });
         }
         Ok(self.fold)
     }
@@ -223,36 +228,40 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
     results: &Path,
     fold: &mut F,
     done: &mut [bool],
-) -> Result<()> {
+) -> Result<(), Error> {
     use std::io::BufRead;
     let name = results.display();
-    let file = std::fs::File::open(results).with_context(|| format!("cannot read {name}"))?;
+    let file = std::fs::File::open(results).map_err(io(format!("cannot read {name}")))?;
     let mut reader = std::io::BufReader::new(file);
     // The intact lines, kept in case the file must be rewritten without the others.
     let tmp = results.with_extension("rewrite");
-    let mut intact = std::io::BufWriter::new(
-        std::fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?,
-    );
+    let mut intact =
+        std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io(format!("cannot write {}", tmp.display())))?);
     let mut raw = Vec::new();
-    let mut read_line = |raw: &mut Vec<u8>| -> Result<bool> {
+    let mut read_line = |raw: &mut Vec<u8>| -> Result<bool, Error> {
         raw.clear();
         let n = std::io::Read::take(&mut reader, MAX_LINE)
             .read_until(b'\n', raw)
-            .with_context(|| format!("cannot read {name}"))?;
+            .map_err(io(format!("cannot read {name}")))?;
         if raw.last() == Some(&b'\n') {
             raw.pop();
         }
         Ok(n > 0)
     };
     read_line(&mut raw)?;
-    let first = std::str::from_utf8(&raw).with_context(|| format!("{name}: line 1 is not UTF-8"))?;
-    let found: Header =
-        serde_json::from_str(first).with_context(|| format!("{name}: line 1 is not a campaign description"))?;
+    let first = std::str::from_utf8(&raw).map_err(|_| Error::Results(format!("{name}: line 1 is not UTF-8")))?;
+    let found: Header = serde_json::from_str(first)
+        .map_err(|_| Error::Results(format!("{name}: line 1 is not a campaign description")))?;
     if found.campaign != header.campaign || found.seed != header.seed {
         let _ = std::fs::remove_file(&tmp);
-        bail!("{name} holds the results of another campaign ({}); use another file", differences(&found, header));
+        fail!(
+            Results,
+            "{name} holds the results of another campaign ({}); use another file",
+            differences(&found, header)
+        );
     }
-    writeln!(intact, "{}", serde_json::to_string(header)?)?;
+    let cannot_write = || io(format!("cannot write {}", tmp.display()));
+    writeln!(intact, "{}", to_json(header)?).map_err(cannot_write())?;
     // Runs beyond `done` (a file of a longer campaign) are kept in the file but not folded.
     let mut beyond = std::collections::BTreeSet::new();
     let mut dropped = 0;
@@ -281,8 +290,7 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
                         beyond.insert(l.run);
                     }
                 }
-                intact.write_all(&raw)?;
-                intact.write_all(b"\n")?;
+                intact.write_all(&raw).and_then(|_| intact.write_all(b"\n")).map_err(cannot_write())?;
             }
             Err(why) => {
                 // A run cut off mid-write leaves a partial last line, reported the same way.
@@ -291,11 +299,12 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
             }
         }
     }
+    intact.flush().map_err(cannot_write())?;
     drop(intact);
     if dropped > 0 {
         // Replaced by the intact lines only, through the temporary file, so that a crash now
         // loses nothing either.
-        std::fs::rename(&tmp, results).with_context(|| format!("cannot replace {name}"))?;
+        std::fs::rename(&tmp, results).map_err(io(format!("cannot replace {name}")))?;
     } else {
         let _ = std::fs::remove_file(&tmp);
     }
@@ -303,7 +312,7 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
 }
 
 /// Holds `<results>.lock` exclusively for as long as it lives.
-pub(crate) fn lock(results: &Path) -> Result<std::fs::File> {
+pub(crate) fn lock(results: &Path) -> Result<std::fs::File, Error> {
     let mut path = results.as_os_str().to_owned();
     path.push(".lock");
     let file = std::fs::OpenOptions::new()
@@ -311,15 +320,14 @@ pub(crate) fn lock(results: &Path) -> Result<std::fs::File> {
         .truncate(false)
         .write(true)
         .open(&path)
-        .with_context(|| format!("cannot create the lock file {}", Path::new(&path).display()))?;
+        .map_err(io(format!("cannot create the lock file {}", Path::new(&path).display())))?;
     match file.try_lock() {
         Ok(()) => Ok(file),
-        Err(std::fs::TryLockError::WouldBlock) => bail!(
+        Err(std::fs::TryLockError::WouldBlock) => fail!(
+            Locked,
             "{} is being written by another process (its lock file is held); wait for it or give another results file",
             results.display()
         ),
-        Err(std::fs::TryLockError::Error(err)) => {
-            Err(err).with_context(|| format!("cannot lock {}", Path::new(&path).display()))
-        }
+        Err(std::fs::TryLockError::Error(err)) => Err(io(format!("cannot lock {}", Path::new(&path).display()))(err)),
     }
 }

@@ -21,15 +21,16 @@
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
-use anyhow::{Context, Result};
 use serde::{Serialize, de::DeserializeOwned};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
+mod error;
 mod ledger;
 mod proportion;
+pub use error::{Error, ExperimentError};
 pub use ledger::{Ledger, Line, recorded_system, to_json_lines};
 pub use proportion::{Proportion, clopper_pearson, clopper_pearson_at};
 
@@ -40,25 +41,27 @@ pub trait Experiment: Sync {
     type Worker: Send;
     /// What one run produces and the results file keeps, one JSON line per run.
     type Record: Serialize + DeserializeOwned + Send;
+    /// Why a run, a worker or the description failed; the campaign passes it on boxed.
+    type Error: std::error::Error + Send + Sync + 'static;
 
     /// Everything that defines the campaign's results (for a campaign through FMUs, what
     /// identifies the system and its FMUs by content, not by name); a results file with another
     /// description belongs to another campaign.
-    fn describe(&self) -> Result<serde_json::Value>;
+    fn describe(&self) -> Result<serde_json::Value, Self::Error>;
     /// The system file the runs read, for a campaign through FMUs: recorded beside the
     /// description, so that a resume that names none takes it.
     fn system(&self) -> Option<&Path> {
         None
     }
     /// A fresh worker, one per thread.
-    fn worker(&self) -> Result<Self::Worker>;
+    fn worker(&self) -> Result<Self::Worker, Self::Error>;
     /// The run of `seed`, which alone determines its record (whatever the thread or order).
-    fn run(&self, worker: &mut Self::Worker, seed: u64) -> Result<Self::Record>;
+    fn run(&self, worker: &mut Self::Worker, seed: u64) -> Result<Self::Record, Self::Error>;
     /// Whether `record` is what a run with `seed` can have produced: every field finite and in
     /// its range, and everything the seed determines (drawn positions) equal to its draw. A
     /// record read back from a results file is used only if it passes; fresh ones are checked
     /// too, so that a failing check is found at once rather than on resume.
-    fn check(&self, seed: u64, record: &Self::Record) -> std::result::Result<(), String>;
+    fn check(&self, seed: u64, record: &Self::Record) -> Result<(), String>;
 }
 
 /// What a campaign keeps of its records: a summary folded from them one at a time. The runs come
@@ -94,16 +97,15 @@ pub fn compute<E: Experiment>(
     worker: &mut E::Worker,
     seed: u64,
     indices: impl IntoIterator<Item = u64>,
-) -> Result<Vec<Line<E::Record>>> {
+) -> Result<Vec<Line<E::Record>>, Error> {
     indices
         .into_iter()
         .map(|run| {
             let s = run_seed(seed, run);
-            e.run(worker, s).with_context(|| format!("run {run} (seed {s})")).map(|record| Line {
-                run,
-                seed: s,
-                record,
-            })
+            match e.run(worker, s) {
+                Ok(record) => Ok(Line { run, seed: s, record }),
+                Err(error) => Err(Error::Run { run, seed: s, error: error.into() }),
+            }
         })
         .collect()
 }
@@ -119,7 +121,7 @@ pub fn execute<E: Experiment, F: Fold<E::Record>>(
     seed: u64,
     results: &Path,
     threads: usize,
-) -> Result<F> {
+) -> Result<F, Error> {
     let mut ledger = Ledger::<E::Record, F>::open(e, runs, seed, results)?;
     complete(e, &mut ledger, threads)?;
     ledger.finish()
@@ -130,7 +132,7 @@ pub fn complete<E: Experiment, F: Fold<E::Record>>(
     e: &E,
     ledger: &mut Ledger<E::Record, F>,
     threads: usize,
-) -> Result<()> {
+) -> Result<(), Error> {
     complete_with(e, ledger, threads, &mut Vec::new(), &AtomicBool::new(false))
 }
 
@@ -144,7 +146,7 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
     threads: usize,
     pool: &mut Vec<E::Worker>,
     interrupt: &AtomicBool,
-) -> Result<()> {
+) -> Result<(), Error> {
     let (missing, seed) = (ledger.missing(), ledger.seed());
     if missing.is_empty() {
         return Ok(());
@@ -156,9 +158,9 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
     // does not wait for a hand-over and a write of its own; a chunk is written and flushed as
     // it arrives, so an interruption loses at most the chunks under way.
     let chunk = (missing.len() / (8 * threads)).clamp(1, CHUNK);
-    let (tx, rx) = mpsc::channel::<Result<Vec<Line<E::Record>>>>();
+    let (tx, rx) = mpsc::channel::<Result<Vec<Line<E::Record>>, Error>>();
     let slots: Vec<Option<E::Worker>> = (0..threads).map(|_| pool.pop()).collect();
-    std::thread::scope(|scope| -> Result<()> {
+    std::thread::scope(|scope| -> Result<(), Error> {
         let handles: Vec<_> = slots
             .into_iter()
             .map(|slot| {
@@ -168,7 +170,7 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
                     let mut worker = match slot.map_or_else(|| e.worker(), Ok) {
                         Ok(w) => w,
                         Err(err) => {
-                            let _ = tx.send(Err(err));
+                            let _ = tx.send(Err(Error::Experiment(err.into())));
                             return None;
                         }
                     };
@@ -195,7 +197,7 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
             }
         }
         if outcome.is_ok() && interrupt.load(Ordering::Relaxed) {
-            outcome = Err(anyhow::anyhow!("interrupted; what was computed is kept and the campaign resumes from it"));
+            outcome = Err(Error::Interrupted);
         }
         // A worker whose runs failed is not given back: its state is unknown.
         for h in handles {
@@ -213,7 +215,6 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
 mod tests {
     use super::*;
     use crate::ledger::lock;
-    use anyhow::bail;
     use std::sync::atomic::AtomicU64;
 
     struct Dice {
@@ -224,26 +225,27 @@ mod tests {
     impl Experiment for Dice {
         type Worker = ();
         type Record = u64;
-        fn describe(&self) -> Result<serde_json::Value> {
+        type Error = std::io::Error;
+        fn describe(&self) -> Result<serde_json::Value, std::io::Error> {
             Ok(serde_json::json!({"dice": 6}))
         }
-        fn worker(&self) -> Result<()> {
+        fn worker(&self) -> Result<(), std::io::Error> {
             Ok(())
         }
-        fn run(&self, _: &mut (), seed: u64) -> Result<u64> {
+        fn run(&self, _: &mut (), seed: u64) -> Result<u64, std::io::Error> {
             let n = self.calls.fetch_add(1, Ordering::SeqCst);
             if Some(n) == self.fail_at {
-                bail!("interrupted");
+                return Err(std::io::Error::other("interrupted"));
             }
             Ok(seed % 6)
         }
-        fn check(&self, seed: u64, record: &u64) -> std::result::Result<(), String> {
+        fn check(&self, seed: u64, record: &u64) -> Result<(), String> {
             (*record == seed % 6).then_some(()).ok_or_else(|| format!("{record} is not this seed's throw"))
         }
     }
 
     /// Every record, by run.
-    fn all(e: &Dice, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<BTreeMap<u64, u64>> {
+    fn all(e: &Dice, runs: u64, seed: u64, results: &Path, threads: usize) -> Result<BTreeMap<u64, u64>, Error> {
         execute(e, runs, seed, results, threads)
     }
 

@@ -97,11 +97,13 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
         &format!("{runs} exact single scans through the FMUs, 200 urad/s"),
         Way {
             label: "FarFieldLink with propagation_delay: one light time more",
-            work: Box::new(|| (0..runs).try_for_each(|seed| fast.run(&mut delayed, seed).map(drop))),
+            work: Box::new(|| {
+                (0..runs).try_for_each(|seed| fast.run(&mut delayed, seed).map(drop)).map_err(Into::into)
+            }),
         },
         Way {
             label: "open loop, propagation_delay false (single_scan.ssp)",
-            work: Box::new(|| (0..runs).try_for_each(|seed| fast.run(&mut open, seed).map(drop))),
+            work: Box::new(|| (0..runs).try_for_each(|seed| fast.run(&mut open, seed).map(drop)).map_err(Into::into)),
         },
         rounds,
     )?;
@@ -114,11 +116,11 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
         &format!("{runs} single scans at 6 urad/s, 50 mHz"),
         Way {
             label: "exact: four FMUs stepped by the master",
-            work: Box::new(|| (0..runs).try_for_each(|seed| e.run(&mut worker, seed).map(drop))),
+            work: Box::new(|| (0..runs).try_for_each(|seed| e.run(&mut worker, seed).map(drop)).map_err(Into::into)),
         },
         Way {
             label: "Hard Sphere Model",
-            work: Box::new(|| (0..runs).try_for_each(|seed| h.run(&mut (), seed).map(drop))),
+            work: Box::new(|| (0..runs).try_for_each(|seed| h.run(&mut (), seed).map(drop)).map_err(Into::into)),
         },
         rounds,
     )?;

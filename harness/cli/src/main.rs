@@ -94,7 +94,7 @@ fn cli() -> Result<()> {
                     match target
                         .parent()
                         .context("no workspace above the target directory")
-                        .and_then(packaging::portable::build)
+                        .and_then(|w| Ok(packaging::portable::build(w)?))
                     {
                         Ok(dir) => dir,
                         Err(e) => {

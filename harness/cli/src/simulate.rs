@@ -14,7 +14,7 @@ pub fn simulate(o: &SimulateCommand) -> Result<()> {
     let s = studies::simulate::simulate(&o.simulation, |system, every| {
         crate::warn_all(&system.warnings);
         output_files::check(&[("--trace", &o.trace)], &system.inputs)?;
-        Trace::create(&o.trace, system, every)
+        Ok(Trace::create(&o.trace, system, every)?)
     })?;
     println!(
         "simulated '{}' to t = {} s in {} steps of {} s ({}); wrote {}",

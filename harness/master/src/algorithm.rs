@@ -6,8 +6,8 @@
 //! implementation of the trait, built from [`transfer`] and [`step_component`], with no change to
 //! the master or to the other algorithms.
 
+use crate::error::{Result, Within, fail};
 use crate::system::{System, Variable};
-use anyhow::{Context, Result, bail};
 
 /// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
 /// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.
@@ -82,7 +82,7 @@ impl Algorithm for LongSteps {
     fn plan(&mut self, system: &System) -> Result<()> {
         for v in self.hints.iter().chain(self.boundary.as_ref().map(|(v, _)| v)) {
             if v.base_type != model_description::BaseType::Real {
-                bail!("a long-step hint must be a Real output");
+                fail!(Run, "a long-step hint must be a Real output");
             }
         }
         self.inner.plan(system)
@@ -235,12 +235,13 @@ pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<O
     let c = &mut system.components[i];
     let what = || format!("component '{}' at t = {t}", c.name);
     let s = match c.instance.do_step(t, h) {
-        Err(e) if e.status == status::PENDING => bail!(
+        Err(e) if e.status == status::PENDING => fail!(
+            Fmu,
             "component '{}' answered fmi2DoStep from t = {t} with fmi2Pending (an asynchronous step); this master \
              steps synchronously and gives no stepFinished callback, so it cannot wait for the step to finish",
             c.name
         ),
-        other => other.with_context(what)?,
+        other => other.within(what)?,
     };
     if s == status::WARNING {
         // A warning does not stop the run, but the user must see it: once per process for each
@@ -258,14 +259,15 @@ pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<O
     if s != status::DISCARD {
         return Ok(None);
     }
-    if !c.instance.get_boolean_status(status_kind::TERMINATED).with_context(what)? {
-        bail!(
+    if !c.instance.get_boolean_status(status_kind::TERMINATED).within(what)? {
+        fail!(
+            Fmu,
             "component '{}' discarded the step from t = {t} without asking to terminate; this master cannot \
              repeat a step with a smaller size",
             c.name
         );
     }
-    let reached = c.instance.get_real_status(status_kind::LAST_SUCCESSFUL_TIME).with_context(what)?;
+    let reached = c.instance.get_real_status(status_kind::LAST_SUCCESSFUL_TIME).within(what)?;
     Ok(Some(Ended { component: c.name.clone(), time: reached.clamp(t, t + h) }))
 }
 

@@ -1,7 +1,6 @@
 //! Unpacking `.fmu` and `.ssp` archives into a private temporary directory, refusing anything
 //! that could escape it or exhaust the disk.
 
-use anyhow::{Context, Result, bail};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -57,6 +56,38 @@ pub fn remove_all() {
     }
 }
 
+/// Why an archive is refused or could not be unpacked; the caller says whose archive it is.
+#[derive(Debug, thiserror::Error)]
+pub enum ArchiveError {
+    /// The archive breaks a rule: its entries, their paths or their sizes.
+    #[error("{0}")]
+    Refused(String),
+    /// The archive is no readable zip file.
+    #[error("{} is not a zip archive: {zip}", .path.display())]
+    Zip {
+        /// The archive.
+        path: PathBuf,
+        /// What the zip reader found.
+        zip: zip::result::ZipError,
+    },
+    /// Reading the archive or writing an entry failed.
+    #[error("{context}: {io}")]
+    Io {
+        /// What was being read or written, with its path.
+        context: String,
+        /// The operating system's error.
+        io: std::io::Error,
+    },
+}
+
+macro_rules! refuse {
+    ($($arg:tt)*) => { return Err(ArchiveError::Refused(format!($($arg)*))) };
+}
+
+fn io_error(context: impl std::fmt::Display) -> impl FnOnce(std::io::Error) -> ArchiveError {
+    move |io| ArchiveError::Io { context: context.to_string(), io }
+}
+
 /// Unpacks `archive` into a new temporary directory.
 ///
 /// Every entry must stay inside the directory (no absolute paths, no `..`) and must not be a
@@ -64,17 +95,18 @@ pub fn remove_all() {
 /// `limits` before anything is written, and what an entry actually inflates to is cut off as it
 /// streams, at its declared size, so an archive that lies in its headers writes no more than it
 /// claimed.
-pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
-    let file = std::fs::File::open(archive).with_context(|| format!("cannot open {}", archive.display()))?;
-    let mut zip = zip::ZipArchive::new(file).with_context(|| format!("{} is not a zip archive", archive.display()))?;
+pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked, ArchiveError> {
+    let file = std::fs::File::open(archive).map_err(io_error(format!("cannot open {}", archive.display())))?;
+    let not_zip = |zip| ArchiveError::Zip { path: archive.to_path_buf(), zip };
+    let mut zip = zip::ZipArchive::new(file).map_err(not_zip)?;
     if zip.len() > limits.entries {
-        bail!("{} holds {} entries, more than the {} allowed", archive.display(), zip.len(), limits.entries);
+        refuse!("{} holds {} entries, more than the {} allowed", archive.display(), zip.len(), limits.entries);
     }
     let mut declared = 0u64;
     for i in 0..zip.len() {
-        let entry = zip.by_index_raw(i)?;
+        let entry = zip.by_index_raw(i).map_err(not_zip)?;
         if entry.size() > limits.entry_bytes {
-            bail!(
+            refuse!(
                 "{}: entry '{}' declares {} bytes, more than the {} allowed",
                 archive.display(),
                 entry.name(),
@@ -85,33 +117,40 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
         declared = declared.saturating_add(entry.size());
     }
     if declared > limits.total_bytes {
-        bail!("{} declares {declared} bytes in all, more than the {} allowed", archive.display(), limits.total_bytes);
+        refuse!("{} declares {declared} bytes in all, more than the {} allowed", archive.display(), limits.total_bytes);
     }
-    let dir = tempfile::Builder::new().prefix("lisa-acq-").tempdir().context("cannot create a temporary directory")?;
+    let dir = tempfile::Builder::new()
+        .prefix("lisa-acq-")
+        .tempdir()
+        .map_err(io_error("cannot create a temporary directory"))?;
     LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(dir.path().to_path_buf());
     let unpacked = Unpacked { dir };
     for i in 0..zip.len() {
-        let mut entry = zip.by_index(i)?;
+        let mut entry = zip.by_index(i).map_err(not_zip)?;
         let name = entry.name().to_string();
         let Some(relative) = entry.enclosed_name() else {
-            bail!("{}: entry '{name}' would land outside the unpack directory", archive.display());
+            refuse!("{}: entry '{name}' would land outside the unpack directory", archive.display());
         };
         if entry.is_symlink() {
-            bail!("{}: entry '{name}' is a symbolic link", archive.display());
+            refuse!("{}: entry '{name}' is a symbolic link", archive.display());
         }
         let target = unpacked.path().join(relative);
         if entry.is_dir() {
-            std::fs::create_dir_all(&target)?;
+            std::fs::create_dir_all(&target).map_err(io_error(format!("cannot create {}", target.display())))?;
             continue;
         }
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent)?;
+            std::fs::create_dir_all(parent).map_err(io_error(format!("cannot create {}", parent.display())))?;
         }
-        let mut out = std::fs::File::create(&target).with_context(|| format!("cannot write {}", target.display()))?;
+        let mut out = std::fs::File::create(&target).map_err(io_error(format!("cannot write {}", target.display())))?;
         let budget = entry.size();
-        let written = std::io::copy(&mut (&mut entry).take(budget + 1), &mut out)?;
+        let written = std::io::copy(&mut (&mut entry).take(budget + 1), &mut out)
+            .map_err(io_error(format!("{}: cannot unpack entry '{name}'", archive.display())))?;
         if written > budget {
-            bail!("{}: entry '{name}' unpacks to more than the {budget} bytes its header declares", archive.display());
+            refuse!(
+                "{}: entry '{name}' unpacks to more than the {budget} bytes its header declares",
+                archive.display()
+            );
         }
     }
     Ok(unpacked)

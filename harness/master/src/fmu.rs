@@ -2,7 +2,7 @@
 //! when the importer has checked everything else too, load its linux64 binary.
 
 use crate::archive::{Limits, Unpacked, unpack};
-use anyhow::{Context, Result, bail};
+use crate::error::{Error, Result};
 use fmi2_import::{Instance, Library};
 use model_description::{Breach, ModelDescription, ScalarVariable};
 use std::path::{Path, PathBuf};
@@ -56,23 +56,25 @@ impl Fmu {
     /// [`Fmu::read`] of an FMU that messages call `shown` (`system.ssp:resources/X.fmu` for one
     /// unpacked from a system, rather than its temporary path).
     pub fn read_as(path: &Path, shown: &str, conformance: Conformance) -> Result<Fmu> {
-        let dir = unpack(path, Limits::default()).with_context(|| shown.to_string())?;
+        let dir = unpack(path, Limits::default()).map_err(|e| Error::Fmu(format!("{shown}: {e}")))?;
         let md_path = dir.path().join("modelDescription.xml");
         let xml = crate::ssp::read_bounded(&md_path, MAX_MODEL_DESCRIPTION_BYTES)
-            .with_context(|| format!("{shown} has no readable modelDescription.xml"))?;
+            .map_err(|e| Error::Fmu(format!("{shown} has no readable modelDescription.xml: {e}")))?;
         let (description, warnings) = match conformance {
             Conformance::Lenient => ModelDescription::parse_lenient(&xml),
             Conformance::Strict => ModelDescription::parse_checked(&xml).map(|md| (md, Vec::new())),
         }
-        .with_context(|| format!("{shown}: modelDescription.xml is refused"))?;
-        let cs = description.co_simulation.as_ref().context("checked: CoSimulation present")?;
+        .map_err(|e| Error::Fmu(format!("{shown}: modelDescription.xml is refused: {e}")))?;
+        let Some(cs) = description.co_simulation.as_ref() else {
+            return Err(Error::Fmu(format!("{shown}: no CoSimulation element")));
+        };
         if cs.needs_execution_tool {
-            bail!("{shown}: needs an execution tool, which this master cannot provide");
+            return Err(Error::Fmu(format!("{shown}: needs an execution tool, which this master cannot provide")));
         }
         let model_identifier = cs.model_identifier.clone();
         let binary = dir.path().join("binaries").join("linux64").join(format!("{model_identifier}.so"));
         if !std::fs::symlink_metadata(&binary).is_ok_and(|m| m.is_file()) {
-            bail!("{shown}: no binaries/linux64/{model_identifier}.so");
+            return Err(Error::Fmu(format!("{shown}: no binaries/linux64/{model_identifier}.so")));
         }
         Ok(Fmu {
             path: path.to_path_buf(),
@@ -91,13 +93,13 @@ impl Fmu {
         if self.library.get().is_some() {
             return Ok(());
         }
-        let library = Library::open(&self.binary).map_err(anyhow::Error::msg)?;
+        let library = Library::open(&self.binary).map_err(|e| Error::Fmu(format!("{}: {e}", self.shown)))?;
         let (version, platform) = (library.version(), library.types_platform());
         if version != "2.0" || platform != "default" {
-            bail!(
+            return Err(Error::Fmu(format!(
                 "{}: binary reports FMI version '{version}' and platform '{platform}', expected 2.0 and default",
                 self.shown
-            );
+            )));
         }
         let _ = self.library.set(Arc::new(library));
         Ok(())
@@ -134,12 +136,16 @@ impl Fmu {
 
     /// An instance called `name` (fmi2Instantiate); the binary must be loaded.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Instance> {
-        let library = self.library.get().context("the FMU's binary is not loaded")?;
+        let Some(library) = self.library.get() else {
+            return Err(Error::Fmu(format!("{}: its binary is not loaded", self.shown)));
+        };
         Ok(Instance::new(library.clone(), name, &self.description.guid, &self.resource_uri(), logging_on)?)
     }
 
     /// Its variable `name`, or an error naming the FMU.
     pub fn variable(&self, name: &str) -> Result<&ScalarVariable> {
-        self.description.variable(name).with_context(|| format!("{} has no variable '{name}'", self.model_identifier))
+        self.description
+            .variable(name)
+            .ok_or_else(|| Error::Setting(format!("{} has no variable '{name}'", self.model_identifier)))
     }
 }

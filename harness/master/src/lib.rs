@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 pub mod algorithm;
 pub mod archive;
+pub mod error;
 pub mod fmu;
 pub mod master;
 pub mod observer;
@@ -14,6 +15,7 @@ pub mod system;
 pub mod trace;
 
 pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi, LongSteps};
+pub use error::{Error, Result, Within};
 pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};

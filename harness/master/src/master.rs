@@ -8,10 +8,10 @@
 //! libcosim does.
 
 use crate::algorithm::{Algorithm, Ended, transfer};
+use crate::error::{Result, Within, fail};
 use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
 use crate::system::{System, Variable, write};
-use anyhow::{Context, Result, bail};
 
 /// The step loop over one system: integer time, one algorithm, observers.
 pub struct Master<'s> {
@@ -42,12 +42,12 @@ impl<'s> Master<'s> {
     /// A master stepping `system` by `step` [s] with `algorithm` (planned here, once).
     pub fn new(system: &'s mut System, mut algorithm: Box<dyn Algorithm>, step: f64) -> Result<Master<'s>> {
         if !(step > 0.0 && step.is_finite()) {
-            bail!("step size must be positive, got {step}");
+            fail!(Run, "step size must be positive, got {step}");
         }
         let whole_ns = |x: f64, what: &str| -> Result<i64> {
             let ns = (x * 1e9).round();
             if (ns * 1e-9 - x).abs() > 1e-15 * x.abs().max(1.0) || ns.abs() > 9e18 {
-                bail!("{what} {x} s is not a whole number of nanoseconds");
+                fail!(Run, "{what} {x} s is not a whole number of nanoseconds");
             }
             Ok(ns as i64)
         };
@@ -93,11 +93,11 @@ impl<'s> Master<'s> {
     pub fn stop_at(&mut self, stop: f64) -> Result<u64> {
         let (start, step) = (self.time_at(0), self.step_ns as f64 / 1e9);
         if !(stop.is_finite() && stop > start) {
-            bail!("stop time {stop} s is not a finite time after the start time {start} s");
+            fail!(Run, "stop time {stop} s is not a finite time after the start time {start} s");
         }
         let steps = self.steps_to(stop);
         if steps < 1 {
-            bail!("step size {step} s is longer than the simulated interval from {start} s to {stop} s");
+            fail!(Run, "step size {step} s is longer than the simulated interval from {start} s to {stop} s");
         }
         self.system.stop_time = Some(stop);
         Ok(steps)
@@ -108,13 +108,11 @@ impl<'s> Master<'s> {
     pub fn initialize(&mut self) -> Result<()> {
         let stop = self.system.stop_time;
         for c in &mut self.system.components {
-            c.instance
-                .setup_experiment(self.system.start_time, stop)
-                .with_context(|| format!("component '{}'", c.name))?;
+            c.instance.setup_experiment(self.system.start_time, stop).within(|| format!("component '{}'", c.name))?;
             for (v, value) in &c.parameters {
-                write(&mut c.instance, v.value_reference, value).with_context(|| format!("component '{}'", c.name))?;
+                write(&mut c.instance, v.value_reference, value).within(|| format!("component '{}'", c.name))?;
             }
-            c.instance.enter_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
+            c.instance.enter_initialization_mode().within(|| format!("component '{}'", c.name))?;
         }
         let all: Vec<usize> = (0..self.system.connections.len()).collect();
         // Output derivatives exist only once a step can be taken (FMI 2.0 section 4.2.4): the
@@ -125,7 +123,7 @@ impl<'s> Master<'s> {
         }
         self.system.input_derivatives = derivatives;
         for c in &mut self.system.components {
-            c.instance.exit_initialization_mode().with_context(|| format!("component '{}'", c.name))?;
+            c.instance.exit_initialization_mode().within(|| format!("component '{}'", c.name))?;
         }
         Ok(())
     }
@@ -135,7 +133,7 @@ impl<'s> Master<'s> {
     /// receive does not change; an algorithm that cannot promise that refuses.
     pub fn pass_inputs_ahead(&mut self) -> Result<()> {
         if !self.algorithm.pass_ahead(self.system)? {
-            bail!("the {} algorithm cannot set a step's inputs before the step", self.algorithm.name());
+            fail!(Run, "the {} algorithm cannot set a step's inputs before the step", self.algorithm.name());
         }
         Ok(())
     }
@@ -146,7 +144,7 @@ impl<'s> Master<'s> {
     /// stops there, [`Master::ended`] says so, and no further step is taken.
     pub fn step(&mut self) -> Result<()> {
         if let Some(e) = &self.ended {
-            bail!("the simulation was ended by component '{}' at t = {} s", e.component, e.time);
+            fail!(Run, "the simulation was ended by component '{}' at t = {} s", e.component, e.time);
         }
         let t = self.time();
         let base = self.time_at(self.tick + 1) - t;
@@ -209,7 +207,7 @@ impl<'s> Master<'s> {
             Value::Real(x) => Ok(x),
             Value::Integer(i) => Ok(i as f64),
             Value::Boolean(b) => Ok(b as i32 as f64),
-            Value::String(_) => bail!("{} is a String, not a number", self.system.name_of(v)),
+            Value::String(_) => fail!(Setting, "{} is a String, not a number", self.system.name_of(v)),
         }
     }
 
@@ -217,7 +215,7 @@ impl<'s> Master<'s> {
     pub fn boolean(&mut self, v: &Variable) -> Result<bool> {
         match self.read(v)? {
             Value::Boolean(b) => Ok(b),
-            other => bail!("{} is not Boolean: {other:?}", self.system.name_of(v)),
+            other => fail!(Setting, "{} is not Boolean: {other:?}", self.system.name_of(v)),
         }
     }
 }

@@ -4,10 +4,10 @@
 //! step loop ([`crate::Master::run_until`]) whatever watches it.
 
 use crate::algorithm::Ended;
+use crate::error::Result;
 use crate::master::Master;
 use crate::ssp::Value;
 use crate::system::Variable;
-use anyhow::Result;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// What an observer wants after seeing a communication point.

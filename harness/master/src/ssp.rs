@@ -7,7 +7,7 @@
 //! connection that transforms its value is refused, since passing the value unchanged would be
 //! wrong. Namespace prefixes are not significant to the reader.
 
-use anyhow::{Context, Result, bail};
+use crate::error::{Error, Result, Within, fail};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -235,7 +235,11 @@ impl Parameter {
         .collect();
         match <[Value; 1]>::try_from(found) {
             Ok([v]) => Ok(v),
-            Err(_) => bail!("parameter '{}' must have exactly one Real, Integer, Boolean or String value", self.name),
+            Err(_) => fail!(
+                SystemFile,
+                "parameter '{}' must have exactly one Real, Integer, Boolean or String value",
+                self.name
+            ),
         }
     }
 }
@@ -419,21 +423,21 @@ const MAX_XML_BYTES: u64 = 64 << 20;
 
 /// Reads a text file of at most `limit` bytes, the bound checked while reading.
 pub fn read_bounded(path: &Path, limit: u64) -> Result<String> {
-    let file = std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let cannot_read = || Error::io(format!("cannot read {}", path.display()));
+    let file = std::fs::File::open(path).map_err(cannot_read())?;
     let mut bytes = Vec::new();
-    std::io::Read::read_to_end(&mut std::io::Read::take(file, limit + 1), &mut bytes)
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, limit + 1), &mut bytes).map_err(cannot_read())?;
     if bytes.len() as u64 > limit {
-        bail!("{} is larger than the {limit} bytes allowed", path.display());
+        fail!(SystemFile, "{} is larger than the {limit} bytes allowed", path.display());
     }
-    String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{} is not UTF-8 text", path.display()))
+    String::from_utf8(bytes).map_err(|_| Error::SystemFile(format!("{} is not UTF-8 text", path.display())))
 }
 
 fn parse<'a, T: Deserialize<'a>>(xml: &'a str, what: &Path) -> Result<T> {
     quick_xml::de::from_str(xml).map_err(|e| {
         // The reason names the construct that failed, never what the file holds.
         let reason = model_description::reader_reason(&e.to_string());
-        anyhow::anyhow!("{} is not a readable SSP 1.0 file: {reason}", what.display())
+        Error::SystemFile(format!("{} is not a readable SSP 1.0 file: {reason}", what.display()))
     })
 }
 
@@ -441,7 +445,7 @@ fn parse<'a, T: Deserialize<'a>>(xml: &'a str, what: &Path) -> Result<T> {
 /// the system's root (SSP 1.0 section 4.3: relative references resolve against the `.ssd`),
 /// and returns its path there. Absolute paths, URI schemes, `..` and symbolic links are refused.
 pub fn confined(root: &Path, attribute: &str, source: &str) -> Result<PathBuf> {
-    let refuse = |why: &str| anyhow::anyhow!("{attribute}=\"{source}\" is refused: {why}");
+    let refuse = |why: &str| Error::SystemFile(format!("{attribute}=\"{source}\" is refused: {why}"));
     let has_scheme = source.split_once(':').is_some_and(|(scheme, _)| {
         scheme.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
             && scheme.chars().all(|c| c.is_ascii_alphanumeric() || "+.-".contains(c))
@@ -489,9 +493,11 @@ impl SystemFile {
         let is_archive = path.extension().is_some_and(|e| e == "ssp");
         let mut other_descriptions = Vec::new();
         let (ssd_path, unpacked) = if is_archive {
-            let dir = crate::archive::unpack(path, crate::archive::Limits::default())?;
-            for entry in std::fs::read_dir(dir.path()).with_context(|| format!("cannot list {}", path.display()))? {
-                let name = entry?.file_name().to_string_lossy().into_owned();
+            let dir = crate::archive::unpack(path, crate::archive::Limits::default())
+                .map_err(|e| Error::SystemFile(e.to_string()))?;
+            let cannot_list = || Error::io(format!("cannot list {}", path.display()));
+            for entry in std::fs::read_dir(dir.path()).map_err(cannot_list())? {
+                let name = entry.map_err(cannot_list())?.file_name().to_string_lossy().into_owned();
                 if name.ends_with(".ssd") && name != "SystemStructure.ssd" {
                     other_descriptions.push(name);
                 }
@@ -499,7 +505,8 @@ impl SystemFile {
             other_descriptions.sort();
             let ssd = dir.path().join("SystemStructure.ssd");
             if !ssd.is_file() {
-                bail!(
+                fail!(
+                    SystemFile,
                     "{}: no SystemStructure.ssd, the system SSP 1.0 has every archive hold at its root{}",
                     path.display(),
                     if other_descriptions.is_empty() {
@@ -516,10 +523,10 @@ impl SystemFile {
         let xml = read_bounded(&ssd_path, MAX_XML_BYTES)?;
         let description = parse_description(&xml, path)?;
         if description.version != "1.0" {
-            bail!("{}: SSP version '{}' is not supported (1.0 is)", path.display(), description.version);
+            fail!(SystemFile, "{}: SSP version '{}' is not supported (1.0 is)", path.display(), description.version);
         }
         if !description.system.elements.subsystems.is_empty() {
-            bail!("{}: nested systems are not supported", path.display());
+            fail!(SystemFile, "{}: nested systems are not supported", path.display());
         }
         let root = match ssd_path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -527,7 +534,8 @@ impl SystemFile {
         };
         for k in &description.system.connections.connections {
             if let Some(t) = k.transformation() {
-                bail!(
+                fail!(
+                    SystemFile,
                     "{}: connection {}.{} -> {}.{} has an ssc:{t}, which this master does not apply (the value would pass \
                      unchanged, and the run would be wrong)",
                     path.display(),
@@ -583,20 +591,21 @@ impl SystemFile {
             let set = match (&binding.source, &binding.values) {
                 (Some(source), None) => {
                     let path = confined(&self.root, "ParameterBinding source", source)
-                        .with_context(|| format!("component '{}'", component.name))?;
+                        .within(|| format!("component '{}'", component.name))?;
                     let xml = read_bounded(&path, MAX_XML_BYTES)
-                        .with_context(|| format!("component '{}': parameter file '{source}'", component.name))?;
+                        .within(|| format!("component '{}': parameter file '{source}'", component.name))?;
                     files.push(path);
                     parse_parameter_set(&xml, Path::new(source))?
                 }
                 (None, Some(values)) => values.set.clone(),
-                _ => bail!(
+                _ => fail!(
+                    SystemFile,
                     "component '{}': a ParameterBinding needs either a source or inline ParameterValues",
                     component.name
                 ),
             };
             for p in &set.parameters.parameters {
-                out.push((p.name.clone(), p.value().with_context(|| format!("component '{}'", component.name))?));
+                out.push((p.name.clone(), p.value().within(|| format!("component '{}'", component.name))?));
             }
         }
         Ok((out, files))

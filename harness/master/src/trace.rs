@@ -2,10 +2,10 @@
 //! 0/1, Strings as text), numbers written with full round-trip precision so traces of two
 //! masters can be compared exactly.
 
+use crate::error::{Error, Result, fail};
 use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
 use crate::system::{System, Variable};
-use anyhow::{Context, Result};
 use model_description::{BaseType, Causality};
 use std::path::Path;
 
@@ -37,7 +37,7 @@ pub struct Csv(Option<csv::Writer<output_files::Output>>);
 
 impl Sink for Csv {
     fn row(&mut self, time: f64, values: Vec<Value>) -> Result<()> {
-        let Some(writer) = &mut self.0 else { anyhow::bail!("the trace is already complete") };
+        let Some(writer) = &mut self.0 else { fail!(Run, "the trace is already complete") };
         let mut row = Vec::with_capacity(values.len() + 1);
         row.push(time.to_string());
         row.extend(values.into_iter().map(|v| match v {
@@ -46,12 +46,14 @@ impl Sink for Csv {
             Value::Boolean(b) => (b as i32).to_string(),
             Value::String(s) => s,
         }));
-        Ok(writer.write_record(&row)?)
+        writer.write_record(&row).map_err(|e| Error::io("cannot write the trace")(e.into()))
     }
 
     fn flush(&mut self) -> Result<()> {
         if let Some(writer) = self.0.take() {
-            let output = writer.into_inner().map_err(|e| anyhow::anyhow!("cannot write the trace: {}", e.error()))?;
+            let output = writer.into_inner().map_err(|e| {
+                Error::io("cannot write the trace")(std::io::Error::new(e.error().kind(), e.error().to_string()))
+            })?;
             output.commit()?;
         }
         Ok(())
@@ -89,7 +91,7 @@ impl Sink for Table {
                 (Column::Integer(c), Value::Integer(i)) => c.push(i),
                 (Column::Boolean(c), Value::Boolean(b)) => c.push(b),
                 (Column::String(c), Value::String(s)) => c.push(s),
-                (_, v) => anyhow::bail!("{name} changed type: {v:?}"),
+                (_, v) => fail!(Run, "{name} changed type: {v:?}"),
             }
         }
         Ok(())
@@ -118,7 +120,7 @@ impl Trace<Csv> {
         let (names, variables): (Vec<String>, Vec<Variable>) = outputs(system).into_iter().unzip();
         let mut header = vec!["time".to_string()];
         header.extend(names);
-        writer.write_record(&header).with_context(|| format!("cannot write {}", path.display()))?;
+        writer.write_record(&header).map_err(|e| Error::io(format!("cannot write {}", path.display()))(e.into()))?;
         Ok(Trace::new(Csv(Some(writer)), variables, every))
     }
 }

@@ -48,17 +48,34 @@ pub enum Error {
         why: &'static str,
     },
     /// An I/O error, with the path it concerns.
-    #[error("cannot write {}: {source}", .path.display())]
+    #[error("cannot write {}: {io}", .path.display())]
     Io {
         /// The path.
         path: PathBuf,
-        /// The error.
-        source: std::io::Error,
+        /// The error (part of the message, so not also a `source`).
+        io: std::io::Error,
     },
 }
 
+/// A file that could not be read or written: what was being done, with its path, and why.
+#[derive(Debug, thiserror::Error)]
+#[error("{context}: {io}")]
+pub struct IoFailure {
+    /// What was being done, with the path ("cannot read x.ssp").
+    pub context: String,
+    /// The operating system's error (part of the message, so not also a `source`).
+    pub io: std::io::Error,
+}
+
+impl IoFailure {
+    /// The same failure, its context prefixed by where it happened.
+    pub fn within(self, prefix: impl std::fmt::Display) -> IoFailure {
+        IoFailure { context: format!("{prefix}: {}", self.context), io: self.io }
+    }
+}
+
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io { path: path.to_path_buf(), source }
+    move |io| Error::Io { path: path.to_path_buf(), io }
 }
 
 /// Device and inode of an existing file, through symbolic links.
@@ -175,9 +192,9 @@ impl Output {
         let Some(file) = self.file.take() else { return Ok(()) };
         let temporary = file.get_ref().path().to_path_buf();
         LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| *p != temporary);
-        let file = file.into_inner().map_err(|e| Error::Io { path: target.clone(), source: e.into_error() })?;
+        let file = file.into_inner().map_err(|e| Error::Io { path: target.clone(), io: e.into_error() })?;
         file.as_file().sync_all().map_err(io(&target))?;
-        file.persist(&target).map_err(|e| Error::Io { path: target.clone(), source: e.error })?;
+        file.persist(&target).map_err(|e| Error::Io { path: target.clone(), io: e.error })?;
         Ok(())
     }
 }

@@ -8,10 +8,12 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod error;
 pub mod portable;
+pub use error::{Error, Result};
 
+use crate::error::io;
 use crate::portable::{Needs, platform_element};
-use anyhow::{Context, Result, bail};
 use model_description::{ModelDescription, ScalarVariable};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -60,7 +62,7 @@ pub struct Packed {
 
 /// Packs every model of the project, then the systems; returns the archives written.
 pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<Packed>> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(io(format!("cannot create {}", out.display())))?;
     let mut written: Vec<Packed> = MODELS.iter().map(|m| package_one(m, lib_dir, out)).collect::<Result<_>>()?;
     for (name, ssd) in SYSTEMS {
         written.push(Packed { path: package_system(name, ssd, out)?, needs: None });
@@ -103,14 +105,17 @@ fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
 
 fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<Packed> {
     let id = m.model_identifier;
-    let md =
-        ModelDescription::parse_checked(m.model_description).with_context(|| format!("modeldescriptions/{id}.xml"))?;
+    let md = ModelDescription::parse_checked(m.model_description)
+        .map_err(|e| Error::Missing(format!("modeldescriptions/{id}.xml: {e}")))?;
     let lib = lib_dir.join(m.library);
     if !lib.is_file() {
-        bail!("{} not found: build the FMU libraries first (cargo build --release)", lib.display());
+        return Err(Error::Missing(format!(
+            "{} not found: build the FMU libraries first (cargo build --release)",
+            lib.display()
+        )));
     }
-    let binary = std::fs::read(&lib).with_context(|| format!("cannot read {}", lib.display()))?;
-    let needs = Needs::read(&binary).with_context(|| format!("{}", lib.display()))?;
+    let binary = std::fs::read(&lib).map_err(io(format!("cannot read {}", lib.display())))?;
+    let needs = Needs::read(&binary).map_err(|why| Error::Binary(format!("{}: {why}", lib.display())))?;
     // A binary that misses the floor is still packed (a native build where the portable one
     // could not be made), but its description says what it really needs.
     let xml = if needs.beyond_floor().is_empty() {
@@ -202,11 +207,11 @@ pub fn documentation(md: &ModelDescription, fragment: &str, platform: &str) -> S
 
 /// Writes `path` through a temporary file renamed over it, so that a master loading the archive
 /// meanwhile (a campaign starting its workers) sees the old file or the new one, never half of one.
-fn write_atomically(path: &Path, write: impl FnOnce(std::fs::File) -> Result<()>) -> Result<()> {
+fn write_atomically(path: &Path, write: impl FnOnce(std::fs::File) -> zip::result::ZipResult<()>) -> Result<()> {
     let partial = path.with_extension("partial");
-    let file = std::fs::File::create(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
-    write(file).with_context(|| format!("cannot write {}", partial.display()))?;
-    std::fs::rename(&partial, path).with_context(|| format!("cannot replace {}", path.display()))
+    let file = std::fs::File::create(&partial).map_err(io(format!("cannot create {}", partial.display())))?;
+    write(file).map_err(|e| Error::Io { context: format!("cannot write {}", partial.display()), io: e.into() })?;
+    std::fs::rename(&partial, path).map_err(io(format!("cannot replace {}", path.display())))
 }
 
 #[cfg(test)]

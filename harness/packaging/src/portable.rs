@@ -7,7 +7,7 @@
 //! `Needs` reads what a binary actually asks of its host, from its ELF dynamic section and
 //! version-needs table, so nothing is assumed about how it was built.
 
-use anyhow::{Context, Result, bail, ensure};
+use crate::error::{Error, Result, io};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -48,14 +48,13 @@ pub struct Needs {
 
 impl Needs {
     /// Reads an ELF shared object; anything that is not one is an error.
-    pub fn read(elf: &[u8]) -> Result<Needs> {
-        let elf = goblin::elf::Elf::parse(elf).context("not an ELF shared library")?;
+    pub fn read(elf: &[u8]) -> Result<Needs, &'static str> {
+        let elf = goblin::elf::Elf::parse(elf).map_err(|_| "not an ELF shared library")?;
         let mut highest: BTreeMap<String, Vec<u32>> = BTreeMap::new();
         let mut unnumbered = Vec::new();
         for need in elf.verneed.iter().flat_map(|section| section.iter()) {
             for aux in need.iter() {
-                let name =
-                    elf.dynstrtab.get_at(aux.vna_name).context("symbol version name outside the string table")?;
+                let name = elf.dynstrtab.get_at(aux.vna_name).ok_or("symbol version name outside the string table")?;
                 match split_version(name) {
                     Some((prefix, number)) => {
                         let entry = highest.entry(prefix.to_owned()).or_default();
@@ -133,16 +132,18 @@ pub fn platform_element(measured: Option<&Needs>) -> String {
 /// Builds the four model cdylibs for the floor in `<workspace>/target/portable` and returns the
 /// directory holding them. The tools go to `<workspace>/target/portable-tools`, installed once.
 pub fn build(workspace: &Path) -> Result<PathBuf> {
-    ensure!(
-        workspace.join("Cargo.toml").is_file() && workspace.join("modeldescriptions").is_dir(),
-        "{} is not the lisa-acq workspace this executable was built in",
-        workspace.display()
-    );
+    if !(workspace.join("Cargo.toml").is_file() && workspace.join("modeldescriptions").is_dir()) {
+        return Err(Error::Missing(format!(
+            "{} is not the lisa-acq workspace this executable was built in",
+            workspace.display()
+        )));
+    }
     let target = workspace.join("target");
     let tools = install_tools(&target.join("portable-tools"))?;
     let path = std::env::join_paths(
         std::iter::once(tools.join("bin")).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())),
-    )?;
+    )
+    .map_err(|_| Error::Tool(format!("{} cannot be put on PATH", tools.display())))?;
     let mut cargo =
         cargo(workspace, &["zigbuild", "--release", "--locked", "--target", &format!("{TRIPLE}{GLIBC_SUFFIX}")]);
     cargo.env("PATH", path).arg("--target-dir").arg(target.join("portable"));
@@ -177,21 +178,21 @@ fn install_tools(venv: &Path) -> Result<PathBuf> {
     }
     eprintln!("installing {} from PyPI into {}", TOOLS.join(" "), venv.display());
     if venv.exists() {
-        std::fs::remove_dir_all(venv).with_context(|| format!("cannot remove {}", venv.display()))?;
+        std::fs::remove_dir_all(venv).map_err(io(format!("cannot remove {}", venv.display())))?;
     }
     run(Command::new("python3").args(["-m", "venv"]).arg(venv))?;
     run(Command::new(venv.join("bin/python"))
         .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--timeout", "30", "--retries", "2"])
         .args(TOOLS))?;
-    std::fs::write(&record, wanted).with_context(|| format!("cannot write {}", record.display()))?;
+    std::fs::write(&record, wanted).map_err(io(format!("cannot write {}", record.display())))?;
     Ok(venv.to_path_buf())
 }
 
 fn run(command: &mut Command) -> Result<()> {
     let shown = format!("{command:?}");
-    let status = command.status().with_context(|| format!("cannot start {shown}"))?;
+    let status = command.status().map_err(|e| Error::Tool(format!("cannot start {shown}: {e}")))?;
     if !status.success() {
-        bail!("{shown} failed ({status})");
+        return Err(Error::Tool(format!("{shown} failed ({status})")));
     }
     Ok(())
 }

@@ -6,13 +6,13 @@
 //! AttitudeControl FMU's jitter (`crate::jitter`), the delays from the FMUs' defaults.
 
 use crate::design::{DESIGN_PAIRS, PaperController, design_track_width};
+use crate::error::{Error, Result};
 use crate::radius::Sensor;
 use acquisition::Configuration;
 use acquisition::analytic::{
     gamma_minus, gamma_plus, harmonic, p_fail_two_track, parallel_search_time, regime, scan_region_time,
     single_scan_time,
 };
-use anyhow::{Context, Result};
 use far_field_link_variables as far_field_link;
 use ifp_mirror_variables as ifp_mirror;
 use serde::Serialize;
@@ -116,7 +116,7 @@ pub fn analyse(i: &Inputs) -> Result<Analysis> {
     };
     let track_width = match i.track_width {
         Some(d) => d,
-        None => design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?,
+        None => design_track_width(rd, sigma_n).ok_or_else(|| Error::Study("no track width gives 4.55 %".into()))?,
     };
     let (p_fail, t_ms) = c.at(track_width);
     let t_1s = single_scan_time(i.sigma_uc, track_width, i.speed);

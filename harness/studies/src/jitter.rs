@@ -3,7 +3,7 @@
 //! its widths (paper section "Spacecraft control", Fig. 2).
 
 use crate::design::PaperController;
-use anyhow::{Context, Result};
+use crate::error::{Error, Result};
 use attitude_control_variables::Variables;
 use master::{Flow, Jacobi, Master, Observer, System, Variable};
 use std::path::Path;
@@ -46,7 +46,7 @@ struct Series {
 }
 
 impl Observer for Series {
-    fn observe(&mut self, m: &mut master::Observed) -> Result<Flow> {
+    fn observe(&mut self, m: &mut master::Observed) -> master::Result<Flow> {
         if m.steps() > 0 {
             for (v, s) in self.variables.iter().zip(&mut self.samples) {
                 s.push(m.real(v)?);
@@ -66,7 +66,7 @@ pub fn measure(fmu: &Path, controller: PaperController, duration: f64, seed: i32
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
     let config = Variables { controller: controller.fmu_value(), ..Variables::default() }
         .jitter_config()
-        .map_err(anyhow::Error::msg)?;
+        .map_err(Error::Model)?;
     let mut m = Master::new(&mut system, Jacobi::boxed(), 1.0 / SAMPLE_RATE)?;
     let n = m.stop_at(duration)? as usize;
     m.initialize()?;
@@ -82,8 +82,10 @@ pub fn measure(fmu: &Path, controller: PaperController, duration: f64, seed: i32
     let max_lag = (60.0 * SAMPLE_RATE) as usize;
     let (ax, ay) = (spectral::autocorrelation(&x, max_lag), spectral::autocorrelation(&y, max_lag));
     let acf: Vec<f64> = ax.iter().zip(&ay).map(|(a, b)| 0.5 * (a + b)).collect();
-    let width =
-        |level| spectral::first_fall_to(&acf, SAMPLE_RATE, level).context("the auto-correlation never falls that far");
+    let width = |level| {
+        spectral::first_fall_to(&acf, SAMPLE_RATE, level)
+            .ok_or_else(|| Error::Study("the auto-correlation never falls that far".into()))
+    };
     Ok(Statistics {
         rms: [spectral::rms(&x), spectral::rms(&y)],
         tau_0: width(0.0)?,

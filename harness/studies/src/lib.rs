@@ -8,6 +8,7 @@
 pub mod analytic;
 pub mod coupling;
 pub mod design;
+pub mod error;
 pub mod figures;
 pub mod jitter;
 pub mod link;
@@ -24,4 +25,5 @@ pub mod single_scan;
 pub mod step_study;
 pub mod systems;
 
+pub use error::{Error, Result};
 pub use units::URAD;

@@ -1,7 +1,7 @@
 //! The link budget and far-field figures of the FarFieldLink FMU on its default parameters,
 //! read through its FMI interface (the binary, not the Rust model), beside the paper's values.
 
-use anyhow::{Context, Result};
+use crate::error::{Error, Result};
 use fmi2_import::{Instance, Library};
 use model_description::ModelDescription;
 use std::path::Path;
@@ -27,13 +27,15 @@ const PROFILE_CHECK_ANGLE: f64 = 3.3e-6;
 
 /// Runs the FarFieldLink binary in `lib_dir` on its defaults and collects the report.
 pub fn rows(lib_dir: &Path) -> Result<Vec<Row>> {
-    let md = ModelDescription::parse_checked(far_field_link_variables::MODEL_DESCRIPTION)?;
+    let md = ModelDescription::parse_checked(far_field_link_variables::MODEL_DESCRIPTION)
+        .map_err(|e| Error::Study(format!("FarFieldLink's model description: {e}")))?;
     let vr = |name: &str| -> Result<u32> {
-        Ok(md.variable(name).with_context(|| format!("FarFieldLink has no variable {name}"))?.value_reference)
+        md.variable(name)
+            .map(|v| v.value_reference)
+            .ok_or_else(|| Error::Study(format!("FarFieldLink has no variable {name}")))
     };
-    let lib = std::sync::Arc::new(
-        Library::open(&lib_dir.join(far_field_link_variables::LIBRARY)).map_err(anyhow::Error::msg)?,
-    );
+    let lib =
+        std::sync::Arc::new(Library::open(&lib_dir.join(far_field_link_variables::LIBRARY)).map_err(Error::Model)?);
     let read = |start: &[(u32, f64)], names: &[&str]| -> Result<Vec<f64>> {
         let mut i = Instance::new(lib.clone(), "link_report", &md.guid, "", false)?;
         i.setup_experiment(0.0, None)?;

@@ -1,6 +1,7 @@
 //! The frame every lisa-acq figure is drawn in: an SVG file (no font or image libraries needed),
 //! white background, and drawing errors turned into one error naming the file.
 
+use crate::error::{Error, Result};
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::{CoordTranslate, Shift};
 use plotters::element::DashedPathElement;
@@ -8,14 +9,14 @@ use plotters::prelude::*;
 use std::path::Path;
 
 /// What drawing into a chart returns: plotters' errors, whatever the backend.
-pub type DrawResult = Result<(), Box<dyn std::error::Error>>;
+pub type DrawResult = std::result::Result<(), Box<dyn std::error::Error>>;
 
 /// Draws a `size` pixel SVG at `path` with `draw`.
 pub fn svg(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> DrawResult,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
@@ -25,7 +26,7 @@ pub fn svg(
             root.present()?;
             Ok(())
         })();
-        drawn.map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
+        drawn.map_err(|e| Error::Study(format!("cannot draw {}: {e}", path.display())))?;
     }
     // Written whole, so that a figure is never half drawn over the last one.
     Ok(output_files::write(path, text)?)

@@ -3,9 +3,9 @@
 //! `detector::Detector::snr` the AcquisitionCamera FMU evaluates, fed by the FarFieldLink far
 //! field and power chain, all on the FMUs' own default parameters.
 
+use crate::error::{Error, Result};
 use acquisition::{Sweep, radius_of_detection, track_width_for};
 use acquisition_camera_variables as acquisition_camera;
-use anyhow::{Context, Result};
 use far_field::FarField;
 use far_field_link_variables as far_field_link;
 use units::URAD;
@@ -33,7 +33,7 @@ impl Sensor {
         let geometry = link.geometry();
         Ok(Sensor {
             far_field: FarField::new(geometry),
-            detector: camera.detector().map_err(anyhow::Error::msg)?,
+            detector: camera.detector().map_err(Error::Model)?,
             peak_power: link.power_chain().sensor_peak_power(&geometry),
             snr_threshold: camera.snr_threshold,
         })
@@ -49,7 +49,7 @@ impl Sensor {
             integration_time: window_path / speed,
         };
         radius_of_detection(&sweep, self.snr_threshold)
-            .with_context(|| format!("no detection at all at {} urad/s", speed / URAD))
+            .ok_or_else(|| Error::Study(format!("no detection at all at {} urad/s", speed / URAD)))
     }
 }
 

@@ -2,7 +2,7 @@
 //! tables, and each figure the report names ("Plot: `fig2_jitter.svg`.") drawn inline where it
 //! is named, so the page can be mailed or opened offline without its directory.
 
-use anyhow::{Context, Result};
+use crate::error::{Error, Result};
 use pulldown_cmark::{Options, Parser, html};
 use std::path::Path;
 
@@ -25,7 +25,7 @@ pub fn render(markdown: &str, title: &str, figures: &Path) -> Result<String> {
         let (Some(name_end), Some(p_end)) = (after.find("</code>"), after.find("</p>")) else { break };
         let name = &after[..name_end];
         let path = figures.join(name);
-        let svg = std::fs::read_to_string(&path).with_context(|| format!("the report names {}", path.display()))?;
+        let svg = std::fs::read_to_string(&path).map_err(Error::io(format!("the report names {}", path.display())))?;
         page.push_str(&rest[..start]);
         page.push_str(&format!("<figure>{svg}<figcaption>{name}</figcaption></figure>"));
         rest = &after[p_end + "</p>".len()..];

@@ -9,8 +9,8 @@
 //! counterpart `m<j><i>`.
 
 use crate::coupling::Coupling;
+use crate::error::{Error, Result};
 use crate::sequence::{Arm, Light, Timeline, acquire, arms, configure, delays, real};
-use anyhow::{Context, Result};
 use master::{Setting, System};
 use plotters::prelude::*;
 use serde::Serialize;
@@ -116,8 +116,10 @@ impl Prepared {
         s.coupling.apply(&mut system);
         let arms = arms(&system)?;
         let chosen = configure(&mut system, &arms, s.seed, s.as_written, s.sigma_n, &s.settings)?;
-        let step =
-            s.step.or(system.step_size).context("no step size: give --step or an OSP FixedStepAlgorithm annotation")?;
+        let step = s
+            .step
+            .or(system.step_size)
+            .ok_or_else(|| Error::Study("no step size: give --step or an OSP FixedStepAlgorithm annotation".into()))?;
         let stop = s.stop.or(system.stop_time).unwrap_or(300.0);
         let (light_time, reorient_time) = delays(&system, &arms)?;
         Ok(Prepared { system, arms, chosen, step, stop, light_time, reorient_time, coupling: s.coupling, seed: s.seed })
@@ -126,7 +128,7 @@ impl Prepared {
     /// Writes the system as configured, with its step and stop time, as an `.ssp`.
     pub fn write_ssp(&mut self, path: &Path) -> Result<()> {
         self.system.stop_time = Some(self.stop);
-        self.system.write_ssp(path, self.step)
+        Ok(self.system.write_ssp(path, self.step)?)
     }
 
     /// Runs until every arm is established or the stop time, the progress shown on a terminal;

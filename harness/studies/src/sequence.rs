@@ -5,8 +5,8 @@
 
 use crate::coupling::Coupling;
 use crate::design::design_track_width;
+use crate::error::{Error, Result, fail};
 use crate::radius::Sensor;
-use anyhow::{Context, Result, bail};
 use master::{Algorithm, Flow, Master, Setting, System, Value, Variable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -111,7 +111,7 @@ pub fn arms(system: &System) -> Result<Vec<Arm>> {
         });
     }
     if arms.is_empty() {
-        bail!("system '{}' has no scanning mirror m<i><j> with role 0", system.name);
+        fail!(Study, "system '{}' has no scanning mirror m<i><j> with role 0", system.name);
     }
     Ok(arms)
 }
@@ -120,7 +120,7 @@ pub fn arms(system: &System) -> Result<Vec<Arm>> {
 pub fn real(system: &System, path: &str) -> Result<f64> {
     match system.parameter(path)? {
         Some(Value::Real(x)) => Ok(x),
-        other => bail!("{path} has no Real value ({other:?})"),
+        other => fail!(Study, "{path} has no Real value ({other:?})"),
     }
 }
 
@@ -130,7 +130,8 @@ pub fn draw(system: &mut System, arms: &[Arm], seed: u64) -> Result<()> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for arm in arms {
         let sigma = real(system, &format!("{}.sigma_uc", arm.names.scanner_mirror))?;
-        let normal = Normal::new(0.0, sigma)?;
+        let normal = Normal::new(0.0, sigma)
+            .map_err(|e| Error::Model(format!("sigma_uc of {}: {e}", arm.names.scanner_mirror)))?;
         let (i, j) = (arm.scanner, arm.waiter);
         let j_from_i = [normal.sample(&mut rng), normal.sample(&mut rng)];
         let i_from_j = [normal.sample(&mut rng), normal.sample(&mut rng)];
@@ -165,7 +166,8 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, settings: &[Setting])
         let m = &arm.names.scanner_mirror;
         let speed = real(system, &format!("{m}.scan_speed"))?;
         let rd = setup.rd(speed, 1.0 * URAD)?;
-        let width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
+        let width =
+            design_track_width(rd, sigma_n).ok_or_else(|| Error::Study("no track width gives 4.55 %".into()))?;
         if !given(&format!("{m}.track_width")) {
             system.set(&format!("{m}.track_width"), width)?;
             chosen.push((format!("{m}.track_width"), width));
@@ -197,7 +199,7 @@ pub struct Recording<'a> {
 impl master::Observer for Recording<'_> {
     /// Reads the event outputs. The link counts as established once the receiver sees the beam
     /// the scanner sent after re-pointing, one light time after it.
-    fn observe(&mut self, m: &mut master::Observed) -> Result<Flow> {
+    fn observe(&mut self, m: &mut master::Observed) -> master::Result<Flow> {
         let t = m.time();
         for (k, arm) in self.arms.iter().enumerate() {
             let v = &arm.vars;
@@ -354,6 +356,7 @@ pub struct SequenceWorker {
 }
 
 impl campaign::Experiment for FullSequence {
+    type Error = Error;
     type Worker = SequenceWorker;
     type Record = Vec<Timeline>;
 
@@ -402,7 +405,10 @@ impl campaign::Experiment for FullSequence {
         }
         w.fresh = false;
         configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
-        let step = self.step.or(w.system.step_size).context("the system file gives no step size")?;
+        let step = self
+            .step
+            .or(w.system.step_size)
+            .ok_or_else(|| Error::Study("the system file gives no step size".into()))?;
         let stop = w.system.stop_time.unwrap_or(300.0);
         self.coupling.apply(&mut w.system);
         let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, false, &mut [])?;

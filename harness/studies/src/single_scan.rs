@@ -8,12 +8,12 @@
 
 use crate::design::Choice as _;
 use crate::design::{JitterMode, PaperController, ScanModel};
+use crate::error::{Error, Result, fail};
 use crate::naming::variable;
 use crate::radius::Sensor;
 use crate::systems::SingleScan;
 use acquisition::design_track_width;
 use acquisition::hsm::{Detection, RadialJitter, scan_once};
-use anyhow::{Context, Result, bail};
 use attitude::JitterConfig;
 use attitude_control_variables as attitude_control;
 use campaign::{Experiment, Proportion, clopper_pearson};
@@ -67,7 +67,8 @@ impl ScanSetup {
     pub fn design(controller: PaperController, speed: f64) -> Result<ScanSetup> {
         let rd = Sensor::defaults()?.rd(speed, 1.0 * URAD)?;
         let sigma_n = controller.paper().rms;
-        let track_width = design_track_width(rd, sigma_n).context("no track width gives 4.55 %")?;
+        let track_width =
+            design_track_width(rd, sigma_n).ok_or_else(|| Error::Study("no track width gives 4.55 %".into()))?;
         Ok(ScanSetup {
             controller,
             speed,
@@ -89,7 +90,7 @@ impl ScanSetup {
     pub fn receiver(&self, seed: u64) -> Result<[f64; 2]> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(7);
-        let n = Normal::new(0.0, self.sigma_uc)?;
+        let n = Normal::new(0.0, self.sigma_uc).map_err(|e| Error::Model(format!("sigma_uc: {e}")))?;
         Ok([n.sample(&mut rng), n.sample(&mut rng)])
     }
 
@@ -110,7 +111,7 @@ impl ScanSetup {
     }
 
     fn scan(&self, detection: Detection, receiver: [f64; 2], jitter: &RadialJitter, seed: u64) -> Result<ScanRecord> {
-        let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed).map_err(anyhow::Error::msg)?;
+        let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed).map_err(Error::Model)?;
         Ok(self.record(receiver, pass.time))
     }
 
@@ -137,7 +138,7 @@ impl ScanSetup {
 
     fn jitter_config(&self) -> Result<JitterConfig> {
         let v = attitude_control::Variables { controller: self.controller.fmu_value(), ..Default::default() };
-        v.jitter_config().map_err(anyhow::Error::msg)
+        v.jitter_config().map_err(Error::Model)
     }
 }
 
@@ -145,6 +146,7 @@ impl ScanSetup {
 pub struct Hsm(pub ScanSetup);
 
 impl Experiment for Hsm {
+    type Error = Error;
     type Worker = ();
     type Record = ScanRecord;
 
@@ -181,6 +183,7 @@ impl Experiment for Hsm {
 pub struct HsmCamera(pub ScanSetup);
 
 impl Experiment for HsmCamera {
+    type Error = Error;
     type Worker = (Sensor, f64);
     type Record = ScanRecord;
 
@@ -270,9 +273,9 @@ fn set_in<V: fmi2_export::Variables + Default>(system: &System, component: &str,
         .components
         .iter()
         .find(|c| c.name == component)
-        .with_context(|| format!("the system has no component '{component}'"))?;
+        .ok_or_else(|| Error::Study(format!("the system has no component '{component}'")))?;
     if c.fmu.model_identifier != model {
-        anyhow::bail!("component '{component}' is a {}, not lisa-acq's {model}", c.fmu.model_identifier);
+        fail!(Study, "component '{component}' is a {}, not lisa-acq's {model}", c.fmu.model_identifier);
     }
     let mut v = V::default();
     for (variable, value) in &c.parameters {
@@ -302,6 +305,7 @@ pub struct ExactWorker {
 }
 
 impl Experiment for Exact {
+    type Error = Error;
     type Worker = ExactWorker;
     type Record = ScanRecord;
 
@@ -576,10 +580,12 @@ impl Scan {
         let jitter = exact.setup.jitter;
         Ok(match model {
             ScanModel::Hsm => Scan::Hsm(Hsm(exact.setup)),
-            ScanModel::HsmCamera if jitter != JitterMode::Platform => bail!("hsm-camera runs the platform jitter only"),
+            ScanModel::HsmCamera if jitter != JitterMode::Platform => {
+                fail!(Study, "hsm-camera runs the platform jitter only")
+            }
             ScanModel::HsmCamera => Scan::HsmCamera(HsmCamera(exact.setup)),
             ScanModel::Exact if jitter == JitterMode::Frozen => {
-                bail!("the exact model runs the AttitudeControl FMU: jitter platform or none")
+                fail!(Study, "the exact model runs the AttitudeControl FMU: jitter platform or none")
             }
             ScanModel::Exact => Scan::Exact(exact),
         })
@@ -596,6 +602,7 @@ impl Scan {
 }
 
 impl Experiment for Scan {
+    type Error = Error;
     type Worker = ScanWorker;
     type Record = ScanRecord;
 
@@ -630,7 +637,7 @@ impl Experiment for Scan {
             (Scan::Hsm(e), ScanWorker::Hsm) => e.run(&mut (), seed),
             (Scan::HsmCamera(e), ScanWorker::HsmCamera(w)) => e.run(w, seed),
             (Scan::Exact(e), ScanWorker::Exact(w)) => e.run(w, seed),
-            _ => bail!("a worker of another model"),
+            _ => fail!(Study, "a worker of another model"),
         }
     }
 
@@ -650,7 +657,7 @@ pub fn execute(
     results: &Path,
     threads: usize,
 ) -> Result<Summary> {
-    campaign::execute::<_, Tally>(&Scan::new(model, exact)?, runs, seed, results, threads).map(|t| t.summary())
+    Ok(campaign::execute::<_, Tally>(&Scan::new(model, exact)?, runs, seed, results, threads)?.summary())
 }
 
 /// The statistics of a finished campaign.

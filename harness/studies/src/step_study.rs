@@ -9,9 +9,9 @@
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
 use crate::coupling::Coupling;
+use crate::error::{Error, Result};
 use crate::sequence::FullSequence;
 use crate::single_scan::{Exact, ScanSetup, Tally};
-use anyhow::Result;
 use campaign::Proportion;
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -353,7 +353,7 @@ pub fn plot(study: &Study, path: &Path) -> Result<()> {
 /// report's path.
 pub fn run(o: &StepStudyOptions, command: &str) -> Result<PathBuf> {
     let study = compute(o)?;
-    std::fs::create_dir_all(&o.out)?;
+    std::fs::create_dir_all(&o.out).map_err(Error::io(format!("cannot create {}", o.out.display())))?;
     let md = o.out.join("step-size.md");
     output_files::write(&md, markdown(&study, o, command))?;
     plot(&study, &o.out.join("step-size.svg"))?;

@@ -433,9 +433,19 @@ impl fmt::Display for Start {
     }
 }
 
+/// A variable without exactly one type element (a checked description has none such).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("variable '{variable}' declares {declared} type elements, not one")]
+pub struct TypeElements {
+    /// The variable's name.
+    pub variable: String,
+    /// How many of Real, Integer, Boolean, String and Enumeration it declares.
+    pub declared: usize,
+}
+
 impl ScalarVariable {
     /// The base type, or a problem when the variable declares none or several.
-    pub fn base_type(&self) -> Result<BaseType, String> {
+    pub fn base_type(&self) -> Result<BaseType, TypeElements> {
         let declared: Vec<BaseType> = [
             (self.real.is_some(), BaseType::Real),
             (self.integer.is_some(), BaseType::Integer),
@@ -448,8 +458,8 @@ impl ScalarVariable {
         .collect();
         match declared.as_slice() {
             [t] => Ok(*t),
-            [] => Err(format!("variable '{}' declares no type element", self.name)),
-            _ => Err(format!("variable '{}' declares more than one type element", self.name)),
+            [] => Err(TypeElements { variable: self.name.clone(), declared: 0 }),
+            _ => Err(TypeElements { variable: self.name.clone(), declared: declared.len() }),
         }
     }
 
@@ -694,7 +704,7 @@ impl ModelDescription {
             let ty = match v.base_type() {
                 Ok(t) => t,
                 Err(e) => {
-                    f.add(Rule::OneType, e);
+                    f.add(Rule::OneType, e.to_string());
                     continue;
                 }
             };

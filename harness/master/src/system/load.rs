@@ -20,13 +20,18 @@ fn bind_checked(
     name: &str,
     value: Value,
 ) -> Result<()> {
-    let v = fmu.variable(name).with_context(|| format!("parameter {component_name}.{name}"))?;
-    let t = v.base_type().map_err(anyhow::Error::msg)?;
+    let v = fmu.variable(name).within(|| format!("parameter {component_name}.{name}"))?;
+    let t = v.base_type()?;
     if base_type_name(t) != value_type(&value) {
-        bail!("parameter {component_name}.{name}: a {} value for a {} variable", value_type(&value), base_type_name(t));
+        fail!(
+            Setting,
+            "parameter {component_name}.{name}: a {} value for a {} variable",
+            value_type(&value),
+            base_type_name(t)
+        );
     }
     if !matches!(v.causality, Causality::Parameter | Causality::Input) {
-        bail!("parameter {component_name}.{name}: a {:?} variable cannot be given a value", v.causality);
+        fail!(Setting, "parameter {component_name}.{name}: a {:?} variable cannot be given a value", v.causality);
     }
     let x = match value {
         Value::Real(x) => Some(x),
@@ -36,7 +41,7 @@ fn bind_checked(
     if let Some(x) = x {
         let (min, max) = v.range();
         if !x.is_finite() || x < min || x > max {
-            bail!("parameter {component_name}.{name}: value {x} lies outside [{min}, {max}] or is not finite");
+            fail!(Setting, "parameter {component_name}.{name}: value {x} lies outside [{min}, {max}] or is not finite");
         }
     }
     let var = Variable { component, value_reference: v.value_reference, base_type: t };
@@ -55,18 +60,24 @@ pub(super) fn bind_given(
     name: &str,
     value: &Value,
 ) -> Result<()> {
-    let t = fmu.variable(name)?.base_type().map_err(anyhow::Error::msg)?;
-    let value = value.to_type(t).with_context(|| format!("set {component_name}.{name}"))?;
+    let t = fmu.variable(name)?.base_type()?;
+    let value = value.to_type(t).within(|| format!("set {component_name}.{name}"))?;
     bind_checked(parameters, component, component_name, fmu, name, value)
+}
+
+/// The variable `name` of `fmu` that a system file names (a connector).
+fn connector_variable<'f>(fmu: &'f Fmu, name: &str) -> Result<&'f ScalarVariable> {
+    fmu.description
+        .variable(name)
+        .ok_or_else(|| Error::SystemFile(format!("{} has no variable '{name}'", fmu.model_identifier)))
 }
 
 /// Applies the callers' settings, checked as the file's own values are.
 fn apply(planned: &mut [Planned], settings: &[Setting]) -> Result<()> {
     for s in settings {
-        let ci = planned
-            .iter()
-            .position(|p| p.name == s.component)
-            .with_context(|| format!("set {}: the system has no component '{}'", s.path(), s.component))?;
+        let Some(ci) = planned.iter().position(|p| p.name == s.component) else {
+            fail!(Setting, "set {}: the system has no component '{}'", s.path(), s.component)
+        };
         let p = &mut planned[ci];
         bind_given(&mut p.parameters, ci, &p.name, &p.fmu, &s.variable, &s.value)?;
     }
@@ -78,8 +89,8 @@ fn instantiate(planned: Vec<Planned>) -> Result<Vec<Component>> {
     planned
         .into_iter()
         .map(|p| {
-            p.fmu.load().with_context(|| format!("component '{}'", p.name))?;
-            let instance = p.fmu.instantiate(&p.name, false).with_context(|| format!("component '{}'", p.name))?;
+            p.fmu.load().within(|| format!("component '{}'", p.name))?;
+            let instance = p.fmu.instantiate(&p.name, false).within(|| format!("component '{}'", p.name))?;
             Ok(Component { name: p.name, fmu: p.fmu, instance, parameters: p.parameters })
         })
         .collect()
@@ -106,12 +117,12 @@ impl System {
         let mut index = HashMap::new();
         for c in &d.system.elements.components {
             if index.insert(c.name.clone(), planned.len()).is_some() {
-                bail!("{}: component name '{}' is used twice", path.display(), c.name);
+                fail!(SystemFile, "{}: component name '{}' is used twice", path.display(), c.name);
             }
             if c.kind.as_deref().is_some_and(|k| k != "application/x-fmu-sharedlibrary") {
-                bail!("component '{}': type '{}' is not an FMU", c.name, c.kind.as_deref().unwrap_or(""));
+                fail!(SystemFile, "component '{}': type '{}' is not an FMU", c.name, c.kind.as_deref().unwrap_or(""));
             }
-            let source = resolve(&file.root, &c.source, fmu_dirs).with_context(|| format!("component '{}'", c.name))?;
+            let source = resolve(&file.root, &c.source, fmu_dirs).within(|| format!("component '{}'", c.name))?;
             let fmu = match fmus.get(&source) {
                 Some(f) => f.clone(),
                 None => {
@@ -121,8 +132,7 @@ impl System {
                         _ => source.display().to_string(),
                     };
                     let f = Arc::new(
-                        Fmu::read_as(&source, &shown, conformance)
-                            .with_context(|| format!("component '{}'", c.name))?,
+                        Fmu::read_as(&source, &shown, conformance).within(|| format!("component '{}'", c.name))?,
                     );
                     warnings.extend(f.warning_lines());
                     fmus.insert(source.clone(), f.clone());
@@ -137,17 +147,18 @@ impl System {
         let mut inputs: Vec<(usize, String, (BaseType, u32))> = Vec::new();
         for (ci, c) in d.system.elements.components.iter().enumerate() {
             for k in &c.connectors.connectors {
-                let v =
-                    planned[ci].fmu.variable(&k.name).with_context(|| format!("connector {}.{}", c.name, k.name))?;
+                let v = connector_variable(&planned[ci].fmu, &k.name)
+                    .within(|| format!("connector {}.{}", c.name, k.name))?;
                 let causality = match k.kind.as_str() {
                     "input" => Causality::Input,
                     "output" => Causality::Output,
                     "parameter" => Causality::Parameter,
                     "calculatedParameter" => Causality::CalculatedParameter,
-                    other => bail!("connector {}.{}: kind '{other}' is not supported", c.name, k.name),
+                    other => fail!(SystemFile, "connector {}.{}: kind '{other}' is not supported", c.name, k.name),
                 };
                 if v.causality != causality {
-                    bail!(
+                    fail!(
+                        SystemFile,
                         "connector {}.{} is declared {}, but the FMU's variable is {:?}",
                         c.name,
                         k.name,
@@ -155,11 +166,12 @@ impl System {
                         v.causality
                     );
                 }
-                let t = v.base_type().map_err(anyhow::Error::msg)?;
+                let t = v.base_type()?;
                 if let Some(declared) = k.declared_type() {
                     let actual = if t == BaseType::Enumeration { "Enumeration" } else { base_type_name(t) };
                     if declared != actual {
-                        bail!(
+                        fail!(
+                            SystemFile,
                             "connector {}.{} is declared {declared}, but the FMU's variable is {actual}",
                             c.name,
                             k.name,
@@ -179,29 +191,39 @@ impl System {
                 conn.start_element, conn.start_connector, conn.end_element, conn.end_connector
             );
             let endpoint = |element: &str, connector: &str| -> Result<(usize, &ScalarVariable)> {
-                let ci = *index.get(element).with_context(|| format!("{what}: no component '{element}'"))?;
+                let Some(&ci) = index.get(element) else { fail!(SystemFile, "{what}: no component '{element}'") };
                 let declared =
                     d.system.elements.components[ci].connectors.connectors.iter().any(|k| k.name == connector);
                 if !declared {
-                    bail!("{what}: {element} declares no connector '{connector}'");
+                    fail!(SystemFile, "{what}: {element} declares no connector '{connector}'");
                 }
-                planned[ci].fmu.variable(connector).map(|v| (ci, v))
+                connector_variable(&planned[ci].fmu, connector).map(|v| (ci, v))
             };
             let (fi, fv) = endpoint(&conn.start_element, &conn.start_connector)?;
             let (ti, tv) = endpoint(&conn.end_element, &conn.end_connector)?;
             if !matches!(fv.causality, Causality::Output | Causality::CalculatedParameter) {
-                bail!("{what}: the start must be an output, {} is {:?}", conn.start_connector, fv.causality);
+                fail!(
+                    SystemFile,
+                    "{what}: the start must be an output, {} is {:?}",
+                    conn.start_connector,
+                    fv.causality
+                );
             }
             if tv.causality != Causality::Input {
-                bail!("{what}: the end must be an input, {} is {:?}", conn.end_connector, tv.causality);
+                fail!(SystemFile, "{what}: the end must be an input, {} is {:?}", conn.end_connector, tv.causality);
             }
-            let (ft, tt) = (fv.base_type().map_err(anyhow::Error::msg)?, tv.base_type().map_err(anyhow::Error::msg)?);
+            let (ft, tt) = (fv.base_type()?, tv.base_type()?);
             if base_type_name(ft) != base_type_name(tt) {
-                bail!("{what}: type mismatch, {} to {}", base_type_name(ft), base_type_name(tt));
+                fail!(SystemFile, "{what}: type mismatch, {} to {}", base_type_name(ft), base_type_name(tt));
             }
             // Aliases are one value: connecting two of their names sets it twice.
             if let Some(first) = connected.insert((ti, reference_space(tt), tv.value_reference), what.clone()) {
-                bail!("{what}: input {}.{} is already set by {first}", conn.end_element, conn.end_connector);
+                fail!(
+                    SystemFile,
+                    "{what}: input {}.{} is already set by {first}",
+                    conn.end_element,
+                    conn.end_connector
+                );
             }
             let capability = |ci: usize| planned[ci].fmu.description.co_simulation.as_ref();
             let continuous_real = |v: &ScalarVariable, t| {
@@ -295,9 +317,7 @@ pub fn identity(path: &Path, fmu_dirs: &[PathBuf]) -> Result<String> {
     if !path.extension().is_some_and(|e| e == "ssp" || e == "fmu") {
         let file = SystemFile::open(path)?;
         for c in &file.description.system.elements.components {
-            files.push(
-                resolve_quietly(&file.root, &c.source, fmu_dirs).with_context(|| format!("component '{}'", c.name))?,
-            );
+            files.push(resolve_quietly(&file.root, &c.source, fmu_dirs).within(|| format!("component '{}'", c.name))?);
             for b in &c.parameter_bindings.bindings {
                 if let Some(source) = &b.source {
                     files.push(crate::ssp::confined(&file.root, "ParameterBinding source", source)?);
@@ -308,8 +328,9 @@ pub fn identity(path: &Path, fmu_dirs: &[PathBuf]) -> Result<String> {
     let mut all = sha2::Sha256::new();
     for f in &files {
         let mut hasher = sha2::Sha256::new();
-        let mut reader = std::fs::File::open(f).with_context(|| format!("cannot read {}", f.display()))?;
-        std::io::copy(&mut reader, &mut hasher).with_context(|| format!("cannot read {}", f.display()))?;
+        let cannot_read = || Error::io(format!("cannot read {}", f.display()));
+        let mut reader = std::fs::File::open(f).map_err(cannot_read())?;
+        std::io::copy(&mut reader, &mut hasher).map_err(cannot_read())?;
         all.update(hasher.finalize());
     }
     Ok(format!("sha256:{:x}", all.finalize()))
@@ -321,12 +342,10 @@ fn resolve_quietly(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<Pa
     if inside.is_file() {
         return Ok(inside);
     }
-    let name = Path::new(source).file_name().context("source names no file")?;
-    fmu_dirs
-        .iter()
-        .map(|d| d.join(name))
-        .find(|p| p.is_file())
-        .with_context(|| format!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)"))
+    let Some(name) = Path::new(source).file_name() else { fail!(SystemFile, "source '{source}' names no file") };
+    fmu_dirs.iter().map(|d| d.join(name)).find(|p| p.is_file()).ok_or_else(|| {
+        Error::SystemFile(format!("FMU '{source}' is not in the system (give --fmu-dir to take it from a directory)"))
+    })
 }
 
 /// The FMU a component's `source` names: inside the system, or (only when the user gave

@@ -1,9 +1,9 @@
 //! A system of FMU instances built from an SSP description, every name, type and connection
 //! checked against the FMUs' own model descriptions before anything is simulated.
 
+use crate::error::{Error, Result, Within, fail};
 use crate::fmu::{Conformance, Fmu};
 use crate::ssp::{SystemFile, Value};
-use anyhow::{Context, Result, bail};
 use fmi2_import::Instance;
 use model_description::{BaseType, Causality, ScalarVariable, reference_space};
 use std::collections::HashMap;
@@ -105,7 +105,7 @@ impl System {
     /// again at the next initialization.
     pub fn reset(&mut self) -> Result<()> {
         for c in &mut self.components {
-            c.instance.reset().with_context(|| format!("component '{}'", c.name))?;
+            c.instance.reset().within(|| format!("component '{}'", c.name))?;
         }
         Ok(())
     }
@@ -115,19 +115,15 @@ impl System {
         self.components
             .iter()
             .position(|c| c.name == name)
-            .with_context(|| format!("system '{}' has no component '{name}'", self.name))
+            .ok_or_else(|| Error::Setting(format!("system '{}' has no component '{name}'", self.name)))
     }
 
     /// `component.variable`.
     pub fn variable(&self, path: &str) -> Result<Variable> {
-        let (c, v) = path.split_once('.').with_context(|| format!("'{path}' is not component.variable"))?;
+        let Some((c, v)) = path.split_once('.') else { fail!(Setting, "'{path}' is not component.variable") };
         let ci = self.component_index(c)?;
         let sv = self.components[ci].fmu.variable(v)?;
-        Ok(Variable {
-            component: ci,
-            value_reference: sv.value_reference,
-            base_type: sv.base_type().map_err(anyhow::Error::msg)?,
-        })
+        Ok(Variable { component: ci, value_reference: sv.value_reference, base_type: sv.base_type()? })
     }
 
     /// Sets a parameter (or input start value) at `component.variable`, checked as the file's
@@ -181,7 +177,7 @@ impl System {
             }
             BaseType::String => c.instance.get_string(&r).map(|mut s| Value::String(s.remove(0))),
         };
-        value.with_context(|| format!("component '{}'", c.name))
+        value.within(|| format!("component '{}'", c.name))
     }
 
     /// Sets a variable of its instance.
@@ -191,7 +187,7 @@ impl System {
         let mut x = [0.0];
         c.instance
             .get_real_output_derivatives(&[v.value_reference], &[1], &mut x)
-            .with_context(|| format!("component '{}'", c.name))?;
+            .within(|| format!("component '{}'", c.name))?;
         Ok(x[0])
     }
 
@@ -200,13 +196,13 @@ impl System {
         let c = &mut self.components[v.component];
         c.instance
             .set_real_input_derivatives(&[v.value_reference], &[1], &[rate])
-            .with_context(|| format!("component '{}'", c.name))
+            .within(|| format!("component '{}'", c.name))
     }
 
     /// Sets `v` to `value`.
     pub fn write(&mut self, v: &Variable, value: &Value) -> Result<()> {
         let c = &mut self.components[v.component];
-        write(&mut c.instance, v.value_reference, value).with_context(|| format!("component '{}'", c.name))
+        write(&mut c.instance, v.value_reference, value).within(|| format!("component '{}'", c.name))
     }
 
     /// `component.variable` of `v`, for messages.

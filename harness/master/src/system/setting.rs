@@ -3,8 +3,8 @@
 //! line), read here once.
 
 use super::{base_type_name, value_type};
+use crate::error::{Error, Result, Within, fail};
 use crate::ssp::Value;
-use anyhow::{Context, Result, bail};
 use model_description::BaseType;
 use std::fmt;
 use std::str::FromStr;
@@ -29,8 +29,9 @@ impl Setting {
     /// `value` for the variable at `path`, `component.variable` (split at the first '.': a
     /// variable's name may hold dots, a component's may not).
     pub fn at(path: &str, value: impl Into<Value>) -> Result<Setting> {
-        let (component, variable) =
-            path.split_once('.').with_context(|| format!("'{path}' is not component.variable"))?;
+        let Some((component, variable)) = path.split_once('.') else {
+            fail!(Setting, "'{path}' is not component.variable")
+        };
         Ok(Setting::new(component, variable, value))
     }
 
@@ -45,10 +46,12 @@ impl Setting {
 /// (or any other text) a String; [`Value::to_type`] then converts it to the variable's type
 /// where that is exact, so `3` sets a Real and `1` a Boolean.
 impl FromStr for Setting {
-    type Err = anyhow::Error;
+    type Err = Error;
     fn from_str(s: &str) -> Result<Setting> {
-        let (path, text) = s.split_once('=').with_context(|| format!("set {s}: expected component.variable=value"))?;
-        Setting::at(path, Value::literal(text)).with_context(|| format!("set {s}"))
+        let Some((path, text)) = s.split_once('=') else {
+            fail!(Setting, "set {s}: expected component.variable=value")
+        };
+        Setting::at(path, Value::literal(text)).within(|| format!("set {s}"))
     }
 }
 
@@ -99,15 +102,15 @@ impl Value {
             }
             (Value::Integer(i @ (0 | 1)), BaseType::Boolean) => Value::Boolean(*i == 1),
             (Value::Real(_) | Value::Integer(_) | Value::Boolean(_), BaseType::String) => {
-                bail!("a {} value for a String variable: give the text in double quotes", value_type(self))
+                fail!(Setting, "a {} value for a String variable: give the text in double quotes", value_type(self))
             }
-            (Value::String(s), BaseType::Real) => bail!("'{s}' is not a Real"),
-            (Value::String(s), BaseType::Integer | BaseType::Enumeration) => bail!("'{s}' is not an Integer"),
-            (Value::Real(x), BaseType::Integer | BaseType::Enumeration) => bail!("{x} is not an Integer"),
-            (Value::String(s), BaseType::Boolean) => bail!("'{s}' is not a Boolean (true/false)"),
-            (Value::Integer(i), BaseType::Boolean) => bail!("{i} is not a Boolean (true/false)"),
-            (Value::Real(x), BaseType::Boolean) => bail!("{x} is not a Boolean (true/false)"),
-            (Value::Boolean(_), _) => bail!("a Boolean value for a {} variable", base_type_name(t)),
+            (Value::String(s), BaseType::Real) => fail!(Setting, "'{s}' is not a Real"),
+            (Value::String(s), BaseType::Integer | BaseType::Enumeration) => fail!(Setting, "'{s}' is not an Integer"),
+            (Value::Real(x), BaseType::Integer | BaseType::Enumeration) => fail!(Setting, "{x} is not an Integer"),
+            (Value::String(s), BaseType::Boolean) => fail!(Setting, "'{s}' is not a Boolean (true/false)"),
+            (Value::Integer(i), BaseType::Boolean) => fail!(Setting, "{i} is not a Boolean (true/false)"),
+            (Value::Real(x), BaseType::Boolean) => fail!(Setting, "{x} is not a Boolean (true/false)"),
+            (Value::Boolean(_), _) => fail!(Setting, "a Boolean value for a {} variable", base_type_name(t)),
         })
     }
 }

@@ -115,22 +115,23 @@ impl System {
     /// Writes [`System::to_ssd`] and every FMU the system uses into an `.ssp` archive.
     pub fn write_ssp(&self, path: &Path, step: f64) -> Result<()> {
         use std::io::Write as _;
+        let packing = |e: zip::result::ZipError| Error::io(format!("cannot pack {}", path.display()))(e.into());
         // Packed in memory (the zip writer seeks) and written whole, as every output is.
         let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
         let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
-        zip.start_file("SystemStructure.ssd", zip::write::SimpleFileOptions::default())?;
-        zip.write_all(self.to_ssd(step).as_bytes())?;
+        zip.start_file("SystemStructure.ssd", zip::write::SimpleFileOptions::default()).map_err(packing)?;
+        zip.write_all(self.to_ssd(step).as_bytes()).map_err(|e| packing(e.into()))?;
         let mut packed = Vec::new();
         for c in &self.components {
             let name = c.fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
             if !packed.contains(&name) {
-                zip.start_file(format!("resources/{name}"), stored)?;
-                zip.write_all(
-                    &std::fs::read(&c.fmu.path).with_context(|| format!("cannot read {}", c.fmu.path.display()))?,
-                )?;
+                zip.start_file(format!("resources/{name}"), stored).map_err(packing)?;
+                let fmu =
+                    std::fs::read(&c.fmu.path).map_err(Error::io(format!("cannot read {}", c.fmu.path.display())))?;
+                zip.write_all(&fmu).map_err(|e| packing(e.into()))?;
                 packed.push(name);
             }
         }
-        Ok(output_files::write(path, zip.finish()?.into_inner())?)
+        Ok(output_files::write(path, zip.finish().map_err(packing)?.into_inner())?)
     }
 }

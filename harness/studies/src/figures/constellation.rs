@@ -5,8 +5,8 @@
 use super::{Comparison, Context, Figure, Unit};
 use crate::coupling::Coupling;
 use crate::design::PaperController;
+use crate::error::Result;
 use crate::sequence::{EstablishedTimes, FullSequence};
-use anyhow::Result;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;

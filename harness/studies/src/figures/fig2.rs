@@ -4,9 +4,9 @@
 
 use super::{Comparison, Context, Figure};
 use crate::design::PaperController;
+use crate::error::Result;
 use crate::jitter::Statistics;
 use crate::plot::Pattern;
-use anyhow::Result;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -4,11 +4,11 @@
 
 use super::{Comparison, Figure, speed_text};
 use crate::design::PaperController;
+use crate::error::Result;
 use crate::paper::{FIG4, RADIUS_OF_DETECTION};
 use crate::plot::Pattern;
 use crate::radius::{PAIRS, Row, Sensor, TARGETS, table};
 use acquisition::track_width_for;
-use anyhow::Result;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -5,12 +5,12 @@
 
 use super::{Comparison, Context, Figure, Point, interval, pct};
 use crate::design::{self, DESIGN_P_FAIL, JitterMode, PaperController, ScanModel, design_track_width};
+use crate::error::{Error, Result};
 use crate::paper::FIG4;
 use crate::plot::Pattern;
 use crate::single_scan::{ScanSetup, Summary};
 use acquisition::hsm::frozen_p_fail;
 use acquisition::{p_fail_two_track, p_tot};
-use anyhow::{Context as _, Result};
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -93,7 +93,7 @@ pub fn compute(c: &mut Context) -> Result<Fig4> {
         let (controller, speed) = (point.controller, point.speed);
         let rd = c.rd(speed)?;
         let sigma = controller.paper().rms;
-        let design = design_track_width(rd, sigma).context("design width")?;
+        let design = design_track_width(rd, sigma).ok_or_else(|| Error::Study("design width".into()))?;
         let grid: Vec<f64> = if c.options.quick {
             vec![design - 0.8 * URAD, design]
         } else {

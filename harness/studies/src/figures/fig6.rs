@@ -4,9 +4,9 @@
 use super::fig5::Fig5;
 use super::{Comparison, Figure, speed_text};
 use crate::design::{self, DESIGN_P_FAIL, PaperController};
+use crate::error::Result;
 use crate::plot::Pattern;
 use acquisition::analytic::{multi_scan_time, single_scan_time};
-use anyhow::Result;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -6,11 +6,11 @@
 use super::fig4::Fig4;
 use super::{Comparison, Context, Figure, Point, pct};
 use crate::design::{self, DESIGN_PAIRS, PaperController, WIDER_CONFIDENCE};
+use crate::error::{Error, Result};
 use crate::paper::FIG7;
 use crate::plot::Pattern;
 use acquisition::Configuration;
 use acquisition::analytic::{multi_scan_time, single_scan_time};
-use anyhow::{Context as _, Result};
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -72,7 +72,8 @@ fn confidences() -> [f64; 2] {
 
 /// The figure from the analytical model and the 50 mHz exact points of Fig. 4.
 pub fn compute(c: &Context, fig4: &Fig4) -> Result<Fig7> {
-    let low = fig4.panel(PaperController::Low).context("Fig. 7 needs Fig. 4's 50 mHz panel")?;
+    let low =
+        fig4.panel(PaperController::Low).ok_or_else(|| Error::Study("Fig. 7 needs Fig. 4's 50 mHz panel".into()))?;
     let speed = low.speed;
     let rd = c.rd(speed)?;
     let base = Configuration {

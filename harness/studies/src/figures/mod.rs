@@ -18,10 +18,10 @@ pub mod fig6;
 pub mod fig7;
 
 use crate::design::{self, JitterMode, PaperController, ScanModel};
+use crate::error::{Error, Result};
 use crate::jitter::Statistics;
 use crate::radius::Sensor;
 use crate::single_scan::{Exact, ScanSetup, Summary};
-use anyhow::{Context as _, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -314,7 +314,7 @@ impl Reproduction {
     /// Writes the figures' SVGs, `report.md`, `report.html` (the figures inline) and
     /// `results.json` (this reproduction as data) into `out`; returns the files written.
     pub fn write(&self, out: &Path) -> Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+        std::fs::create_dir_all(out).map_err(Error::io(format!("cannot create {}", out.display())))?;
         let mut written = Vec::new();
         for f in self.figures() {
             if let Some(name) = f.file() {

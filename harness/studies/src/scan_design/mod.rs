@@ -17,11 +17,11 @@
 //! at every doubling makes a decision's error a little larger than the interval's nominal 2.5 %.
 
 use crate::design::{JitterMode, PaperController, ScanModel};
+use crate::error::{Result, Within, fail};
 use crate::radius::Sensor;
 use crate::single_scan::{Campaign, Exact, ScanSetup, Tally};
 use crate::systems::SingleScan;
 use acquisition::analytic::{DESIGN_PAIRS, multi_scan_time, p_tot, single_scan_time};
-use anyhow::{Context, Result, bail};
 use campaign::clopper_pearson_at;
 use master::Setting;
 use serde::Serialize;
@@ -310,7 +310,7 @@ impl Search<'_> {
             loop {
                 hi *= 1.25;
                 if hi > 8.0 * guess {
-                    bail!("every width up to {} urad is allowed", hi / URAD);
+                    fail!(Study, "every width up to {} urad is allowed", hi / URAD);
                 }
                 if !self.allowed(hi)? {
                     break;
@@ -321,7 +321,7 @@ impl Search<'_> {
             loop {
                 lo /= 1.25;
                 if lo < guess / 8.0 {
-                    bail!("no width down to {} urad is allowed", lo / URAD);
+                    fail!(Study, "no width down to {} urad is allowed", lo / URAD);
                 }
                 if self.allowed(lo)? {
                     break;
@@ -550,7 +550,7 @@ fn sensitivity(
     let system = master::System::load(&o.system, &[], &[], master::Conformance::default())?;
     let value = |path: &str| match system.parameter(path)? {
         Some(master::Value::Real(x)) => Ok(x),
-        other => bail!("{path} is {other:?}, not a Real parameter"),
+        other => fail!(Study, "{path} is {other:?}, not a Real parameter"),
     };
     let mut out = Vec::new();
     for knob in knobs() {
@@ -563,7 +563,7 @@ fn sensitivity(
                 }
                 Knob::Fmu(name, paths) => {
                     let settings =
-                        paths.iter().map(|p| Setting::at(p, value(p)? * factor)).collect::<Result<Vec<_>>>()?;
+                        paths.iter().map(|p| Ok(Setting::at(p, value(p)? * factor)?)).collect::<Result<Vec<_>>>()?;
                     let variable = paths[0].split_once('.').map_or(paths[0].as_str(), |(_, v)| v);
                     (name.to_string(), settings, format!("-{variable}{factor}"))
                 }
@@ -582,10 +582,10 @@ fn sensitivity(
 pub fn compute(o: &DesignOptions) -> Result<Design> {
     let fraction = |x: f64| x > 0.0 && x < 1.0;
     if !fraction(o.target) || !fraction(o.level) {
-        bail!("the target P_fail ({}) and the confidence level ({}) lie between 0 and 1", o.target, o.level);
+        fail!(Study, "the target P_fail ({}) and the confidence level ({}) lie between 0 and 1", o.target, o.level);
     }
     if o.speeds.is_empty() {
-        bail!("no scan speed to design for");
+        fail!(Study, "no scan speed to design for");
     }
     let computed = Cell::new(0);
     let mut controllers = Vec::new();
@@ -593,7 +593,7 @@ pub fn compute(o: &DesignOptions) -> Result<Design> {
         let speeds = o
             .speeds
             .iter()
-            .map(|&g| design_at(o, &computed, controller, g).with_context(|| format!("at {} urad/s", g / URAD)))
+            .map(|&g| design_at(o, &computed, controller, g).within(|| format!("at {} urad/s", g / URAD)))
             .collect::<Result<Vec<_>>>()?;
         let best =
             (0..speeds.len()).min_by(|&a, &b| speeds[a].exact.t_ms.total_cmp(&speeds[b].exact.t_ms)).expect("speeds");
