@@ -189,8 +189,9 @@ functions! {
     get_string_status: GetStringStatus = "fmi2GetStringStatus",
 }
 
-/// A loaded FMU binary.
+/// A loaded FMU binary, or one linked into this process ([`Library::linked`]).
 pub struct Library {
+    /// From dlopen; NULL for a linked library.
     handle: *mut c_void,
     /// Its FMI functions, every one resolved at load.
     pub functions: Functions,
@@ -224,6 +225,16 @@ impl Library {
         }
     }
 
+    /// A library whose functions are already in this process (a model linked in, as the export
+    /// layer's own tests link theirs): nothing is loaded, and nothing is closed when it goes.
+    ///
+    /// # Safety
+    /// Every function behaves as the FMI 2.0 function of its field's name and type, which
+    /// [`Library::open`] assumes of a loaded binary's symbols.
+    pub unsafe fn linked(functions: Functions) -> Library {
+        Library { handle: std::ptr::null_mut(), functions }
+    }
+
     /// `fmi2GetTypesPlatform`.
     pub fn types_platform(&self) -> String {
         // SAFETY: returns a static C string per the standard.
@@ -239,6 +250,9 @@ impl Library {
 
 impl Drop for Library {
     fn drop(&mut self) {
+        if self.handle.is_null() {
+            return; // linked in, not loaded
+        }
         // SAFETY: instances borrow the library, so none is alive here.
         unsafe { libc::dlclose(self.handle) };
     }
