@@ -74,8 +74,8 @@ fn campaign_class(e: &campaign::Error) -> &'static str {
     }
 }
 
-fn coupling(gauss_seidel: bool, input_derivatives: bool) -> studies::coupling::Coupling {
-    studies::coupling::Coupling { gauss_seidel, input_derivatives }
+fn coupling(gauss_seidel: bool, input_derivatives: bool) -> master::Coupling {
+    master::Coupling { gauss_seidel, input_derivatives }
 }
 
 /// `set=` of the Python API as the master takes it: (`component.variable`, value) pairs, each
@@ -127,7 +127,7 @@ fn simulate<'py>(
     input_derivatives: bool,
     strict: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let o = studies::simulate::SimulationOptions {
+    let o = master::simulate::SimulationOptions {
         path,
         fmu_dirs,
         settings: settings(py, sets)?,
@@ -139,9 +139,8 @@ fn simulate<'py>(
         stop_when,
         conformance: master::Conformance::strict_if(strict),
     };
-    let s = py
-        .detach(|| studies::simulate::simulate(&o, |system, every| Ok(Trace::table(system, every))))
-        .map_err(error)?;
+    let s =
+        py.detach(|| master::simulate::simulate(&o, |system, every| Ok(Trace::table(system, every)))).map_err(error)?;
     let columns = table(py, s.trace)?;
     let info = PyDict::new(py);
     info.set_item("system", s.system)?;

@@ -439,8 +439,8 @@ pub(crate) enum AlgorithmChoice {
 
 impl MasterArgs {
     /// How the master couples the FMUs, as campaigns name it.
-    pub(crate) fn coupling(&self) -> studies::coupling::Coupling {
-        studies::coupling::Coupling {
+    pub(crate) fn coupling(&self) -> master::Coupling {
+        master::Coupling {
             gauss_seidel: matches!(self.algorithm, AlgorithmChoice::GaussSeidel),
             input_derivatives: self.input_derivatives,
         }

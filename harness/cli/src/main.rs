@@ -167,7 +167,7 @@ fn cli() -> Result<()> {
         }
         Command::Simulate { path, settings, master, trace, trace_interval, trace_after_inputs, stop_when } => {
             simulate::simulate(&simulate::SimulateCommand {
-                simulation: studies::simulate::SimulationOptions {
+                simulation: master::simulate::SimulationOptions {
                     path,
                     coupling: master.coupling(),
                     fmu_dirs: master.fmu_dir.into_iter().collect(),

@@ -6,15 +6,15 @@ use master::Trace;
 use std::path::PathBuf;
 
 pub struct SimulateCommand {
-    pub simulation: studies::simulate::SimulationOptions,
+    pub simulation: master::simulate::SimulationOptions,
     pub trace: PathBuf,
 }
 
 pub fn simulate(o: &SimulateCommand) -> Result<()> {
-    let s = studies::simulate::simulate(&o.simulation, |system, every| {
+    let s = master::simulate::simulate(&o.simulation, |system, every| {
         crate::warn_all(&system.warnings);
         output_files::check(&[("--trace", &o.trace)], &system.inputs)?;
-        Ok(Trace::create(&o.trace, system, every)?)
+        Trace::create(&o.trace, system, every)
     })?;
     println!(
         "simulated '{}' to t = {} s in {} steps of {} s ({}); wrote {}",

@@ -6,15 +6,18 @@
 #![warn(missing_docs)]
 pub mod algorithm;
 pub mod archive;
+pub mod coupling;
 pub mod error;
 pub mod fmu;
 pub mod master;
 pub mod observer;
+pub mod simulate;
 pub mod ssp;
 pub mod system;
 pub mod trace;
 
 pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi, LongSteps};
+pub use coupling::Coupling;
 pub use error::{Error, Result, Within};
 pub use fmu::{Conformance, Fmu};
 pub use master::{Master, Outcome};

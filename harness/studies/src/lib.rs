@@ -6,7 +6,6 @@
 #![warn(missing_docs)]
 
 pub mod analytic;
-pub mod coupling;
 pub mod design;
 pub mod error;
 pub mod figures;
@@ -20,7 +19,6 @@ pub mod report_html;
 pub mod run;
 pub mod scan_design;
 pub mod sequence;
-pub mod simulate;
 pub mod single_scan;
 pub mod step_study;
 pub mod systems;

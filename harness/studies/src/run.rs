@@ -8,9 +8,9 @@
 //! FarFieldLink of SC i's beam to SC j. An arm is a scanning mirror `m<i><j>` (role 0) with its
 //! counterpart `m<j><i>`.
 
-use crate::coupling::Coupling;
 use crate::error::{Error, Result};
 use crate::sequence::{Arm, Light, Timeline, acquire, arms, configure, delays, real};
+use master::Coupling;
 use master::{Setting, System};
 use plotters::prelude::*;
 use serde::Serialize;

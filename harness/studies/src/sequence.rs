@@ -3,10 +3,10 @@
 //! counterpart `m<j><i>`), their configuration (drawn true directions and seeds, the design track
 //! width), the run with its timeline, and the full-sequence Monte Carlo campaign.
 
-use crate::coupling::Coupling;
 use crate::design::design_track_width;
 use crate::error::{Error, Result, fail};
 use crate::radius::Sensor;
+use master::Coupling;
 use master::{Algorithm, Flow, Master, Setting, System, Value, Variable};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -372,7 +372,7 @@ impl campaign::Experiment for FullSequence {
         if let Some(step) = self.step {
             d["step"] = step.into();
         }
-        self.coupling.describe_into(&mut d);
+        crate::single_scan::describe_coupling(self.coupling, &mut d);
         Ok(d)
     }
 

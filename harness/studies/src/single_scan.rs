@@ -227,7 +227,7 @@ pub struct Exact {
     /// longest step the camera's result does not depend on.
     pub step: Option<f64>,
     /// How the master couples the FMUs.
-    pub coupling: crate::coupling::Coupling,
+    pub coupling: master::Coupling,
     /// Long steps wherever the beam cannot come near the receiver (`master::LongSteps`, on the
     /// IfpMirror's `reach_time` and the camera's `window_end`), the base step near it; `false`:
     /// the base step throughout, as any master would take it.
@@ -264,6 +264,18 @@ fn long_step_reach(system: &System, setup: &ScanSetup) -> Result<f64> {
     let mirror: ifp_mirror_variables::Variables = set_in(system, &n.mirror, "IfpMirror")?;
     let jitter = (setup.sigma_n.powi(2) + mirror.mirror_jitter_rms.powi(2)).sqrt();
     Ok(sensor.window_reach(setup.camera_window()) + 6.0 * jitter)
+}
+
+/// Adds how the master couples the FMUs, where it is not the default, to a campaign's
+/// description: campaigns with the default coupling still resume from results written before it
+/// could be chosen.
+pub(crate) fn describe_coupling(coupling: master::Coupling, d: &mut serde_json::Value) {
+    if coupling.gauss_seidel {
+        d["algorithm"] = "gauss-seidel".into();
+    }
+    if coupling.input_derivatives {
+        d["input_derivatives"] = true.into();
+    }
 }
 
 /// The parameters of `component` (an FMU of model `model`) as the system sets them, over the
@@ -325,7 +337,7 @@ impl Experiment for Exact {
         if let Some(step) = self.step {
             d["step"] = step.into();
         }
-        self.coupling.describe_into(&mut d);
+        describe_coupling(self.coupling, &mut d);
         if self.long_steps {
             d["steps"] = "long".into();
         }

@@ -8,11 +8,11 @@
 //!
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
-use crate::coupling::Coupling;
 use crate::error::{Error, Result};
 use crate::sequence::FullSequence;
 use crate::single_scan::{Exact, ScanSetup, Tally};
 use campaign::Proportion;
+use master::Coupling;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

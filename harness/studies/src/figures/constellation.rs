@@ -3,10 +3,10 @@
 //! 200 urad/s with the 50 mHz controller.
 
 use super::{Comparison, Context, Figure, Unit};
-use crate::coupling::Coupling;
 use crate::design::PaperController;
 use crate::error::Result;
 use crate::sequence::{EstablishedTimes, FullSequence};
+use master::Coupling;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;

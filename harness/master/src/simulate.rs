@@ -4,8 +4,8 @@
 
 use crate::coupling::Coupling;
 use crate::error::{Error, Result};
-use master::trace::Sink;
-use master::{Conformance, Master, Outcome, Progress, Setting, StopWhen, System, Trace};
+use crate::trace::Sink;
+use crate::{Conformance, Master, Outcome, Progress, Setting, StopWhen, System, Trace};
 use std::path::{Path, PathBuf};
 
 /// What to simulate.
@@ -55,9 +55,9 @@ pub struct Simulated<S> {
 /// checked before any FMU's code is loaded.
 pub fn load(path: &Path, fmu_dirs: &[PathBuf], settings: &[Setting], conformance: Conformance) -> Result<System> {
     if path.extension().is_some_and(|e| e == "fmu") {
-        Ok(System::single(path, settings, conformance)?)
+        System::single(path, settings, conformance)
     } else {
-        Ok(System::load(path, fmu_dirs, settings, conformance)?)
+        System::load(path, fmu_dirs, settings, conformance)
     }
 }
 
@@ -69,17 +69,17 @@ pub fn simulate<S: Sink>(
     let mut system = load(&o.path, &o.fmu_dirs, &o.settings, o.conformance)?;
     o.coupling.apply(&mut system);
     let step = o.step.or(system.step_size).ok_or_else(|| {
-        Error::Study("no step size: the file states none; give one (--step, or step= in Python)".into())
+        Error::Run("no step size: the file states none; give one (--step, or step= in Python)".into())
     })?;
     let stop = o.stop.or(system.stop_time).ok_or_else(|| {
-        Error::Study("no stop time: the file states none; give one (--stop, or stop= in Python)".into())
+        Error::Run("no stop time: the file states none; give one (--stop, or stop= in Python)".into())
     })?;
     let every = o.trace_interval.map_or(1, |i| (i / step).round() as u64);
     let mut trace = trace(&system, every)?;
     if o.trace_after_inputs {
         trace = trace.after_inputs();
     }
-    let mut condition = StopWhen(o.stop_when.iter().map(|p| system.variable(p)).collect::<master::Result<Vec<_>>>()?);
+    let mut condition = StopWhen(o.stop_when.iter().map(|p| system.variable(p)).collect::<Result<Vec<_>>>()?);
     let mut m = Master::new(&mut system, o.coupling.algorithm(), step)?;
     m.stop_at(stop)?;
     let mut progress = Progress::new(m.time(), stop, step);

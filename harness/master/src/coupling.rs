@@ -1,9 +1,9 @@
-//! How the master couples the FMUs of a study: the algorithm and whether input derivatives
-//! pass, as one value campaigns name in their descriptions.
+//! How the master couples the FMUs of a system: the algorithm and whether input derivatives
+//! pass, as one value that studies and campaigns name.
 
-use master::{Algorithm, System};
+use crate::{Algorithm, System};
 
-/// How the master couples the FMUs of a campaign: its algorithm and whether it passes input
+/// How the master couples the FMUs of a system: its algorithm and whether it passes input
 /// derivatives. The default, Jacobi with held inputs, is what libcosim, Ecos and fmpy do.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct Coupling {
@@ -24,7 +24,7 @@ impl Coupling {
 
     /// A fresh instance of the master's algorithm.
     pub fn algorithm(self) -> Box<dyn Algorithm> {
-        if self.gauss_seidel { master::GaussSeidel::boxed() } else { master::Jacobi::boxed() }
+        if self.gauss_seidel { crate::GaussSeidel::boxed() } else { crate::Jacobi::boxed() }
     }
 
     /// For reports: "Jacobi", "Gauss-Seidel + derivatives".
@@ -36,17 +36,6 @@ impl Coupling {
     /// For file names: "jacobi", "gs-d".
     pub fn tag(self) -> String {
         format!("{}{}", if self.gauss_seidel { "gs" } else { "jacobi" }, if self.input_derivatives { "-d" } else { "" })
-    }
-
-    /// Adds what differs from the default to a campaign's description, so that campaigns with
-    /// the default coupling still resume from results written before it could be chosen.
-    pub fn describe_into(self, d: &mut serde_json::Value) {
-        if self.gauss_seidel {
-            d["algorithm"] = "gauss-seidel".into();
-        }
-        if self.input_derivatives {
-            d["input_derivatives"] = true.into();
-        }
     }
 
     /// Prepares `system` for a run: derivatives passed or not.
