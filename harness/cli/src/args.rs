@@ -267,6 +267,10 @@ pub(crate) enum Command {
         /// Python with fmpy and libcosimpy for the master comparison
         #[arg(long, default_value = "target/test-venv/bin/python")]
         python: PathBuf,
+        /// Time only lisa-acq in the master comparison, not libcosim and fmpy (the Python still
+        /// gives fmpy's FMI headers): a quick look at the master's own cost
+        #[arg(long)]
+        no_peers: bool,
         /// Runs of the campaign comparison, as a multiple of its defaults
         #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
         scale: f64,

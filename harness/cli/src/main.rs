@@ -320,7 +320,7 @@ fn cli() -> Result<()> {
                 (sigma.into_iter().map(urad).collect(), at.into_iter().map(urad).collect());
             rd_report::run(&sigma, urad(window_path), &at, &out.map_or_else(figures_dir, Ok)?)?
         }
-        Command::Bench { what, rounds, master_rounds, components, seconds, step, python, scale } => {
+        Command::Bench { what, rounds, master_rounds, components, seconds, step, python, no_peers, scale } => {
             if matches!(what, BenchChoice::All | BenchChoice::Models) {
                 bench::run(&target_dir("fmu")?, rounds as usize)?;
             }
@@ -334,6 +334,7 @@ fn cli() -> Result<()> {
                     step,
                     rounds: master_rounds as usize,
                     python,
+                    peers: !no_peers,
                 })?;
             }
         }

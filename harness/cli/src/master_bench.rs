@@ -30,6 +30,8 @@ pub struct MasterBench {
     pub rounds: usize,
     /// A Python with fmpy and libcosimpy.
     pub python: PathBuf,
+    /// Time libcosim and fmpy too (otherwise only lisa-acq's two figures).
+    pub peers: bool,
 }
 
 pub fn run(o: &MasterBench) -> Result<()> {
@@ -46,12 +48,15 @@ pub fn run(o: &MasterBench) -> Result<()> {
     for _ in 0..o.rounds {
         ours.push(per_fmu_step(lisa_acq(&ssp, o.seconds)?, o.seconds));
         process.push(per_fmu_step(lisa_acq_process(&ssp, o.seconds, dir.path())?, o.seconds));
+        if !o.peers {
+            continue;
+        }
         let args = [ssp.display().to_string(), o.seconds.to_string()];
         cosim.push(per_fmu_step(python(&o.python, LIBCOSIM_PEER, &args)?, o.seconds));
         let args = [fmu.display().to_string(), o.components.to_string(), fmpy_seconds.to_string(), o.step.to_string()];
         fmpy.push(per_fmu_step(python(&o.python, FMPY_PEER, &args)?, fmpy_seconds));
     }
-    let (ours, process, cosim, fmpy) = (median(ours), median(process), median(cosim), median(fmpy));
+    let (ours, process) = (median(ours), median(process));
     println!(
         "Master overhead: a chain of {} pass-through C FMUs (tests/foreign/passthrough.c), Jacobi, {} ms steps, \
          median of {} rounds\n",
@@ -61,12 +66,15 @@ pub fn run(o: &MasterBench) -> Result<()> {
     );
     println!("| master | simulated | ns per FMU step | time / lisa-acq's |");
     println!("| --- | --- | --- | --- |");
-    for (who, seconds, ns) in [
+    let mut rows = vec![
         ("lisa-acq (in process, Master::run_until)", o.seconds, ours),
         ("lisa-acq simulate (the whole command: start, unpack, load, trace)", o.seconds, process),
-        ("libcosim (libcosimpy, simulate_until)", o.seconds, cosim),
-        ("fmpy (FMU2Slave, a Python loop)", fmpy_seconds, fmpy),
-    ] {
+    ];
+    if o.peers {
+        rows.push(("libcosim (libcosimpy, simulate_until)", o.seconds, median(cosim)));
+        rows.push(("fmpy (FMU2Slave, a Python loop)", fmpy_seconds, median(fmpy)));
+    }
+    for (who, seconds, ns) in rows {
         println!("| {who} | {seconds} s | {ns:.0} | {:.1} |", ns / ours);
     }
     Ok(())
