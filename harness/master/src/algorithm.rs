@@ -3,11 +3,13 @@
 //! An algorithm is a pluggable unit, as in libcosim: the [`crate::Master`] keeps the time and calls
 //! [`Algorithm::step`] once per communication step; what happens inside (which values are passed
 //! when, which components step in what order) is the algorithm's alone. A new algorithm is a new
-//! implementation of the trait, built from [`transfer`] and [`step_component`], with no change to
-//! the master or to the other algorithms.
+//! implementation of the trait, built from [`Transfer`] (or [`transfer`]) and [`step_component`],
+//! with no change to the master or to the other algorithms.
 
-use crate::error::{Result, Within, fail};
-use crate::system::{System, Variable};
+use crate::error::{Error, Result, Within, fail};
+use crate::ssp::Value;
+use crate::system::{Connection, System, Variable};
+use model_description::BaseType;
 
 /// A simulation ended by a component (fmi2Discard, then fmi2Terminated true, FMI 2.0 section
 /// 4.2.3): which one, and the time it reached, its fmi2LastSuccessfulTime.
@@ -121,7 +123,8 @@ impl Algorithm for LongSteps {
 /// component steps to t_k + h.
 #[derive(Default)]
 pub struct Jacobi {
-    connections: Vec<usize>,
+    /// Every connection, planned at [`Algorithm::plan`].
+    transfer: Option<Transfer>,
     /// The inputs of the next step are set already (by [`Algorithm::pass_ahead`]). Passing
     /// them again would read outputs with direct feedthrough after those inputs changed.
     passed: bool,
@@ -140,13 +143,17 @@ impl Algorithm for Jacobi {
     }
 
     fn plan(&mut self, system: &System) -> Result<()> {
-        self.connections = (0..system.connections.len()).collect();
+        let all: Vec<usize> = (0..system.connections.len()).collect();
+        self.transfer = Some(Transfer::new(system, &all));
         Ok(())
     }
 
     fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>> {
         if !std::mem::take(&mut self.passed) {
-            transfer(system, &self.connections)?;
+            self.transfer
+                .as_mut()
+                .ok_or_else(|| Error::Run("Jacobi stepped before it was planned".into()))?
+                .run(system)?;
         }
         for i in 0..system.components.len() {
             if let Some(e) = step_component(system, i, t, h)? {
@@ -158,7 +165,10 @@ impl Algorithm for Jacobi {
 
     fn pass_ahead(&mut self, system: &mut System) -> Result<bool> {
         if !self.passed {
-            transfer(system, &self.connections)?;
+            self.transfer
+                .as_mut()
+                .ok_or_else(|| Error::Run("Jacobi passed inputs before it was planned".into()))?
+                .run(system)?;
             self.passed = true;
         }
         Ok(true)
@@ -170,7 +180,7 @@ impl Algorithm for Jacobi {
 #[derive(Default)]
 pub struct GaussSeidel {
     /// In stepping order: a component and the connections into it.
-    stages: Vec<(usize, Vec<usize>)>,
+    stages: Vec<(usize, Transfer)>,
 }
 
 impl GaussSeidel {
@@ -188,14 +198,18 @@ impl Algorithm for GaussSeidel {
     fn plan(&mut self, system: &System) -> Result<()> {
         self.stages = connection_order(system)
             .into_iter()
-            .map(|i| (i, (0..system.connections.len()).filter(|&j| system.connections[j].to.component == i).collect()))
+            .map(|i| {
+                let into: Vec<usize> =
+                    (0..system.connections.len()).filter(|&j| system.connections[j].to.component == i).collect();
+                (i, Transfer::new(system, &into))
+            })
             .collect();
         Ok(())
     }
 
     fn step(&mut self, system: &mut System, t: f64, h: f64) -> Result<Option<Ended>> {
-        for (i, connections) in &self.stages {
-            transfer(system, connections)?;
+        for (i, transfer) in &mut self.stages {
+            transfer.run(system)?;
             if let Some(e) = step_component(system, *i, t, h)? {
                 return Ok(Some(e));
             }
@@ -206,24 +220,137 @@ impl Algorithm for GaussSeidel {
 
 /// Passes the values of the given connections, and with [`System::input_derivatives`] the first
 /// derivatives where both ends take them: every source is read before any target is set, so that
-/// an output with direct feedthrough is never read with half-updated inputs.
+/// an output with direct feedthrough is never read with half-updated inputs. Plans a
+/// [`Transfer`] for this one call; an algorithm that passes the same connections every step
+/// keeps its `Transfer` instead.
 pub fn transfer(system: &mut System, connections: &[usize]) -> Result<()> {
-    let values = connections
-        .iter()
-        .map(|&i| {
-            let c = system.connections[i];
-            let rate = if system.input_derivatives && c.derivatives { Some(system.read_rate(&c.from)?) } else { None };
-            Ok((system.read(&c.from)?, rate))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    for (&i, (value, rate)) in connections.iter().zip(values) {
-        let to = system.connections[i].to;
-        system.write(&to, &value)?;
-        if let Some(rate) = rate {
-            system.write_rate(&to, rate)?;
+    Transfer::new(system, connections).run(system)
+}
+
+/// The FMI calls of one component in a batched transfer: its references
+/// `refs[range.0..range.1]`, with the values in the same range of the value buffer.
+struct Batch {
+    component: usize,
+    range: (usize, usize),
+}
+
+/// A planned [`transfer`] of a fixed set of connections, for algorithms that pass them every
+/// step: Real values move with one fmi2GetReal per source component (each output read once,
+/// however many inputs it feeds) and one fmi2SetReal per target component, through buffers
+/// allocated here, once, so that a step allocates nothing and converts nothing. Connections of
+/// other types go one by one as [`Value`]s. All reads still come before any write.
+pub struct Transfer {
+    /// One fmi2GetReal per source component, into `got`.
+    gets: Vec<Batch>,
+    get_refs: Vec<u32>,
+    got: Vec<f64>,
+    /// One fmi2SetReal per target component, of `put`, gathered from `got` at `put_from`.
+    sets: Vec<Batch>,
+    set_refs: Vec<u32>,
+    put_from: Vec<usize>,
+    put: Vec<f64>,
+    /// The connections of other types, and the values read from them.
+    others: Vec<Connection>,
+    other_values: Vec<Value>,
+    /// The Real connections that carry derivatives when [`System::input_derivatives`] is on
+    /// (read at each run, since it can be switched between runs), and their rates.
+    rated: Vec<Connection>,
+    rates: Vec<f64>,
+}
+
+impl Transfer {
+    /// Plans the transfer of `connections` (indices into `system.connections`), in their order
+    /// within each component's batch.
+    pub fn new(system: &System, connections: &[usize]) -> Transfer {
+        let real = |v: &Variable| v.base_type == BaseType::Real;
+        let (reals, others): (Vec<Connection>, Vec<Connection>) =
+            connections.iter().map(|&i| system.connections[i]).partition(|c| real(&c.from) && real(&c.to));
+        let (mut gets, mut get_refs) = (Vec::new(), Vec::new());
+        // Each connection's place in `got`: an output feeding several inputs is read once.
+        let mut slot = vec![0; reals.len()];
+        for group in by_component(&reals, |c| c.from) {
+            let first = get_refs.len();
+            for &k in &group {
+                let vr = reals[k].from.value_reference;
+                slot[k] = match get_refs[first..].iter().position(|&r| r == vr) {
+                    Some(at) => first + at,
+                    None => {
+                        get_refs.push(vr);
+                        get_refs.len() - 1
+                    }
+                };
+            }
+            gets.push(Batch { component: reals[group[0]].from.component, range: (first, get_refs.len()) });
+        }
+        let (mut sets, mut set_refs, mut put_from) = (Vec::new(), Vec::new(), Vec::new());
+        for group in by_component(&reals, |c| c.to) {
+            let first = set_refs.len();
+            set_refs.extend(group.iter().map(|&k| reals[k].to.value_reference));
+            put_from.extend(group.iter().map(|&k| slot[k]));
+            sets.push(Batch { component: reals[group[0]].to.component, range: (first, set_refs.len()) });
+        }
+        Transfer {
+            got: vec![0.0; get_refs.len()],
+            put: vec![0.0; set_refs.len()],
+            gets,
+            get_refs,
+            sets,
+            set_refs,
+            put_from,
+            rated: reals.iter().copied().filter(|c| c.derivatives).collect(),
+            rates: Vec::new(),
+            other_values: Vec::with_capacity(others.len()),
+            others,
         }
     }
-    Ok(())
+
+    /// Passes the values (and rates) of the planned connections.
+    pub fn run(&mut self, system: &mut System) -> Result<()> {
+        let derivatives = system.input_derivatives && !self.rated.is_empty();
+        for b in &self.gets {
+            let c = &mut system.components[b.component];
+            let (from, to) = b.range;
+            c.instance
+                .get_real(&self.get_refs[from..to], &mut self.got[from..to])
+                .within(|| format!("component '{}'", c.name))?;
+        }
+        self.other_values.clear();
+        for c in &self.others {
+            self.other_values.push(system.read(&c.from)?);
+        }
+        self.rates.clear();
+        if derivatives {
+            for c in &self.rated {
+                self.rates.push(system.read_rate(&c.from)?);
+            }
+        }
+        for (x, &from) in self.put.iter_mut().zip(&self.put_from) {
+            *x = self.got[from];
+        }
+        for b in &self.sets {
+            let c = &mut system.components[b.component];
+            let (from, to) = b.range;
+            c.instance
+                .set_real(&self.set_refs[from..to], &self.put[from..to])
+                .within(|| format!("component '{}'", c.name))?;
+        }
+        for (c, value) in self.others.iter().zip(&self.other_values) {
+            system.write(&c.to, value)?;
+        }
+        for (c, &rate) in self.rated.iter().zip(&self.rates) {
+            system.write_rate(&c.to, rate)?;
+        }
+        Ok(())
+    }
+}
+
+/// The indices of `connections` grouped by the component at their `end`, components in index
+/// order, connections in their order within each group (the sort is stable).
+fn by_component(connections: &[Connection], end: fn(&Connection) -> Variable) -> Vec<Vec<usize>> {
+    let mut order: Vec<usize> = (0..connections.len()).collect();
+    order.sort_by_key(|&k| end(&connections[k]).component);
+    let component = |k: &usize| end(&connections[*k]).component;
+    order.chunk_by(|a, b| component(a) == component(b)).map(<[usize]>::to_vec).collect()
 }
 
 /// Steps one component from t to t + h. A component that discards the step must ask to
@@ -295,4 +422,35 @@ fn connection_order(system: &System) -> Vec<usize> {
         }
     }
     order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_transfer_reads_each_output_once_and_calls_each_component_once_per_direction() {
+        let v = |component, value_reference, base_type| Variable { component, value_reference, base_type };
+        let real = |component, value_reference| v(component, value_reference, BaseType::Real);
+        let connection = |from, to, derivatives| Connection { from, to, derivatives };
+        let system = System {
+            connections: vec![
+                connection(real(0, 1), real(1, 10), false),
+                connection(real(0, 1), real(2, 10), false),
+                connection(real(2, 2), real(1, 11), true),
+                connection(v(0, 3, BaseType::Integer), v(1, 12, BaseType::Integer), false),
+                connection(real(0, 4), real(1, 13), false),
+            ],
+            ..crate::master::tests::empty(0.0)
+        };
+        let t = Transfer::new(&system, &[0, 1, 2, 3, 4]);
+        let batches = |b: &[Batch]| b.iter().map(|b| (b.component, b.range)).collect::<Vec<_>>();
+        assert_eq!(batches(&t.gets), [(0, (0, 2)), (2, (2, 3))]);
+        assert_eq!(t.get_refs, [1, 4, 2], "p0's output 1 feeds two inputs and is read once");
+        assert_eq!(batches(&t.sets), [(1, (0, 3)), (2, (3, 4))]);
+        assert_eq!(t.set_refs, [10, 11, 13, 10]);
+        assert_eq!(t.put_from, [0, 2, 1, 0]);
+        assert_eq!(t.others, [system.connections[3]], "an Integer connection goes as a Value");
+        assert_eq!(t.rated, [system.connections[2]]);
+    }
 }

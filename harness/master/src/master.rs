@@ -7,7 +7,7 @@
 //! propagated through the connections in initialization mode, one pass per component as
 //! libcosim does.
 
-use crate::algorithm::{Algorithm, Ended, transfer};
+use crate::algorithm::{Algorithm, Ended, Transfer};
 use crate::error::{Result, Within, fail};
 use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
@@ -115,11 +115,12 @@ impl<'s> Master<'s> {
             c.instance.enter_initialization_mode().within(|| format!("component '{}'", c.name))?;
         }
         let all: Vec<usize> = (0..self.system.connections.len()).collect();
+        let mut all = Transfer::new(self.system, &all);
         // Output derivatives exist only once a step can be taken (FMI 2.0 section 4.2.4): the
         // initial values pass alone.
         let derivatives = std::mem::replace(&mut self.system.input_derivatives, false);
         for _ in 0..self.system.components.len() {
-            transfer(self.system, &all)?;
+            all.run(self.system)?;
         }
         self.system.input_derivatives = derivatives;
         for c in &mut self.system.components {
@@ -221,11 +222,13 @@ impl<'s> Master<'s> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::algorithm::{GaussSeidel, Jacobi};
 
-    fn empty(start_time: f64) -> System {
+    /// A system of no components starting at `start_time`, for the tests of the master and its
+    /// algorithms.
+    pub(crate) fn empty(start_time: f64) -> System {
         System {
             name: "empty".into(),
             components: Vec::new(),

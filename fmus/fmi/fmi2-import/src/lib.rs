@@ -329,11 +329,20 @@ impl Instance {
 
     /// The call's status as a result: fmi2OK and fmi2Warning (the call did what it should and
     /// logged why it warns) are success, anything else an error with the log.
+    // Inlined, with the error built out of line: it follows every get, set and step, and a
+    // master's step loop is mostly these calls.
+    #[inline]
     pub fn check(&self, function: &'static str, s: Fmi2Status) -> Result<Fmi2Status, CallError> {
         match s {
             status::OK | status::WARNING => Ok(s),
-            _ => Err(CallError { instance: self.name.clone(), function, status: s, log: self.log.take() }),
+            _ => Err(self.failed(function, s)),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn failed(&self, function: &'static str, s: Fmi2Status) -> CallError {
+        CallError { instance: self.name.clone(), function, status: s, log: self.log.take() }
     }
 
     /// `fmi2SetupExperiment`, with no tolerance.
@@ -381,6 +390,7 @@ impl Instance {
     }
 
     /// `fmi2GetReal` of `vr` into `out`.
+    #[inline]
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<(), CallError> {
         assert_eq!(vr.len(), out.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
@@ -389,6 +399,7 @@ impl Instance {
     }
 
     /// `fmi2SetReal` of `vr` to `values`.
+    #[inline]
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), CallError> {
         assert_eq!(vr.len(), values.len(), "one value per reference");
         // SAFETY: both arrays hold vr.len() elements.
@@ -506,6 +517,7 @@ impl Instance {
     }
 
     /// `fmi2DoStep` from `time` by `step`; returns fmi2OK or fmi2Warning, an error otherwise.
+    #[inline]
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<Fmi2Status, CallError> {
         // SAFETY: valid component.
         let s = unsafe { (self.lib.functions.do_step)(self.component, time, step, FMI2_TRUE) };
