@@ -4,9 +4,12 @@
   modelName="AcquisitionCamera"
   guid="{8a4e2c17-5b39-4d0e-b6f2-91c7e3a05d28}"
   description="Acquisition sensor of one transceiver: integration windows, SNR (paper Eq. SNR), latched detection, centroid"
-  author="lisa-acq"
+  author="The lisa-acq developers"
   version="0.1.0"
+  copyright="Copyright 2026 The lisa-acq developers"
+  license="MIT"
   generationTool="lisa-acq"
+  generationDateAndTime="2026-12-18T00:00:00Z"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 

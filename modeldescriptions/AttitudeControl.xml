@@ -4,9 +4,12 @@
   modelName="AttitudeControl"
   guid="{3d0f6a8e-9b2c-4f51-8e7a-5c1d2b9f0a64}"
   description="Closed-loop platform attitude control of two independent axes and the inertial jitter it leaves (star-tracker and thruster noise)"
-  author="lisa-acq"
+  author="The lisa-acq developers"
   version="0.1.0"
+  copyright="Copyright 2026 The lisa-acq developers"
+  license="MIT"
   generationTool="lisa-acq"
+  generationDateAndTime="2026-12-18T00:00:00Z"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
@@ -31,7 +34,6 @@
     <Unit name="N.m/sqrt(Hz)"/>
     <Unit name="rad"><BaseUnit rad="1"/><DisplayUnit name="urad" factor="1e6"/><DisplayUnit name="deg" factor="57.29577951308232"/></Unit>
     <Unit name="rad/s"><BaseUnit rad="1" s="-1"/><DisplayUnit name="urad/s" factor="1e6"/></Unit>
-    <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
 
   <LogCategories>

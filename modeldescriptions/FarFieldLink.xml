@@ -4,9 +4,12 @@
   modelName="FarFieldLink"
   guid="{6c1b9a52-3f0e-4d7a-9a41-2f5d8c0e7b13}"
   description="One direction of one LISA arm: truncated-Gaussian far field, power budget to the acquisition sensor, light-time delay"
-  author="lisa-acq"
+  author="The lisa-acq developers"
   version="0.1.0"
+  copyright="Copyright 2026 The lisa-acq developers"
+  license="MIT"
   generationTool="lisa-acq"
+  generationDateAndTime="2026-12-18T00:00:00Z"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 

@@ -4,9 +4,12 @@
   modelName="IfpMirror"
   guid="{c5b27e90-1d4a-4f63-a8e5-3b9d60f2c471}"
   description="In-field pointing mirror of one transceiver: Archimedean search spiral at constant speed, re-pointing to the measured direction"
-  author="lisa-acq"
+  author="The lisa-acq developers"
   version="0.1.0"
+  copyright="Copyright 2026 The lisa-acq developers"
+  license="MIT"
   generationTool="lisa-acq"
+  generationDateAndTime="2026-12-18T00:00:00Z"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
