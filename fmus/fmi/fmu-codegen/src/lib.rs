@@ -4,6 +4,8 @@
 //! inconsistent fails the build with every problem named.
 
 #![forbid(unsafe_code)]
+pub mod fmi3;
+
 use model_description::{BaseType, ModelDescription, ScalarVariable, Start};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -14,7 +16,8 @@ const REQUIRED_CATEGORIES: [&str; 2] = ["logStatusError", "logCalls"];
 /// Generates `$OUT_DIR/variables.rs` for the model `model_identifier` from
 /// `modeldescriptions/<model_identifier>.xml`: the variables struct, its start values, the
 /// value-reference constants, the table the export layer checks calls against, and the files
-/// packaging puts into the `.fmu`. Called from a build script; a description that breaks a rule
+/// packaging puts into the `.fmu`, with the FMI 3.0 description derived from the FMI 2.0 one
+/// ([`fmi3`]) in `$OUT_DIR/modelDescription3.xml`. Called from a build script; a description that breaks a rule
 /// of the standard or of this project panics with every problem named, which fails the build.
 pub fn variables(model_identifier: &str) {
     // The descriptions live at the workspace root, beside the FMUs' documentation fragments.
@@ -44,7 +47,17 @@ pub fn variables(model_identifier: &str) {
     writeln!(code, "/// The cdylib cargo builds for the model crate, named after the identifier in snake case.")
         .unwrap();
     writeln!(code, "pub const LIBRARY: &str = \"lib{}.so\";", snake_case(model_identifier)).unwrap();
+    writeln!(code, "/// The FMI 3.0 modelDescription.xml, derived from `modeldescriptions/{model_identifier}.xml`.")
+        .unwrap();
+    writeln!(
+        code,
+        "pub const MODEL_DESCRIPTION_3: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/modelDescription3.xml\"));"
+    )
+    .unwrap();
+    writeln!(code, "/// The value reference of the independent variable `time` in the FMI 3.0 description.").unwrap();
+    writeln!(code, "pub const TIME_VALUE_REFERENCE_3: u32 = {};", fmi3::independent_value_reference(&md)).unwrap();
     let out = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
+    std::fs::write(out.join("modelDescription3.xml"), fmi3::model_description(&md)).expect("write FMI 3.0 description");
     std::fs::write(out.join("variables.rs"), code).expect("write generated code");
 }
 

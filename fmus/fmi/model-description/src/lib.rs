@@ -85,9 +85,18 @@ pub struct ModelDescription {
     /// Its `version` attribute.
     #[serde(rename = "@version", default)]
     pub version: Option<String>,
+    /// Its `copyright` attribute.
+    #[serde(rename = "@copyright", default)]
+    pub copyright: Option<String>,
+    /// Its `license` attribute.
+    #[serde(rename = "@license", default)]
+    pub license: Option<String>,
     /// Its `generationTool` attribute.
     #[serde(rename = "@generationTool", default)]
     pub generation_tool: Option<String>,
+    /// Its `generationDateAndTime` attribute.
+    #[serde(rename = "@generationDateAndTime", default)]
+    pub generation_date_and_time: Option<String>,
     /// Its `variableNamingConvention` attribute.
     #[serde(rename = "@variableNamingConvention", default)]
     pub variable_naming_convention: Option<String>,
@@ -249,12 +258,56 @@ pub struct TypeDefinitions {
     pub simple_types: Vec<SimpleType>,
 }
 
-/// The `<SimpleType>` element.
+/// The `<SimpleType>` element: a name and exactly one type element, whose attributes are the
+/// defaults of the variables declared with it.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SimpleType {
     /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `description` attribute.
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+    /// Its `<Real>` child element (without `declaredType`, `start` and `derivative`).
+    #[serde(rename = "Real", default)]
+    pub real: Option<RealType>,
+    /// Its `<Integer>` child element (without `declaredType` and `start`).
+    #[serde(rename = "Integer", default)]
+    pub integer: Option<IntegerType>,
+    /// Its `<Boolean>` child element.
+    #[serde(rename = "Boolean", default)]
+    pub boolean: Option<BooleanType>,
+    /// Its `<String>` child element.
+    #[serde(rename = "String", default)]
+    pub string: Option<StringType>,
+    /// Its `<Enumeration>` child element.
+    #[serde(rename = "Enumeration", default)]
+    pub enumeration: Option<EnumerationType>,
+}
+
+/// The `<Enumeration>` of a `<SimpleType>`: its items.
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct EnumerationType {
+    /// Its `quantity` attribute.
+    #[serde(rename = "@quantity", default)]
+    pub quantity: Option<String>,
+    /// Its `<Item>` child elements.
+    #[serde(rename = "Item", default)]
+    pub items: Vec<Item>,
+}
+
+/// The `<Item>` element of an enumeration type.
+#[derive(Debug, Clone, Deserialize)]
+pub struct Item {
+    /// Its `name` attribute.
+    #[serde(rename = "@name")]
+    pub name: String,
+    /// Its `value` attribute.
+    #[serde(rename = "@value")]
+    pub value: i32,
+    /// Its `description` attribute.
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
 }
 
 /// The `<LogCategories>` element.
@@ -353,6 +406,9 @@ pub struct RealType {
     /// Its `declaredType` attribute.
     #[serde(rename = "@declaredType", default)]
     pub declared_type: Option<String>,
+    /// Its `quantity` attribute.
+    #[serde(rename = "@quantity", default)]
+    pub quantity: Option<String>,
     /// Its `unit` attribute.
     #[serde(rename = "@unit", default)]
     pub unit: Option<String>,
@@ -365,6 +421,12 @@ pub struct RealType {
     /// Its `max` attribute.
     #[serde(rename = "@max", default)]
     pub max: Option<f64>,
+    /// Its `relativeQuantity` attribute.
+    #[serde(rename = "@relativeQuantity", default)]
+    pub relative_quantity: Option<bool>,
+    /// Its `unbounded` attribute.
+    #[serde(rename = "@unbounded", default)]
+    pub unbounded: Option<bool>,
     /// Its `nominal` attribute.
     #[serde(rename = "@nominal", default)]
     pub nominal: Option<f64>,
@@ -382,6 +444,9 @@ pub struct IntegerType {
     /// Its `declaredType` attribute.
     #[serde(rename = "@declaredType", default)]
     pub declared_type: Option<String>,
+    /// Its `quantity` attribute.
+    #[serde(rename = "@quantity", default)]
+    pub quantity: Option<String>,
     /// Its `min` attribute.
     #[serde(rename = "@min", default)]
     pub min: Option<i32>,
@@ -396,6 +461,9 @@ pub struct IntegerType {
 /// The `<BooleanType>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct BooleanType {
+    /// Its `declaredType` attribute.
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
     /// Its `start` attribute.
     #[serde(rename = "@start", default)]
     pub start: Option<bool>,
@@ -404,6 +472,9 @@ pub struct BooleanType {
 /// The `<StringType>` element.
 #[derive(Debug, Clone, Default, Deserialize)]
 pub struct StringType {
+    /// Its `declaredType` attribute.
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
     /// Its `start` attribute.
     #[serde(rename = "@start", default)]
     pub start: Option<String>,
