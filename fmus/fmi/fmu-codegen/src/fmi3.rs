@@ -177,8 +177,10 @@ pub fn model_description(md: &ModelDescription) -> String {
             .attr("providesIntermediateUpdate", false)
             .attr("hasEventMode", false),
     );
+    let implicit_time = !md.variables().iter().any(|v| v.causality == Causality::Independent);
+    let has_seconds = md.unit_definitions.iter().flat_map(|u| &u.units).any(|u| u.name == "s");
     let units = md.unit_definitions.iter().flat_map(|u| &u.units);
-    let units: Vec<Element> = units
+    let mut units: Vec<Element> = units
         .map(|u| {
             let base = u.base_unit.as_ref().map(|b| {
                 let exponents = [
@@ -207,6 +209,11 @@ pub fn model_description(md: &ModelDescription) -> String {
             Element::new("Unit").attr("name", &u.name).children(base).children(display)
         })
         .collect();
+    // The independent variable written below is in seconds, a unit the FMI 2.0 description need
+    // not define when none of its own variables uses it.
+    if implicit_time && !has_seconds {
+        units.push(Element::new("Unit").attr("name", "s").child(Element::new("BaseUnit").attr("s", 1)));
+    }
     if !units.is_empty() {
         root = root.child(Element::new("UnitDefinitions").children(units));
     }
@@ -233,12 +240,11 @@ pub fn model_description(md: &ModelDescription) -> String {
         );
     }
     let mut variables: Vec<Element> = vars.iter().map(|v| variable(v, &vr)).collect();
-    if !vars.iter().any(|v| v.causality == Causality::Independent) {
+    if implicit_time {
         assert!(
             md.variable("time").is_none(),
             "a variable is called 'time' but is not the independent variable, which FMI 3.0 needs declared (FMI 2.0 calls the implicit one 'time')"
         );
-        let has_seconds = md.unit_definitions.iter().flat_map(|u| &u.units).any(|u| u.name == "s");
         variables.push(
             Element::new("Float64")
                 .attr("name", "time")
@@ -246,7 +252,7 @@ pub fn model_description(md: &ModelDescription) -> String {
                 .attr("description", "Simulation time: the independent variable, implicit in the FMI 2.0 description")
                 .attr("causality", "independent")
                 .attr("variability", "continuous")
-                .opt("unit", has_seconds.then_some("s")),
+                .attr("unit", "s"),
         );
     }
     root = root.child(Element::new("ModelVariables").children(variables));

@@ -87,6 +87,16 @@ fn project_rules(md: &ModelDescription, file: &Path) -> Vec<String> {
             p.push(format!("Real variable '{}' has no unit (write unit=\"1\" for a ratio)", v.name));
         }
     }
+    // A unit no variable uses is one a reader looks for and never finds (tool vendors flag it).
+    let variable_units = md.variables().iter().filter_map(|v| v.real.as_ref()?.unit.as_deref());
+    let type_units =
+        md.type_definitions.iter().flat_map(|t| &t.simple_types).filter_map(|t| t.real.as_ref()?.unit.as_deref());
+    let used: Vec<&str> = variable_units.chain(type_units).collect();
+    for u in md.unit_definitions.iter().flat_map(|u| &u.units) {
+        if !used.contains(&u.name.as_str()) {
+            p.push(format!("unit '{}' is defined but used by no variable or type", u.name));
+        }
+    }
     let categories: Vec<&str> =
         md.log_categories.iter().flat_map(|c| c.categories.iter().map(|c| c.name.as_str())).collect();
     for c in REQUIRED_CATEGORIES {

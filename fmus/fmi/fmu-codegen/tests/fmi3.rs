@@ -152,7 +152,15 @@ fn check(xml_2: &str, xml_3: &str) {
 
     // Units, with their BaseUnit and DisplayUnits, log categories and the default experiment.
     let units_2: Vec<&Node> = two.all("UnitDefinitions").flat_map(|u| u.all("Unit")).collect();
-    let units_3: Vec<&Node> = three.all("UnitDefinitions").flat_map(|u| u.all("Unit")).collect();
+    let mut units_3: Vec<&Node> = three.all("UnitDefinitions").flat_map(|u| u.all("Unit")).collect();
+    // The seconds of the independent variable FMI 3.0 declares, added where FMI 2.0 needs none.
+    let mut scalars_2 = two.one("ModelVariables").unwrap().all("ScalarVariable");
+    let implicit_time = scalars_2.all(|v| v.get("causality") != Some("independent"));
+    if implicit_time && units_2.iter().all(|u| u.get("name") != Some("s")) {
+        let added = units_3.pop().expect("the unit s");
+        assert_eq!(added.get("name"), Some("s"), "{id}: the unit of time added last");
+        assert_eq!(added.one("BaseUnit").and_then(|b| b.get("s")), Some("1"), "{id}: s is a second");
+    }
     assert_eq!(units_2.len(), units_3.len(), "{id}: units");
     for (u2, u3) in units_2.iter().zip(&units_3) {
         let what = format!("{id} unit {:?}", u2.get("name"));
