@@ -27,11 +27,12 @@ LAYERS = [
 ]
 
 # What each FMU computes with, beside its own crates and the FMI export layer.
+# `units` holds the parameter error every physics crate refuses with.
 FMU_PHYSICS = {
-    "far-field-link": {"far-field", "bounded-cache"},
-    "attitude-control": {"attitude", "bounded-cache"},
-    "acquisition-camera": {"detector"},
-    "ifp-mirror": {"scan"},
+    "far-field-link": {"far-field", "bounded-cache", "units"},
+    "attitude-control": {"attitude", "bounded-cache", "units"},
+    "acquisition-camera": {"detector", "units"},
+    "ifp-mirror": {"scan", "units"},
 }
 EXPORT_LAYER = {"fmi2-export", "fmi2-ffi", "fmi2-variable-kinds"}
 XML_PARSERS = {"quick-xml", "xml-rs", "roxmltree", "xmlparser", "minidom", "model-description"}

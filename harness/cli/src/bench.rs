@@ -54,9 +54,9 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     println!("Side-by-side timings on one thread; the ratio is the first way's time over the second's.\n");
 
     // 1. The attitude between grid points, as AttitudeControl and the HSM output it.
-    let config = attitude_control::Variables::default().jitter_config().map_err(anyhow::Error::msg)?;
-    let dynamics = AxisDynamics::new(&config.controller).map_err(anyhow::Error::msg)?;
-    let jitter = Jitter::new(&config, 0.0).map_err(anyhow::Error::msg)?;
+    let config = attitude_control::Variables::default().jitter_config()?;
+    let dynamics = AxisDynamics::new(&config.controller)?;
+    let jitter = Jitter::new(&config, 0.0)?;
     let offsets: Vec<f64> = (1..=1000).map(|k| k as f64 * 0.999e-5).collect();
     let x = SVector::<f64, 5>::from_element(1e-6);
     let u = SVector::<f64, 2>::from_element(1e-7);

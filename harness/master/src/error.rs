@@ -85,6 +85,13 @@ fn prefix(context: &str) -> String {
     if context.is_empty() { String::new() } else { format!("{context}: ") }
 }
 
+/// A binary that does not load is the FMU's fault: [`Error::Fmu`].
+impl From<fmi2_import::LoadError> for Error {
+    fn from(e: fmi2_import::LoadError) -> Error {
+        Error::Fmu(e.to_string())
+    }
+}
+
 impl From<model_description::TypeElements> for Error {
     fn from(e: model_description::TypeElements) -> Error {
         Error::Fmu(e.to_string())

@@ -2,7 +2,7 @@
 //! when the importer has checked everything else too, load its linux64 binary.
 
 use crate::archive::{Limits, Unpacked, unpack};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Within};
 use fmi2_import::{Instance, Library};
 use model_description::{Breach, ModelDescription, ScalarVariable};
 use std::path::{Path, PathBuf};
@@ -93,7 +93,7 @@ impl Fmu {
         if self.library.get().is_some() {
             return Ok(());
         }
-        let library = Library::open(&self.binary).map_err(|e| Error::Fmu(format!("{}: {e}", self.shown)))?;
+        let library = Library::open(&self.binary).within(|| &self.shown)?;
         let (version, platform) = (library.version(), library.types_platform());
         if version != "2.0" || platform != "default" {
             return Err(Error::Fmu(format!(

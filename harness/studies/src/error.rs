@@ -99,6 +99,27 @@ impl From<fmi2_import::CallError> for Error {
     }
 }
 
+/// A binary that does not load is the FMU's fault: [`master::Error::Fmu`].
+impl From<fmi2_import::LoadError> for Error {
+    fn from(e: fmi2_import::LoadError) -> Error {
+        Error::Master(e.into())
+    }
+}
+
+/// The physics refuses a parameter: [`Error::Model`].
+impl From<units::InvalidParameter> for Error {
+    fn from(e: units::InvalidParameter) -> Error {
+        Error::Model(e.to_string())
+    }
+}
+
+/// The Hard Sphere Model refuses its jitter: [`Error::Model`].
+impl From<acquisition::hsm::ScanError> for Error {
+    fn from(e: acquisition::hsm::ScanError) -> Error {
+        Error::Model(e.to_string())
+    }
+}
+
 impl From<serde_json::Error> for Error {
     fn from(e: serde_json::Error) -> Error {
         Error::Study(format!("cannot encode the results as JSON: {e}"))

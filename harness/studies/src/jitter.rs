@@ -64,9 +64,7 @@ pub fn measure(fmu: &Path, controller: PaperController, duration: f64, seed: i32
     ];
     let mut system = System::single(fmu, &settings, master::Conformance::Strict)?;
     let (vx, vy) = (system.variable("AttitudeControl.att_x")?, system.variable("AttitudeControl.att_y")?);
-    let config = Variables { controller: controller.fmu_value(), ..Variables::default() }
-        .jitter_config()
-        .map_err(Error::Model)?;
+    let config = Variables { controller: controller.fmu_value(), ..Variables::default() }.jitter_config()?;
     let mut m = Master::new(&mut system, Jacobi::boxed(), 1.0 / SAMPLE_RATE)?;
     let n = m.stop_at(duration)? as usize;
     m.initialize()?;

@@ -34,8 +34,7 @@ pub fn rows(lib_dir: &Path) -> Result<Vec<Row>> {
             .map(|v| v.value_reference)
             .ok_or_else(|| Error::Study(format!("FarFieldLink has no variable {name}")))
     };
-    let lib =
-        std::sync::Arc::new(Library::open(&lib_dir.join(far_field_link_variables::LIBRARY)).map_err(Error::Model)?);
+    let lib = std::sync::Arc::new(Library::open(&lib_dir.join(far_field_link_variables::LIBRARY))?);
     let read = |start: &[(u32, f64)], names: &[&str]| -> Result<Vec<f64>> {
         let mut i = Instance::new(lib.clone(), "link_report", &md.guid, "", false)?;
         i.setup_experiment(0.0, None)?;

@@ -33,7 +33,7 @@ impl Sensor {
         let geometry = link.geometry();
         Ok(Sensor {
             far_field: FarField::new(geometry),
-            detector: camera.detector().map_err(Error::Model)?,
+            detector: camera.detector()?,
             peak_power: link.power_chain().sensor_peak_power(&geometry),
             snr_threshold: camera.snr_threshold,
         })

@@ -111,7 +111,7 @@ impl ScanSetup {
     }
 
     fn scan(&self, detection: Detection, receiver: [f64; 2], jitter: &RadialJitter, seed: u64) -> Result<ScanRecord> {
-        let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed).map_err(Error::Model)?;
+        let pass = scan_once(&self.spiral(), detection, receiver, jitter, seed)?;
         Ok(self.record(receiver, pass.time))
     }
 
@@ -138,7 +138,7 @@ impl ScanSetup {
 
     fn jitter_config(&self) -> Result<JitterConfig> {
         let v = attitude_control::Variables { controller: self.controller.fmu_value(), ..Default::default() };
-        v.jitter_config().map_err(Error::Model)
+        Ok(v.jitter_config()?)
     }
 }
 

@@ -8,6 +8,18 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use scan::{Near, Spiral};
 use std::f64::consts::PI;
+use units::InvalidParameter;
+
+/// Why [`scan_once`] cannot scan.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ScanError {
+    /// The platform jitter's configuration is refused.
+    #[error(transparent)]
+    Jitter(#[from] attitude::Error),
+    /// The frozen jitter's sigma is not finite.
+    #[error(transparent)]
+    Parameter(#[from] InvalidParameter),
+}
 
 /// Where the radial jitter comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,7 +96,7 @@ pub fn scan_once(
     receiver: [f64; 2],
     jitter: &RadialJitter,
     seed: u64,
-) -> Result<Pass, String> {
+) -> Result<Pass, ScanError> {
     let (dt, per_window, reach) = match detection {
         Detection::Sphere { dt, rd } => (dt, 1, rd),
         Detection::Window { window, samples, reach, .. } => (window / samples as f64, samples as u64, reach),
@@ -154,10 +166,11 @@ pub fn scan_once(
 
 /// The frozen offset of pass `pass` (from -1 on) of the run with `seed`: its own ChaCha8 position,
 /// so that a pass's offset does not depend on which passes were evaluated before it.
-fn pass_offset(seed: u64, pass: i64, sigma: f64) -> Result<f64, String> {
+fn pass_offset(seed: u64, pass: i64, sigma: f64) -> Result<f64, InvalidParameter> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_word_pos((pass + 1) as u128 * 16);
-    Ok(Normal::new(0.0, sigma).map_err(|e| e.to_string())?.sample(&mut rng))
+    let normal = Normal::new(0.0, sigma).map_err(|_| InvalidParameter::new("sigma", "be finite", sigma))?;
+    Ok(normal.sample(&mut rng))
 }
 
 /// The probability that the HSM with jitter frozen per pass misses the receiver at `receiver`,

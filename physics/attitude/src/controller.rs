@@ -6,6 +6,7 @@
 //! cross over at 35 mHz (K_low) and 151 mHz (K_mid) with 53.5 and 69 degrees of phase margin;
 //! the paper's "50 mHz" and "250 mHz" name the designs, not these frequencies.
 
+use crate::Error;
 use nalgebra::{Complex, Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -52,13 +53,10 @@ impl Controller {
     }
 
     /// Its controllable canonical form; refuses a non-proper or non-finite transfer function.
-    pub fn state_space(&self) -> Result<StateSpace, String> {
+    pub fn state_space(&self) -> Result<StateSpace, Error> {
         let d3 = self.den[0];
         if d3 == 0.0 || !self.num.iter().chain(&self.den).all(|c| c.is_finite()) {
-            return Err(format!(
-                "controller denominator must be third order with finite coefficients, got {:?} / {:?}",
-                self.num, self.den
-            ));
+            return Err(Error::ImproperController { num: self.num, den: self.den });
         }
         let a: Vec<f64> = self.den.iter().map(|c| c / d3).collect();
         let b: Vec<f64> = self.num.iter().map(|c| c / d3).collect();
@@ -151,6 +149,6 @@ mod tests {
     #[test]
     fn a_zero_leading_denominator_is_refused() {
         let k = Controller { num: [0.0, 1.0, 1.0, 1.0], den: [0.0, 1.0, 1.0, 1.0] };
-        assert!(k.state_space().unwrap_err().contains("third order"));
+        assert!(k.state_space().unwrap_err().to_string().contains("third order"));
     }
 }

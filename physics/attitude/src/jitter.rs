@@ -35,6 +35,7 @@
 //! propagated step by step on the internal grid from the first torque on (linear in time, but
 //! only while torques have acted).
 
+use crate::Error;
 use crate::controller::Controller;
 use nalgebra::{Const, DVector, Dyn, OMatrix, SMatrix, SVector};
 use rand::{Rng, SeedableRng};
@@ -42,6 +43,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
+use units::InvalidParameter;
 
 type State = SVector<f64, 5>;
 type Transition = SMatrix<f64, 5, 5>;
@@ -106,32 +108,21 @@ pub struct JitterConfig {
 
 impl JitterConfig {
     /// Refuses values outside their physical ranges, naming the first one.
-    pub fn check(&self) -> Result<(), String> {
-        for (name, x, positive) in [
-            ("str_noise", self.str_noise, false),
-            ("str_rate", self.str_rate, true),
-            ("torque_noise_asd", self.torque_noise_asd, false),
-            ("inertia", self.inertia, true),
-            ("internal_rate", self.internal_rate, true),
-        ] {
-            let ok = x.is_finite() && if positive { x > 0.0 } else { x >= 0.0 };
-            if !ok {
-                let what = if positive { "positive" } else { "non-negative" };
-                return Err(format!("{name} must be {what} and finite, got {x}"));
-            }
-        }
+    pub fn check(&self) -> Result<(), Error> {
+        InvalidParameter::check_non_negative("str_noise", self.str_noise)?;
+        InvalidParameter::check_positive("str_rate", self.str_rate)?;
+        InvalidParameter::check_non_negative("torque_noise_asd", self.torque_noise_asd)?;
+        InvalidParameter::check_positive("inertia", self.inertia)?;
+        InvalidParameter::check_positive("internal_rate", self.internal_rate)?;
         self.substeps().map(drop)
     }
 
     /// Internal steps per star-tracker sample.
-    pub fn substeps(&self) -> Result<u64, String> {
+    pub fn substeps(&self) -> Result<u64, Error> {
         let ratio = self.internal_rate / self.str_rate;
         let n = ratio.round();
         if !(1.0..=MAX_SUBSTEPS as f64).contains(&n) || (ratio - n).abs() > 1e-9 * ratio {
-            return Err(format!(
-                "internal_rate {} Hz must be an integer multiple of str_rate {} Hz, at most {MAX_SUBSTEPS} times it",
-                self.internal_rate, self.str_rate
-            ));
+            return Err(Error::Substeps { internal_rate: self.internal_rate, str_rate: self.str_rate });
         }
         Ok(n as u64)
     }
@@ -149,7 +140,7 @@ pub struct AxisDynamics {
 
 impl AxisDynamics {
     /// The loop of the double-integrator plant closed by `k`.
-    pub fn new(k: &Controller) -> Result<AxisDynamics, String> {
+    pub fn new(k: &Controller) -> Result<AxisDynamics, Error> {
         let ss = k.state_space()?;
         let mut a = Transition::zeros();
         a[(0, 1)] = 1.0;
@@ -270,20 +261,17 @@ bounded_cache::bounded_cache! {
 
 impl Tables {
     /// The tables of `config` (its seed aside), built once per configuration and process.
-    fn of(config: &JitterConfig) -> Result<Arc<Tables>, String> {
+    fn of(config: &JitterConfig) -> Result<Arc<Tables>, Error> {
         BUILT.get_or_try_insert_with(JitterConfig { seed: 0, ..*config }, |key| Tables::new(key).map(Arc::new))
     }
 
-    fn new(config: &JitterConfig) -> Result<Tables, String> {
+    fn new(config: &JitterConfig) -> Result<Tables, Error> {
         config.check()?;
         let substeps = config.substeps()?;
         let dynamics = AxisDynamics::new(&config.controller)?;
         let radius = dynamics.sampled_spectral_radius(1.0 / config.str_rate);
         if radius.is_nan() || radius >= 1.0 {
-            return Err(format!(
-                "the controller does not stabilise the loop sampled at {} Hz (spectral radius {radius:.4})",
-                config.str_rate
-            ));
+            return Err(Error::Unstable { str_rate: config.str_rate, spectral_radius: radius });
         }
         let dt = 1.0 / config.internal_rate;
         let (phi, gamma) = dynamics.discretize(dt);
@@ -585,7 +573,7 @@ struct Evaluation {
 }
 
 impl Evaluation {
-    fn new(config: &JitterConfig) -> Result<Evaluation, String> {
+    fn new(config: &JitterConfig) -> Result<Evaluation, Error> {
         let tables = Tables::of(config)?;
         let (noise, cursor) = (Noise::new(config.seed, tables.unit_g.ncols()), Cursor::new(&tables));
         Ok(Evaluation { tables, noise, cursors: [cursor.clone(), cursor] })
@@ -614,7 +602,7 @@ pub struct Jitter {
 
 impl Jitter {
     /// Checks the configuration and starts the stationary jitter at `start`.
-    pub fn new(config: &JitterConfig, start: f64) -> Result<Jitter, String> {
+    pub fn new(config: &JitterConfig, start: f64) -> Result<Jitter, Error> {
         let mut evaluation = Evaluation::new(config)?;
         evaluation.enter(0);
         let cell = OnceLock::new();
@@ -793,7 +781,21 @@ mod tests {
     fn an_unstable_controller_is_refused() {
         let mut c = config(Controller::LOW);
         c.controller.num = [0.0, -309.0, -508.4, -87.1];
-        assert!(Jitter::new(&c, 0.0).unwrap_err().contains("does not stabilise"));
+        assert!(matches!(Jitter::new(&c, 0.0), Err(Error::Unstable { .. })));
+        assert!(Jitter::new(&c, 0.0).unwrap_err().to_string().contains("does not stabilise"));
+    }
+
+    #[test]
+    fn a_configuration_out_of_range_is_refused_naming_what() {
+        let c = config(Controller::LOW);
+        let e = JitterConfig { inertia: 0.0, ..c }.check().unwrap_err();
+        assert_eq!(e, Error::Parameter(InvalidParameter::new("inertia", InvalidParameter::POSITIVE, 0.0)));
+        assert_eq!(e.to_string(), "inertia must be positive and finite, got 0");
+        let e = JitterConfig { internal_rate: 15.0, ..c }.check().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "internal_rate 15 Hz must be an integer multiple of str_rate 10 Hz, at most 1000 times it"
+        );
     }
 
     #[test]

@@ -14,6 +14,7 @@
 use rand::Rng;
 use rand_distr::{Distribution, Normal, Poisson};
 use serde::{Deserialize, Serialize};
+use units::InvalidParameter;
 
 /// Planck constant [J s] (exact, SI definition).
 pub const PLANCK: f64 = 6.626_070_15e-34;
@@ -61,7 +62,7 @@ pub struct Measurement {
 
 impl Detector {
     /// Refuses parameters outside their physical ranges, naming the first one.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), InvalidParameter> {
         let positive = [
             ("wavelength", self.wavelength),
             ("frame_rate", self.frame_rate),
@@ -71,24 +72,20 @@ impl Detector {
             ("field_of_view", self.field_of_view),
         ];
         for (name, x) in positive {
-            if !(x > 0.0 && x.is_finite()) {
-                return Err(format!("{name} must be positive and finite, got {x}"));
-            }
+            InvalidParameter::check_positive(name, x)?;
         }
         for (name, x) in [
             ("read_noise", self.read_noise),
             ("dark_current", self.dark_current),
             ("stray_radiant_intensity", self.stray_radiant_intensity),
         ] {
-            if !(x >= 0.0 && x.is_finite()) {
-                return Err(format!("{name} must be non-negative and finite, got {x}"));
-            }
+            InvalidParameter::check_non_negative(name, x)?;
         }
         if !(self.quantum_efficiency > 0.0 && self.quantum_efficiency <= 1.0) {
-            return Err(format!("quantum_efficiency must lie in (0, 1], got {}", self.quantum_efficiency));
+            return Err(InvalidParameter::new("quantum_efficiency", "lie in (0, 1]", self.quantum_efficiency));
         }
         if self.roi_size == 0 {
-            return Err("roi_size must be at least 1 pixel".into());
+            return Err(InvalidParameter::new("roi_size", "be at least 1 pixel", self.roi_size));
         }
         Ok(())
     }

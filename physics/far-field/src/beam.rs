@@ -15,6 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
+use units::InvalidParameter;
 
 /// Speed of light in vacuum [m/s] (exact, SI definition).
 pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
@@ -212,7 +213,7 @@ impl Geometry {
     }
 
     /// Checks the geometry, naming the first quantity that is not physical.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), InvalidParameter> {
         for (name, x) in [
             ("wavelength", self.wavelength),
             ("aperture_radius", self.aperture_radius),
@@ -220,9 +221,7 @@ impl Geometry {
             ("distance", self.distance),
             ("rx_aperture_radius", self.rx_aperture_radius),
         ] {
-            if !(x > 0.0 && x.is_finite()) {
-                return Err(format!("{name} must be positive and finite, got {x}"));
-            }
+            InvalidParameter::check_positive(name, x)?;
         }
         Ok(())
     }

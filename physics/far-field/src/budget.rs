@@ -3,6 +3,7 @@
 
 use crate::beam::Geometry;
 use serde::{Deserialize, Serialize};
+use units::InvalidParameter;
 
 /// The efficiency chain of one one-way link, each factor a named quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -39,10 +40,8 @@ impl PowerChain {
     }
 
     /// Checks that every factor is physical, naming the first that is not.
-    pub fn check(&self) -> Result<(), String> {
-        if !(self.laser_power >= 0.0 && self.laser_power.is_finite()) {
-            return Err(format!("laser_power must be non-negative and finite, got {}", self.laser_power));
-        }
+    pub fn check(&self) -> Result<(), InvalidParameter> {
+        InvalidParameter::check_non_negative("laser_power", self.laser_power)?;
         for (name, x) in [
             ("delivery_efficiency", self.delivery_efficiency),
             ("wavefront_efficiency", self.wavefront_efficiency),
@@ -51,7 +50,7 @@ impl PowerChain {
             ("sensor_share", self.sensor_share),
         ] {
             if !(0.0..=1.0).contains(&x) {
-                return Err(format!("{name} must lie in [0, 1], got {x}"));
+                return Err(InvalidParameter::new(name, "lie in [0, 1]", x));
             }
         }
         Ok(())

@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use units::InvalidParameter;
 
 /// One scan's spiral: its track width, speed along the curve and the radius it ends at.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,11 +29,9 @@ pub struct Spiral {
 
 impl Spiral {
     /// Refuses a non-positive or non-finite width, speed or radius, naming it.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), InvalidParameter> {
         for (name, x) in [("track_width", self.track_width), ("scan_speed", self.speed), ("scan radius", self.radius)] {
-            if !(x > 0.0 && x.is_finite()) {
-                return Err(format!("{name} must be positive and finite, got {x}"));
-            }
+            InvalidParameter::check_positive(name, x)?;
         }
         Ok(())
     }

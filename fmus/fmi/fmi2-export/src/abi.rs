@@ -683,7 +683,7 @@ pub unsafe fn do_step<M: Model>(
         if M::Variables::CAN_INTERPOLATE_INPUTS {
             inst.input_rates.fill(0.0);
         }
-        let outcome = outcome?;
+        let outcome = outcome.map_err(|e| e.to_string())?;
         core.time = current + step;
         model.calculate_values(&mut core.vars, core.time);
         crate::instance::finite(&core.vars)?;

@@ -197,7 +197,7 @@ impl<M: Model> Core<M> {
     /// Builds the model from the current parameters if they changed since it was last built.
     pub fn ensure_model(&mut self) -> Result<(), String> {
         if self.model.is_none() || self.needs_initialize {
-            self.model = Some(M::initialize(&self.vars, self.start_time)?);
+            self.model = Some(M::initialize(&self.vars, self.start_time).map_err(|e| e.to_string())?);
             self.needs_initialize = false;
             self.dirty = true;
         }

@@ -108,6 +108,11 @@ pub enum StepOutcome {
     Terminate(String),
 }
 
+/// Why a model refuses to initialize or to step: any error of its own or of its physics, which
+/// `?` converts into this, or a message (`Err(format!(..).into())`). The layer logs its message
+/// through the importer's logger and returns fmi2Error.
+pub type ModelError = Box<dyn std::error::Error + Send + Sync>;
+
 /// One model: its derived state and its equations.
 ///
 /// Everything the model keeps between steps lives in `Self`, so the FMU state (get, set,
@@ -119,7 +124,7 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Checks the parameters and builds what the model derives from them (tables, filters,
     /// random streams). Called when initialization values are first needed and again after
     /// any of them changed; the error names the parameter at fault.
-    fn initialize(v: &Self::Variables, start_time: f64) -> Result<Self, String>;
+    fn initialize(v: &Self::Variables, start_time: f64) -> Result<Self, ModelError>;
 
     /// Sets the calculated parameters and the outputs at `time` from parameters, inputs and the
     /// model's state. Called after every step and whenever an input changed before a get.
@@ -128,7 +133,13 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// Advances the model from `time` to `time + step`. Each Real input u holds its value, or,
     /// in a model with `canInterpolateInputs`, follows u + rates[vr] (t - time), with `rates` (by
     /// value reference) as the master set them for this step and zero where it did not.
-    fn do_step(&mut self, v: &mut Self::Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String>;
+    fn do_step(
+        &mut self,
+        v: &mut Self::Variables,
+        rates: &[f64],
+        time: f64,
+        step: f64,
+    ) -> Result<StepOutcome, ModelError>;
 
     /// The `order`-th time derivative of the continuous Real output `vr` at `time`, for models
     /// whose description declares `maxOutputDerivativeOrder` of at least `order`; `None` where the

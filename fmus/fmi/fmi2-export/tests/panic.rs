@@ -2,7 +2,7 @@
 //! panic message reaches the logger, and the instance can still be reset and freed.
 
 use fmi2_export::ffi::{FMI2_CO_SIMULATION, status};
-use fmi2_export::{BaseType, Causality, Model, StepOutcome, Variability, VariableInfo, Variables, abi};
+use fmi2_export::{BaseType, Causality, Model, ModelError, StepOutcome, Variability, VariableInfo, Variables, abi};
 use fmi2_import::{LogBook, callbacks};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
@@ -53,13 +53,13 @@ struct Panicky;
 
 impl Model for Panicky {
     type Variables = Vars;
-    fn initialize(_: &Vars, _: f64) -> Result<Self, String> {
+    fn initialize(_: &Vars, _: f64) -> Result<Self, ModelError> {
         Ok(Panicky)
     }
     fn calculate_values(&self, v: &mut Vars, time: f64) {
         v.y = time;
     }
-    fn do_step(&mut self, _: &mut Vars, _: &[f64], time: f64, _: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, _: &mut Vars, _: &[f64], time: f64, _: f64) -> Result<StepOutcome, ModelError> {
         if time >= 1.0 {
             panic!("model bug at t = {time}");
         }

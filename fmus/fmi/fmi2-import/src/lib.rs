@@ -1,6 +1,6 @@
 //! Loads an FMI 2.0 Co-Simulation binary with `dlopen` and calls it safely.
 //!
-//! [`Library`] resolves every common and Co-Simulation function (a missing one is an error
+//! [`Library`] resolves every common and Co-Simulation function (a missing one is a [`LoadError`]
 //! naming it). [`Instance`] owns one fmi2Component with a real logger: the variadic callback is
 //! formatted in C (`logger.c`) and collected here, so that every status other than fmi2OK turns
 //! into a [`CallError`] naming the instance, the function and what the FMU logged.
@@ -12,7 +12,7 @@ use fmi2_ffi::*;
 use std::ffi::{CStr, CString};
 use std::fmt;
 use std::os::raw::{c_char, c_int, c_void};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 // SAFETY: the declaration matches `logger.c`'s definition, compiled by build.rs into this crate.
@@ -127,6 +127,35 @@ impl fmt::Display for CallError {
 
 impl std::error::Error for CallError {}
 
+/// Why [`Library::open`] refused a binary.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    /// The path holds a NUL byte, which no C path can: nothing was loaded.
+    #[error("{} contains a NUL byte", path.display())]
+    NulInPath {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// `dlopen` refused the file: it is missing, not a shared library of this platform, or one of
+    /// its own dependencies cannot be loaded.
+    #[error("cannot load {}: {why}", path.display())]
+    Dlopen {
+        /// The path given.
+        path: PathBuf,
+        /// What `dlerror` said.
+        why: String,
+    },
+    /// The library loaded but does not export an FMI 2.0 Co-Simulation function (it was closed
+    /// again): it is not an FMU's binary.
+    #[error("{} does not export {function}", path.display())]
+    MissingFunction {
+        /// The path given.
+        path: PathBuf,
+        /// The first function looked for and not found (`fmi2GetTypesPlatform`).
+        function: &'static str,
+    },
+}
+
 macro_rules! functions {
     ($($field:ident: $ty:ident = $name:literal,)*) => {
         /// Every FMI 2.0 common and Co-Simulation function of one binary.
@@ -137,12 +166,12 @@ macro_rules! functions {
             /// # Safety
             /// `handle` is a live handle from dlopen of an FMI 2.0 binary, whose symbols of
             /// these names have the standard's types.
-            unsafe fn resolve(handle: *mut c_void, path: &Path) -> Result<Functions, String> {
+            unsafe fn resolve(handle: *mut c_void, path: &Path) -> Result<Functions, LoadError> {
                 Ok(Functions { $($field: {
                     // SAFETY: `handle` is live (this function's contract), the name NUL-terminated.
                     let sym = unsafe { libc::dlsym(handle, concat!($name, "\0").as_ptr() as *const c_char) };
                     if sym.is_null() {
-                        return Err(format!("{} does not export {}", path.display(), $name));
+                        return Err(LoadError::MissingFunction { path: path.to_owned(), function: $name });
                     }
                     // SAFETY: a non-NULL symbol of this name has this type (this function's contract).
                     unsafe { std::mem::transmute::<*mut c_void, f::$ty>(sym) }
@@ -204,15 +233,15 @@ unsafe impl Sync for Library {}
 
 impl Library {
     /// Loads a shared library and resolves every FMI 2.0 Co-Simulation function.
-    pub fn open(path: &Path) -> Result<Library, String> {
+    pub fn open(path: &Path) -> Result<Library, LoadError> {
         let c_path = CString::new(path.as_os_str().as_encoded_bytes())
-            .map_err(|_| format!("{} contains a NUL byte", path.display()))?;
+            .map_err(|_| LoadError::NulInPath { path: path.to_owned() })?;
         // SAFETY: dlopen with a valid C string; RTLD_LOCAL keeps each FMU's symbols apart.
         let handle = unsafe { libc::dlopen(c_path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
         if handle.is_null() {
             // SAFETY: dlerror returns NULL or a C string owned by libc.
             let why = lossy(unsafe { libc::dlerror() });
-            return Err(format!("cannot load {}: {why}", path.display()));
+            return Err(LoadError::Dlopen { path: path.to_owned(), why });
         }
         // SAFETY: symbols are resolved by name from the library just opened.
         match unsafe { Functions::resolve(handle, path) } {

@@ -18,10 +18,11 @@
 #![warn(missing_docs)]
 use acquisition_camera_variables::{Variables, vr};
 use detector::{Detector, Measurement};
-use fmi2_export::{Model, StepOutcome, input_rate as rate};
+use fmi2_export::{Model, ModelError, StepOutcome, input_rate as rate};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+use units::InvalidParameter;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 enum NoiseModel {
@@ -134,21 +135,21 @@ impl AcquisitionCamera {
 impl Model for AcquisitionCamera {
     type Variables = Variables;
 
-    fn initialize(v: &Variables, start_time: f64) -> Result<Self, String> {
+    fn initialize(v: &Variables, start_time: f64) -> Result<Self, ModelError> {
         let detector = v.detector()?;
         detector.check()?;
         if !(v.integration_time > 0.0 && v.integration_time.is_finite()) {
-            return Err(format!("integration_time must be positive, got {}", v.integration_time));
+            return Err(InvalidParameter::new("integration_time", "be positive", v.integration_time).into());
         }
         if !(v.snr_threshold > 0.0) {
-            return Err(format!("snr_threshold must be positive, got {}", v.snr_threshold));
+            return Err(InvalidParameter::new("snr_threshold", "be positive", v.snr_threshold).into());
         }
         let noise_model = match v.noise_model {
             0 => NoiseModel::Expected,
             1 => NoiseModel::Sampled,
-            other => return Err(format!("noise_model must be 0 (expected) or 1 (sampled), got {other}")),
+            other => return Err(InvalidParameter::new("noise_model", "be 0 (expected) or 1 (sampled)", other).into()),
         };
-        let seed = u64::try_from(v.seed).map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
+        let seed = u64::try_from(v.seed).map_err(|_| InvalidParameter::new("seed", "be non-negative", v.seed))?;
         let photons_for_detection = detector.photons_for_snr(v.snr_threshold, v.integration_time);
         Ok(AcquisitionCamera {
             detector,
@@ -190,7 +191,7 @@ impl Model for AcquisitionCamera {
         v.centroid_time = seen_at;
     }
 
-    fn do_step(&mut self, v: &mut Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, ModelError> {
         let light = Light {
             power: (v.sensor_power, rate(rates, vr::SENSOR_POWER)),
             spot: ([v.spot_x, v.spot_y], [rate(rates, vr::SPOT_X), rate(rates, vr::SPOT_Y)]),

@@ -5,7 +5,7 @@
 #![warn(missing_docs)]
 use attitude::{Controller, Jitter};
 use attitude_control_variables::Variables;
-use fmi2_export::{Model, StepOutcome};
+use fmi2_export::{Model, ModelError, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 /// The model's state between steps: the two-axis jitter generator and the loop figures.
@@ -22,7 +22,7 @@ pub struct AttitudeControl {
 impl Model for AttitudeControl {
     type Variables = Variables;
 
-    fn initialize(v: &Variables, start_time: f64) -> Result<Self, String> {
+    fn initialize(v: &Variables, start_time: f64) -> Result<Self, ModelError> {
         let config = v.jitter_config()?;
         let [bandwidth, crossover_frequency, phase_margin] = loop_figures(&config.controller)?;
         Ok(AttitudeControl {
@@ -42,7 +42,7 @@ impl Model for AttitudeControl {
         v.phase_margin = self.phase_margin;
     }
 
-    fn do_step(&mut self, v: &mut Variables, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Variables, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, ModelError> {
         self.jitter.set_external_acceleration(time, [v.torque_x / self.inertia, v.torque_y / self.inertia]);
         self.jitter.advance_to(time + step);
         Ok(StepOutcome::Continue)
@@ -58,10 +58,11 @@ bounded_cache::bounded_cache! {
 /// Bandwidth [Hz], crossover [Hz] and phase margin [rad] of the loop closed by `k`: searched
 /// along the frequency response once per controller and process, since every run of a campaign
 /// initializes the FMU again with the same controller.
-fn loop_figures(k: &Controller) -> Result<[f64; 3], String> {
+fn loop_figures(k: &Controller) -> Result<[f64; 3], ModelError> {
     FOUND.get_or_try_insert_with(*k, |k| {
-        let figure =
-            |x: Option<f64>, what: &str| x.ok_or_else(|| format!("the loop has no {what} between 0.1 mHz and 100 Hz"));
+        let figure = |x: Option<f64>, what: &str| {
+            x.ok_or_else(|| ModelError::from(format!("the loop has no {what} between 0.1 mHz and 100 Hz")))
+        };
         Ok([
             figure(k.bandwidth(), "bandwidth")?,
             figure(k.crossover_frequency(), "crossover")?,

@@ -21,7 +21,7 @@
 #![warn(missing_docs)]
 use far_field::{DelayLine, FarField, Geometry};
 use far_field_link_variables::{Variables, vr};
-use fmi2_export::{Model, StepOutcome, input_rate as rate};
+use fmi2_export::{Model, ModelError, StepOutcome, input_rate as rate};
 use serde::{Deserialize, Serialize};
 
 /// The model's state between steps: the derived far field and power chain, and the emitted
@@ -65,7 +65,7 @@ impl FarFieldLink {
 impl Model for FarFieldLink {
     type Variables = Variables;
 
-    fn initialize(v: &Variables, _start_time: f64) -> Result<Self, String> {
+    fn initialize(v: &Variables, _start_time: f64) -> Result<Self, ModelError> {
         let geometry = v.geometry();
         geometry.check()?;
         let chain = v.power_chain();
@@ -102,7 +102,7 @@ impl Model for FarFieldLink {
         v.spot_time = v.rx_point_time;
     }
 
-    fn do_step(&mut self, v: &mut Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Variables, rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, ModelError> {
         self.tx_rate = [rate(rates, vr::TX_POINT_X), rate(rates, vr::TX_POINT_Y)];
         self.rx_rate = [rate(rates, vr::RX_POINT_X), rate(rates, vr::RX_POINT_Y)];
         self.rx_time_rate = rate(rates, vr::RX_POINT_TIME);

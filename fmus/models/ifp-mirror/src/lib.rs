@@ -11,13 +11,14 @@
 //!   point = deflect + att + n_mirror.
 
 #![warn(missing_docs)]
-use fmi2_export::{Model, StepOutcome};
+use fmi2_export::{Model, ModelError, StepOutcome};
 use ifp_mirror_variables::Variables;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use scan::Spiral;
 use serde::{Deserialize, Serialize};
+use units::InvalidParameter;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 enum Phase {
@@ -160,25 +161,25 @@ impl IfpMirror {
 impl Model for IfpMirror {
     type Variables = Variables;
 
-    fn initialize(v: &Variables, start_time: f64) -> Result<Self, String> {
+    fn initialize(v: &Variables, start_time: f64) -> Result<Self, ModelError> {
         let spiral = v.spiral();
         spiral.check()?;
         let phase = match v.role {
             0 => Phase::Scanning { since: start_time },
             1 => Phase::Waiting,
-            other => return Err(format!("role must be 0 (scanner) or 1 (waiter), got {other}")),
+            other => return Err(InvalidParameter::new("role", "be 0 (scanner) or 1 (waiter)", other).into()),
         };
         let max_scans = u32::try_from(v.max_scans)
             .ok()
             .filter(|&n| n >= 1)
-            .ok_or_else(|| format!("max_scans must be at least 1, got {}", v.max_scans))?;
+            .ok_or_else(|| InvalidParameter::new("max_scans", "be at least 1", v.max_scans))?;
         if !(v.reorient_time >= 0.0 && v.reorient_time.is_finite()) {
-            return Err(format!("reorient_time must be non-negative, got {}", v.reorient_time));
+            return Err(InvalidParameter::new("reorient_time", "be non-negative", v.reorient_time).into());
         }
         if !(v.mirror_jitter_rate > 0.0) {
-            return Err(format!("mirror_jitter_rate must be positive, got {}", v.mirror_jitter_rate));
+            return Err(InvalidParameter::new("mirror_jitter_rate", "be positive", v.mirror_jitter_rate).into());
         }
-        let seed = u64::try_from(v.seed).map_err(|_| format!("seed must be non-negative, got {}", v.seed))?;
+        let seed = u64::try_from(v.seed).map_err(|_| InvalidParameter::new("seed", "be non-negative", v.seed))?;
         let mut jitter = MirrorJitter {
             rms: v.mirror_jitter_rms,
             period: 1.0 / v.mirror_jitter_rate,
@@ -225,7 +226,7 @@ impl Model for IfpMirror {
         v.revolutions = self.spiral.revolutions();
     }
 
-    fn do_step(&mut self, v: &mut Variables, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Variables, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, ModelError> {
         let end = time + step;
         let rising = v.detected && !self.last_detected;
         self.last_detected = v.detected;

@@ -9,7 +9,7 @@
 
 #![allow(dead_code)] // each test binary uses its part
 
-use fmi2_export::{BaseType, Causality, Initial, Model, StepOutcome, Variability, VariableInfo, Variables};
+use fmi2_export::{BaseType, Causality, Initial, Model, ModelError, StepOutcome, Variability, VariableInfo, Variables};
 use fmi2_import::{Functions, Instance, Library};
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, OnceLock};
@@ -118,7 +118,7 @@ pub struct MovingMean {
 
 impl Model for MovingMean {
     type Variables = Vars;
-    fn initialize(v: &Vars, _: f64) -> Result<Self, String> {
+    fn initialize(v: &Vars, _: f64) -> Result<Self, ModelError> {
         Ok(MovingMean { history: Vec::new(), window: v.window as usize })
     }
     fn calculate_values(&self, v: &mut Vars, _: f64) {
@@ -126,7 +126,7 @@ impl Model for MovingMean {
         let n = self.history.len() as f64;
         v.y = v.bias + v.gain * if n > 0.0 { weighted / (n * (n + 1.0) / 2.0) } else { 0.0 };
     }
-    fn do_step(&mut self, v: &mut Vars, _: &[f64], _: f64, _: f64) -> Result<StepOutcome, String> {
+    fn do_step(&mut self, v: &mut Vars, _: &[f64], _: f64, _: f64) -> Result<StepOutcome, ModelError> {
         self.history.push(v.u);
         if self.history.len() > self.window {
             self.history.drain(..self.history.len() / 2);

@@ -8,15 +8,16 @@
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 
 use detector::Detector;
+use units::InvalidParameter;
 
 impl Variables {
-    /// The detector from the camera's parameters; refuses unknown modes.
-    pub fn detector(&self) -> Result<Detector, String> {
+    /// The detector from the camera's parameters; refuses a negative `roi_size`.
+    pub fn detector(&self) -> Result<Detector, InvalidParameter> {
         Ok(Detector {
             wavelength: self.wavelength,
             quantum_efficiency: self.quantum_efficiency,
             roi_size: u32::try_from(self.roi_size)
-                .map_err(|_| format!("roi_size must be positive, got {}", self.roi_size))?,
+                .map_err(|_| InvalidParameter::new("roi_size", "be positive", self.roi_size))?,
             read_noise: self.read_noise,
             frame_rate: self.frame_rate,
             dark_current: self.dark_current,

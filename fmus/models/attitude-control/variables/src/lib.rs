@@ -8,10 +8,11 @@
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 
 use attitude::{Controller, JitterConfig};
+use units::InvalidParameter;
 
 impl Variables {
     /// The controller selected by `controller` (0 = K_low, 1 = K_mid, 2 = custom).
-    pub fn selected_controller(&self) -> Result<Controller, String> {
+    pub fn selected_controller(&self) -> Result<Controller, InvalidParameter> {
         match self.controller {
             0 => Ok(Controller::LOW),
             1 => Ok(Controller::MID),
@@ -19,12 +20,13 @@ impl Variables {
                 num: [self.k_num_3, self.k_num_2, self.k_num_1, self.k_num_0],
                 den: [self.k_den_3, self.k_den_2, self.k_den_1, self.k_den_0],
             }),
-            other => Err(format!("controller must be 0 (low), 1 (mid) or 2 (custom), got {other}")),
+            other => Err(InvalidParameter::new("controller", "be 0 (low), 1 (mid) or 2 (custom)", other)),
         }
     }
 
-    /// Everything that defines the jitter realisation, from the parameters.
-    pub fn jitter_config(&self) -> Result<JitterConfig, String> {
+    /// Everything that defines the jitter realisation, from the parameters; refuses an unknown
+    /// controller or a negative seed (the rest [`JitterConfig::check`] refuses).
+    pub fn jitter_config(&self) -> Result<JitterConfig, InvalidParameter> {
         Ok(JitterConfig {
             controller: self.selected_controller()?,
             str_noise: self.str_noise,
@@ -32,7 +34,7 @@ impl Variables {
             torque_noise_asd: self.torque_noise_asd,
             inertia: self.inertia,
             internal_rate: self.internal_rate,
-            seed: u64::try_from(self.seed).map_err(|_| format!("seed must be non-negative, got {}", self.seed))?,
+            seed: u64::try_from(self.seed).map_err(|_| InvalidParameter::new("seed", "be non-negative", self.seed))?,
         })
     }
 }
