@@ -56,10 +56,11 @@ pub fn aperture_integral_on_axis(alpha: f64) -> f64 {
 }
 
 bounded_cache::bounded_cache! {
-    /// The profiles computed most recently, by truncation ratio, so that an instance reset and
-    /// initialized again (every run of a Monte Carlo worker) reuses its table instead of computing
-    /// it anew; 16 of them (48 kB each) so that a sweep over truncation ratios does not grow
-    /// memory without bound (instances keep theirs alive however many there are).
+    /// The profiles used most recently, by truncation ratio, so that an instance reset and
+    /// initialized again (every run of a Monte Carlo worker), and every other instance of the
+    /// process, reuses the table entries computed so far instead of computing them anew; 16 of
+    /// them (at most 96 kB each) so that a sweep over truncation ratios does not grow memory
+    /// without bound (instances keep theirs alive however many there are).
     static PROFILES: BoundedCache<u64, Arc<Profile>> = 16;
 }
 
@@ -67,13 +68,17 @@ bounded_cache::bounded_cache! {
 ///
 /// The table step (0.02 in v, i.e. 17 nrad on sky for the LISA telescope) keeps the
 /// interpolation error below 3e-5 of the peak; beyond the table the integral is evaluated
-/// directly.
+/// directly. Each entry is computed the first time an offset needs it (one quadrature, about
+/// 60 us): the whole table, 6001 entries, took a FarFieldLink 0.35 s to leave initialization,
+/// while a link is mostly looked at near the few offsets its beam sweeps over. An entry is the
+/// same number whenever and on whichever thread it is computed, so results do not depend on
+/// the order of the lookups.
 #[derive(Debug)]
 pub struct Profile {
     alpha: f64,
     g0: f64,
     step: f64,
-    intensity: Vec<f64>,
+    intensity: Vec<std::sync::OnceLock<f64>>,
     /// The 1/e^2 width in v, found once: every instance initialized asks for it.
     e2_width: std::sync::OnceLock<f64>,
 }
@@ -86,8 +91,13 @@ impl Profile {
     fn compute(alpha: f64) -> Profile {
         let g0 = aperture_integral_on_axis(alpha);
         let n = (TABLE_END / TABLE_STEP).round() as usize;
-        let intensity = (0..=n).map(|i| (aperture_integral(alpha, i as f64 * TABLE_STEP) / g0).powi(2)).collect();
+        let intensity = (0..=n).map(|_| std::sync::OnceLock::new()).collect();
         Profile { alpha, g0, step: TABLE_STEP, intensity, e2_width: std::sync::OnceLock::new() }
+    }
+
+    /// Table entry `i`, F(i step), computed on first use.
+    fn entry(&self, i: usize) -> f64 {
+        *self.intensity[i].get_or_init(|| (aperture_integral(self.alpha, i as f64 * self.step) / self.g0).powi(2))
     }
 
     /// The profile for `alpha`, shared by every far field that uses it.
@@ -102,7 +112,7 @@ impl Profile {
         let i = x.floor() as usize;
         if i + 1 < self.intensity.len() {
             let f = x - i as f64;
-            self.intensity[i] * (1.0 - f) + self.intensity[i + 1] * f
+            self.entry(i) * (1.0 - f) + self.entry(i + 1) * f
         } else if v.abs() <= DIRECT_END {
             (aperture_integral(self.alpha, v) / self.g0).powi(2)
         } else {
