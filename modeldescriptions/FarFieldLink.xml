@@ -147,7 +147,7 @@
     <!-- 20 -->
     <ScalarVariable name="sensor_power" valueReference="19" causality="output" variability="continuous"
                     description="Power on the receiver's acquisition sensor, delayed by the one-way light time">
-      <Real unit="W"/>
+      <Real unit="W" displayUnit="pW"/>
     </ScalarVariable>
     <!-- 21 -->
     <ScalarVariable name="spot_x" valueReference="20" causality="output" variability="continuous"
@@ -187,12 +187,12 @@
     <!-- 28 -->
     <ScalarVariable name="telescope_peak_power" valueReference="27" causality="calculatedParameter" variability="fixed"
                     description="On-axis power collected by the receive telescope">
-      <Real unit="W"/>
+      <Real unit="W" displayUnit="pW"/>
     </ScalarVariable>
     <!-- 29 -->
     <ScalarVariable name="sensor_peak_power" valueReference="28" causality="calculatedParameter" variability="fixed"
                     description="On-axis power on the acquisition sensor (P_max of the paper's Eq. Signal)">
-      <Real unit="W"/>
+      <Real unit="W" displayUnit="pW"/>
     </ScalarVariable>
     <!-- 30 -->
     <ScalarVariable name="propagation_delay" valueReference="29" causality="parameter" variability="fixed"

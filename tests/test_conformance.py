@@ -87,7 +87,7 @@ def test_libcosim_check_hears_a_broken_description(tmp_path):
         for item in src.infolist():
             data = src.read(item)
             if item.filename == "modelDescription.xml":
-                data = data.replace(b'<Real unit="W"/>', b'<Real unit="W" start="1"/>', 1)
+                data = data.replace(b'<Real unit="W" displayUnit="pW"/>', b'<Real unit="W" displayUnit="pW" start="1"/>', 1)
             dst.writestr(item, data)
     _, noisy = libcosim_run(broken)
     assert any("Start attribute is not allowed" in line for line in noisy), noisy
