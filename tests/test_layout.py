@@ -34,7 +34,7 @@ FMU_PHYSICS = {
     "acquisition-camera": {"detector", "units"},
     "ifp-mirror": {"scan", "units"},
 }
-EXPORT_LAYER = {"fmi2-export", "fmi2-ffi", "fmi2-variable-kinds"}
+EXPORT_LAYER = {"fmu-export-core", "fmi2-export", "fmi2-ffi", "fmi3-export", "fmi3-ffi", "fmi2-variable-kinds"}
 XML_PARSERS = {"quick-xml", "xml-rs", "roxmltree", "xmlparser", "minidom", "model-description"}
 
 

@@ -233,6 +233,7 @@ impl Model for AcquisitionCamera {
 }
 
 fmi2_export::export_fmi2!(AcquisitionCamera);
+fmi3_export::export_fmi3!(AcquisitionCamera);
 
 #[cfg(test)]
 mod tests {

@@ -72,3 +72,4 @@ fn loop_figures(k: &Controller) -> Result<[f64; 3], ModelError> {
 }
 
 fmi2_export::export_fmi2!(AttitudeControl);
+fmi3_export::export_fmi3!(AttitudeControl);

@@ -142,3 +142,4 @@ impl Model for FarFieldLink {
 }
 
 fmi2_export::export_fmi2!(FarFieldLink);
+fmi3_export::export_fmi3!(FarFieldLink);

@@ -77,3 +77,67 @@ fn the_delay_line_and_the_far_field_continue_bit_identically_from_a_serialized_s
     b.free_state(restored).unwrap();
     assert_eq!(powers(&mut b, 40..100), first);
 }
+
+#[test]
+fn the_same_binary_runs_through_fmi_3() {
+    // dlopen the one .so again and drive its fmi3* symbols, with the token of MODEL_DESCRIPTION_3.
+    use fmi3_ffi::{functions as f, status};
+    use std::ffi::CString;
+    let md = far_field_link_variables::MODEL_DESCRIPTION_3;
+    let token = md.split("instantiationToken=\"").nth(1).and_then(|s| s.split('"').next()).unwrap();
+    assert_eq!(token, Variables::GUID);
+    let path = CString::new(std::env::current_exe().unwrap().with_file_name("libfar_field_link.so").to_str().unwrap())
+        .unwrap();
+    // SAFETY: a NUL-terminated path; the library stays loaded for the process.
+    let lib = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW) };
+    assert!(!lib.is_null());
+    let sym = |name: &std::ffi::CStr| {
+        // SAFETY: `lib` is a live handle and `name` NUL-terminated.
+        let p = unsafe { libc::dlsym(lib, name.as_ptr()) };
+        assert!(!p.is_null(), "{name:?}");
+        p
+    };
+    // SAFETY: each symbol is the FMI 3.0 function of that name, of the standard's type.
+    let (instantiate, enter, exit, do_step, get, free) = unsafe {
+        (
+            std::mem::transmute::<*mut libc::c_void, f::InstantiateCoSimulation>(sym(c"fmi3InstantiateCoSimulation")),
+            std::mem::transmute::<*mut libc::c_void, f::EnterInitializationMode>(sym(c"fmi3EnterInitializationMode")),
+            std::mem::transmute::<*mut libc::c_void, f::InstanceOnly>(sym(c"fmi3ExitInitializationMode")),
+            std::mem::transmute::<*mut libc::c_void, f::DoStep>(sym(c"fmi3DoStep")),
+            std::mem::transmute::<*mut libc::c_void, f::GetFloat64>(sym(c"fmi3GetFloat64")),
+            std::mem::transmute::<*mut libc::c_void, f::FreeInstance>(sym(c"fmi3FreeInstance")),
+        )
+    };
+    let token = CString::new(token).unwrap();
+    // SAFETY: the arguments are what FMI 3.0 asks for: strings NUL-terminated, arrays of the lengths given.
+    unsafe {
+        let c = instantiate(
+            c"ffl".as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            None,
+            None,
+        );
+        assert!(!c.is_null());
+        assert_eq!(enter(c, false, 0.0, 0.0, false, 0.0), status::OK);
+        assert_eq!(exit(c), status::OK);
+        let (mut e, mut t, mut r, mut last) = (false, false, false, 0.0);
+        for k in 0..4 {
+            assert_eq!(do_step(c, f64::from(k) * 0.25, 0.25, false, &mut e, &mut t, &mut r, &mut last), status::OK);
+        }
+        let time_vr = far_field_link_variables::TIME_VALUE_REFERENCE_3;
+        let mut out = [f64::NAN; 2];
+        assert_eq!(get(c, [time_vr, vr::SENSOR_POWER].as_ptr(), 2, out.as_mut_ptr(), 2), status::OK);
+        assert_eq!(last, 1.0);
+        assert_eq!(out[0], 1.0);
+        assert!(out[1].is_finite() && out[1] >= 0.0, "{}", out[1]);
+        free(c);
+    }
+}

@@ -285,6 +285,7 @@ impl Model for IfpMirror {
 }
 
 fmi2_export::export_fmi2!(IfpMirror);
+fmi3_export::export_fmi3!(IfpMirror);
 
 #[cfg(test)]
 mod tests {

@@ -1,0 +1,766 @@
+//! The bodies of the functions both standards have, generic over the model and the ABI; each ABI
+//! crate's `extern "C"` symbols are these with its own C types and function names.
+//!
+//! Every function goes through [`guarded`], which rejects unknown instance pointers, checks the
+//! call against the state machine, and turns a model error or a panic into a logged error, so no
+//! panic ever unwinds into the importer.
+//!
+//! # Safety
+//! Every pointer argument must be what the standard says it is: an instance returned by this
+//! model's instantiation function through the same ABI (or NULL, which is refused), arrays of the
+//! stated length, and NUL-terminated strings. That is the importer's side of the contract; this
+//! layer checks all that can be checked (NULLs, the instance's identity, references, types,
+//! counts, states).
+
+use crate::instance::{
+    Abi, CATEGORY_ERROR, CATEGORY_WARNING, CallKind, Core, Handle, Instance, Phase, StateMachine as _, Status,
+    c_string, finite, status,
+};
+use crate::serialized_state::{decode, encode};
+use crate::{
+    BaseType, Causality, Initial, MAX_TIME, MIN_STEP, Model, StepOutcome, Variability, VariableInfo, Variables,
+};
+use std::ffi::{CStr, c_void};
+use std::os::raw::c_char;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+/// An instance or FMU state as both standards pass it: `void*`.
+pub type Ptr = *mut c_void;
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic payload".to_string())
+}
+
+/// Runs `body` on the instance behind `handle` if `call` is legal in its state, one thread at a
+/// time, with a model error or a panic logged and returned as an error.
+pub fn guarded<M: Model, A: Abi>(
+    handle: Option<&Handle<M, A>>,
+    call: A::Call,
+    body: impl FnOnce(&mut Instance<M, A>) -> Result<Status, String>,
+) -> Status {
+    use crate::instance::Log as _;
+    // Without a valid instance there is no logger to report to.
+    let Some(handle) = handle else {
+        return status::ERROR;
+    };
+    let Some(mut inst) = handle.enter() else {
+        handle.logger.log(
+            status::ERROR,
+            CATEGORY_ERROR,
+            &format!(
+                "{}: instance in use by another thread ({} allows one call at a time per instance)",
+                call.name(),
+                A::STANDARD
+            ),
+        );
+        return status::ERROR;
+    };
+    let inst = &mut *inst;
+    let state = inst.core.state;
+    if !call.allowed_in(state) {
+        return inst.fail(call, &format!("not allowed in state {state:?}"));
+    }
+    inst.debug(|| call.name().to_string());
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+        Ok(Ok(s)) => s,
+        Ok(Err(message)) => inst.fail(call, &message),
+        Err(payload) => inst.fail(call, &format!("internal error (panic): {}", panic_message(&*payload))),
+    }
+}
+
+/// [`guarded`] on the instance behind the pointer `c`.
+///
+/// # Safety
+/// `c` is NULL or an instance of this model made through ABI `A` (the module's contract).
+pub unsafe fn with_instance<M: Model, A: Abi>(
+    c: Ptr,
+    call: A::Call,
+    body: impl FnOnce(&mut Instance<M, A>) -> Result<Status, String>,
+) -> Status {
+    // SAFETY: `c` is NULL or an instance of this model (this function's contract); `from_ptr`
+    // refuses a pointer whose tag is not this model's and ABI's.
+    let handle = unsafe { Handle::<M, A>::from_ptr(c) };
+    guarded(handle, call, body)
+}
+
+/// A value-reference count, refused before anything is read or allocated when it exceeds the
+/// number of variables: no call on this FMU can mean more.
+fn count<V: Variables>(n: usize, extra: usize) -> Result<usize, String> {
+    let most = V::TABLE.len() + extra;
+    if n > most {
+        return Err(format!("nvr = {n} is more than the {most} variables of {}", V::MODEL_IDENTIFIER));
+    }
+    Ok(n)
+}
+
+/// A scalar call's `nValues` (FMI 3.0), which must equal the number of value references since
+/// every variable of these FMUs is a scalar. FMI 2.0 passes `n` itself.
+fn scalars(n_values: usize, n: usize) -> Result<(), String> {
+    if n_values != n {
+        return Err(format!(
+            "nValues = {n_values} for {n} value references: every variable of this FMU is a scalar, so they must be equal"
+        ));
+    }
+    Ok(())
+}
+
+/// A slice argument; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// A non-NULL `ptr` points to `n` initialised elements that nothing writes during the call.
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if ptr.is_null() {
+        Err(format!("{what} is NULL for {n} elements"))
+    } else {
+        // SAFETY: not NULL, and `n` elements there (this function's contract).
+        Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+    }
+}
+
+/// An array the call writes into; NULL is accepted only for an empty array.
+///
+/// # Safety
+/// A non-NULL `ptr` points to `n` writable elements that nothing else reads or writes during the
+/// call.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if ptr.is_null() {
+        Err(format!("{what} is NULL for {n} elements"))
+    } else {
+        // SAFETY: not NULL, and `n` writable elements there, ours alone (this function's contract).
+        Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+    }
+}
+
+/// A string argument, or `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `s` points to a NUL-terminated string.
+pub unsafe fn string_arg(s: *const c_char) -> Option<String> {
+    // SAFETY: not NULL, and NUL-terminated (this function's contract).
+    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+}
+
+/// Checks the GUID or instantiation token the importer passed (`what` names the argument).
+///
+/// # Safety
+/// `token` is NULL or NUL-terminated.
+pub unsafe fn check_token<V: Variables>(token: *const c_char, what: &str) -> Result<(), String> {
+    // SAFETY: `token` is NULL or NUL-terminated (this function's contract).
+    match unsafe { string_arg(token) } {
+        Some(g) if g == V::GUID => Ok(()),
+        None => Err(format!("{what} is NULL")),
+        Some(g) => {
+            // The importer's text, shown cut short: it may be anything.
+            let shown: String = g.chars().take(64).collect();
+            Err(format!(
+                "{what} \"{shown}\" does not match this binary's {} (modelDescription.xml and binary differ)",
+                V::GUID
+            ))
+        }
+    }
+}
+
+/// A new instance behind a pointer for the importer, its creation traced as `call`.
+pub fn new_instance<M: Model, A: Abi>(logger: A::Logger, logging_on: bool, call: A::Call) -> Ptr {
+    let handle = Handle::<M, A>::new(logger, logging_on);
+    handle.enter().expect("a new instance is free").debug(|| call.name().to_string());
+    Box::into_raw(Box::new(handle)) as Ptr
+}
+
+/// The table entry for `vr`, checked to be of base type `ty`.
+fn variable<V: Variables>(vr: u32, ty: BaseType) -> Result<&'static VariableInfo, String> {
+    let info = V::TABLE.get(vr as usize).ok_or_else(|| {
+        format!("value reference {vr} is not a variable of {} (0..{})", V::MODEL_IDENTIFIER, V::TABLE.len())
+    })?;
+    let same = info.base_type == ty || (ty == BaseType::Integer && info.base_type == BaseType::Enumeration);
+    if !same {
+        return Err(format!("value reference {vr} is the {} variable '{}', not {ty}", info.base_type, info.name));
+    }
+    Ok(info)
+}
+
+/// Whether a variable may be set in `state` (FMI 2.0 section 4.2.4, the table of fmi2SetXXX; FMI
+/// 3.0 section 4.2, the same for a Co-Simulation FMU without event mode).
+fn settable<S: crate::instance::StateMachine>(info: &VariableInfo, state: S) -> Result<(), String> {
+    let exact_or_approx = matches!(info.initial, Some(Initial::Exact | Initial::Approx));
+    let ok = info.variability != Variability::Constant
+        && match state.phase() {
+            Phase::Instantiated => exact_or_approx || info.causality == Causality::Input,
+            Phase::Initialization => info.initial == Some(Initial::Exact) || info.causality == Causality::Input,
+            Phase::Step => {
+                info.causality == Causality::Input
+                    || (info.causality == Causality::Parameter && info.variability == Variability::Tunable)
+            }
+            Phase::Other => false,
+        };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "variable '{}' ({:?}, {:?}) cannot be set in state {state:?}",
+            info.name, info.causality, info.variability
+        ))
+    }
+}
+
+/// A value the model's variable `info` accepts: finite and within its declared bounds.
+pub fn in_range(info: &VariableInfo, x: f64) -> Result<(), String> {
+    if x.is_nan() || x.is_infinite() {
+        return Err(format!("value {x} for '{}' is not a finite number", info.name));
+    }
+    if x < info.min || x > info.max {
+        return Err(format!("value {x} for '{}' lies outside [{}, {}]", info.name, info.min, info.max));
+    }
+    Ok(())
+}
+
+/// How a get or set call addresses the variables.
+#[derive(Debug, Clone, Copy)]
+pub struct Access<A: Abi> {
+    /// The function.
+    pub call: A::Call,
+    /// The variables' type.
+    pub ty: BaseType,
+    /// The number of values the importer's array holds (FMI 3.0's `nValues`; FMI 2.0 passes the
+    /// number of value references).
+    pub n_values: usize,
+    /// The value reference of the independent variable, readable as this type (FMI 3.0's `time`
+    /// through fmi3GetFloat64), if any.
+    pub time: Option<u32>,
+}
+
+/// The body of the get functions but of strings: checks every reference, brings the outputs up
+/// to date, then reads.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says; `vr` and `out` are arrays of `n` elements.
+pub unsafe fn get<M: Model, A: Abi, C>(
+    c: Ptr,
+    access: Access<A>,
+    vr: *const u32,
+    n: usize,
+    out: *mut C,
+    read: impl Fn(&M::Variables, u32) -> C,
+    time: impl Fn(f64) -> C,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        let n = count::<M::Variables>(n, access.time.is_some() as usize)?;
+        scalars(access.n_values, n)?;
+        // SAFETY: `vr` holds `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: `out` has room for `n` values (this function's contract).
+        let out = unsafe { slice_mut(out, n, "value") }?;
+        for &r in vrs {
+            if Some(r) != access.time {
+                variable::<M::Variables>(r, access.ty)?;
+            }
+        }
+        inst.core.refresh()?;
+        for (o, &r) in out.iter_mut().zip(vrs) {
+            *o = if Some(r) == access.time { time(inst.core.time) } else { read(&inst.core.vars, r) };
+        }
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, access.call, body) }
+}
+
+/// The body of the get functions of strings; the strings stay valid until the next call.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says; `vr` and `out` are arrays of `n` elements.
+pub unsafe fn get_string<M: Model, A: Abi>(
+    c: Ptr,
+    access: Access<A>,
+    vr: *const u32,
+    n: usize,
+    out: *mut *const c_char,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        let n = count::<M::Variables>(n, 0)?;
+        scalars(access.n_values, n)?;
+        // SAFETY: `vr` holds `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: `out` has room for `n` strings (this function's contract).
+        let out = unsafe { slice_mut(out, n, "value") }?;
+        for &r in vrs {
+            variable::<M::Variables>(r, BaseType::String)?;
+        }
+        inst.core.refresh()?;
+        inst.returned_strings = vrs.iter().map(|&r| c_string(inst.core.vars.get_string(r))).collect();
+        for (o, s) in out.iter_mut().zip(&inst.returned_strings) {
+            *o = s.as_ptr();
+        }
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, access.call, body) }
+}
+
+/// The body of the set functions: every reference, state and value is checked before any is
+/// written, so a refused call leaves the variables as they were.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says; `vr` and `values` are arrays of `n` elements.
+pub unsafe fn set<M: Model, A: Abi, C: Copy, T>(
+    c: Ptr,
+    access: Access<A>,
+    vr: *const u32,
+    n: usize,
+    values: *const C,
+    convert: impl Fn(&VariableInfo, C) -> Result<T, String>,
+    write: impl Fn(&mut M::Variables, u32, T),
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        let n = count::<M::Variables>(n, access.time.is_some() as usize)?;
+        scalars(access.n_values, n)?;
+        // SAFETY: `vr` holds `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: `values` holds `n` values (this function's contract).
+        let values = unsafe { slice(values, n, "value") }?;
+        let state = inst.core.state;
+        let mut converted = Vec::with_capacity(n);
+        for (&r, &x) in vrs.iter().zip(values) {
+            if Some(r) == access.time {
+                return Err(format!(
+                    "value reference {r} is the independent variable 'time', which only the steps advance"
+                ));
+            }
+            let info = variable::<M::Variables>(r, access.ty)?;
+            settable(info, state)?;
+            converted.push((info, convert(info, x)?));
+        }
+        for (info, x) in converted {
+            write(&mut inst.core.vars, info.value_reference, x);
+            if matches!(info.causality, Causality::Parameter) && state.phase() != Phase::Step {
+                inst.core.needs_initialize = true;
+            }
+        }
+        inst.core.dirty = true;
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, access.call, body) }
+}
+
+/// A Real value checked against its variable's bounds.
+pub fn real(info: &VariableInfo, x: f64) -> Result<f64, String> {
+    in_range(info, x).map(|_| x)
+}
+
+/// An Integer value checked against its variable's bounds.
+pub fn integer(info: &VariableInfo, x: i32) -> Result<i32, String> {
+    in_range(info, x as f64).map(|_| x)
+}
+
+/// A string value, refused if NULL.
+///
+/// # Safety
+/// `x` is NULL or NUL-terminated.
+pub unsafe fn string(info: &VariableInfo, x: *const c_char) -> Result<String, String> {
+    // SAFETY: `x` is NULL or NUL-terminated (this function's contract).
+    unsafe { string_arg(x) }.ok_or_else(|| format!("string value for '{}' is NULL", info.name))
+}
+
+/// The body of the functions that free an instance (fmi2FreeInstance, fmi3FreeInstance), with the
+/// FMU states it still holds.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says.
+pub unsafe fn free_instance<M: Model, A: Abi>(c: Ptr, call: A::Call) {
+    let mut free = false;
+    let body = |inst: &mut Instance<M, A>| {
+        // States not freed by the importer go with their instance.
+        for s in inst.states.drain() {
+            // SAFETY: every recorded state came from Box::into_raw in `store` and is freed once,
+            // here or in `free_fmu_state`, which removes it from the record.
+            drop(unsafe { Box::from_raw(s as *mut Snapshot<M, A>) });
+        }
+        // Retired while this call still holds the instance: a call arriving from now on is
+        // refused without entering.
+        // SAFETY: `c` was just found live by `guarded`.
+        if let Some(handle) = unsafe { Handle::<M, A>::from_ptr(c) } {
+            handle.retire();
+        }
+        free = true;
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) };
+    if free {
+        // SAFETY: `c` came from Box::into_raw in `new_instance` and was just checked to be live.
+        let handle = unsafe { &*(c as *const Handle<M, A>) };
+        // A call that found the instance live before it was retired may have entered since: the
+        // memory goes only once no call is inside, and the flag is then kept, so none enters.
+        let entered = loop {
+            match handle.enter() {
+                Some(e) => break e,
+                None => std::hint::spin_loop(),
+            }
+        };
+        std::mem::forget(entered);
+        // SAFETY: as above; no other call is inside or can enter, and this is the last use.
+        let handle = unsafe { Box::from_raw(c as *mut Handle<M, A>) };
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
+    }
+}
+
+/// The body of fmi2SetDebugLogging and fmi3SetDebugLogging.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says; `categories` holds `n` strings.
+pub unsafe fn set_debug_logging<M: Model, A: Abi>(
+    c: Ptr,
+    call: A::Call,
+    on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        // SAFETY: `categories` holds `n` strings, each NULL or NUL-terminated (this function's
+        // contract).
+        let names = unsafe { slice(categories, n, "categories") }?
+            .iter()
+            .map(|&s| unsafe { string_arg(s) }.ok_or_else(|| "a category name is NULL".to_string()))
+            .collect::<Result<Vec<_>, _>>()?;
+        inst.set_debug_logging(on, &names)?;
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// The experiment's start and stop time, checked (fmi2SetupExperiment, fmi3EnterInitializationMode).
+pub fn start_experiment<M: Model, S: crate::instance::StateMachine>(
+    core: &mut Core<M, S>,
+    start_time: f64,
+    stop_time: Option<f64>,
+) -> Result<(), String> {
+    if !(start_time.abs() <= MAX_TIME) {
+        return Err(format!("startTime {start_time} lies outside [-{MAX_TIME:e}, {MAX_TIME:e}] s"));
+    }
+    if let Some(s) = stop_time
+        && !(s >= start_time && s <= MAX_TIME)
+    {
+        return Err(format!("stopTime {s} is not between startTime {start_time} and {MAX_TIME:e} s"));
+    }
+    core.start_time = start_time;
+    core.time = start_time;
+    core.stop_time = stop_time;
+    core.needs_initialize = true;
+    Ok(())
+}
+
+/// Relative tolerance for matching the master's communication point with the model time: masters
+/// that count time in integer ticks and convert differ from a running sum by a few ulps.
+const TIME_MATCH: f64 = 1e-9;
+
+/// A step the model took.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stepped {
+    /// The simulation goes on; `warned` if the step was longer than the model's `max_step` and
+    /// that was logged (once per instance) as a warning.
+    Continue {
+        /// A warning was logged.
+        warned: bool,
+    },
+    /// The model ended the simulation at the end of the step, for the reason given.
+    Terminate(String),
+}
+
+/// The shared part of a communication step: checks the step and the time, runs the model,
+/// computes and checks the outputs, and warns once of a step beyond `max_step`.
+pub fn advance<M: Model, A: Abi>(
+    inst: &mut Instance<M, A>,
+    call: A::Call,
+    current: f64,
+    step: f64,
+) -> Result<Stepped, String> {
+    let core = &mut inst.core;
+    if !(step >= MIN_STEP && current + step <= MAX_TIME && current + step > current) {
+        return Err(format!(
+            "communicationStepSize {step} is not at least {MIN_STEP:e} s or ends beyond {MAX_TIME:e} s"
+        ));
+    }
+    if !((current - core.time).abs() <= TIME_MATCH * core.time.abs().max(1.0)) {
+        return Err(format!("currentCommunicationPoint {current} does not match the model time {}", core.time));
+    }
+    if let Some(stop) = core.stop_time
+        && current + step > stop + TIME_MATCH * stop.abs().max(1.0)
+    {
+        return Err(format!("step to {} goes beyond stopTime {stop}", current + step));
+    }
+    let model = core.model.as_mut().ok_or("model not initialized")?;
+    let outcome = model.do_step(&mut core.vars, &inst.input_rates, current, step);
+    // Only a model that interpolates can have been given rates: the others' steps stay as
+    // cheap as before.
+    if M::Variables::CAN_INTERPOLATE_INPUTS {
+        inst.input_rates.fill(0.0);
+    }
+    let outcome = outcome.map_err(|e| e.to_string())?;
+    core.time = current + step;
+    model.calculate_values(&mut core.vars, core.time);
+    finite(&core.vars)?;
+    core.dirty = false;
+    let beyond = model.max_step().filter(|(max, _)| step > max * (1.0 + TIME_MATCH));
+    Ok(match outcome {
+        StepOutcome::Continue => match beyond {
+            Some((max, approximation)) if !inst.step_warned => {
+                inst.step_warned = true;
+                let message = format!(
+                    "{}: communication step {step} s is longer than max_step {max} s: {approximation} \
+                     (said once per instance)",
+                    call.name()
+                );
+                inst.log(status::WARNING, CATEGORY_WARNING, &message);
+                Stepped::Continue { warned: true }
+            }
+            _ => Stepped::Continue { warned: false },
+        },
+        StepOutcome::Terminate(why) => {
+            core.terminated = true;
+            Stepped::Terminate(why)
+        }
+    })
+}
+
+/// What a get-FMU-state function hands out: a copy of the instance's core, tagged with the GUID
+/// of the model that made it.
+struct Snapshot<M: Model, A: Abi> {
+    guid: &'static str,
+    core: Core<M, A::State>,
+}
+
+/// The snapshot behind a state pointer the importer passed back, used only if this instance
+/// handed it out and has not freed it, so a foreign, stale or made-up pointer is never read.
+fn snapshot<'a, M: Model, A: Abi>(inst: &Instance<M, A>, s: Ptr) -> Result<&'a mut Snapshot<M, A>, String> {
+    if s.is_null() {
+        return Err("FMUstate is NULL".to_string());
+    }
+    if !inst.states.contains(&(s as usize)) {
+        return Err(format!(
+            "FMUstate {s:p} is not a live state of this {} instance (foreign, freed, or never handed out)",
+            M::Variables::MODEL_IDENTIFIER
+        ));
+    }
+    // SAFETY: `s` is a live state of this instance: made by Box::into_raw in `store` and not freed
+    // (freeing removes it from `states`); calls on an instance are serialised, so nothing else
+    // holds it now.
+    let snap = unsafe { &mut *(s as *mut Snapshot<M, A>) };
+    if snap.guid != M::Variables::GUID {
+        return Err(format!("FMUstate {s:p} carries the GUID {}, not this FMU's", snap.guid));
+    }
+    Ok(snap)
+}
+
+/// Stores `core` in the slot: into the state already there (which must be one of ours), or in a
+/// new state the instance records as handed out.
+fn store<M: Model, A: Abi>(inst: &mut Instance<M, A>, slot: &mut Ptr, core: Core<M, A::State>) -> Result<(), String> {
+    if slot.is_null() {
+        let p = Box::into_raw(Box::new(Snapshot::<M, A> { guid: M::Variables::GUID, core }));
+        inst.states.insert(p as usize);
+        *slot = p as Ptr;
+    } else {
+        snapshot::<M, A>(inst, *slot)?.core = core;
+    }
+    Ok(())
+}
+
+/// The body of fmi2GetFMUstate and fmi3GetFMUState.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
+pub unsafe fn get_fmu_state<M: Model, A: Abi>(c: Ptr, call: A::Call, state: *mut Ptr) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        // SAFETY: `state` is NULL or points to the importer's FMU state variable (the module's
+        // contract).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
+        let core = inst.core.clone();
+        store(inst, slot, core)?;
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as the module's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// The body of fmi2SetFMUstate and fmi3SetFMUState.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
+pub unsafe fn set_fmu_state<M: Model, A: Abi>(c: Ptr, call: A::Call, state: Ptr) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        inst.core = snapshot::<M, A>(inst, state)?.core.clone();
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as the module's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// The body of fmi2FreeFMUstate and fmi3FreeFMUState.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
+pub unsafe fn free_fmu_state<M: Model, A: Abi>(c: Ptr, call: A::Call, state: *mut Ptr) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        // SAFETY: `state` is NULL or points to the importer's FMU state variable (the module's
+        // contract).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
+        if !slot.is_null() {
+            snapshot::<M, A>(inst, *slot)?;
+            inst.states.remove(&(*slot as usize));
+            // SAFETY: `snapshot` found it a live state of this instance, made by Box::into_raw;
+            // it is no longer recorded, so this is its only release.
+            drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M, A>) });
+            *slot = std::ptr::null_mut();
+        }
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as the module's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// The body of fmi2SerializedFMUstateSize and fmi3SerializedFMUStateSize.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
+pub unsafe fn serialized_fmu_state_size<M: Model, A: Abi>(
+    c: Ptr,
+    call: A::Call,
+    state: Ptr,
+    size: *mut usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        // SAFETY: `size` is NULL or points to the importer's size_t (the module's contract).
+        let size = unsafe { size.as_mut() }.ok_or("size is NULL")?;
+        *size = encode::<M, A>(&snapshot::<M, A>(inst, state)?.core)?.len();
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as the module's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// The body of fmi2SerializeFMUstate and fmi3SerializeFMUState.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
+pub unsafe fn serialize_fmu_state<M: Model, A: Abi>(
+    c: Ptr,
+    call: A::Call,
+    state: Ptr,
+    bytes: *mut u8,
+    size: usize,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        let encoded = encode::<M, A>(&snapshot::<M, A>(inst, state)?.core)?;
+        if encoded.len() != size {
+            return Err(format!("buffer holds {size} bytes, the state needs {}", encoded.len()));
+        }
+        // SAFETY: `bytes` has room for `size` bytes (the module's contract).
+        unsafe { slice_mut(bytes, size, "serializedState") }?.copy_from_slice(&encoded);
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as the module's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// The body of fmi2DeSerializeFMUstate and fmi3DeserializeFMUState.
+///
+/// # Safety
+/// Every pointer argument as the [module's contract](self) says.
+pub unsafe fn deserialize_fmu_state<M: Model, A: Abi>(
+    c: Ptr,
+    call: A::Call,
+    bytes: *const u8,
+    size: usize,
+    state: *mut Ptr,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        // SAFETY: `bytes` holds `size` bytes (the module's contract).
+        let bytes = unsafe { slice(bytes, size, "serializedState") }?;
+        // SAFETY: `state` is NULL or points to the importer's FMU state variable (the module's
+        // contract).
+        let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
+        let core = decode::<M, A>(bytes)?;
+        store(inst, slot, core)?;
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as the module's contract says.
+    unsafe { with_instance::<M, A>(c, call, body) }
+}
+
+/// A continuous Real variable of the given causality, and a derivative order the call accepts.
+pub fn derivative_of<V: Variables>(
+    vr: u32,
+    order: i32,
+    causality: Causality,
+    max_order: i32,
+) -> Result<&'static VariableInfo, String> {
+    let info = variable::<V>(vr, BaseType::Real)?;
+    if info.causality != causality || info.variability != Variability::Continuous {
+        return Err(format!(
+            "'{}' is not a continuous Real {}: only those have time derivatives here",
+            info.name,
+            if causality == Causality::Input { "input" } else { "output" }
+        ));
+    }
+    if !(1..=max_order).contains(&order) {
+        return Err(format!("derivative order {order} for '{}' is not between 1 and {max_order}", info.name));
+    }
+    Ok(info)
+}
+
+/// The body of fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives, for a model whose
+/// `maxOutputDerivativeOrder` is at least 1.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says; `vr` and `order` hold `n` elements, `value` has
+/// room for `n`.
+pub unsafe fn get_output_derivatives<M: Model, A: Abi>(
+    c: Ptr,
+    access: Access<A>,
+    vr: *const u32,
+    n: usize,
+    order: *const i32,
+    value: *mut f64,
+) -> Status {
+    let body = |inst: &mut Instance<M, A>| {
+        let n = count::<M::Variables>(n, 0)?;
+        scalars(access.n_values, n)?;
+        // SAFETY: `vr` and `order` hold `n` elements each, `value` has room for `n` (this
+        // function's contract).
+        let (vrs, orders, out) =
+            unsafe { (slice(vr, n, "vr")?, slice(order, n, "order")?, slice_mut(value, n, "value")?) };
+        for (&r, &k) in vrs.iter().zip(orders) {
+            derivative_of::<M::Variables>(r, k, Causality::Output, M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER)?;
+        }
+        inst.core.refresh()?;
+        let core = &inst.core;
+        let model = core.model.as_ref().ok_or("model not initialized")?;
+        for ((o, &r), &k) in out.iter_mut().zip(vrs).zip(orders) {
+            *o = model.output_derivative(&core.vars, r, k, core.time).ok_or_else(|| {
+                format!("the derivative of order {k} of '{}' is not known", M::Variables::TABLE[r as usize].name)
+            })?;
+        }
+        Ok(status::OK)
+    };
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, access.call, body) }
+}
+
+/// The body of a function this FMU does not support: an error naming the function (the guard
+/// adds its name) and `why`, after the state check.
+///
+/// # Safety
+/// `c` as the [module's contract](self) says.
+pub unsafe fn unsupported<M: Model, A: Abi>(c: Ptr, call: A::Call, why: &str) -> Status {
+    // SAFETY: `c` as this function's contract says.
+    unsafe { with_instance::<M, A>(c, call, |_| Err(why.to_string())) }
+}

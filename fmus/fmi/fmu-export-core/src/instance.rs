@@ -1,0 +1,367 @@
+//! One FMU instance, whichever standard's ABI it was made by: the traits an ABI fills in (its
+//! states, functions and logger), the serializable core (everything an FMU state snapshot
+//! holds), the handle behind the C pointer with its busy guard, and the logger.
+
+use crate::{BaseType, Causality, Model, Variables};
+use serde::{Deserialize, Serialize, de::DeserializeOwned};
+use std::cell::UnsafeCell;
+use std::collections::HashSet;
+use std::ffi::CString;
+use std::fmt::Debug;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// A status as both standards number it (`fmi2Status`, `fmi3Status`: a C `int`/`enum` with the
+/// same values for OK to Fatal).
+pub type Status = i32;
+
+/// The statuses, with the values of both `fmi2Status` and `fmi3Status`.
+pub mod status {
+    use super::Status;
+    /// fmi2OK, fmi3OK.
+    pub const OK: Status = 0;
+    /// fmi2Warning, fmi3Warning.
+    pub const WARNING: Status = 1;
+    /// fmi2Discard, fmi3Discard.
+    pub const DISCARD: Status = 2;
+    /// fmi2Error, fmi3Error.
+    pub const ERROR: Status = 3;
+    /// fmi2Fatal, fmi3Fatal.
+    pub const FATAL: Status = 4;
+}
+
+/// What a state of a standard's state machine means to the shared code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Instantiated, before initialization: start values may be set.
+    Instantiated,
+    /// Initialization Mode: exact start values and inputs may be set; outputs are computed.
+    Initialization,
+    /// Between steps (FMI 2.0 StepComplete, FMI 3.0 Step Mode): inputs and tunable parameters may
+    /// be set, the outputs are those of the last step.
+    Step,
+    /// Any other state: nothing is computed or set.
+    Other,
+}
+
+/// The states of one standard's Co-Simulation state machine.
+pub trait StateMachine: Copy + Eq + Debug + Serialize + DeserializeOwned + Send + 'static {
+    /// The state after instantiation and reset.
+    const INSTANTIATED: Self;
+    /// The state after a call failed with an error.
+    const ERROR: Self;
+    /// The state no call but freeing leaves.
+    const FATAL: Self;
+    /// What the state means to the shared code.
+    fn phase(self) -> Phase;
+    /// Whether a deserialized state may be in this state (one the layer really enters).
+    fn restorable(self) -> bool;
+}
+
+/// One standard's functions, each with the states it may be called in.
+pub trait CallKind: Copy + Eq + Debug + 'static {
+    /// The states it is checked against.
+    type State: StateMachine;
+    /// The function's name in the standard, for messages.
+    fn name(self) -> &'static str;
+    /// Whether the standard allows this call in `state`.
+    fn allowed_in(self, state: Self::State) -> bool;
+}
+
+/// Where an instance's messages go: the importer's logger, in its standard's form.
+pub trait Log: Clone + 'static {
+    /// Passes one message on.
+    fn log(&self, status: Status, category: &str, message: &str);
+}
+
+/// What distinguishes one standard's ABI of an instance from the other's.
+pub trait Abi: 'static {
+    /// The standard, for messages: "FMI 2.0".
+    const STANDARD: &'static str;
+    /// The tag of a live handle made by this ABI: a handle of the other ABI (or of nothing) is
+    /// refused by [`Handle::from_ptr`].
+    const HANDLE_TAG: u64;
+    /// First bytes of a state this ABI serializes.
+    const STATE_MAGIC: &'static [u8; 8];
+    /// Version of this ABI's serialized layout.
+    const STATE_FORMAT: u32;
+    /// The headers of the states other ABIs serialize, with their standard, so that one given to
+    /// this ABI is refused naming where it came from.
+    const FOREIGN_STATES: &'static [(&'static [u8; 8], &'static str)];
+    /// The state machine.
+    type State: StateMachine;
+    /// The functions.
+    type Call: CallKind<State = Self::State>;
+    /// The importer's logger.
+    type Logger: Log;
+}
+
+/// Everything that makes up the simulation state of an instance: what fmi2GetFMUstate saves and
+/// fmi2SerializeFMUstate writes out.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound(serialize = "", deserialize = ""))]
+pub struct Core<M: Model, S: StateMachine> {
+    /// Where the state machine is.
+    pub state: S,
+    /// The model time [s].
+    pub time: f64,
+    /// The start time of the experiment [s].
+    pub start_time: f64,
+    /// The stop time, if the importer gave one [s].
+    pub stop_time: Option<f64>,
+    /// The variables.
+    pub vars: M::Variables,
+    /// The model, once built from the parameters.
+    pub model: Option<M>,
+    /// A parameter changed since `model` was built.
+    pub needs_initialize: bool,
+    /// An input or parameter changed since the outputs were calculated.
+    pub dirty: bool,
+    /// The model ended the simulation.
+    pub terminated: bool,
+    /// How the last step ended (FMI 2.0's fmi2GetStatus).
+    pub last_step_status: Status,
+}
+
+impl<M: Model, S: StateMachine> Default for Core<M, S> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<M: Model, S: StateMachine> Core<M, S> {
+    /// The core of a new (or reset) instance.
+    pub fn new() -> Self {
+        Core {
+            state: S::INSTANTIATED,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            vars: M::Variables::default(),
+            model: None,
+            needs_initialize: true,
+            dirty: true,
+            terminated: false,
+            last_step_status: status::OK,
+        }
+    }
+
+    /// Builds the model from the current parameters if they changed since it was last built.
+    pub fn ensure_model(&mut self) -> Result<(), String> {
+        if self.model.is_none() || self.needs_initialize {
+            self.model = Some(M::initialize(&self.vars, self.start_time).map_err(|e| e.to_string())?);
+            self.needs_initialize = false;
+            self.dirty = true;
+        }
+        Ok(())
+    }
+
+    /// Brings outputs and calculated parameters up to date before they are read.
+    pub fn refresh(&mut self) -> Result<(), String> {
+        match self.state.phase() {
+            Phase::Initialization => self.ensure_model()?,
+            Phase::Step => {}
+            Phase::Instantiated | Phase::Other => return Ok(()),
+        }
+        if self.dirty {
+            if let Some(model) = &self.model {
+                model.calculate_values(&mut self.vars, self.time);
+                finite(&self.vars)?;
+            }
+            self.dirty = false;
+        }
+        Ok(())
+    }
+}
+
+/// Every Real the model computes (outputs, locals, calculated parameters) is finite, or the
+/// call is an error naming the first that is not: a value the description accepts for which the
+/// physics cannot be computed (a sensor power of 1e300 W gives an infinite signal) must not pass
+/// on as a NaN with fmi2OK or fmi3OK. Inputs and parameters are checked finite when they are set.
+pub fn finite<V: Variables>(v: &V) -> Result<(), String> {
+    let computed = V::TABLE
+        .iter()
+        .filter(|i| i.base_type == BaseType::Real && !matches!(i.causality, Causality::Input | Causality::Parameter));
+    for info in computed {
+        let x = v.get_real(info.value_reference);
+        if !x.is_finite() {
+            return Err(format!(
+                "{} came out {x} for the inputs and parameters given: the model cannot be computed there",
+                info.name
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Categories the layer itself logs in; model descriptions must declare them.
+pub const CATEGORY_ERROR: &str = "logStatusError";
+/// The category of the function-call trace (debug logging).
+pub const CATEGORY_CALLS: &str = "logCalls";
+/// The category of warnings.
+pub const CATEGORY_WARNING: &str = "logStatusWarning";
+
+/// What an fmi2Component or fmi3Instance points to. The instance itself is reached only through
+/// [`Handle::enter`], which lets one thread in at a time: the standards forbid concurrent calls on
+/// one instance, and a second thread gets an error instead of a data race.
+///
+/// `repr(C)` puts the tag first whatever the ABI, so [`Handle::from_ptr`] reads it at the same
+/// place in a handle of either ABI and refuses the other's.
+#[repr(C)]
+pub struct Handle<M: Model, A: Abi> {
+    magic: AtomicU64,
+    busy: AtomicBool,
+    /// The logger, usable without entering the instance.
+    pub logger: A::Logger,
+    instance: UnsafeCell<Instance<M, A>>,
+}
+
+/// Exclusive access to an instance for the duration of one call.
+pub struct Entered<'a, M: Model, A: Abi> {
+    handle: &'a Handle<M, A>,
+}
+
+impl<M: Model, A: Abi> std::ops::Deref for Entered<'_, M, A> {
+    type Target = Instance<M, A>;
+    fn deref(&self) -> &Instance<M, A> {
+        // SAFETY: `busy` is held by this value, so no other reference to the instance exists.
+        unsafe { &*self.handle.instance.get() }
+    }
+}
+
+impl<M: Model, A: Abi> std::ops::DerefMut for Entered<'_, M, A> {
+    fn deref_mut(&mut self) -> &mut Instance<M, A> {
+        // SAFETY: as for Deref; `&mut self` makes this the only live reference.
+        unsafe { &mut *self.handle.instance.get() }
+    }
+}
+
+impl<M: Model, A: Abi> Drop for Entered<'_, M, A> {
+    fn drop(&mut self) {
+        self.handle.busy.store(false, Ordering::Release);
+    }
+}
+
+impl<M: Model, A: Abi> Handle<M, A> {
+    /// A new instance in the Instantiated state, debug logging on or off in every category.
+    pub fn new(logger: A::Logger, logging_on: bool) -> Self {
+        Handle {
+            magic: AtomicU64::new(A::HANDLE_TAG),
+            busy: AtomicBool::new(false),
+            instance: UnsafeCell::new(Instance::new(logger.clone(), logging_on)),
+            logger,
+        }
+    }
+
+    /// The handle behind a component pointer, or `None` for NULL or a pointer that is not a live
+    /// instance of this model.
+    ///
+    /// # Safety
+    /// `c` must be NULL or a pointer returned by this model's instantiation function.
+    pub unsafe fn from_ptr<'a>(c: *mut std::ffi::c_void) -> Option<&'a Self> {
+        // SAFETY: `c` is NULL or a Handle this model made (this function's contract); the tag is
+        // then read to refuse one that was retired or made by the other ABI.
+        let handle = unsafe { (c as *const Self).as_ref() }?;
+        (handle.magic.load(Ordering::Acquire) == A::HANDLE_TAG).then_some(handle)
+    }
+
+    /// The instance, if no other thread is inside a call on it.
+    pub fn enter(&self) -> Option<Entered<'_, M, A>> {
+        // The guard is made only once the flag is ours: a guard made and dropped on a failed
+        // attempt would clear the flag of the thread inside (an eager `bool::then_some` did, and
+        // two threads then shared the instance).
+        if self.busy.compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed).is_ok() {
+            Some(Entered { handle: self })
+        } else {
+            None
+        }
+    }
+
+    /// Marks the handle dead so a later call through a dangling pointer is more likely refused.
+    pub fn retire(&self) {
+        self.magic.store(0, Ordering::Release);
+    }
+}
+
+/// An instance: its logger and debug categories, its core, and what the ABI handed out.
+pub struct Instance<M: Model, A: Abi> {
+    /// The importer's logger.
+    pub logger: A::Logger,
+    /// Debug logging switched on, per entry of `LOG_CATEGORIES`.
+    categories: Vec<bool>,
+    /// The simulation state.
+    pub core: Core<M, A::State>,
+    /// Strings handed out by the last fmi2GetString or fmi3GetString, alive until the next call.
+    pub returned_strings: Vec<CString>,
+    /// The FMU states this instance handed out and has not freed: a pointer the importer passes
+    /// back is used only if it is one of these.
+    pub states: HashSet<usize>,
+    /// A step longer than the model's `max_step` was warned about (once per instance).
+    pub step_warned: bool,
+    /// First time derivatives of the Real inputs at the current communication point, by value
+    /// reference, as fmi2SetRealInputDerivatives set them for the next step (zero elsewhere, and
+    /// always zero through FMI 3.0, which has no input derivatives).
+    /// They are consumed by that step, so a master that stops setting them gets the zero-order
+    /// hold, and are not part of the FMU state, which is taken at a communication point.
+    pub input_rates: Vec<f64>,
+}
+
+impl<M: Model, A: Abi> Instance<M, A> {
+    fn new(logger: A::Logger, logging_on: bool) -> Self {
+        Instance {
+            logger,
+            categories: vec![logging_on; M::Variables::LOG_CATEGORIES.len()],
+            core: Core::new(),
+            returned_strings: Vec::new(),
+            states: HashSet::new(),
+            step_warned: false,
+            input_rates: vec![0.0; M::Variables::TABLE.len()],
+        }
+    }
+
+    /// Logs one message.
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        self.logger.log(status, category, message);
+    }
+
+    /// Debug messages go out only for categories the importer switched on.
+    pub fn debug(&self, message: impl FnOnce() -> String) {
+        let on = M::Variables::LOG_CATEGORIES.iter().zip(&self.categories).any(|(c, on)| *on && *c == CATEGORY_CALLS);
+        if on {
+            self.log(status::OK, CATEGORY_CALLS, &message());
+        }
+    }
+
+    /// Logs an error of `call` and moves to the Error state, as fmi2Error and fmi3Error demand.
+    pub fn fail(&mut self, call: A::Call, message: &str) -> Status {
+        self.log(status::ERROR, CATEGORY_ERROR, &format!("{}: {message}", call.name()));
+        if self.core.state != A::State::FATAL {
+            self.core.state = A::State::ERROR;
+        }
+        status::ERROR
+    }
+
+    /// Switches debug logging in the named categories (all of them if none is named).
+    pub fn set_debug_logging(&mut self, on: bool, names: &[String]) -> Result<(), String> {
+        let known = M::Variables::LOG_CATEGORIES;
+        if names.is_empty() {
+            self.categories.iter_mut().for_each(|c| *c = on);
+            return Ok(());
+        }
+        for n in names {
+            if !known.contains(&n.as_str()) {
+                return Err(format!("unknown log category '{n}'; this FMU has {known:?}"));
+            }
+        }
+        for (flag, c) in self.categories.iter_mut().zip(known) {
+            if names.iter().any(|n| n == c) {
+                *flag = on;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A C string of `s`, with interior NULs (which C cannot carry) replaced.
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{FFFD}")).expect("NULs were replaced")
+}
