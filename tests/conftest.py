@@ -1,4 +1,5 @@
-"""Shared fixtures: the packaged FMUs under target/fmu, built by tests/run before pytest."""
+"""Shared fixtures: the packaged FMUs under target/fmu (FMI 2.0) and target/fmu3 (FMI 3.0),
+built by tests/run before pytest."""
 
 import pathlib
 import re
@@ -12,6 +13,7 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
+FMU3_DIR = ROOT / "target" / "fmu3"
 LISA_ACQ = str(ROOT / "target" / "release" / "lisa-acq")
 MODELS = ["FarFieldLink", "AttitudeControl", "IfpMirror", "AcquisitionCamera"]
 
@@ -55,8 +57,8 @@ def foreign_fmu(directory: pathlib.Path, identifier: str, source: str, descripti
     return fmu
 
 
-def fmu_path(model: str) -> pathlib.Path:
-    path = FMU_DIR / f"{model}.fmu"
+def fmu_path(model: str, fmi_version: int = 2) -> pathlib.Path:
+    path = {2: FMU_DIR, 3: FMU3_DIR}[fmi_version] / f"{model}.fmu"
     if not path.is_file():
         pytest.fail(f"{path} is missing: run tests/run (it builds and packages the FMUs)")
     return path

@@ -15,6 +15,7 @@ import threading
 import time
 import zipfile
 
+from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 import numpy as np
 import pandas
@@ -22,7 +23,7 @@ import pytest
 from distributed import Client, LocalCluster
 
 import lisa_acq
-from conftest import FMU_DIR, LISA_ACQ, MODELS, ROOT
+from conftest import FMU_DIR, LISA_ACQ, MODELS, ROOT, fmu_path
 from elf_floor import beyond_floor
 
 URAD = lisa_acq.URAD
@@ -104,6 +105,17 @@ def test_simulate_sets_stops_and_refuses_what_the_fmu_lacks():
         lisa_acq.simulate(mirror, stop=1.0, step=0.1, set={"IfpMirror.scan_sped": 1e-6})
     with pytest.raises(lisa_acq.Error, match="IfpMirror has no variable 'nothing'"):
         lisa_acq.simulate(mirror, stop=1.0, step=0.1, stop_when=["IfpMirror.scan_complete", "IfpMirror.nothing"])
+
+
+def test_the_package_carries_both_standards():
+    for name in ("AttitudeControl", "IfpMirror", "FarFieldLink", "AcquisitionCamera"):
+        two, three = lisa_acq.fmu_path(name), lisa_acq.fmu_path(name, fmi_version=3)
+        assert (read_model_description(str(two)).fmiVersion, read_model_description(str(three)).fmiVersion) == \
+            ("2.0", "3.0")
+        assert three.read_bytes() == fmu_path(name, 3).read_bytes()
+    assert lisa_acq.system_path("arm", fmi_version=3).read_bytes() == (ROOT / "target" / "fmu3" / "arm.ssp").read_bytes()
+    with pytest.raises(lisa_acq.OptionError, match="fmi_version 4: the package carries FMI 2 and 3"):
+        lisa_acq.fmu_path("IfpMirror", fmi_version=4)
 
 
 def test_each_failure_raises_the_class_named_after_what_failed(tmp_path):

@@ -1,6 +1,7 @@
 """The Python package's build backend: maturin's, after one step of its own.
 
-The wheel carries the four FMUs and the ``.ssp`` systems in ``lisa_acq/data/``. They are the
+The wheel carries the four FMUs and the ``.ssp`` systems in ``lisa_acq/data/`` (FMI 2.0) and
+``lisa_acq/data/fmi3/`` (FMI 3.0). They are the
 archives ``lisa-acq package`` makes (the portable build, or the native libraries with a warning
 where it cannot be made), so the step runs that command from this workspace before maturin builds
 the extension module and packs ``lisa_acq/data/*``. Packing here, not in a cargo build script,
@@ -31,7 +32,8 @@ def _pack_data():
     if not (_WORKSPACE / "Cargo.toml").is_file() or not (_WORKSPACE / "modeldescriptions").is_dir():
         raise RuntimeError(f"{_PACKAGE} is not inside the lisa-acq workspace: the FMUs cannot be built")
     cargo = os.environ.get("CARGO", "cargo")
-    command = [cargo, "run", "--release", "--locked", "--quiet", "-p", "lisa-acq", "--", "package", "--out", str(data)]
+    command = [cargo, "run", "--release", "--locked", "--quiet", "-p", "lisa-acq", "--", "package", "--out", str(data),
+               "--out3", str(data / "fmi3")]
     # cargo's and package's lines go to stderr, where pip shows them with -v.
     subprocess.run(command, cwd=_WORKSPACE, check=True, stdout=sys.stderr)
 

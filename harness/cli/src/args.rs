@@ -21,9 +21,12 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Build the model cdylibs for the manylinux2014 floor and pack them into FMI 2.0 .fmu archives
     Package {
-        /// Directory to write the .fmu files to [default: target/fmu]
+        /// Directory to write the FMI 2.0 .fmu and .ssp files to [default: target/fmu]
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Directory to write the FMI 3.0 .fmu and .ssp files to [default: target/fmu3]
+        #[arg(long)]
+        out3: Option<PathBuf>,
         /// Pack the lib*.so files of this directory as they are, instead of building the
         /// portable (manylinux2014, glibc 2.17) libraries in target/portable
         #[arg(long, conflicts_with = "native")]

@@ -82,11 +82,12 @@ fn cli() -> Result<()> {
     })
     .context("cannot install the signal handler")?;
     match Cli::parse().command {
-        Command::Package { out, lib_dir, native } => {
+        Command::Package { out, out3, lib_dir, native } => {
             let exe_dir = exe_dir()?;
             // target/release/lisa-acq -> target/fmu
             let target = exe_dir.parent().context("the executable is not inside a cargo target directory")?;
             let out = out.unwrap_or_else(|| target.join("fmu"));
+            let out3 = out3.unwrap_or_else(|| target.join("fmu3"));
             let lib_dir = match lib_dir {
                 Some(dir) => dir,
                 None if native => exe_dir.clone(),
@@ -108,7 +109,7 @@ fn cli() -> Result<()> {
                     }
                 }
             };
-            for packed in packaging::package_all(&lib_dir, &out)? {
+            for packed in packaging::package_all(&lib_dir, &out, &out3)? {
                 match packed.needs {
                     None => println!("wrote {}", packed.path.display()),
                     Some(needs) => {

@@ -1,10 +1,14 @@
-//! What `lisa-acq package` does: packs each model's release cdylib into a standard FMI 2.0
-//! `.fmu`, and the systems of `systems/` into `.ssp` archives holding the FMUs they name.
+//! What `lisa-acq package` does: packs each model's release cdylib into a standard `.fmu` for
+//! FMI 2.0 and another for FMI 3.0, and the systems of `systems/` into `.ssp` archives holding
+//! the FMUs they name, once per standard.
 //!
-//! An archive holds `modelDescription.xml` (the file in `modeldescriptions/`, verbatim, when the
-//! binary keeps to the platform floor the file states), `binaries/linux64/<modelIdentifier>.so`
-//! and `documentation/index.html`, generated from the description, the model's documentation
-//! fragment and what the binary was measured to need of its host ([`portable`]).
+//! An FMI 2.0 archive holds `modelDescription.xml` (the file in `modeldescriptions/`, verbatim,
+//! when the binary keeps to the platform floor the file states), `binaries/linux64/<id>.so` and
+//! `documentation/index.html`, generated from the description, the model's documentation
+//! fragment and what the binary was measured to need of its host ([`portable`]). An FMI 3.0
+//! archive holds the description generated from the same file (with the platform as an
+//! `Annotation`), the same binary (it exports both standards' functions, whose names never
+//! collide) under `binaries/x86_64-linux/`, the documentation and `documentation/licenses/`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -27,6 +31,8 @@ pub struct ModelFiles {
     pub model_identifier: &'static str,
     /// `modeldescriptions/<modelIdentifier>.xml`, verbatim.
     pub model_description: &'static str,
+    /// The FMI 3.0 description generated from it.
+    pub model_description_3: &'static str,
     /// `modeldescriptions/<modelIdentifier>.html`, the model's documentation fragment.
     pub documentation: &'static str,
     /// The cdylib cargo builds for the model crate: `lib<snake_case>.so`.
@@ -38,6 +44,7 @@ macro_rules! model_files {
         [$(ModelFiles {
             model_identifier: <$variables::Variables as fmi2_export::Variables>::MODEL_IDENTIFIER,
             model_description: $variables::MODEL_DESCRIPTION,
+            model_description_3: $variables::MODEL_DESCRIPTION_3,
             documentation: $variables::DOCUMENTATION,
             library: $variables::LIBRARY,
         }),*]
@@ -60,12 +67,47 @@ pub struct Packed {
     pub needs: Option<Needs>,
 }
 
-/// Packs every model of the project, then the systems; returns the archives written.
-pub fn package_all(lib_dir: &Path, out: &Path) -> Result<Vec<Packed>> {
-    std::fs::create_dir_all(out).map_err(io(format!("cannot create {}", out.display())))?;
-    let mut written: Vec<Packed> = MODELS.iter().map(|m| package_one(m, lib_dir, out)).collect::<Result<_>>()?;
-    for (name, ssd) in SYSTEMS {
-        written.push(Packed { path: package_system(name, ssd, out)?, needs: None });
+/// The standard an archive is packed for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    /// FMI 2.0 Co-Simulation.
+    Fmi2,
+    /// FMI 3.0 Co-Simulation.
+    Fmi3,
+}
+
+impl Standard {
+    /// The folder under `binaries/` its x86-64 Linux binary goes to.
+    pub fn binaries(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "linux64",
+            Standard::Fmi3 => "x86_64-linux",
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "FMI 2.0",
+            Standard::Fmi3 => "FMI 3.0",
+        }
+    }
+}
+
+/// The project's license, which FMI 3.0 archives carry in `documentation/licenses/`.
+const LICENSE: &str = include_str!("../../../LICENSE");
+
+/// Packs every model of the project, then the systems, for FMI 2.0 into `out` and for FMI 3.0
+/// into `out3`; returns the archives written.
+pub fn package_all(lib_dir: &Path, out: &Path, out3: &Path) -> Result<Vec<Packed>> {
+    let mut written = Vec::new();
+    for (standard, dir) in [(Standard::Fmi2, out), (Standard::Fmi3, out3)] {
+        std::fs::create_dir_all(dir).map_err(io(format!("cannot create {}", dir.display())))?;
+        for m in &MODELS {
+            written.push(package_one(m, lib_dir, dir, standard)?);
+        }
+        for (name, ssd) in SYSTEMS {
+            written.push(Packed { path: package_system(name, ssd, dir)?, needs: None });
+        }
     }
     Ok(written)
 }
@@ -103,7 +145,7 @@ fn package_system(name: &str, ssd: &str, out: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
-fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<Packed> {
+fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path, standard: Standard) -> Result<Packed> {
     let id = m.model_identifier;
     let md = ModelDescription::parse_checked(m.model_description)
         .map_err(|e| Error::Missing(format!("modeldescriptions/{id}.xml: {e}")))?;
@@ -118,22 +160,37 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<Packed> {
     let needs = Needs::read(&binary).map_err(|why| Error::Binary(format!("{}: {why}", lib.display())))?;
     // A binary that misses the floor is still packed (a native build where the portable one
     // could not be made), but its description says what it really needs.
-    let xml = if needs.beyond_floor().is_empty() {
-        m.model_description.to_owned()
-    } else {
-        m.model_description.replace(&platform_element(None), &platform_element(Some(&needs)))
+    let measured = (!needs.beyond_floor().is_empty()).then_some(&needs);
+    let platform_of = |measured| platform_element(standard.binaries(), measured);
+    let xml = match standard {
+        Standard::Fmi2 => m.model_description.replace(&platform_of(None), &platform_of(measured)),
+        Standard::Fmi3 => m.model_description_3.replace(
+            "</fmiModelDescription>",
+            &format!(
+                "  <Annotations>\n    <Annotation type=\"lisa-acq\">{}</Annotation>\n  </Annotations>\n</fmiModelDescription>",
+                platform_of(measured)
+            ),
+        ),
     };
-    let platform = platform_sentence(&needs);
+    let platform = platform_sentence(&needs, standard);
     let path = out.join(format!("{id}.fmu"));
     write_atomically(&path, |file| {
         let mut zip = zip::ZipWriter::new(file);
         let deflate = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         let executable = deflate.unix_permissions(0o755);
-        for (name, bytes, options) in [
-            ("modelDescription.xml", xml.as_bytes().to_vec(), deflate),
-            (&format!("binaries/linux64/{id}.so") as &str, binary, executable),
-            ("documentation/index.html", documentation(&md, m.documentation, &platform).into_bytes(), deflate),
-        ] {
+        let mut files = vec![
+            ("modelDescription.xml".to_string(), xml.into_bytes(), deflate),
+            (format!("binaries/{}/{id}.so", standard.binaries()), binary, executable),
+            (
+                "documentation/index.html".to_string(),
+                documentation(&md, m.documentation, &platform, standard).into_bytes(),
+                deflate,
+            ),
+        ];
+        if standard == Standard::Fmi3 {
+            files.push(("documentation/licenses/license.txt".to_string(), LICENSE.as_bytes().to_vec(), deflate));
+        }
+        for (name, bytes, options) in files {
             zip.start_file(name, options)?;
             zip.write_all(&bytes)?;
         }
@@ -144,7 +201,7 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path) -> Result<Packed> {
 }
 
 /// Where the archive's binary loads, for its documentation.
-fn platform_sentence(needs: &Needs) -> String {
+fn platform_sentence(needs: &Needs, standard: Standard) -> String {
     let beyond = needs.beyond_floor();
     let floor = if beyond.is_empty() {
         format!("within the {} floor, so it loads on {}", crate::portable::FLOOR, crate::portable::LOADS_ON)
@@ -155,7 +212,7 @@ fn platform_sentence(needs: &Needs) -> String {
             beyond.join(", ")
         )
     };
-    format!("<code>binaries/linux64</code> {}: {floor}.", escape(&needs.summary()))
+    format!("<code>binaries/{}</code> {}: {floor}.", standard.binaries(), escape(&needs.summary()))
 }
 
 fn escape(s: &str) -> String {
@@ -176,7 +233,7 @@ fn start_text(v: &ScalarVariable) -> String {
 /// `documentation/index.html`: the model's own text, then every variable with its unit,
 /// causality, start value, the range the FMU accepts, and description (which names where the
 /// default comes from).
-pub fn documentation(md: &ModelDescription, fragment: &str, platform: &str) -> String {
+pub fn documentation(md: &ModelDescription, fragment: &str, platform: &str, standard: Standard) -> String {
     let mut rows = String::new();
     for v in md.variables() {
         rows.push_str(&format!(
@@ -198,9 +255,11 @@ pub fn documentation(md: &ModelDescription, fragment: &str, platform: &str) -> S
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;vertical-align:top}}</style>\n\
-</head><body>\n<h1>{name}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, built by lisa-acq.</p>\n<p>{platform}</p>\n{fragment}\n\
+</head><body>\n<h1>{name}</h1>\n<p>{}</p>\n<p>{} Co-Simulation, {} <code>{}</code>, built by lisa-acq.</p>\n<p>{platform}</p>\n{fragment}\n\
 <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>vr</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>accepted range</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         escape(md.description.as_deref().unwrap_or("")),
+        standard.name(),
+        if standard == Standard::Fmi2 { "GUID" } else { "instantiation token" },
         escape(&md.guid),
     )
 }
@@ -228,7 +287,7 @@ mod tests {
     fn documentation_lists_every_variable() {
         for m in MODELS {
             let md = ModelDescription::parse_checked(m.model_description).unwrap();
-            let html = documentation(&md, m.documentation, "");
+            let html = documentation(&md, m.documentation, "", Standard::Fmi3);
             for v in md.variables() {
                 assert!(html.contains(&format!("<code>{}</code>", v.name)), "{}: {}", m.model_identifier, v.name);
             }

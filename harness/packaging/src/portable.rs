@@ -116,13 +116,13 @@ fn dotted(version: &[u32]) -> String {
 
 /// The `<Platform>` element every model description carries in its VendorAnnotations: the floor
 /// the binaries are built for, or (with `measured`) what binaries that missed it need instead.
-pub fn platform_element(measured: Option<&Needs>) -> String {
+pub fn platform_element(binaries: &str, measured: Option<&Needs>) -> String {
     match measured {
         None => format!(
-            "<Platform binaries=\"linux64\" floor=\"{FLOOR}\" glibc=\"2.17\" description=\"loads on {LOADS_ON}\"/>"
+            "<Platform binaries=\"{binaries}\" floor=\"{FLOOR}\" glibc=\"2.17\" description=\"loads on {LOADS_ON}\"/>"
         ),
         Some(needs) => format!(
-            "<Platform binaries=\"linux64\" floor=\"none\" glibc=\"{}\" description=\"native build, not portable: loads only where glibc is {} or newer\"/>",
+            "<Platform binaries=\"{binaries}\" floor=\"none\" glibc=\"{}\" description=\"native build, not portable: loads only where glibc is {} or newer\"/>",
             needs.glibc().unwrap_or_default(),
             needs.glibc().unwrap_or_default()
         ),
@@ -240,7 +240,12 @@ mod tests {
     #[test]
     fn every_model_description_states_the_floor_once() {
         for m in crate::MODELS {
-            assert_eq!(m.model_description.matches(&platform_element(None)).count(), 1, "{}", m.model_identifier);
+            assert_eq!(
+                m.model_description.matches(&platform_element("linux64", None)).count(),
+                1,
+                "{}",
+                m.model_identifier
+            );
         }
     }
 
