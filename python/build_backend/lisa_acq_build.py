@@ -32,8 +32,8 @@ def _pack_data():
     if not (_WORKSPACE / "Cargo.toml").is_file() or not (_WORKSPACE / "modeldescriptions").is_dir():
         raise RuntimeError(f"{_PACKAGE} is not inside the lisa-acq workspace: the FMUs cannot be built")
     cargo = os.environ.get("CARGO", "cargo")
-    command = [cargo, "run", "--release", "--locked", "--quiet", "-p", "lisa-acq", "--", "package", "--out", str(data),
-               "--out3", str(data / "fmi3")]
+    # The FMI 3.0 archives go to data/fmi3, package's default beside an --out.
+    command = [cargo, "run", "--release", "--locked", "--quiet", "-p", "lisa-acq", "--", "package", "--out", str(data)]
     # cargo's and package's lines go to stderr, where pip shows them with -v.
     subprocess.run(command, cwd=_WORKSPACE, check=True, stdout=sys.stderr)
 

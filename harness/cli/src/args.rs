@@ -24,7 +24,8 @@ pub(crate) enum Command {
         /// Directory to write the FMI 2.0 .fmu and .ssp files to [default: target/fmu]
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Directory to write the FMI 3.0 .fmu and .ssp files to [default: target/fmu3]
+        /// Directory to write the FMI 3.0 .fmu and .ssp files to [default: target/fmu3, or OUT/fmi3
+        /// when --out is given, so that packing elsewhere never replaces target/fmu3]
         #[arg(long)]
         out3: Option<PathBuf>,
         /// Pack the lib*.so files of this directory as they are, instead of building the

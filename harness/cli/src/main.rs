@@ -86,8 +86,8 @@ fn cli() -> Result<()> {
             let exe_dir = exe_dir()?;
             // target/release/lisa-acq -> target/fmu
             let target = exe_dir.parent().context("the executable is not inside a cargo target directory")?;
+            let out3 = out3.unwrap_or_else(|| out.as_ref().map_or_else(|| target.join("fmu3"), |o| o.join("fmi3")));
             let out = out.unwrap_or_else(|| target.join("fmu"));
-            let out3 = out3.unwrap_or_else(|| target.join("fmu3"));
             let lib_dir = match lib_dir {
                 Some(dir) => dir,
                 None if native => exe_dir.clone(),
