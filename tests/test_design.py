@@ -39,26 +39,44 @@ def test_the_quick_design_of_both_controllers(tmp_path):
             # The paper's design: Eq. P_tot gives 4.55 % at its width.
             assert abs(a["p_fail"] - d["target"]) < 1e-9
             assert s["nominal"]["set"] == [NOMINAL] and s["robust"]["set"] == [NOMINAL, *corners, NONE]
-            for f in (s["nominal"], s["robust"]):
+            step = 0.25 * 0.5 ** d["sampling"]["bisections"]
+            nominal, robust = s["nominal"], s["robust"]
+            for f in (nominal, robust):
                 e = f["exact"]
-                # The chosen width is allowed, below the largest allowed, and least in T_ms of those tried there.
-                assert e["track_width"] <= f["largest_allowed"] * (1 + 1e-12) and e["jitter"] == NOMINAL
-                # The golden-section search compared widths in [0.7, 1] of the largest allowed at the
-                # same runs and the nominal jitter; the chosen one had the least T_ms.
-                largest = f["largest_allowed"] * (1 + 1e-12)
-                compared = {v["track_width"]: v["t_ms"] for v in f["evaluations"]
-                            if v["runs"] == compare and v["jitter"] == NOMINAL and 0.69 * largest <= v["track_width"] <= largest}
-                assert len(compared) >= 4 and compared[e["track_width"]] == min(compared.values())
+                # The width the search chose, stepped down while its final evaluation put a bound of
+                # its set above the target; then none does.
+                chosen = e["track_width"] / (1 - step * f["backed_off"])
                 for x in (e, *f["across"]):
                     assert x["track_width"] == e["track_width"]
-                    assert x["high"] - x["p_fail"] <= d["sampling"]["precision"] or x["runs"] >= d["sampling"]["report_most"]
+                    if x["jitter"] in f["set"]:
+                        assert x["high"] <= d["target"], x
+                        assert x["high"] - x["p_fail"] <= d["sampling"]["precision"] or x["runs"] >= d["sampling"]["report_most"]
+                    else:
+                        assert x["runs"] == compare, x
                 # Every jitter of the robust set, and no jitter, at the chosen width; flagged past 2 R_d.
                 assert [x["jitter"] for x in f["across"]] == [*corners, NONE]
                 assert f["gap_filling"] == (e["track_width"] > 2 * s["rd"])
-                # The largest allowed width was allowed at every jitter of the set.
-                decided = [v for v in f["evaluations"] if v["track_width"] == f["largest_allowed"]]
-                for j in f["set"]:
-                    assert any(v["jitter"] == j and v["high"] <= d["target"] for v in decided), (j, decided)
+                if f["largest_allowed"] is not None:
+                    # The largest allowed width was allowed at every jitter of the set.
+                    decided = [v for v in f["evaluations"] if v["track_width"] == f["largest_allowed"]]
+                    for j in f["set"]:
+                        assert any(v["jitter"] == j and v["high"] <= d["target"] for v in decided), (j, decided)
+            # The nominal design: the golden-section search compared widths in [0.7, 1] of the largest
+            # allowed at the same runs and the nominal jitter; it chose the one of least T_ms.
+            largest = nominal["largest_allowed"] * (1 + 1e-12)
+            chosen = nominal["exact"]["track_width"] / (1 - step * nominal["backed_off"])
+            compared = {v["track_width"]: v["t_ms"] for v in nominal["evaluations"]
+                        if v["runs"] == compare and v["jitter"] == NOMINAL and 0.69 * largest <= v["track_width"] <= largest}
+            w = min(compared, key=lambda w: abs(w - chosen))
+            assert len(compared) >= 4 and abs(w - chosen) < 1e-12 * chosen and compared[w] == min(compared.values())
+            # The robust design minimises the same T_ms over fewer widths: the nominal optimum where
+            # the set allows it, else the largest width the set allows (no search of its own for T_ms).
+            chosen = robust["exact"]["track_width"] / (1 - step * robust["backed_off"])
+            if robust["largest_allowed"] is None:
+                assert abs(chosen - nominal["exact"]["track_width"]) < 1e-12 * chosen
+            else:
+                assert abs(chosen - robust["largest_allowed"]) < 1e-12 * chosen
+                assert robust["largest_allowed"] < nominal["exact"]["track_width"]
             assert abs(s["analytic"]["exact"]["track_width"] - a["track_width"]) < 1e-15
             lo, value, hi = (s["effective_rd"][k] for k in ("low", "value", "high"))
             assert value is None or (lo is None or lo <= value) and (hi is None or value <= hi)

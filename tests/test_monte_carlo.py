@@ -112,7 +112,7 @@ def test_long_steps_find_what_the_base_step_finds(tmp_path, controller, speed, r
     lisa_acq(*base, "--base-steps", "--results", str(tmp_path / "base.jsonl"))
     long_header, long_steps = records(tmp_path / "long.jsonl")
     base_header, base_steps = records(tmp_path / "base.jsonl")
-    assert long_header["campaign"]["steps"] == "long" and "steps" not in base_header["campaign"]
+    assert long_header["campaign"]["steps"] == "long, reach with a step's travel" and "steps" not in base_header["campaign"]
     pairs = [(a["record"], b["record"]) for a, b in zip(long_steps, base_steps)]
     assert len(pairs) == runs and all(a["receiver"] == b["receiver"] for a, b in pairs)
     same = sum(a["detected"] == b["detected"] for a, b in pairs)

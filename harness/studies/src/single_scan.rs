@@ -277,12 +277,19 @@ fn long_step_parts(system: &System, setup: &ScanSetup) -> Result<(f64, f64)> {
     Ok((sensor.window_reach(setup.camera_window()), mirror.mirror_jitter_rms))
 }
 
-/// How far from the receiver the beam's deflection must stay for a long step: the window reach
+/// The long steps' name in a campaign's description: the reach with one base step's travel
+/// (before it, "long": held power of the deflection one step before could fill windows).
+const LONG_STEPS: &str = "long, reach with a step's travel";
+
+/// How far from the receiver the beam's deflection must stay for a long step of base step
+/// `step`: the window reach, plus the deflection's travel in one base step (gamma `step`: the
+/// link's power at a step's start is that of the deflection one step before, whose value it
+/// held over its step, and a long step holds the power it starts with over all its windows),
 /// plus six times the pointing's jitter, the attitude's sigma_n per axis as the setup scales it
 /// and the mirror's own, as a two-axis magnitude (exceeded with probability exp(-18) at any one
 /// time).
-fn long_step_reach(setup: &ScanSetup, (window_reach, mirror_jitter): (f64, f64)) -> f64 {
-    window_reach + 6.0 * (setup.sigma_n * setup.jitter_amplitude()).hypot(mirror_jitter)
+fn long_step_reach(setup: &ScanSetup, (window_reach, mirror_jitter): (f64, f64), step: f64) -> f64 {
+    window_reach + setup.speed * step + 6.0 * (setup.sigma_n * setup.jitter_amplitude()).hypot(mirror_jitter)
 }
 
 /// Adds how the master couples the FMUs, where it is not the default, to a campaign's
@@ -362,7 +369,9 @@ impl Experiment for Exact {
         }
         describe_coupling(self.coupling, &mut d);
         if self.long_steps {
-            d["steps"] = "long".into();
+            // Named anew when the reach of a long step changes: results of another reach are
+            // not the same campaign.
+            d["steps"] = LONG_STEPS.into();
         }
         if !self.settings.is_empty() {
             d["sets"] = self.settings.iter().map(Setting::to_string).collect::<Vec<_>>().into();
@@ -444,7 +453,7 @@ impl Experiment for Exact {
         // link would see the beam of a long step's time later, so the base step is kept then.
         let algorithm = match w.hints {
             Some((reach_time, window_end, parts)) if !delayed => {
-                let reach = long_step_reach(s, parts);
+                let reach = long_step_reach(s, parts, step);
                 for (name, value) in [("watch_x", receiver[0]), ("watch_y", receiver[1]), ("watch_reach", reach)] {
                     w.system.set(&variable(&n.mirror, name), value)?;
                 }

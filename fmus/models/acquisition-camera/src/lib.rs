@@ -84,6 +84,11 @@ pub struct AcquisitionCamera {
     /// The last window's frame: the one its measurement was computed from (sampled), or the
     /// expected electrons of its light (expected mode, and sampled windows too faint to draw).
     frame: Option<Frame>,
+    /// The signal electrons and spot of the last window whose frame is the expected one, until
+    /// the step ends: a long step over a dark stretch finishes thousands of windows, and only
+    /// the last one's frame can be read. Always `None` between steps, so not part of the state.
+    #[serde(skip)]
+    expected_frame_of: Option<(f64, [f64; 2])>,
     /// The window that detected: its end, measurement and line-of-sight time.
     detection: Option<(f64, Measurement, f64)>,
     rng: ChaCha8Rng,
@@ -101,16 +106,18 @@ impl AcquisitionCamera {
             if self.energy > 0.0 { [self.moment[0] / self.energy, self.moment[1] / self.energy] } else { [0.0, 0.0] };
         let t = self.integration_time;
         let expected_snr = self.detector.snr(photons, t);
-        let (m, frame) = match self.noise_model {
+        let m = match self.noise_model {
             NoiseModel::Sampled if expected_snr >= NEGLIGIBLE_SNR => {
-                self.detector.sampled(&mut self.rng, photons, spot, t)
+                let (m, frame) = self.detector.sampled(&mut self.rng, photons, spot, t);
+                (self.frame, self.expected_frame_of) = (Some(frame), None);
+                m
             }
             _ => {
                 let m = self.detector.expected(&mut self.rng, photons, spot, t);
-                (m, self.detector.expected_frame(m.signal_e, spot, t))
+                self.expected_frame_of = Some((m.signal_e, spot));
+                m
             }
         };
-        self.frame = Some(frame);
         let seen_at = if self.energy > 0.0 && self.time_known { self.time_moment / self.energy } else { -1.0 };
         if self.detection.is_none() && m.snr > self.snr_threshold {
             self.detection = Some((end, m, seen_at));
@@ -184,6 +191,7 @@ impl Model for AcquisitionCamera {
             time_known: true,
             last: None,
             frame: None,
+            expected_frame_of: None,
             detection: None,
             rng: ChaCha8Rng::seed_from_u64(seed),
             faint: false,
@@ -244,6 +252,9 @@ impl Model for AcquisitionCamera {
             self.accumulate(&light, time, at, boundary);
             self.finish_window(boundary);
             at = boundary;
+        }
+        if let Some((signal_e, spot)) = self.expected_frame_of.take() {
+            self.frame = Some(self.detector.expected_frame(signal_e, spot, self.integration_time));
         }
         Ok(StepOutcome::Continue)
     }

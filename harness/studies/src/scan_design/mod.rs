@@ -20,12 +20,23 @@
 //! doubled from `Sampling::first` until the Clopper-Pearson interval lies wholly below the target
 //! (allowed) or wholly above it (not), or `Sampling::most` runs leave it undecided (not allowed:
 //! its upper bound exceeds the target); a width is allowed when it is at every point, the point
-//! that refused last asked first. The largest allowed width is found by bisection; T_ms is then
-//! minimised by golden-section search between 70 % of it and it (T_ms grows as 1/D_t below its
-//! optimum); the chosen width and the analytic one are evaluated until their upper bound lies
-//! within `Sampling::precision` of the estimate, the chosen one at every point of the set and
-//! without jitter. Peeking at the interval at every doubling makes a decision's error a little
-//! larger than the interval's nominal 2.5 %.
+//! that refused last asked first. The nominal design's largest allowed width is found by
+//! bisection; T_ms is then minimised by golden-section search between 70 % of it and it (T_ms
+//! grows as 1/D_t below its optimum). The robust design needs no search of its own for T_ms: it
+//! minimises the same T_ms over fewer widths, so where the nominal optimum is allowed across the
+//! set it is the robust one, and where it is not, the largest width the set allows is (T_ms, with
+//! the one minimum the golden-section search assumes, falls all the way up to the nominal
+//! optimum). The chosen width is then evaluated until its upper bound lies within
+//! `Sampling::precision` of the estimate at every point of its set, and where one of them then
+//! exceeds the target, stepped down by the bisection's resolution ([`Sampling::resolution`])
+//! until none does: the bounds the report prints are the ones the design keeps. Peeking at the
+//! interval at every doubling makes a decision's error a little larger than the interval's
+//! nominal 2.5 %; the final evaluation, on more runs, is not a sequential one.
+//!
+//! What is only reported, not required (the nominal design at the jitters of the robust set and
+//! without jitter, every change of the sensitivity), is evaluated at `Sampling::compare` runs: on
+//! common random numbers its differences are finer than its interval. The analytic width is
+//! evaluated to the precision, as the paper's design the exact one is held against.
 
 use crate::design::{Choice as _, JitterMode, JitterScale, PaperController, ScanModel};
 use crate::error::{Result, Within, fail};
@@ -148,17 +159,28 @@ pub struct Sampling {
 }
 
 impl Sampling {
-    /// Enough that every reported bound lies within 0.2 percentage points of its estimate.
+    /// Enough that every bound of a design lies within 0.3 percentage points of its estimate,
+    /// sized so that the robust design of both controllers at the seven default speeds takes
+    /// under 30 minutes on two cores. A decision undecided at 16 000 runs is a refusal: near the
+    /// target the upper bound lies 0.3 pp above the estimate there, so the allowed widths end
+    /// where P_fail is about 4.2 %, not 4.55 %.
     pub fn full() -> Sampling {
         Sampling {
             first: 1000,
-            most: 64_000,
-            compare: 16_000,
-            precision: 0.002,
-            report_most: 400_000,
-            bisections: 7,
-            golden: 7,
+            most: 16_000,
+            compare: 4000,
+            precision: 0.003,
+            report_most: 128_000,
+            bisections: 5,
+            golden: 5,
         }
+    }
+
+    /// The relative width of the bisection's last bracket, 25 % halved `bisections` times: what a
+    /// chosen width is stepped down by where its final evaluation puts an upper bound above the
+    /// target.
+    pub fn resolution(&self) -> f64 {
+        0.25 * 0.5f64.powi(self.bisections as i32)
     }
 
     /// Sized for CI.
@@ -220,13 +242,18 @@ pub struct EffectiveRd {
 pub struct Found {
     /// The jitters a width had to be allowed at, the nominal first.
     pub set: Vec<JitterScale>,
-    /// The largest width allowed at every jitter of the set [rad].
-    pub largest_allowed: f64,
+    /// The largest width allowed at every jitter of the set [rad]; `None` where the search did
+    /// not need it (a robust design whose nominal optimum the set allows).
+    pub largest_allowed: Option<f64>,
     /// The design: the width of least T_ms (at the nominal jitter) among the allowed,
     /// evaluated to the precision at the nominal jitter.
     pub exact: Evaluation,
-    /// The design at every other jitter of the set and without jitter, to the precision.
+    /// The design at every other jitter of the set (to the precision), of the jitters only
+    /// reported and without jitter (at `Sampling::compare` runs, unless in the set).
     pub across: Vec<Evaluation>,
+    /// The steps of [`Sampling::resolution`] the width was stepped down by from the one the search
+    /// chose, because its final evaluation put an upper bound of the set above the target.
+    pub backed_off: u32,
     /// Whether D_t exceeds 2 R_d: the tracks leave gaps that only the jitter fills.
     pub gap_filling: bool,
     /// Every width the search evaluated, in order.
@@ -455,10 +482,11 @@ impl Search<'_> {
         Ok(true)
     }
 
-    /// The largest allowed width, from a first guess: bracketed by steps of 25 %, then bisected.
-    fn largest_allowed(&mut self, guess: f64) -> Result<f64> {
+    /// The largest allowed width, from a first guess (whether it is allowed, if known already):
+    /// bracketed by steps of 25 %, then bisected.
+    fn largest_allowed(&mut self, guess: f64, guess_allowed: Option<bool>) -> Result<f64> {
         let (mut lo, mut hi) = (guess, guess);
-        if self.allowed(guess)? {
+        if guess_allowed.map_or_else(|| self.allowed(guess), Ok)? {
             loop {
                 hi *= 1.25;
                 if hi > 8.0 * guess {
@@ -531,37 +559,86 @@ impl Search<'_> {
     }
 }
 
+/// Where a search starts.
+#[derive(Debug, Clone, Copy)]
+pub enum Start {
+    /// A first guess of the largest allowed width [rad]: the search brackets and bisects it, then
+    /// minimises T_ms below it.
+    Guess(f64),
+    /// The width of least T_ms among more widths than this search allows (the nominal design's,
+    /// for a robust one) [rad]: it is the design where allowed, the largest allowed width below
+    /// it otherwise.
+    Optimum(f64),
+}
+
 /// The exact design at one scan across the jitters `set` (the nominal first, the one T_ms is
-/// minimised at): the largest width allowed at all of them from `guess`, the width of least T_ms
-/// below it, evaluated precisely at every jitter of the set, of `report` and without jitter
-/// (`rd`: the camera's R_d, for the gap-filling flag).
+/// minimised at), from `start`: evaluated precisely at every jitter of the set, stepped down
+/// while one of them puts the upper bound above the target, then at the jitters of `report` and
+/// without jitter (`rd`: the camera's R_d, for the gap-filling flag).
 pub fn search(
     trials: &mut dyn Trials,
     objective: Objective,
     sampling: Sampling,
     (set, report): (&[JitterScale], &[JitterScale]),
-    guess: f64,
+    start: Start,
     rd: f64,
 ) -> Result<Found> {
     if set.first() != Some(&JitterScale::NOMINAL) {
         fail!(Study, "a design's set of jitters starts with the nominal one, not {set:?}");
     }
     let mut s = Search { objective, sampling, trials, order: set.to_vec(), evaluations: Vec::new() };
-    let largest = s.largest_allowed(guess)?;
-    let best = s.least_time(largest)?;
-    let exact = s.precise(JitterScale::NOMINAL, best)?;
+    let (largest, chosen) = match start {
+        Start::Guess(guess) => {
+            let largest = s.largest_allowed(guess, None)?;
+            (Some(largest), s.least_time(largest)?)
+        }
+        Start::Optimum(optimum) => {
+            if s.allowed(optimum)? {
+                (None, optimum)
+            } else {
+                let largest = s.largest_allowed(optimum, Some(false))?;
+                (Some(largest), largest)
+            }
+        }
+    };
+    let (mut best, mut backed_off) = (chosen, 0);
+    let (exact, mut across) = loop {
+        // The jitter of the set with the highest bound last time is evaluated first.
+        let mut at: Vec<Evaluation> = Vec::with_capacity(set.len());
+        for &j in &s.order.clone() {
+            let e = s.precise(j, best)?;
+            at.push(e);
+            if e.high > objective.target {
+                break;
+            }
+        }
+        if let Some(k) = at.iter().position(|e| e.high > objective.target) {
+            s.order[..=k].rotate_right(1);
+            backed_off += 1;
+            best = chosen * (1.0 - sampling.resolution() * f64::from(backed_off));
+            if best < 0.5 * chosen {
+                fail!(Study, "no width down to half of {} urad keeps the upper bound within the target", chosen / URAD);
+            }
+            continue;
+        }
+        at.sort_by_key(|e| set.iter().position(|&j| j == e.jitter));
+        break (at[0], at.split_off(1));
+    };
     let mut others: Vec<JitterScale> = Vec::new();
-    for &j in set.iter().chain(report).chain([&JitterScale::NONE]) {
-        if !j.is_nominal() && !others.contains(&j) {
+    for &j in report.iter().chain([&JitterScale::NONE]) {
+        if !set.contains(&j) && !others.contains(&j) {
             others.push(j);
         }
     }
-    let across = others.into_iter().map(|j| s.precise(j, best)).collect::<Result<Vec<_>>>()?;
+    for j in others {
+        across.push(s.evaluate(j, best, sampling.compare)?);
+    }
     Ok(Found {
         set: set.to_vec(),
         largest_allowed: largest,
         exact,
         across,
+        backed_off,
         gap_filling: best > 2.0 * rd,
         evaluations: s.evaluations,
     })
@@ -727,9 +804,12 @@ fn design_at(o: &DesignOptions, computed: &Cell<u64>, controller: PaperControlle
         _ => None,
     };
     let report = set.as_deref().unwrap_or_default();
-    let nominal = search(&mut trials, sc, o.sampling, (&[JitterScale::NOMINAL], report), analytic_width, s.rd)?;
+    let nominal =
+        search(&mut trials, sc, o.sampling, (&[JitterScale::NOMINAL], report), Start::Guess(analytic_width), s.rd)?;
     let robust = match &set {
-        Some(set) => Some(search(&mut trials, sc, o.sampling, (set, &[]), nominal.exact.track_width, s.rd)?),
+        Some(set) => {
+            Some(search(&mut trials, sc, o.sampling, (set, &[]), Start::Optimum(nominal.exact.track_width), s.rd)?)
+        }
         None => None,
     };
     let at_analytic = precise(&mut trials, sc, o.sampling, JitterScale::NOMINAL, analytic_width)?;
@@ -927,11 +1007,12 @@ mod tests {
         let mut trials = synthetic(curve);
         let sampling = Sampling { bisections: 10, ..Sampling::full() };
         let Found { largest_allowed: largest, exact, evaluations, .. } =
-            search(&mut trials, scan(), sampling, (NOMINAL, &[]), 4.0 * URAD, RD).unwrap();
-        // Where the upper bound at 64 000 runs meets the target: about 0.2 pp below, 5 - 0.3 * ln(1.1).
-        assert!((largest / URAD - 4.97).abs() < 0.03, "largest allowed {} urad", largest / URAD);
-        assert!(exact.track_width <= largest && exact.high <= 0.0455 + 0.002, "{exact:?}");
-        assert!(exact.high - exact.p_fail <= 0.002, "{exact:?}");
+            search(&mut trials, scan(), sampling, (NOMINAL, &[]), Start::Guess(4.0 * URAD), RD).unwrap();
+        let largest = largest.unwrap();
+        // Where the upper bound at 16 000 runs meets the target: about 0.3 pp below, 5 - 0.3 * ln(1.07).
+        assert!((largest / URAD - 4.98).abs() < 0.03, "largest allowed {} urad", largest / URAD);
+        assert!(exact.track_width <= largest && exact.high <= 0.0455, "{exact:?}");
+        assert!(exact.high - exact.p_fail <= 0.003, "{exact:?}");
         // The least T_ms of the true curve lies below the constraint (where P_fail is about
         // 1.1 %: d ln T_ms / d D_t = 0 at P_fail = 0.3 urad / (F^2/2 D_t)); the search finds it.
         assert!((exact.track_width - least_time(curve, largest)).abs() < 0.02 * largest, "{exact:?}");
@@ -944,7 +1025,9 @@ mod tests {
         // inside the allowed widths; the search must stop there, not at the constraint.
         let curve = |d: f64| (0.002 * (d / URAD - 3.0).max(0.0).powi(4)).min(1.0);
         let Found { largest_allowed: largest, exact, .. } =
-            search(&mut synthetic(curve), scan(), Sampling::full(), (NOMINAL, &[]), 5.0 * URAD, RD).unwrap();
+            search(&mut synthetic(curve), scan(), Sampling::full(), (NOMINAL, &[]), Start::Guess(5.0 * URAD), RD)
+                .unwrap();
+        let largest = largest.unwrap();
         let best = least_time(curve, largest);
         assert!(exact.track_width < 0.97 * largest, "{} vs {largest}", exact.track_width);
         assert!((exact.track_width - best).abs() < 0.03 * best, "{} vs {best}", exact.track_width);
@@ -972,33 +1055,102 @@ mod tests {
         let rd = 3.3 * URAD;
         let set = UncertaintySet::new(&[0.5, 1.5], &[0.5, 2.0], true).unwrap();
         let sampling = Sampling { bisections: 8, ..Sampling::full() };
-        let nominal = search(&mut jittered(gap_filling), scan(), sampling, (NOMINAL, &[]), 6.0 * URAD, rd).unwrap();
+        let nominal =
+            search(&mut jittered(gap_filling), scan(), sampling, (NOMINAL, &[]), Start::Guess(6.0 * URAD), rd).unwrap();
         // The nominal jitter allows tracks far wider than 2 R_d: the design leans on the jitter,
         // and is flagged, its no-jitter P_fail beside it.
         assert!(nominal.exact.track_width > 2.2 * rd && nominal.gap_filling, "{:?}", nominal.exact);
         let alone = nominal.no_jitter().unwrap();
         assert!(alone.p_fail > 0.05 && alone.track_width == nominal.exact.track_width, "{alone:?}");
         // Across the set, the no-jitter limit refuses every width past 2 R_d.
-        let robust =
-            search(&mut jittered(gap_filling), scan(), sampling, (&set.points(), &[]), nominal.exact.track_width, rd)
-                .unwrap();
+        let robust = search(
+            &mut jittered(gap_filling),
+            scan(),
+            sampling,
+            (&set.points(), &[]),
+            Start::Optimum(nominal.exact.track_width),
+            rd,
+        )
+        .unwrap();
         // Past 2 R_d the uncovered share of the area, gap / D_t, is missed without jitter: the
         // widest allowed misses no more than the target there.
         let widest = 2.0 * rd / (1.0 - 0.0455);
-        assert!(robust.largest_allowed <= widest, "{} urad", robust.largest_allowed / URAD);
+        let largest = robust.largest_allowed.unwrap();
+        assert!(largest <= widest, "{} urad", largest / URAD);
         assert!(robust.exact.track_width < 0.9 * nominal.exact.track_width, "{:?}", robust.exact);
-        assert!(robust.no_jitter().unwrap().high <= 0.0455 + 0.002, "{:?}", robust.no_jitter());
-        assert!(robust.worst().high <= 0.0455 + 0.002, "{:?}", robust.worst());
-        // Every width it allowed was allowed at every point of the set.
-        for e in robust.evaluations.iter().filter(|e| e.track_width <= robust.largest_allowed) {
-            assert!(set.points().contains(&e.jitter));
+        assert!(robust.no_jitter().unwrap().high <= 0.0455, "{:?}", robust.no_jitter());
+        assert!(robust.worst().high <= 0.0455, "{:?}", robust.worst());
+        // Every width up to the largest allowed was allowed at every point of the set: some
+        // evaluation there puts its upper bound within the target.
+        for w in robust.evaluations.iter().map(|e| e.track_width).filter(|&w| w <= largest) {
+            for p in set.points() {
+                let within = |e: &&Evaluation| e.track_width == w && e.jitter == p && e.high <= 0.0455;
+                assert!(robust.evaluations.iter().any(|e| within(&e)), "{} urad at {p:?}", w / URAD);
+            }
         }
         assert_eq!(robust.across.len(), set.points().len() - 1);
+        // The set refuses the nominal optimum: the robust optimum is its largest allowed width.
+        let stepped = largest * (1.0 - sampling.resolution() * f64::from(robust.backed_off));
+        assert!((robust.exact.track_width - stepped).abs() < 1e-12 * largest, "{:?}", robust.exact);
         // Without the no-jitter limit in the set, the gap-filling width is allowed again.
         let without = UncertaintySet { no_jitter: false, ..set };
-        let wide =
-            search(&mut jittered(gap_filling), scan(), sampling, (&without.points(), &[]), 6.0 * URAD, rd).unwrap();
-        assert!(wide.largest_allowed > 2.2 * rd, "{}", wide.largest_allowed / URAD);
+        let wide = search(
+            &mut jittered(gap_filling),
+            scan(),
+            sampling,
+            (&without.points(), &[]),
+            Start::Guess(6.0 * URAD),
+            rd,
+        )
+        .unwrap();
+        assert!(wide.largest_allowed.unwrap() > 2.2 * rd, "{:?}", wide.largest_allowed);
+    }
+
+    #[test]
+    fn a_robust_design_is_the_nominal_optimum_where_the_set_allows_it() {
+        // Every jitter of the set fails less than the nominal one: the set allows what the
+        // nominal jitter allows, and the robust search stops at the nominal optimum.
+        let curve = |j: JitterScale, d: f64| (0.002 * (d / URAD - 3.0).max(0.0).powi(4) * j.sigma_n.min(1.0)).min(1.0);
+        let set = UncertaintySet::new(&[0.5, 1.0], &[0.5, 2.0], true).unwrap().points();
+        let sampling = Sampling::full();
+        let nominal =
+            search(&mut jittered(curve), scan(), sampling, (NOMINAL, &[]), Start::Guess(5.0 * URAD), RD).unwrap();
+        let optimum = Start::Optimum(nominal.exact.track_width);
+        let robust = search(&mut jittered(curve), scan(), sampling, (&set, &[]), optimum, RD).unwrap();
+        assert_eq!((robust.exact, robust.largest_allowed, robust.backed_off), (nominal.exact, None, 0));
+        // No golden-section search: the only evaluations at the nominal jitter are its decision's
+        // and its final evaluation's, all at the optimum.
+        assert!(robust.evaluations.iter().all(|e| e.track_width == nominal.exact.track_width));
+    }
+
+    #[test]
+    fn a_width_whose_final_evaluation_exceeds_the_target_is_stepped_down_until_none_does() {
+        // Runs past the decisions' 16 000 fail half as often again: a width allowed by its
+        // decision has its upper bound above the target once evaluated on more runs.
+        let u: Vec<f64> = {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+            (0..400_000).map(|_| rng.random::<f64>()).collect()
+        };
+        let curve = |d: f64| 0.0455 * ((d / URAD - 5.0) / 0.3).exp();
+        let mut trials = |_: JitterScale, d: f64, n: u64| -> Result<(u64, u64)> {
+            let later = |i: usize| if i < 16_000 { 1.0 } else { 1.5 };
+            Ok(((0..n as usize).filter(|&i| u[i] < curve(d) * later(i)).count() as u64, n))
+        };
+        // An optimum beyond the constraint: the design is the largest allowed width.
+        let start = Start::Optimum(5.5 * URAD);
+        let sampling = Sampling::full();
+        let found = search(&mut trials, scan(), sampling, (NOMINAL, &[]), start, RD).unwrap();
+        let largest = found.largest_allowed.unwrap();
+        assert!(found.backed_off > 0, "{found:?}");
+        assert!(found.exact.high <= 0.0455, "{:?}", found.exact);
+        // The step before the last was refused by its final evaluation.
+        let before = found.exact.track_width / (1.0 - sampling.resolution() * f64::from(found.backed_off))
+            * (1.0 - sampling.resolution() * f64::from(found.backed_off - 1));
+        assert!(
+            found.evaluations.iter().any(|e| (e.track_width - before).abs() < 1e-12 * largest && e.high > 0.0455),
+            "{:?}",
+            found.evaluations
+        );
     }
 
     #[test]

@@ -136,21 +136,11 @@ impl Design {
                     pct(u.spread)
                 ));
             }
-            let margin = self.target - f.worst().high;
-            why.push(if margin >= 0.0 {
-                format!(
-                    "its worst upper bound lies {:.2} pp below the target, so a change that adds more than that refuses it",
-                    100.0 * margin
-                )
-            } else {
-                // The sequential decision allowed it on fewer runs than the precise evaluation
-                // took (the peeking the search's documentation names).
-                format!(
-                    "its worst upper bound, evaluated on more runs than its decision took, lies {:.2} pp above the \
-                     target: it sits at the target's edge, and any change that adds to P_fail refuses it",
-                    -100.0 * margin
-                )
-            });
+            // The search steps a width down until no bound of its set exceeds the target.
+            why.push(format!(
+                "its worst upper bound lies {:.2} pp below the target, so a change that adds more than that refuses it",
+                100.0 * (self.target - f.worst().high)
+            ));
             let _ = writeln!(m, "  What would change the answer: {}.", why.join("; "));
         }
         m.push('\n');
@@ -158,7 +148,7 @@ impl Design {
 
     fn controller(&self, m: &mut String, c: &ControllerDesign) {
         let level = 100.0 * self.level;
-        let _ = writeln!(m, "## PaperController {}\n", c.controller.name());
+        let _ = writeln!(m, "## Controller {}\n", c.controller.name());
         let _ = writeln!(m, "Nominal designs (the modelled jitter trusted), beside the paper's analytic design:\n");
         let _ = writeln!(
             m,
@@ -227,9 +217,18 @@ impl Design {
         } else {
             String::new()
         };
+        let stepped = if f.backed_off > 0 {
+            format!(
+                " (stepped down {:.2} % from the width its search chose, where its final evaluation put an upper bound above \
+                 the target)",
+                100.0 * self.sampling.resolution() * f64::from(f.backed_off)
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             m,
-            "\nThe design to fly: gamma {} urad/s, D_t {:.3} urad, exact P_fail {} %, T_ms {:.2} s; \
+            "\nThe design to fly: gamma {} urad/s, D_t {:.3} urad{stepped}, exact P_fail {} %, T_ms {:.2} s; \
              the analytic design at that speed (D_t {:.3} urad) takes {:.2} s with its exact P_fail (the design to fly: {:+.2} s against \
              it){over}.\n",
             b.speed / URAD,
