@@ -132,13 +132,10 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
 /// (each on first use, once per process), once per campaign, not per run.
 fn runs_per_second<E: Experiment>(e: &E, runs: u64) -> Result<f64> {
     let mut worker = e.worker()?;
-    for seed in 0..runs {
-        e.run(&mut worker, seed)?;
-    }
+    let mut pass = || (0..runs).try_for_each(|seed| e.run(&mut worker, seed).map(drop));
+    pass()?;
     let started = Instant::now();
-    for seed in 0..runs {
-        e.run(&mut worker, seed)?;
-    }
+    pass()?;
     Ok(runs as f64 / started.elapsed().as_secs_f64())
 }
 
