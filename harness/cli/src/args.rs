@@ -376,9 +376,9 @@ pub(crate) fn positive(text: &str) -> Result<f64, String> {
 
 /// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
 pub(crate) fn speed(text: &str) -> Result<f64, String> {
-    use ifp_mirror_variables::{Variables, vr};
+    use ifp_mirror_variables::{INTERFACE, vr};
     let x = positive(text)?;
-    let info = &<Variables as fmi2_export::Variables>::TABLE[vr::SCAN_SPEED as usize];
+    let info = &INTERFACE.table[vr::SCAN_SPEED as usize];
     let (min, max) = (info.min * 1e6, info.max * 1e6);
     if !(min..=max).contains(&x) {
         return Err(format!("{x} urad/s lies outside [{min}, {max}] urad/s, the range IfpMirror accepts"));

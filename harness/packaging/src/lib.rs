@@ -42,7 +42,7 @@ pub struct ModelFiles {
 macro_rules! model_files {
     ($($variables:ident),*) => {
         [$(ModelFiles {
-            model_identifier: <$variables::Variables as fmi2_export::Variables>::MODEL_IDENTIFIER,
+            model_identifier: $variables::MODEL_IDENTIFIER,
             model_description: $variables::MODEL_DESCRIPTION,
             model_description_3: $variables::MODEL_DESCRIPTION_3,
             documentation: $variables::DOCUMENTATION,

@@ -559,8 +559,7 @@ impl Campaign {
                 invalid(option, format!("{}{unit} is not a finite number greater than 0", x / scale))
             }
         };
-        let info = &<ifp_mirror_variables::Variables as fmi2_export::Variables>::TABLE
-            [ifp_mirror_variables::vr::SCAN_SPEED as usize];
+        let info = &ifp_mirror_variables::INTERFACE.table[ifp_mirror_variables::vr::SCAN_SPEED as usize];
         positive("speed", self.speed, " urad/s", URAD)?;
         if !(info.min..=info.max).contains(&self.speed) {
             return invalid(

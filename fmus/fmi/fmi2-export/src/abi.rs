@@ -14,7 +14,8 @@ pub use crate::instance::Call;
 use crate::instance::{Fmi2, Logger, State, emit};
 use crate::{BaseType, Causality, Model, Variables};
 use fmu_export_core::calls::{self, Access, Stepped, derivative_of, slice, string_arg};
-use fmu_export_core::instance::{CATEGORY_ERROR, Core, Instance};
+use fmu_export_core::instance::{CATEGORY_ERROR, Instance};
+use fmu_export_core::resource_directory;
 use std::os::raw::c_char;
 use std::panic::catch_unwind;
 
@@ -37,7 +38,7 @@ pub fn version() -> *const c_char {
 
 /// A get or set of scalars of type `ty`: FMI 2.0 has no separate value count.
 fn access(call: Call, ty: BaseType, n: usize) -> Access<Fmi2> {
-    Access { call, ty, n_values: n, time: None, structural: false }
+    Access { call, ty, n_values: n, time: false, structural: false }
 }
 
 /// The FMI 2.0 body of a function on one instance.
@@ -190,7 +191,7 @@ pub unsafe fn instantiate<M: Model>(
     name: Fmi2String,
     fmu_type: Fmi2Type,
     guid: Fmi2String,
-    _resources: Fmi2String,
+    resources: Fmi2String,
     functions: *const Fmi2CallbackFunctions,
     _visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
@@ -210,18 +211,25 @@ pub unsafe fn instantiate<M: Model>(
         let Some(instance_name) = instance_name else {
             return refuse("instanceName is NULL".into());
         };
+        // SAFETY: `resources` is NULL or NUL-terminated (the module's contract).
+        let resources = unsafe { string_arg(resources) }.and_then(|uri| resource_directory(&uri));
+        let vars = match calls::instantiate_variables::<M::Variables>(resources.as_deref()) {
+            Ok(vars) => vars,
+            Err(why) => return refuse(why),
+        };
+        let interface = vars.interface();
         if fmu_type != FMI2_CO_SIMULATION {
             return refuse(format!(
                 "{} supports only Co-Simulation (fmuType {FMI2_CO_SIMULATION}), not fmuType {fmu_type}",
-                M::Variables::MODEL_IDENTIFIER
+                interface.model_identifier
             ));
         }
         // SAFETY: `guid` is NULL or NUL-terminated (the module's contract).
-        if let Err(why) = unsafe { calls::check_token::<M::Variables>(guid, "fmuGUID") } {
+        if let Err(why) = unsafe { calls::check_token(interface, guid, "fmuGUID") } {
             return refuse(why);
         }
         let logger = Logger::new(fmu_export_core::instance::c_string(&instance_name), logger, env);
-        Some(calls::new_instance::<M, Fmi2>(logger, logging_on != FMI2_FALSE, Call::Instantiate))
+        Some(calls::new_instance::<M, Fmi2>(logger, logging_on != FMI2_FALSE, vars, resources, Call::Instantiate))
     });
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -325,7 +333,7 @@ pub unsafe fn reset<M: Model>(c: Fmi2Component) -> Fmi2Status {
     // SAFETY: `c` as the module's contract says.
     unsafe {
         on::<M>(c, Call::Reset, |inst| {
-            inst.core = Core::new();
+            inst.reset()?;
             Ok(status::OK)
         })
     }
@@ -439,16 +447,16 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     order: *const Fmi2Integer,
     value: *const Fmi2Real,
 ) -> Fmi2Status {
-    if !M::Variables::CAN_INTERPOLATE_INPUTS {
-        // SAFETY: as for this function.
-        return unsafe { unsupported::<M>(c, Call::SetRealInputDerivatives) };
-    }
     let body = |inst: &mut Instance<M, Fmi2>| {
-        if n > M::Variables::TABLE.len() {
+        let interface = inst.core.vars.interface();
+        if !interface.can_interpolate_inputs {
+            return Err(why_unsupported(Call::SetRealInputDerivatives).to_string());
+        }
+        if n > interface.table.len() {
             return Err(format!(
                 "nvr = {n} is more than the {} variables of {}",
-                M::Variables::TABLE.len(),
-                M::Variables::MODEL_IDENTIFIER
+                interface.table.len(),
+                interface.model_identifier
             ));
         }
         // SAFETY: `vr`, `order` and `value` hold `n` elements each (the module's contract).
@@ -456,7 +464,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             unsafe { (slice(vr, n, "vr")?, slice(order, n, "order")?, slice(value, n, "value")?) };
         // Check all before changing any.
         for ((&r, &k), &x) in vrs.iter().zip(orders).zip(values) {
-            let info = derivative_of::<M::Variables, Fmi2>(r, k, Causality::Input, i32::MAX)?;
+            let info = derivative_of::<Fmi2>(interface, r, k, Causality::Input, i32::MAX)?;
             if !x.is_finite() {
                 return Err(format!("derivative {x} for '{}' is not a finite number", info.name));
             }
@@ -483,10 +491,6 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     order: *const Fmi2Integer,
     value: *mut Fmi2Real,
 ) -> Fmi2Status {
-    if M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER < 1 {
-        // SAFETY: as for this function.
-        return unsafe { unsupported::<M>(c, Call::GetRealOutputDerivatives) };
-    }
     let access = access(Call::GetRealOutputDerivatives, BaseType::Real, n);
     // SAFETY: `c`, `vr`, `order` and `value` as the module's contract says.
     unsafe { calls::get_output_derivatives::<M, Fmi2>(c, access, vr, n, order, value) }
@@ -498,14 +502,17 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 /// # Safety
 /// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn unsupported<M: Model>(c: Fmi2Component, call: Call) -> Fmi2Status {
-    let why = match call {
+    // SAFETY: `c` as the module's contract says.
+    unsafe { calls::unsupported::<M, Fmi2>(c, call, |_| why_unsupported(call).to_string()) }
+}
+
+/// Why `call` is refused by an FMU whose description says it lacks the capability.
+fn why_unsupported(call: Call) -> &'static str {
+    match call {
         Call::GetDirectionalDerivative => "not supported (providesDirectionalDerivative=\"false\")",
         Call::SetRealInputDerivatives => "not supported (canInterpolateInputs=\"false\")",
-        Call::GetRealOutputDerivatives => "not supported (maxOutputDerivativeOrder=\"0\")",
         _ => "not supported (canRunAsynchronuously=\"false\": no step is ever in progress)",
-    };
-    // SAFETY: `c` as the module's contract says.
-    unsafe { calls::unsupported::<M, Fmi2>(c, call, why) }
+    }
 }
 
 fn unknown_kind(kind: Fmi2StatusKind) -> String {

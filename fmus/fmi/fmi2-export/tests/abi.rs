@@ -5,7 +5,6 @@
 mod common;
 
 use common::{GUID, initialized, instance, library, logged, real, vr};
-use fmi2_export::Variables as _;
 use fmi2_export::ffi::{self, Fmi2Component, status};
 use fmi2_import::{LogBook, callbacks};
 use std::ffi::CString;

@@ -2,7 +2,7 @@
 //! panic message reaches the logger, and the instance can still be reset and freed.
 
 use fmi2_export::ffi::{FMI2_CO_SIMULATION, status};
-use fmi2_export::{Model, ModelError, StepOutcome, Variables, abi};
+use fmi2_export::{Model, ModelError, StepOutcome, abi};
 use fmi2_import::{LogBook, callbacks};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
@@ -10,13 +10,14 @@ use std::ffi::CString;
 #[path = "../../fmu-export-core/tests/support/one_output.rs"]
 #[macro_use]
 mod one_output;
-one_output_variables!("Panicky", "{panicky}", &["logStatusError", "logCalls"]);
+one_output_variables!("Panicky", "{panicky}", ["logStatusError", "logCalls"]);
 
 #[derive(Clone, Serialize, Deserialize)]
 struct Panicky;
 
 impl Model for Panicky {
     type Variables = Vars;
+    fmi2_export::saved_as_copy!();
     fn initialize(_: &Vars, _: f64) -> Result<Self, ModelError> {
         Ok(Panicky)
     }

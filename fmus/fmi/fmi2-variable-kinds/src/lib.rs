@@ -5,11 +5,11 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// A variable's `causality` (FMI 2.0 section 2.2.7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Causality {
     /// Set by the user, fixed or tunable.
@@ -27,7 +27,7 @@ pub enum Causality {
 }
 
 /// A variable's `variability`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Variability {
     /// Never changes.
@@ -43,7 +43,7 @@ pub enum Variability {
 }
 
 /// A variable's `initial`: how its start value is meant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum Initial {
     /// The start value is the initial value.
@@ -55,7 +55,7 @@ pub enum Initial {
 }
 
 /// Which of the five types a variable is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum BaseType {
     /// `<Real>`.
     Real,

@@ -14,8 +14,9 @@ use crate::ffi::*;
 pub use crate::instance::Call;
 use crate::instance::{Fmi3, Logger, State};
 use crate::{BaseType, Model, Variables};
+use fmu_export_core::Interface;
 use fmu_export_core::calls::{self, Access, Stepped, string_arg};
-use fmu_export_core::instance::{CATEGORY_ERROR, CATEGORY_WARNING, Core, Instance, Log};
+use fmu_export_core::instance::{CATEGORY_ERROR, CATEGORY_WARNING, Instance, Log};
 use std::os::raw::c_char;
 use std::panic::catch_unwind;
 
@@ -33,20 +34,22 @@ pub fn version() -> *const c_char {
 
 /// The value reference of the independent variable `time` that the FMI 3.0 description adds
 /// (`TIME_VALUE_REFERENCE_3` of the variables crate): the one after the last variable.
-pub fn time_value_reference<V: Variables>() -> u32 {
-    V::TABLE.len() as u32
+pub fn time_value_reference(interface: &Interface) -> u32 {
+    interface.table.len() as u32
 }
 
-fn access<M: Model>(call: Call, ty: BaseType, n_values: usize) -> Access<Fmi3> {
-    let time = (call == Call::Get(BaseType::Real)).then(time_value_reference::<M::Variables>);
+/// A get or set of `ty`; fmi3GetFloat64 and fmi3SetFloat64 address `time` too (at
+/// [`time_value_reference`]).
+fn access(call: Call, ty: BaseType, n_values: usize) -> Access<Fmi3> {
+    let time = matches!(call, Call::Get(BaseType::Real) | Call::Set(BaseType::Real));
     let structural = matches!(call, Call::GetStructural | Call::SetStructural);
     Access { call, ty, n_values, time, structural }
 }
 
 /// Whether the model has structural parameters, which Configuration Mode and the UInt64
 /// functions are for.
-fn has_structural_parameters<V: Variables>() -> bool {
-    V::TABLE.iter().any(|i| i.fmi3 == Fmi3Role::StructuralParameter)
+fn has_structural_parameters(interface: &Interface) -> bool {
+    interface.table.iter().any(|i| i.fmi3 == Fmi3Role::StructuralParameter)
 }
 
 /// The FMI 3.0 body of a function on one instance.
@@ -74,7 +77,7 @@ unsafe fn on<M: Model>(
 pub unsafe fn instantiate_co_simulation<M: Model>(
     name: Fmi3String,
     token: Fmi3String,
-    _resources: Fmi3String,
+    resources: Fmi3String,
     _visible: Fmi3Boolean,
     logging_on: Fmi3Boolean,
     event_mode_used: Fmi3Boolean,
@@ -95,24 +98,31 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         if unsafe { string_arg(name) }.is_none() {
             return refuse("instanceName is NULL".into());
         }
+        // SAFETY: `resources` is NULL or NUL-terminated (the module's contract).
+        let resources = unsafe { string_arg(resources) }.filter(|p| p.starts_with('/')).map(std::path::PathBuf::from);
+        let vars = match calls::instantiate_variables::<M::Variables>(resources.as_deref()) {
+            Ok(vars) => vars,
+            Err(why) => return refuse(why),
+        };
+        let interface = vars.interface();
         // SAFETY: `token` is NULL or NUL-terminated (the module's contract).
-        if let Err(why) = unsafe { calls::check_token::<M::Variables>(token, "instantiationToken") } {
+        if let Err(why) = unsafe { calls::check_token(interface, token, "instantiationToken") } {
             return refuse(why);
         }
         if event_mode_used {
             return refuse(format!(
                 "eventModeUsed is true, but {} has no event mode (hasEventMode=\"false\")",
-                M::Variables::MODEL_IDENTIFIER
+                interface.model_identifier
             ));
         }
         if n_required_intermediate > 0 {
             return refuse(format!(
                 "{n_required_intermediate} requiredIntermediateVariables, but {} has no intermediate update \
                  (providesIntermediateUpdate=\"false\")",
-                M::Variables::MODEL_IDENTIFIER
+                interface.model_identifier
             ));
         }
-        Some(calls::new_instance::<M, Fmi3>(logger.clone(), logging_on, Call::Instantiate))
+        Some(calls::new_instance::<M, Fmi3>(logger.clone(), logging_on, vars, resources, Call::Instantiate))
     });
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -124,10 +134,7 @@ pub fn instantiate_other<M: Model>(
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    let message = format!(
-        "{function}: {} supports only Co-Simulation (fmi3InstantiateCoSimulation)",
-        M::Variables::MODEL_IDENTIFIER
-    );
+    let message = format!("{function}: this FMU supports only Co-Simulation (fmi3InstantiateCoSimulation)");
     let _ = catch_unwind(|| Logger::new(log_message, environment).log(status::ERROR, CATEGORY_ERROR, &message));
     std::ptr::null_mut()
 }
@@ -203,8 +210,9 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status 
 /// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn enter_configuration_mode<M: Model>(c: Fmi3Instance) -> Fmi3Status {
     let body = |inst: &mut Instance<M, Fmi3>| {
-        if !has_structural_parameters::<M::Variables>() {
-            return Err(Unsupported::Configuration.reason::<M::Variables>());
+        let interface = inst.core.vars.interface();
+        if !has_structural_parameters(interface) {
+            return Err(Unsupported::Configuration.reason(interface));
         }
         inst.core.state = State::ConfigurationMode;
         Ok(status::OK)
@@ -246,7 +254,7 @@ pub unsafe fn terminate<M: Model>(c: Fmi3Instance) -> Fmi3Status {
 /// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn reset<M: Model>(c: Fmi3Instance) -> Fmi3Status {
     let body = |inst: &mut Instance<M, Fmi3>| {
-        inst.core = Core::new();
+        inst.reset()?;
         inst.step_warned = false;
         Ok(status::OK)
     };
@@ -314,7 +322,7 @@ pub unsafe fn get_float64<M: Model>(
     v: *mut f64,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Get(BaseType::Real), BaseType::Real, n_values);
+    let access = access(Call::Get(BaseType::Real), BaseType::Real, n_values);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe {
         calls::get::<M, Fmi3, _>(
@@ -341,7 +349,7 @@ pub unsafe fn get_int32<M: Model>(
     v: *mut i32,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Get(BaseType::Integer), BaseType::Integer, n_values);
+    let access = access(Call::Get(BaseType::Integer), BaseType::Integer, n_values);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe { calls::get::<M, Fmi3, _>(c, access, vr, n, v, |vars, r| vars.get_integer(r), calls::no_arrays, |_| 0) }
 }
@@ -358,11 +366,12 @@ pub unsafe fn get_uint64<M: Model>(
     v: *mut u64,
     n_values: usize,
 ) -> Fmi3Status {
-    if !has_structural_parameters::<M::Variables>() {
+    // SAFETY: as for this function.
+    if !unsafe { calls::interface_has::<M, Fmi3>(c, has_structural_parameters) } {
         // SAFETY: as for this function.
         return unsafe { unsupported::<M>(c, ("fmi3GetUInt64", Unsupported::Type("UInt64"))) };
     }
-    let access = access::<M>(Call::GetStructural, BaseType::Integer, n_values);
+    let access = access(Call::GetStructural, BaseType::Integer, n_values);
     let read = |vars: &M::Variables, r| u64::try_from(vars.get_integer(r)).unwrap_or(0);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe { calls::get::<M, Fmi3, _>(c, access, vr, n, v, read, calls::no_arrays, |_| 0) }
@@ -381,11 +390,12 @@ pub unsafe fn set_uint64<M: Model>(
     v: *const u64,
     n_values: usize,
 ) -> Fmi3Status {
-    if !has_structural_parameters::<M::Variables>() {
+    // SAFETY: as for this function.
+    if !unsafe { calls::interface_has::<M, Fmi3>(c, has_structural_parameters) } {
         // SAFETY: as for this function.
         return unsafe { unsupported::<M>(c, ("fmi3SetUInt64", Unsupported::Type("UInt64"))) };
     }
-    let access = access::<M>(Call::SetStructural, BaseType::Integer, n_values);
+    let access = access(Call::SetStructural, BaseType::Integer, n_values);
     let convert = |info: &crate::VariableInfo, x: u64| {
         let x = i32::try_from(x)
             .map_err(|_| format!("value {x} for '{}' lies outside [{}, {}]", info.name, info.min, info.max))?;
@@ -406,7 +416,7 @@ pub unsafe fn get_boolean<M: Model>(
     v: *mut Fmi3Boolean,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Get(BaseType::Boolean), BaseType::Boolean, n_values);
+    let access = access(Call::Get(BaseType::Boolean), BaseType::Boolean, n_values);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe { calls::get::<M, Fmi3, _>(c, access, vr, n, v, |vars, r| vars.get_boolean(r), calls::no_arrays, |_| false) }
 }
@@ -422,7 +432,7 @@ pub unsafe fn get_string<M: Model>(
     v: *mut Fmi3String,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Get(BaseType::String), BaseType::String, n_values);
+    let access = access(Call::Get(BaseType::String), BaseType::String, n_values);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe { calls::get_string::<M, Fmi3>(c, access, vr, n, v) }
 }
@@ -438,8 +448,7 @@ pub unsafe fn set_float64<M: Model>(
     v: *const f64,
     n_values: usize,
 ) -> Fmi3Status {
-    let mut access = access::<M>(Call::Set(BaseType::Real), BaseType::Real, n_values);
-    access.time = Some(time_value_reference::<M::Variables>());
+    let access = access(Call::Set(BaseType::Real), BaseType::Real, n_values);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe { calls::set::<M, Fmi3, _, _>(c, access, vr, n, v, calls::real, |vars, r, x| vars.set_real(r, x)) }
 }
@@ -455,7 +464,7 @@ pub unsafe fn set_int32<M: Model>(
     v: *const i32,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Set(BaseType::Integer), BaseType::Integer, n_values);
+    let access = access(Call::Set(BaseType::Integer), BaseType::Integer, n_values);
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
     unsafe { calls::set::<M, Fmi3, _, _>(c, access, vr, n, v, calls::integer, |vars, r, x| vars.set_integer(r, x)) }
 }
@@ -472,7 +481,7 @@ pub unsafe fn set_boolean<M: Model>(
     v: *const Fmi3Boolean,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Set(BaseType::Boolean), BaseType::Boolean, n_values);
+    let access = access(Call::Set(BaseType::Boolean), BaseType::Boolean, n_values);
     let convert = |info: &crate::VariableInfo, x: u8| match x {
         1 => Ok(true),
         0 => Ok(false),
@@ -494,7 +503,7 @@ pub unsafe fn set_string<M: Model>(
     v: *const Fmi3String,
     n_values: usize,
 ) -> Fmi3Status {
-    let access = access::<M>(Call::Set(BaseType::String), BaseType::String, n_values);
+    let access = access(Call::Set(BaseType::String), BaseType::String, n_values);
     // SAFETY: each of the `n` strings is NULL or NUL-terminated (the module's contract).
     let convert = |info: &crate::VariableInfo, x| unsafe { calls::string(info, x) };
     // SAFETY: `c`, `vr` and `v` as the module's contract says.
@@ -583,11 +592,7 @@ pub unsafe fn get_output_derivatives<M: Model>(
     value: *mut f64,
     n_values: usize,
 ) -> Fmi3Status {
-    if M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER < 1 {
-        // SAFETY: as for this function.
-        return unsafe { unsupported::<M>(c, ("fmi3GetOutputDerivatives", Unsupported::OutputDerivatives)) };
-    }
-    let access = access::<M>(Call::GetOutputDerivatives, BaseType::Real, n_values);
+    let access = access(Call::GetOutputDerivatives, BaseType::Real, n_values);
     // SAFETY: `c`, `vr`, `order` and `value` as the module's contract says.
     unsafe { calls::get_output_derivatives::<M, Fmi3>(c, access, vr, n, order, value) }
 }
@@ -620,8 +625,8 @@ pub enum Unsupported {
 
 impl Unsupported {
     /// The reason logged.
-    pub fn reason<V: Variables>(self) -> String {
-        let id = V::MODEL_IDENTIFIER;
+    pub fn reason(self, interface: &Interface) -> String {
+        let id = &interface.model_identifier;
         match self {
             Unsupported::Type(t) => format!(
                 "no variable of {id} has type {t} (its variables are Float64, Int32, Boolean, String, Enumeration and, \
@@ -651,5 +656,5 @@ impl Unsupported {
 /// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn unsupported<M: Model>(c: Fmi3Instance, (name, why): (&'static str, Unsupported)) -> Fmi3Status {
     // SAFETY: `c` as the module's contract says.
-    unsafe { calls::unsupported::<M, Fmi3>(c, Call::Unsupported(name), &why.reason::<M::Variables>()) }
+    unsafe { calls::unsupported::<M, Fmi3>(c, Call::Unsupported(name), |interface| why.reason(interface)) }
 }

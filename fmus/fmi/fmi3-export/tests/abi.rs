@@ -127,7 +127,7 @@ fn instantiation_checks_token_event_mode_and_intermediate_variables() {
     let env = &log as *const Log as *mut c_void;
     let me = fmi3InstantiateModelExchange(c"i".as_ptr(), c"t".as_ptr(), null(), false, false, env, Some(log_message));
     assert!(me.is_null());
-    assert!(log.take().contains("fmi3InstantiateModelExchange: MovingMean supports only Co-Simulation"));
+    assert!(log.take().contains("fmi3InstantiateModelExchange: this FMU supports only Co-Simulation"));
     // No logger at all is allowed in FMI 3.0: errors are then only returned.
     let name = c"quiet";
     let token = CString::new(Vars::GUID).unwrap();
@@ -192,7 +192,7 @@ fn references_counts_and_types_are_checked_and_named() {
 
 #[test]
 fn the_independent_variable_is_the_time_and_cannot_be_set() {
-    assert_eq!(fmi3_export::abi::time_value_reference::<Vars>(), TIME);
+    assert_eq!(fmi3_export::abi::time_value_reference(Vars::default().interface()), TIME);
     let log = Log::default();
     let c = initialized(&log, &[]);
     assert_eq!(get(c, TIME), 0.0);

@@ -4,7 +4,7 @@
 
 use fmi3_export::abi;
 use fmi3_export::ffi::{Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, status};
-use fmi3_export::{Model, ModelError, StepOutcome, Variables};
+use fmi3_export::{Model, ModelError, StepOutcome};
 use serde::{Deserialize, Serialize};
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
@@ -13,7 +13,7 @@ use std::sync::Mutex;
 #[path = "../../fmu-export-core/tests/support/one_output.rs"]
 #[macro_use]
 mod one_output;
-one_output_variables!("Ender", "{ender}", &["logStatusError", "logStatusWarning", "logCalls"]);
+one_output_variables!("Ender", "{ender}", ["logStatusError", "logStatusWarning", "logCalls"]);
 
 /// Ends the simulation at the step reaching 1 s unless `panic_at` is earlier, where it panics.
 #[derive(Clone, Serialize, Deserialize)]
@@ -21,6 +21,7 @@ struct Ender;
 
 impl Model for Ender {
     type Variables = Vars;
+    fmi3_export::saved_as_copy!();
     fn initialize(_: &Vars, _: f64) -> Result<Self, ModelError> {
         Ok(Ender)
     }

@@ -7,7 +7,8 @@
 //! the simulation ends at the step that makes `steps` reach `limit`.
 
 use fmi3_export::{
-    BaseType, Causality, Fmi3Role, Initial, Model, ModelError, StepOutcome, Variability, VariableInfo, Variables,
+    BaseType, Causality, Fmi3Role, Initial, Interface, Model, ModelError, Resources, StepOutcome, Variability,
+    VariableInfo, Variables,
 };
 use fmi3_import::ffi::{Fmi3Binary, Fmi3Instance, Fmi3Status, Fmi3ValueReference, status};
 use fmi3_import::{CallError, Functions, IMPORTER_CATEGORY, Instance, Library, Step};
@@ -32,7 +33,7 @@ mod vr {
 macro_rules! table {
     ($($vr:expr, $name:literal, $ty:ident, $c:ident, $v:ident, $initial:expr, $min:expr, $max:expr;)*) => {
         &[$(VariableInfo {
-            name: $name,
+            name: ::std::borrow::Cow::Borrowed($name),
             value_reference: $vr,
             base_type: BaseType::$ty,
             causality: Causality::$c,
@@ -64,10 +65,13 @@ impl Default for Vars {
     }
 }
 
-impl Variables for Vars {
-    const MODEL_IDENTIFIER: &'static str = "Tally";
-    const GUID: &'static str = "{3f6c2d1e-7a58-4b90-a1c3-5e8d2f4b6a70}";
-    const TABLE: &'static [VariableInfo] = table! {
+impl Vars {
+    /// The GUID (instantiation token).
+    #[allow(dead_code)]
+    pub const GUID: &'static str = "{3f6c2d1e-7a58-4b90-a1c3-5e8d2f4b6a70}";
+    /// Every variable, by value reference.
+    #[allow(dead_code)]
+    pub const TABLE: &'static [VariableInfo] = table! {
         vr::GAIN, "gain", Real, Parameter, Fixed, Some(Initial::Exact), 0.0, 10.0;
         vr::U, "u", Real, Input, Continuous, None, -INF, INF;
         vr::SUM, "sum", Real, Output, Continuous, Some(Initial::Calculated), -INF, INF;
@@ -76,9 +80,28 @@ impl Variables for Vars {
         vr::ENABLED, "enabled", Boolean, Input, Discrete, None, -INF, INF;
         vr::LABEL, "label", String, Parameter, Tunable, Some(Initial::Exact), -INF, INF;
     };
-    const LOG_CATEGORIES: &'static [&'static str] = &["logStatusError", "logStatusWarning", "logCalls"];
-    const CAN_INTERPOLATE_INPUTS: bool = false;
-    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
+}
+
+static INTERFACE: Interface = Interface {
+    model_identifier: ::std::borrow::Cow::Borrowed("Tally"),
+    guid: ::std::borrow::Cow::Borrowed(Vars::GUID),
+    table: ::std::borrow::Cow::Borrowed(Vars::TABLE),
+    log_categories: ::std::borrow::Cow::Borrowed(&[
+        ::std::borrow::Cow::Borrowed("logStatusError"),
+        ::std::borrow::Cow::Borrowed("logStatusWarning"),
+        ::std::borrow::Cow::Borrowed("logCalls"),
+    ]),
+    can_interpolate_inputs: false,
+    max_output_derivative_order: 1,
+};
+
+impl Variables for Vars {
+    fn interface(&self) -> &Interface {
+        &INTERFACE
+    }
+    fn instantiate(_: Resources) -> Result<Self, ModelError> {
+        Ok(Self::default())
+    }
     fn get_real(&self, r: u32) -> f64 {
         match r {
             vr::GAIN => self.gain,
@@ -121,6 +144,7 @@ struct Tally {
 
 impl Model for Tally {
     type Variables = Vars;
+    fmi3_export::saved_as_copy!();
     fn initialize(_: &Vars, _: f64) -> Result<Self, ModelError> {
         Ok(Tally { sum: 0.0, steps: 0 })
     }

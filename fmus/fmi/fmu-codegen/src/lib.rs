@@ -269,7 +269,10 @@ fn generate(md: &ModelDescription, ext: &fmi3::Extension) -> String {
                 "Discrete",
                 "Some(::fmi2_export::Initial::Calculated)",
                 range,
-                &format!("::fmi2_export::Fmi3Role::Only {{ dimensions: &[{}] }}", dims.join(", ")),
+                &format!(
+                    "::fmi2_export::Fmi3Role::Only {{ dimensions: ::std::borrow::Cow::Borrowed(&[{}]) }}",
+                    dims.join(", ")
+                ),
             ),
             array,
         });
@@ -302,19 +305,47 @@ fn generate(md: &ModelDescription, ext: &fmi3::Extension) -> String {
     }
     writeln!(s, "}}\n").unwrap();
 
-    let categories: Vec<String> =
-        md.log_categories.iter().flat_map(|c| c.categories.iter().map(|c| format!("{:?}", c.name))).collect();
-    writeln!(s, "impl ::fmi2_export::Variables for Variables {{").unwrap();
-    writeln!(s, "    const MODEL_IDENTIFIER: &'static str = {:?};", cs.model_identifier).unwrap();
-    writeln!(s, "    const GUID: &'static str = {:?};", md.guid).unwrap();
-    writeln!(s, "    const LOG_CATEGORIES: &'static [&'static str] = &[{}];", categories.join(", ")).unwrap();
-    writeln!(s, "    const CAN_INTERPOLATE_INPUTS: bool = {};", cs.can_interpolate_inputs).unwrap();
-    writeln!(s, "    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = {};", cs.max_output_derivative_order).unwrap();
-    writeln!(s, "    const TABLE: &'static [::fmi2_export::VariableInfo] = &[").unwrap();
+    let categories: Vec<String> = md
+        .log_categories
+        .iter()
+        .flat_map(|c| c.categories.iter().map(|c| format!("::std::borrow::Cow::Borrowed({:?})", c.name)))
+        .collect();
+    writeln!(
+        s,
+        "/// The Co-Simulation model identifier.\npub const MODEL_IDENTIFIER: &str = {:?};",
+        cs.model_identifier
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "/// The description's GUID (the FMI 3.0 instantiationToken).\npub const GUID: &str = {:?};\n",
+        md.guid
+    )
+    .unwrap();
+    writeln!(
+        s,
+        "/// What the export layer knows of {}: its identity, variables and capabilities.",
+        cs.model_identifier
+    )
+    .unwrap();
+    writeln!(s, "pub static INTERFACE: ::fmi2_export::Interface = ::fmi2_export::Interface {{").unwrap();
+    writeln!(s, "    model_identifier: ::std::borrow::Cow::Borrowed(MODEL_IDENTIFIER),").unwrap();
+    writeln!(s, "    guid: ::std::borrow::Cow::Borrowed(GUID),").unwrap();
+    writeln!(s, "    log_categories: ::std::borrow::Cow::Borrowed(&[{}]),", categories.join(", ")).unwrap();
+    writeln!(s, "    can_interpolate_inputs: {},", cs.can_interpolate_inputs).unwrap();
+    writeln!(s, "    max_output_derivative_order: {},", cs.max_output_derivative_order).unwrap();
+    writeln!(s, "    table: ::std::borrow::Cow::Borrowed(&[").unwrap();
     for f in &fields {
         writeln!(s, "        {},", f.info).unwrap();
     }
-    writeln!(s, "    ];").unwrap();
+    writeln!(s, "    ]),\n}};\n").unwrap();
+    writeln!(s, "impl ::fmi2_export::Variables for Variables {{").unwrap();
+    writeln!(s, "    fn interface(&self) -> &::fmi2_export::Interface {{\n        &INTERFACE\n    }}").unwrap();
+    writeln!(
+        s,
+        "    fn instantiate(_: ::fmi2_export::Resources) -> Result<Self, ::fmi2_export::ModelError> {{\n        Ok(Self::default())\n    }}"
+    )
+    .unwrap();
     for (t, name, arg) in [
         (BaseType::Real, "real", "f64"),
         (BaseType::Integer, "integer", "i32"),
@@ -372,7 +403,7 @@ fn table_entry(
     role: &str,
 ) -> String {
     format!(
-        "::fmi2_export::VariableInfo {{ name: {name:?}, value_reference: {value_reference}, base_type: ::fmi2_export::BaseType::{t:?}, causality: ::fmi2_export::Causality::{causality}, variability: ::fmi2_export::Variability::{variability}, initial: {initial}, min: {}, max: {}, fmi3: {role} }}",
+        "::fmi2_export::VariableInfo {{ name: ::std::borrow::Cow::Borrowed({name:?}), value_reference: {value_reference}, base_type: ::fmi2_export::BaseType::{t:?}, causality: ::fmi2_export::Causality::{causality}, variability: ::fmi2_export::Variability::{variability}, initial: {initial}, min: {}, max: {}, fmi3: {role} }}",
         float(min),
         float(max)
     )

@@ -13,13 +13,13 @@
 //! counts, states).
 
 use crate::instance::{
-    Abi, CATEGORY_ERROR, CATEGORY_WARNING, CallKind, Core, Handle, Instance, Phase, StateMachine as _, Status,
+    Abi, CATEGORY_ERROR, CATEGORY_WARNING, CallKind, Core, Handle, Instance, Phase, Saved, StateMachine as _, Status,
     c_string, finite, status,
 };
 use crate::serialized_state::{decode, encode};
 use crate::{
-    BaseType, Causality, Fmi3Role, Initial, MAX_TIME, MIN_STEP, Model, StepOutcome, Variability, VariableInfo,
-    Variables,
+    BaseType, Causality, Fmi3Role, Initial, Interface, MAX_TIME, MIN_STEP, Model, StepOutcome, Variability,
+    VariableInfo, Variables,
 };
 use std::ffi::{CStr, c_void};
 use std::os::raw::c_char;
@@ -90,10 +90,10 @@ pub unsafe fn with_instance<M: Model, A: Abi>(
 
 /// A value-reference count, refused before anything is read or allocated when it exceeds the
 /// number of variables: no call on this FMU can mean more.
-fn count<V: Variables>(n: usize, extra: usize) -> Result<usize, String> {
-    let most = V::TABLE.len() + extra;
+fn count(interface: &Interface, n: usize, extra: usize) -> Result<usize, String> {
+    let most = interface.table.len() + extra;
     if n > most {
-        return Err(format!("nvr = {n} is more than the {most} variables of {}", V::MODEL_IDENTIFIER));
+        return Err(format!("nvr = {n} is more than the {most} variables of {}", interface.model_identifier));
     }
     Ok(n)
 }
@@ -177,25 +177,37 @@ pub unsafe fn string_arg(s: *const c_char) -> Option<String> {
 ///
 /// # Safety
 /// `token` is NULL or NUL-terminated.
-pub unsafe fn check_token<V: Variables>(token: *const c_char, what: &str) -> Result<(), String> {
+pub unsafe fn check_token(interface: &Interface, token: *const c_char, what: &str) -> Result<(), String> {
     // SAFETY: `token` is NULL or NUL-terminated (this function's contract).
     match unsafe { string_arg(token) } {
-        Some(g) if g == V::GUID => Ok(()),
+        Some(g) if g == interface.guid => Ok(()),
         None => Err(format!("{what} is NULL")),
         Some(g) => {
             // The importer's text, shown cut short: it may be anything.
             let shown: String = g.chars().take(64).collect();
             Err(format!(
                 "{what} \"{shown}\" does not match this binary's {} (modelDescription.xml and binary differ)",
-                V::GUID
+                interface.guid
             ))
         }
     }
 }
 
-/// A new instance behind a pointer for the importer, its creation traced as `call`.
-pub fn new_instance<M: Model, A: Abi>(logger: A::Logger, logging_on: bool, call: A::Call) -> Ptr {
-    let handle = Handle::<M, A>::new(logger, logging_on);
+/// The variables of a new instance from the resources the importer gave, or why there are none.
+pub fn instantiate_variables<V: Variables>(resources: Option<&std::path::Path>) -> Result<V, String> {
+    V::instantiate(resources).map_err(|e| e.to_string())
+}
+
+/// A new instance with these variables and resources behind a pointer for the importer, its
+/// creation traced as `call`.
+pub fn new_instance<M: Model, A: Abi>(
+    logger: A::Logger,
+    logging_on: bool,
+    vars: M::Variables,
+    resources: Option<std::path::PathBuf>,
+    call: A::Call,
+) -> Ptr {
+    let handle = Handle::<M, A>::new(logger, logging_on, vars, resources);
     handle.enter().expect("a new instance is free").debug(|| call.name().to_string());
     Box::into_raw(Box::new(handle)) as Ptr
 }
@@ -212,22 +224,21 @@ fn structural<A: Abi>(info: &VariableInfo) -> bool {
 
 /// The table entry for `vr`, checked to be a variable of ABI `A` of type `ty`, and a structural
 /// parameter if and only if the call addresses those (`structural`, FMI 3.0's UInt64 functions).
-fn variable<V: Variables, A: Abi>(
+fn variable<A: Abi>(
+    interface: &Interface,
     vr: u32,
     ty: BaseType,
     structural_call: bool,
-) -> Result<&'static VariableInfo, String> {
-    let info = V::TABLE.get(vr as usize).filter(|i| of_abi::<A>(i)).ok_or_else(|| {
-        let known = V::TABLE.iter().filter(|i| of_abi::<A>(i)).count();
-        format!("value reference {vr} is not a variable of {} (0..{known})", V::MODEL_IDENTIFIER)
+) -> Result<&VariableInfo, String> {
+    let info = interface.table.get(vr as usize).filter(|i| of_abi::<A>(i)).ok_or_else(|| {
+        let known = interface.table.iter().filter(|i| of_abi::<A>(i)).count();
+        format!("value reference {vr} is not a variable of {} (0..{known})", interface.model_identifier)
     })?;
     let same = info.base_type == ty || (ty == BaseType::Integer && info.base_type == BaseType::Enumeration);
     if structural_call && !structural::<A>(info) {
         return Err(format!(
             "value reference {vr} is the {} variable '{}', not a structural parameter (the UInt64 variables of {} are its structural parameters)",
-            info.base_type,
-            info.name,
-            V::MODEL_IDENTIFIER
+            info.base_type, info.name, interface.model_identifier
         ));
     }
     if !same {
@@ -296,9 +307,9 @@ pub struct Access<A: Abi> {
     /// The number of values the importer's array holds (FMI 3.0's `nValues`; FMI 2.0 passes the
     /// number of value references).
     pub n_values: usize,
-    /// The value reference of the independent variable, readable as this type (FMI 3.0's `time`
-    /// through fmi3GetFloat64), if any.
-    pub time: Option<u32>,
+    /// The independent variable is addressed too, as the value reference after the last
+    /// variable (FMI 3.0's `time`, read through fmi3GetFloat64 and refused by fmi3SetFloat64).
+    pub time: bool,
     /// The call is FMI 3.0's UInt64 get or set, which addresses the structural parameters (kept
     /// as Integers, as FMI 2.0 declares them); no other call does.
     pub structural: bool,
@@ -331,17 +342,19 @@ pub unsafe fn get<M: Model, A: Abi, C: Copy>(
     time: impl Fn(f64) -> C,
 ) -> Status {
     let body = |inst: &mut Instance<M, A>| {
-        let n = count::<M::Variables>(n, access.time.is_some() as usize)?;
+        let vars = &inst.core.vars;
+        let interface = vars.interface();
+        let n = count(interface, n, access.time as usize)?;
+        let time_vr = access.time.then_some(interface.table.len() as u32);
         // SAFETY: `vr` holds `n` value references (this function's contract).
         let vrs = unsafe { slice(vr, n, "vr") }?;
-        let vars = &inst.core.vars;
         let (mut total, mut arrays) = (0usize, Vec::new());
         for &r in vrs {
-            if Some(r) == access.time {
+            if Some(r) == time_vr {
                 total += 1;
                 continue;
             }
-            let info = variable::<M::Variables, A>(r, access.ty, access.structural)?;
+            let info = variable::<A>(interface, r, access.ty, access.structural)?;
             let k = vars.values_of(info);
             if !info.dimensions().is_empty() {
                 arrays.push((info, k));
@@ -355,12 +368,12 @@ pub unsafe fn get<M: Model, A: Abi, C: Copy>(
         inst.core.refresh()?;
         let (vars, mut at) = (&inst.core.vars, 0);
         for &r in vrs {
-            if Some(r) == access.time {
+            if Some(r) == time_vr {
                 out[at] = time(inst.core.time);
                 at += 1;
                 continue;
             }
-            let info = &M::Variables::TABLE[r as usize];
+            let info = &vars.interface().table[r as usize];
             if info.dimensions().is_empty() {
                 out[at] = read(vars, r);
                 at += 1;
@@ -396,14 +409,15 @@ pub unsafe fn get_string<M: Model, A: Abi>(
     out: *mut *const c_char,
 ) -> Status {
     let body = |inst: &mut Instance<M, A>| {
-        let n = count::<M::Variables>(n, 0)?;
+        let interface = inst.core.vars.interface();
+        let n = count(interface, n, 0)?;
         scalars(access.n_values, n)?;
         // SAFETY: `vr` holds `n` value references (this function's contract).
         let vrs = unsafe { slice(vr, n, "vr") }?;
         // SAFETY: `out` has room for `n` strings (this function's contract).
         let out = unsafe { slice_mut(out, n, "value") }?;
         for &r in vrs {
-            variable::<M::Variables, A>(r, access.ty, access.structural)?;
+            variable::<A>(interface, r, access.ty, access.structural)?;
         }
         inst.core.refresh()?;
         inst.returned_strings = vrs.iter().map(|&r| c_string(inst.core.vars.get_string(r))).collect();
@@ -431,7 +445,9 @@ pub unsafe fn set<M: Model, A: Abi, C: Copy, T>(
     write: impl Fn(&mut M::Variables, u32, T),
 ) -> Status {
     let body = |inst: &mut Instance<M, A>| {
-        let n = count::<M::Variables>(n, access.time.is_some() as usize)?;
+        let interface = inst.core.vars.interface();
+        let n = count(interface, n, access.time as usize)?;
+        let time_vr = access.time.then_some(interface.table.len() as u32);
         scalars(access.n_values, n)?;
         // SAFETY: `vr` holds `n` value references (this function's contract).
         let vrs = unsafe { slice(vr, n, "vr") }?;
@@ -440,18 +456,18 @@ pub unsafe fn set<M: Model, A: Abi, C: Copy, T>(
         let state = inst.core.state;
         let mut converted = Vec::with_capacity(n);
         for (&r, &x) in vrs.iter().zip(values) {
-            if Some(r) == access.time {
+            if Some(r) == time_vr {
                 return Err(format!(
                     "value reference {r} is the independent variable 'time', which only the steps advance"
                 ));
             }
-            let info = variable::<M::Variables, A>(r, access.ty, access.structural)?;
+            let info = variable::<A>(interface, r, access.ty, access.structural)?;
             settable::<A>(info, state)?;
-            converted.push((info, convert(info, x)?));
+            converted.push((r, info.causality == Causality::Parameter, convert(info, x)?));
         }
-        for (info, x) in converted {
-            write(&mut inst.core.vars, info.value_reference, x);
-            if matches!(info.causality, Causality::Parameter) && state.phase() != Phase::Step {
+        for (r, parameter, x) in converted {
+            write(&mut inst.core.vars, r, x);
+            if parameter && state.phase() != Phase::Step {
                 inst.core.needs_initialize = true;
             }
         }
@@ -551,7 +567,7 @@ pub unsafe fn set_debug_logging<M: Model, A: Abi>(
 
 /// The experiment's start and stop time, checked (fmi2SetupExperiment, fmi3EnterInitializationMode).
 pub fn start_experiment<M: Model, S: crate::instance::StateMachine>(
-    core: &mut Core<M, S>,
+    core: &mut Core<M, M::Variables, S>,
     start_time: f64,
     stop_time: Option<f64>,
 ) -> Result<(), String> {
@@ -609,11 +625,12 @@ pub fn advance<M: Model, A: Abi>(
     {
         return Err(format!("step to {} goes beyond stopTime {stop}", current + step));
     }
+    let interpolates = core.vars.interface().can_interpolate_inputs;
     let model = core.model.as_mut().ok_or("model not initialized")?;
     let outcome = model.do_step(&mut core.vars, &inst.input_rates, current, step);
     // Only a model that interpolates can have been given rates: the others' steps stay as
     // cheap as before.
-    if M::Variables::CAN_INTERPOLATE_INPUTS {
+    if interpolates {
         inst.input_rates.fill(0.0);
     }
     let outcome = outcome.map_err(|e| e.to_string())?;
@@ -643,11 +660,11 @@ pub fn advance<M: Model, A: Abi>(
     })
 }
 
-/// What a get-FMU-state function hands out: a copy of the instance's core, tagged with the GUID
+/// What a get-FMU-state function hands out: what the instance's core saved, tagged with the GUID
 /// of the model that made it.
 struct Snapshot<M: Model, A: Abi> {
-    guid: &'static str,
-    core: Core<M, A::State>,
+    guid: String,
+    core: Saved<M, A::State>,
 }
 
 /// The snapshot behind a state pointer the importer passed back, used only if this instance
@@ -656,17 +673,18 @@ fn snapshot<'a, M: Model, A: Abi>(inst: &Instance<M, A>, s: Ptr) -> Result<&'a m
     if s.is_null() {
         return Err("FMUstate is NULL".to_string());
     }
+    let interface = inst.core.vars.interface();
     if !inst.states.contains(&(s as usize)) {
         return Err(format!(
             "FMUstate {s:p} is not a live state of this {} instance (foreign, freed, or never handed out)",
-            M::Variables::MODEL_IDENTIFIER
+            interface.model_identifier
         ));
     }
     // SAFETY: `s` is a live state of this instance: made by Box::into_raw in `store` and not freed
     // (freeing removes it from `states`); calls on an instance are serialised, so nothing else
     // holds it now.
     let snap = unsafe { &mut *(s as *mut Snapshot<M, A>) };
-    if snap.guid != M::Variables::GUID {
+    if snap.guid != interface.guid {
         return Err(format!("FMUstate {s:p} carries the GUID {}, not this FMU's", snap.guid));
     }
     Ok(snap)
@@ -674,9 +692,10 @@ fn snapshot<'a, M: Model, A: Abi>(inst: &Instance<M, A>, s: Ptr) -> Result<&'a m
 
 /// Stores `core` in the slot: into the state already there (which must be one of ours), or in a
 /// new state the instance records as handed out.
-fn store<M: Model, A: Abi>(inst: &mut Instance<M, A>, slot: &mut Ptr, core: Core<M, A::State>) -> Result<(), String> {
+fn store<M: Model, A: Abi>(inst: &mut Instance<M, A>, slot: &mut Ptr, core: Saved<M, A::State>) -> Result<(), String> {
     if slot.is_null() {
-        let p = Box::into_raw(Box::new(Snapshot::<M, A> { guid: M::Variables::GUID, core }));
+        let guid = inst.core.vars.interface().guid.to_string();
+        let p = Box::into_raw(Box::new(Snapshot::<M, A> { guid, core }));
         inst.states.insert(p as usize);
         *slot = p as Ptr;
     } else {
@@ -694,7 +713,7 @@ pub unsafe fn get_fmu_state<M: Model, A: Abi>(c: Ptr, call: A::Call, state: *mut
         // SAFETY: `state` is NULL or points to the importer's FMU state variable (the module's
         // contract).
         let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
-        let core = inst.core.clone();
+        let core = inst.core.save()?;
         store(inst, slot, core)?;
         Ok(status::OK)
     };
@@ -708,7 +727,8 @@ pub unsafe fn get_fmu_state<M: Model, A: Abi>(c: Ptr, call: A::Call, state: *mut
 /// Every pointer argument as the [module's contract](self) says.
 pub unsafe fn set_fmu_state<M: Model, A: Abi>(c: Ptr, call: A::Call, state: Ptr) -> Status {
     let body = |inst: &mut Instance<M, A>| {
-        inst.core = snapshot::<M, A>(inst, state)?.core.clone();
+        let saved = &snapshot::<M, A>(inst, state)?.core;
+        inst.core.restore(saved)?;
         Ok(status::OK)
     };
     // SAFETY: `c` as the module's contract says.
@@ -799,7 +819,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, A: Abi>(
         // SAFETY: `state` is NULL or points to the importer's FMU state variable (the module's
         // contract).
         let slot = unsafe { state.as_mut() }.ok_or("FMUstate pointer is NULL")?;
-        let core = decode::<M, A>(bytes)?;
+        let core = decode::<M, A>(bytes, &inst.core.vars)?;
         store(inst, slot, core)?;
         Ok(status::OK)
     };
@@ -808,13 +828,14 @@ pub unsafe fn deserialize_fmu_state<M: Model, A: Abi>(
 }
 
 /// A continuous Real variable of the given causality, and a derivative order the call accepts.
-pub fn derivative_of<V: Variables, A: Abi>(
+pub fn derivative_of<A: Abi>(
+    interface: &Interface,
     vr: u32,
     order: i32,
     causality: Causality,
     max_order: i32,
-) -> Result<&'static VariableInfo, String> {
-    let info = variable::<V, A>(vr, BaseType::Real, false)?;
+) -> Result<&VariableInfo, String> {
+    let info = variable::<A>(interface, vr, BaseType::Real, false)?;
     if info.causality != causality || info.variability != Variability::Continuous {
         return Err(format!(
             "'{}' is not a continuous Real {}: only those have time derivatives here",
@@ -843,21 +864,28 @@ pub unsafe fn get_output_derivatives<M: Model, A: Abi>(
     value: *mut f64,
 ) -> Status {
     let body = |inst: &mut Instance<M, A>| {
-        let n = count::<M::Variables>(n, 0)?;
+        let interface = inst.core.vars.interface();
+        if interface.max_output_derivative_order < 1 {
+            return Err("not supported (maxOutputDerivativeOrder=\"0\")".to_string());
+        }
+        let n = count(interface, n, 0)?;
         scalars(access.n_values, n)?;
         // SAFETY: `vr` and `order` hold `n` elements each, `value` has room for `n` (this
         // function's contract).
         let (vrs, orders, out) =
             unsafe { (slice(vr, n, "vr")?, slice(order, n, "order")?, slice_mut(value, n, "value")?) };
         for (&r, &k) in vrs.iter().zip(orders) {
-            derivative_of::<M::Variables, A>(r, k, Causality::Output, M::Variables::MAX_OUTPUT_DERIVATIVE_ORDER)?;
+            derivative_of::<A>(interface, r, k, Causality::Output, interface.max_output_derivative_order)?;
         }
         inst.core.refresh()?;
         let core = &inst.core;
         let model = core.model.as_ref().ok_or("model not initialized")?;
         for ((o, &r), &k) in out.iter_mut().zip(vrs).zip(orders) {
             *o = model.output_derivative(&core.vars, r, k, core.time).ok_or_else(|| {
-                format!("the derivative of order {k} of '{}' is not known", M::Variables::TABLE[r as usize].name)
+                format!(
+                    "the derivative of order {k} of '{}' is not known",
+                    core.vars.interface().table[r as usize].name
+                )
             })?;
         }
         Ok(status::OK)
@@ -871,7 +899,18 @@ pub unsafe fn get_output_derivatives<M: Model, A: Abi>(
 ///
 /// # Safety
 /// `c` as the [module's contract](self) says.
-pub unsafe fn unsupported<M: Model, A: Abi>(c: Ptr, call: A::Call, why: &str) -> Status {
+pub unsafe fn unsupported<M: Model, A: Abi>(c: Ptr, call: A::Call, why: impl FnOnce(&Interface) -> String) -> Status {
     // SAFETY: `c` as this function's contract says.
-    unsafe { with_instance::<M, A>(c, call, |_| Err(why.to_string())) }
+    unsafe { with_instance::<M, A>(c, call, |inst| Err(why(inst.core.vars.interface()))) }
+}
+
+/// Whether the interface of the instance behind `c` satisfies `test`: false for a pointer that
+/// is no live instance or one in use by another thread (the call that follows then says so).
+///
+/// # Safety
+/// `c` as the [module's contract](self) says.
+pub unsafe fn interface_has<M: Model, A: Abi>(c: Ptr, test: impl FnOnce(&Interface) -> bool) -> bool {
+    // SAFETY: `c` as this function's contract says; `from_ptr` refuses a pointer of another ABI.
+    let handle = unsafe { Handle::<M, A>::from_ptr(c) };
+    handle.and_then(|h| h.enter()).is_some_and(|inst| test(inst.core.vars.interface()))
 }

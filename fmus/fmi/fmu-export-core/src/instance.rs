@@ -103,11 +103,10 @@ pub trait Abi: 'static {
     type Logger: Log;
 }
 
-/// Everything that makes up the simulation state of an instance: what fmi2GetFMUstate saves and
-/// fmi2SerializeFMUstate writes out.
+/// Everything that makes up the simulation state of an instance, with the model as `T`: the
+/// live model ([`Live`]) or what an FMU state keeps of it ([`Saved`]).
 #[derive(Clone, Serialize, Deserialize)]
-#[serde(bound(serialize = "", deserialize = ""))]
-pub struct Core<M: Model, S: StateMachine> {
+pub struct Core<T, V, S> {
     /// Where the state machine is.
     pub state: S,
     /// The model time [s].
@@ -117,9 +116,9 @@ pub struct Core<M: Model, S: StateMachine> {
     /// The stop time, if the importer gave one [s].
     pub stop_time: Option<f64>,
     /// The variables.
-    pub vars: M::Variables,
+    pub vars: V,
     /// The model, once built from the parameters.
-    pub model: Option<M>,
+    pub model: Option<T>,
     /// A parameter changed since `model` was built.
     pub needs_initialize: bool,
     /// An input or parameter changed since the outputs were calculated.
@@ -130,21 +129,22 @@ pub struct Core<M: Model, S: StateMachine> {
     pub last_step_status: Status,
 }
 
-impl<M: Model, S: StateMachine> Default for Core<M, S> {
-    fn default() -> Self {
-        Self::new()
-    }
-}
+/// The core of an instance, with its live model.
+pub type Live<M, S> = Core<M, <M as Model>::Variables, S>;
 
-impl<M: Model, S: StateMachine> Core<M, S> {
-    /// The core of a new (or reset) instance.
-    pub fn new() -> Self {
+/// What fmi2GetFMUstate saves and fmi2SerializeFMUstate writes out: the core with the model's
+/// [`Model::Saved`].
+pub type Saved<M, S> = Core<<M as Model>::Saved, <M as Model>::Variables, S>;
+
+impl<T, V, S: StateMachine> Core<T, V, S> {
+    /// The core of a new (or reset) instance with these variables.
+    pub fn new(vars: V) -> Self {
         Core {
             state: S::INSTANTIATED,
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
-            vars: M::Variables::default(),
+            vars,
             model: None,
             needs_initialize: true,
             dirty: true,
@@ -153,9 +153,29 @@ impl<M: Model, S: StateMachine> Core<M, S> {
         }
     }
 
+    /// The same core with its model made into `U` (or `None` where it has none).
+    fn with_model<U>(self, model: Option<U>) -> Core<U, V, S> {
+        Core {
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            vars: self.vars,
+            model,
+            needs_initialize: self.needs_initialize,
+            dirty: self.dirty,
+            terminated: self.terminated,
+            last_step_status: self.last_step_status,
+        }
+    }
+}
+
+impl<M: Model, S: StateMachine> Core<M, M::Variables, S> {
     /// Builds the model from the current parameters if they changed since it was last built.
     pub fn ensure_model(&mut self) -> Result<(), String> {
         if self.model.is_none() || self.needs_initialize {
+            // The old model goes first: a container's holds FMU instances the new one replaces.
+            self.model = None;
             self.model = Some(M::initialize(&self.vars, self.start_time).map_err(|e| e.to_string())?);
             self.needs_initialize = false;
             self.dirty = true;
@@ -179,6 +199,38 @@ impl<M: Model, S: StateMachine> Core<M, S> {
         }
         Ok(())
     }
+
+    /// What an FMU state keeps of this core now.
+    pub fn save(&mut self) -> Result<Saved<M, S>, String> {
+        let saved = match &mut self.model {
+            Some(m) => Some(m.save(&self.vars).map_err(|e| e.to_string())?),
+            None => None,
+        };
+        Ok(Core {
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            vars: self.vars.clone(),
+            model: saved,
+            needs_initialize: self.needs_initialize,
+            dirty: self.dirty,
+            terminated: self.terminated,
+            last_step_status: self.last_step_status,
+        })
+    }
+
+    /// Makes this core the one `saved` describes; the live model is handed to
+    /// [`Model::restore`], which may reuse it.
+    pub fn restore(&mut self, saved: &Saved<M, S>) -> Result<(), String> {
+        let live = self.model.take();
+        let model = match &saved.model {
+            Some(m) => Some(M::restore(live, m, &saved.vars, saved.start_time).map_err(|e| e.to_string())?),
+            None => None,
+        };
+        *self = saved.clone().with_model(model);
+        Ok(())
+    }
 }
 
 /// Every Real the model computes (outputs, locals, calculated parameters, every value of an
@@ -187,9 +239,10 @@ impl<M: Model, S: StateMachine> Core<M, S> {
 /// an infinite signal) must not pass on as a NaN with fmi2OK or fmi3OK. Inputs and parameters are
 /// checked finite when they are set.
 pub fn finite<V: Variables>(v: &V) -> Result<(), String> {
-    let computed = V::TABLE
-        .iter()
-        .filter(|i| i.base_type == BaseType::Real && !matches!(i.causality, Causality::Input | Causality::Parameter));
+    let computed =
+        v.interface().table.iter().filter(|i| {
+            i.base_type == BaseType::Real && !matches!(i.causality, Causality::Input | Causality::Parameter)
+        });
     for info in computed {
         let bad = if info.dimensions().is_empty() {
             Some(v.get_real(info.value_reference)).filter(|x| !x.is_finite())
@@ -255,12 +308,13 @@ impl<M: Model, A: Abi> Drop for Entered<'_, M, A> {
 }
 
 impl<M: Model, A: Abi> Handle<M, A> {
-    /// A new instance in the Instantiated state, debug logging on or off in every category.
-    pub fn new(logger: A::Logger, logging_on: bool) -> Self {
+    /// A new instance in the Instantiated state with these variables and resources, debug
+    /// logging on or off in every category.
+    pub fn new(logger: A::Logger, logging_on: bool, vars: M::Variables, resources: Option<std::path::PathBuf>) -> Self {
         Handle {
             magic: AtomicU64::new(A::HANDLE_TAG),
             busy: AtomicBool::new(false),
-            instance: UnsafeCell::new(Instance::new(logger.clone(), logging_on)),
+            instance: UnsafeCell::new(Instance::new(logger.clone(), logging_on, vars, resources)),
             logger,
         }
     }
@@ -302,7 +356,10 @@ pub struct Instance<M: Model, A: Abi> {
     /// Debug logging switched on, per entry of `LOG_CATEGORIES`.
     categories: Vec<bool>,
     /// The simulation state.
-    pub core: Core<M, A::State>,
+    pub core: Live<M, A::State>,
+    /// Where its resources are, as the importer gave them (kept for fmi2Reset and fmi3Reset,
+    /// which make the variables anew).
+    pub resources: Option<std::path::PathBuf>,
     /// Strings handed out by the last fmi2GetString or fmi3GetString, alive until the next call.
     pub returned_strings: Vec<CString>,
     /// The FMU states this instance handed out and has not freed: a pointer the importer passes
@@ -319,16 +376,28 @@ pub struct Instance<M: Model, A: Abi> {
 }
 
 impl<M: Model, A: Abi> Instance<M, A> {
-    fn new(logger: A::Logger, logging_on: bool) -> Self {
+    fn new(logger: A::Logger, logging_on: bool, vars: M::Variables, resources: Option<std::path::PathBuf>) -> Self {
+        let (categories, inputs) = (vars.interface().log_categories.len(), vars.interface().table.len());
         Instance {
             logger,
-            categories: vec![logging_on; M::Variables::LOG_CATEGORIES.len()],
-            core: Core::new(),
+            categories: vec![logging_on; categories],
+            core: Core::new(vars),
+            resources,
             returned_strings: Vec::new(),
             states: HashSet::new(),
             step_warned: false,
-            input_rates: vec![0.0; M::Variables::TABLE.len()],
+            input_rates: vec![0.0; inputs],
         }
+    }
+
+    /// Makes the instance new again (fmi2Reset, fmi3Reset): the variables at their start values,
+    /// from the same resources, and no model.
+    pub fn reset(&mut self) -> Result<(), String> {
+        // The old model goes first: a container's holds FMU instances.
+        self.core.model = None;
+        let vars = M::Variables::instantiate(self.resources.as_deref()).map_err(|e| e.to_string())?;
+        self.core = Core::new(vars);
+        Ok(())
     }
 
     /// Logs one message.
@@ -338,7 +407,8 @@ impl<M: Model, A: Abi> Instance<M, A> {
 
     /// Debug messages go out only for categories the importer switched on.
     pub fn debug(&self, message: impl FnOnce() -> String) {
-        let on = M::Variables::LOG_CATEGORIES.iter().zip(&self.categories).any(|(c, on)| *on && *c == CATEGORY_CALLS);
+        let known = &self.core.vars.interface().log_categories;
+        let on = known.iter().zip(&self.categories).any(|(c, on)| *on && *c == CATEGORY_CALLS);
         if on {
             self.log(status::OK, CATEGORY_CALLS, &message());
         }
@@ -355,17 +425,17 @@ impl<M: Model, A: Abi> Instance<M, A> {
 
     /// Switches debug logging in the named categories (all of them if none is named).
     pub fn set_debug_logging(&mut self, on: bool, names: &[String]) -> Result<(), String> {
-        let known = M::Variables::LOG_CATEGORIES;
+        let known = &self.core.vars.interface().log_categories;
         if names.is_empty() {
             self.categories.iter_mut().for_each(|c| *c = on);
             return Ok(());
         }
         for n in names {
-            if !known.contains(&n.as_str()) {
+            if !known.iter().any(|k| k == n) {
                 return Err(format!("unknown log category '{n}'; this FMU has {known:?}"));
             }
         }
-        for (flag, c) in self.categories.iter_mut().zip(known) {
+        for (flag, c) in self.categories.iter_mut().zip(known.iter()) {
             if names.iter().any(|n| n == c) {
                 *flag = on;
             }

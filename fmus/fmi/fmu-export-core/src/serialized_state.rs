@@ -6,23 +6,25 @@
 //! with a message saying so, rather than decoded into states it does not have.
 
 use crate::calls::in_range;
-use crate::instance::{Abi, Core, StateMachine};
+use crate::instance::{Abi, Saved, StateMachine};
 use crate::{BaseType, Causality, MAX_TIME, Model, Variables};
 
 /// Serialized form: `A::STATE_MAGIC`, then (format version, model identifier, GUID, core) in
 /// postcard, then the CRC-32 of everything before it, so that a state is never restored into a
 /// different model, ABI, layout or version, and a damaged buffer is refused before it is decoded.
-pub fn encode<M: Model, A: Abi>(core: &Core<M, A::State>) -> Result<Vec<u8>, String> {
+pub fn encode<M: Model, A: Abi>(core: &Saved<M, A::State>) -> Result<Vec<u8>, String> {
     let mut out = A::STATE_MAGIC.to_vec();
-    out = postcard::to_extend(&(A::STATE_FORMAT, M::Variables::MODEL_IDENTIFIER, M::Variables::GUID, core), out)
+    let interface = core.vars.interface();
+    out = postcard::to_extend(&(A::STATE_FORMAT, &interface.model_identifier, &interface.guid, core), out)
         .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
     let crc = crc32fast::hash(&out);
     out.extend_from_slice(&crc.to_le_bytes());
     Ok(out)
 }
 
-/// The inverse of [`encode`], with every check made before the core is trusted.
-pub fn decode<M: Model, A: Abi>(bytes: &[u8]) -> Result<Core<M, A::State>, String> {
+/// The inverse of [`encode`], with every check made before the core is trusted: among them, that
+/// it was saved by an FMU of the interface of `current`, the variables of the instance restoring it.
+pub fn decode<M: Model, A: Abi>(bytes: &[u8], current: &M::Variables) -> Result<Saved<M, A::State>, String> {
     let magic = A::STATE_MAGIC;
     let body_len = bytes.len().checked_sub(4).filter(|&n| n >= magic.len());
     let Some(body_len) = body_len.filter(|_| bytes.starts_with(magic)) else {
@@ -38,21 +40,27 @@ pub fn decode<M: Model, A: Abi>(bytes: &[u8]) -> Result<Core<M, A::State>, Strin
     if crc32fast::hash(body).to_le_bytes() != crc {
         return Err("serialized state is damaged (checksum mismatch)".to_string());
     }
-    let (format, id, guid, core): (u32, String, String, Core<M, A::State>) =
+    let (format, id, guid, core): (u32, String, String, Saved<M, A::State>) =
         postcard::from_bytes(&body[magic.len()..]).map_err(|e| format!("serialized state cannot be decoded: {e}"))?;
     if format != A::STATE_FORMAT {
         return Err(format!("serialized state has format {format}, this FMU reads {}", A::STATE_FORMAT));
     }
-    if id != M::Variables::MODEL_IDENTIFIER || guid != M::Variables::GUID {
-        return Err(format!("state was serialized by {id} {guid}, not by this FMU"));
+    let interface = current.interface();
+    if id != interface.model_identifier || guid != interface.guid {
+        // The names come from outside: shown cut short.
+        let shown = |s: &str| s.chars().take(64).collect::<String>();
+        return Err(format!("state was serialized by {} {}, not by this FMU", shown(&id), shown(&guid)));
     }
-    check_core(&core)?;
+    if core.vars.interface() != interface || !core.vars.consistent() {
+        return Err("serialized state holds variables that are not this FMU's".to_string());
+    }
+    check_core::<M, A::State>(&core)?;
     Ok(core)
 }
 
 /// What a decoded core must satisfy to be used: the times the layer accepts and every parameter
 /// and input within its declared range.
-fn check_core<M: Model, S: StateMachine>(core: &Core<M, S>) -> Result<(), String> {
+fn check_core<M: Model, S: StateMachine>(core: &Saved<M, S>) -> Result<(), String> {
     let times = [Some(core.time), Some(core.start_time), core.stop_time];
     if times.iter().flatten().any(|t| !(t.abs() <= MAX_TIME)) || core.time < core.start_time {
         return Err(format!("serialized state has times outside the accepted range ({} s)", core.time));
@@ -60,7 +68,7 @@ fn check_core<M: Model, S: StateMachine>(core: &Core<M, S>) -> Result<(), String
     if !core.state.restorable() {
         return Err(format!("serialized state is in state {:?}, which this FMU never enters", core.state));
     }
-    for info in M::Variables::TABLE {
+    for info in core.vars.interface().table.iter() {
         if !matches!(info.causality, Causality::Parameter | Causality::Input) {
             continue;
         }

@@ -160,6 +160,7 @@ impl AcquisitionCamera {
 
 impl Model for AcquisitionCamera {
     type Variables = Variables;
+    fmi2_export::saved_as_copy!();
 
     fn initialize(v: &Variables, start_time: f64) -> Result<Self, ModelError> {
         let detector = v.detector()?;
@@ -340,7 +341,6 @@ mod tests {
     mod fmi3 {
         use super::super::fmi3_exports::*;
         use super::*;
-        use fmi3_export::Variables as _;
         use fmi3_export::ffi::{Fmi3Instance, Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, status};
         use std::ffi::{CStr, CString, c_void};
         use std::ptr::null;
@@ -362,7 +362,8 @@ mod tests {
         }
 
         fn instantiate(log: &Log) -> Fmi3Instance {
-            let (name, token) = (CString::new("camera").unwrap(), CString::new(Variables::GUID).unwrap());
+            let (name, token) =
+                (CString::new("camera").unwrap(), CString::new(acquisition_camera_variables::GUID).unwrap());
             let env = log as *const Log as *mut c_void;
             // SAFETY: valid strings, no intermediate variables, the logger and its environment.
             let c = unsafe {

@@ -21,6 +21,7 @@ pub struct AttitudeControl {
 
 impl Model for AttitudeControl {
     type Variables = Variables;
+    fmi2_export::saved_as_copy!();
 
     fn initialize(v: &Variables, start_time: f64) -> Result<Self, ModelError> {
         let config = v.jitter_config()?;

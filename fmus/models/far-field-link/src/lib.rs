@@ -64,6 +64,7 @@ impl FarFieldLink {
 
 impl Model for FarFieldLink {
     type Variables = Variables;
+    fmi2_export::saved_as_copy!();
 
     fn initialize(v: &Variables, _start_time: f64) -> Result<Self, ModelError> {
         let geometry = v.geometry();

@@ -3,8 +3,7 @@
 //! export layer does for every model (state machine, checks, logging, FMU state) is tested with
 //! the layer, in `fmus/fmi/fmi2-export/tests`; here is what is FarFieldLink's.
 
-use far_field_link_variables::{Variables, vr};
-use fmi2_export::Variables as _;
+use far_field_link_variables::{GUID, vr};
 use fmi2_import::{Instance, Library};
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
@@ -21,7 +20,7 @@ fn library() -> &'static Arc<Library> {
 }
 
 fn instance(name: &str) -> Instance {
-    Instance::new(library().clone(), name, Variables::GUID, "file:///nonexistent", false).unwrap()
+    Instance::new(library().clone(), name, GUID, "file:///nonexistent", false).unwrap()
 }
 
 #[test]
@@ -85,7 +84,7 @@ fn the_same_binary_runs_through_fmi_3() {
     use std::ffi::CString;
     let md = far_field_link_variables::MODEL_DESCRIPTION_3;
     let token = md.split("instantiationToken=\"").nth(1).and_then(|s| s.split('"').next()).unwrap();
-    assert_eq!(token, Variables::GUID);
+    assert_eq!(token, GUID);
     let path = CString::new(std::env::current_exe().unwrap().with_file_name("libfar_field_link.so").to_str().unwrap())
         .unwrap();
     // SAFETY: a NUL-terminated path; the library stays loaded for the process.

@@ -160,6 +160,7 @@ impl IfpMirror {
 
 impl Model for IfpMirror {
     type Variables = Variables;
+    fmi2_export::saved_as_copy!();
 
     fn initialize(v: &Variables, start_time: f64) -> Result<Self, ModelError> {
         let spiral = v.spiral();

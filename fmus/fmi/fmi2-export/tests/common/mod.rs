@@ -10,7 +10,8 @@
 #![allow(dead_code)] // each test binary uses its part
 
 use fmi2_export::{
-    BaseType, Causality, Fmi3Role, Initial, Model, ModelError, StepOutcome, Variability, VariableInfo, Variables,
+    BaseType, Causality, Fmi3Role, Initial, Interface, Model, ModelError, Resources, StepOutcome, Variability,
+    VariableInfo, Variables,
 };
 use fmi2_import::{Functions, Instance, Library};
 use serde::{Deserialize, Serialize};
@@ -39,7 +40,17 @@ const fn variable(
     initial: Option<Initial>,
     (min, max): (f64, f64),
 ) -> VariableInfo {
-    VariableInfo { name, value_reference, base_type, causality, variability, initial, min, max, fmi3: Fmi3Role::Same }
+    VariableInfo {
+        name: std::borrow::Cow::Borrowed(name),
+        value_reference,
+        base_type,
+        causality,
+        variability,
+        initial,
+        min,
+        max,
+        fmi3: Fmi3Role::Same,
+    }
 }
 
 const ANY: (f64, f64) = (f64::NEG_INFINITY, f64::INFINITY);
@@ -59,10 +70,13 @@ impl Default for Vars {
     }
 }
 
-impl Variables for Vars {
-    const MODEL_IDENTIFIER: &'static str = "MovingMean";
-    const GUID: &'static str = "{5e0c7a2b-91d4-4f3e-8b6a-0d2f1c9e7a54}";
-    const TABLE: &'static [VariableInfo] = {
+impl Vars {
+    /// The GUID (instantiation token).
+    #[allow(dead_code)]
+    pub const GUID: &'static str = "{5e0c7a2b-91d4-4f3e-8b6a-0d2f1c9e7a54}";
+    /// Every variable, by value reference.
+    #[allow(dead_code)]
+    pub const TABLE: &'static [VariableInfo] = {
         use {BaseType::*, Causality::*, Variability::*};
         &[
             variable("gain", vr::GAIN, Real, Parameter, Fixed, Some(Initial::Exact), (0.0, 1.0)),
@@ -72,9 +86,28 @@ impl Variables for Vars {
             variable("window", vr::WINDOW, Integer, Parameter, Fixed, Some(Initial::Exact), (2.0, 64.0)),
         ]
     };
-    const LOG_CATEGORIES: &'static [&'static str] = &["logStatusError", "logStatusWarning", "logCalls"];
-    const CAN_INTERPOLATE_INPUTS: bool = false;
-    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 0;
+}
+
+static INTERFACE: Interface = Interface {
+    model_identifier: ::std::borrow::Cow::Borrowed("MovingMean"),
+    guid: ::std::borrow::Cow::Borrowed(Vars::GUID),
+    table: ::std::borrow::Cow::Borrowed(Vars::TABLE),
+    log_categories: ::std::borrow::Cow::Borrowed(&[
+        ::std::borrow::Cow::Borrowed("logStatusError"),
+        ::std::borrow::Cow::Borrowed("logStatusWarning"),
+        ::std::borrow::Cow::Borrowed("logCalls"),
+    ]),
+    can_interpolate_inputs: false,
+    max_output_derivative_order: 0,
+};
+
+impl Variables for Vars {
+    fn interface(&self) -> &Interface {
+        &INTERFACE
+    }
+    fn instantiate(_: Resources) -> Result<Self, ModelError> {
+        Ok(Self::default())
+    }
     fn get_real(&self, r: u32) -> f64 {
         match r {
             vr::GAIN => self.gain,
@@ -120,6 +153,7 @@ pub struct MovingMean {
 
 impl Model for MovingMean {
     type Variables = Vars;
+    fmi2_export::saved_as_copy!();
     fn initialize(v: &Vars, _: f64) -> Result<Self, ModelError> {
         Ok(MovingMean { history: Vec::new(), window: v.window as usize })
     }

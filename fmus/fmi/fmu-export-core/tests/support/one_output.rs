@@ -4,17 +4,20 @@
 
 /// Defines `Vars`, with the model identifier, GUID (instantiation token) and log categories given.
 macro_rules! one_output_variables {
-    ($identifier:literal, $guid:literal, $categories:expr) => {
+    ($identifier:literal, $guid:literal, [$($category:literal),*]) => {
         #[derive(Default, Clone, serde::Serialize, serde::Deserialize)]
         struct Vars {
             y: f64,
         }
 
-        impl fmu_export_core::Variables for Vars {
-            const MODEL_IDENTIFIER: &'static str = $identifier;
-            const GUID: &'static str = $guid;
-            const TABLE: &'static [fmu_export_core::VariableInfo] = &[fmu_export_core::VariableInfo {
-                name: "y",
+        impl Vars {
+            /// The GUID (instantiation token).
+            #[allow(dead_code)]
+            pub const GUID: &'static str = $guid;
+            /// Every variable, by value reference.
+            #[allow(dead_code)]
+            pub const TABLE: &'static [fmu_export_core::VariableInfo] = &[fmu_export_core::VariableInfo {
+                name: ::std::borrow::Cow::Borrowed("y"),
                 value_reference: 0,
                 base_type: fmu_export_core::BaseType::Real,
                 causality: fmu_export_core::Causality::Output,
@@ -24,9 +27,24 @@ macro_rules! one_output_variables {
                 max: f64::INFINITY,
                 fmi3: fmu_export_core::Fmi3Role::Same,
             }];
-            const LOG_CATEGORIES: &'static [&'static str] = $categories;
-            const CAN_INTERPOLATE_INPUTS: bool = false;
-            const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 0;
+        }
+
+        static INTERFACE: fmu_export_core::Interface = fmu_export_core::Interface {
+            model_identifier: ::std::borrow::Cow::Borrowed($identifier),
+            guid: ::std::borrow::Cow::Borrowed(Vars::GUID),
+            table: ::std::borrow::Cow::Borrowed(Vars::TABLE),
+            log_categories: ::std::borrow::Cow::Borrowed(&[$(::std::borrow::Cow::Borrowed($category)),*]),
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+        };
+
+        impl fmu_export_core::Variables for Vars {
+            fn interface(&self) -> &fmu_export_core::Interface {
+                &INTERFACE
+            }
+            fn instantiate(_: fmu_export_core::Resources) -> Result<Self, fmu_export_core::ModelError> {
+                Ok(Self::default())
+            }
             fn get_real(&self, _: u32) -> f64 {
                 self.y
             }
