@@ -25,8 +25,9 @@ pub struct Ended {
     pub how: String,
 }
 
-/// How one communication step of a system is taken; see the module documentation.
-pub trait Algorithm {
+/// How one communication step of a system is taken; see the module documentation. `Send`, so
+/// that a container can keep its master between the calls of its host.
+pub trait Algorithm: Send {
     /// What the algorithm is called in reports.
     fn name(&self) -> &'static str;
 

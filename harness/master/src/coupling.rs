@@ -5,7 +5,7 @@ use crate::{Algorithm, System};
 
 /// How the master couples the FMUs of a system: its algorithm and whether it passes input
 /// derivatives. The default, Jacobi with held inputs, is what libcosim, Ecos and fmpy do.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Coupling {
     /// Gauss-Seidel (components one after the other, in connection order) instead of Jacobi.
     pub gauss_seidel: bool,

@@ -216,6 +216,21 @@ pub enum Description {
     Fmi3(Box<fmi3::ModelDescription>),
 }
 
+impl Description {
+    /// Whether its Co-Simulation interface can get, set and serialize its FMU state
+    /// (`canGetAndSetFMUstate` and `canSerializeFMUstate`).
+    pub fn can_serialize_state(&self) -> bool {
+        match self {
+            Description::Fmi2(md) => {
+                md.co_simulation.as_ref().is_some_and(|cs| cs.can_get_and_set_fmu_state && cs.can_serialize_fmu_state)
+            }
+            Description::Fmi3(md) => {
+                md.co_simulation.as_ref().is_some_and(|cs| cs.can_get_and_set_fmu_state && cs.can_serialize_fmu_state)
+            }
+        }
+    }
+}
+
 impl Standard {
     /// The folder of `binaries/` that holds the x86-64 Linux binary.
     pub fn platform(self) -> &'static str {

@@ -89,6 +89,39 @@ impl Instance {
         }
     }
 
+    /// Its FMU state now, serialized (get, serialize and free the state): what a container's
+    /// own FMU state holds of each component.
+    pub fn save_state(&mut self) -> Result<Vec<u8>> {
+        macro_rules! save {
+            ($i:expr) => {{
+                let state = $i.get_state()?;
+                let bytes = $i.serialize_state(&state);
+                $i.free_state(state)?;
+                Ok(bytes?)
+            }};
+        }
+        match self {
+            Instance::Fmi2(i) => save!(i),
+            Instance::Fmi3 { instance, .. } => save!(instance),
+        }
+    }
+
+    /// Puts the instance into a state [`Instance::save_state`] made (deserialize, set and free).
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<()> {
+        macro_rules! restore {
+            ($i:expr) => {{
+                let state = $i.deserialize_state(bytes)?;
+                let set = $i.set_state(&state);
+                $i.free_state(state)?;
+                Ok(set?)
+            }};
+        }
+        match self {
+            Instance::Fmi2(i) => restore!(i),
+            Instance::Fmi3 { instance, .. } => restore!(instance),
+        }
+    }
+
     /// Resets the instance to its state after instantiation.
     pub fn reset(&mut self) -> Result<()> {
         match self {

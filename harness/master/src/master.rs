@@ -3,7 +3,9 @@
 //!
 //! Time is kept in integer nanoseconds, t_k = (t_0 + k h) with t_0 and h whole nanoseconds, as
 //! libcosim keeps it, so that long scans accumulate no floating-point drift and both masters hand
-//! the FMUs the very same communication points. Before the first step, initial values are
+//! the FMUs the very same communication points. A run to a point off that grid
+//! ([`Master::run_to`], as a container stepped by its host makes) ends with one shorter step
+//! there, and goes on from it by whole steps. Before the first step, initial values are
 //! propagated through the connections in initialization mode, one pass per component as
 //! libcosim does.
 
@@ -17,14 +19,36 @@ use crate::system::{System, Variable};
 pub struct Master<'s> {
     /// The system it steps.
     pub system: &'s mut System,
+    clock: Clock,
+}
+
+/// Everything of a [`Master`] but the system it steps: its algorithm and its time. A container,
+/// which owns its system and steps it across many calls of its host, keeps this between them
+/// ([`Master::pause`], [`Master::resume`]).
+pub struct Clock {
     algorithm: Box<dyn Algorithm>,
     start_ns: i64,
     step_ns: i64,
-    tick: u64,
-    /// The last tick a step may reach: the stop time's, while `run_until` runs.
-    last: u64,
+    /// The time of the current communication point [ns].
+    now_ns: i64,
+    /// The steps taken so far, in base steps (a shorter last step counts as one).
+    steps: u64,
+    /// The latest time a step may reach [ns]: the stop time's point while `run_until` runs, the
+    /// point `run_to` was given while it runs.
+    limit_ns: i64,
     /// Set when a component asked to end the simulation: who, and the time the system ended at.
     ended: Option<Ended>,
+}
+
+/// Where a [`Clock`] is: what an FMU state of a container keeps of its master.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ClockState {
+    /// The time of the current communication point [ns].
+    pub now_ns: i64,
+    /// The steps taken so far.
+    pub steps: u64,
+    /// The component that ended the simulation, the time it reached and how it said so.
+    pub ended: Option<(String, f64, String)>,
 }
 
 /// Why [`Master::run_until`] returned.
@@ -54,44 +78,74 @@ impl<'s> Master<'s> {
         let start_ns = whole_ns(system.start_time, "start time")?;
         let step_ns = whole_ns(step, "step size")?;
         algorithm.plan(system)?;
-        Ok(Master { system, algorithm, start_ns, step_ns, tick: 0, last: u64::MAX, ended: None })
+        let clock = Clock { algorithm, start_ns, step_ns, now_ns: start_ns, steps: 0, limit_ns: i64::MAX, ended: None };
+        Ok(Master { system, clock })
+    }
+
+    /// The master of `system` with the algorithm and time of a paused one.
+    pub fn resume(system: &'s mut System, clock: Clock) -> Master<'s> {
+        Master { system, clock }
+    }
+
+    /// Its algorithm and time, for [`Master::resume`] on the same system.
+    pub fn pause(self) -> Clock {
+        self.clock
+    }
+
+    /// Where the clock is, for an FMU state.
+    pub fn clock_state(&self) -> ClockState {
+        let c = &self.clock;
+        let ended = c.ended.as_ref().map(|e| (e.component.clone(), e.time, e.how.clone()));
+        ClockState { now_ns: c.now_ns, steps: c.steps, ended }
+    }
+
+    /// Puts the clock where `state` says, refused if it is before the start.
+    pub fn set_clock_state(&mut self, state: &ClockState) -> Result<()> {
+        if state.now_ns < self.clock.start_ns {
+            fail!(Run, "a saved time of {} ns lies before the start time", state.now_ns);
+        }
+        self.clock.now_ns = state.now_ns;
+        self.clock.steps = state.steps;
+        self.clock.ended = state.ended.clone().map(|(component, time, how)| Ended { component, time, how });
+        Ok(())
     }
 
     /// The time of the last communication point, or, once a component ended the simulation, the
     /// time that component reached.
     pub fn time(&self) -> f64 {
-        self.ended.as_ref().map_or_else(|| self.time_at(self.tick), |e| e.time)
+        self.clock.ended.as_ref().map_or_else(|| ns_to_s(self.clock.now_ns), |e| e.time)
     }
 
     /// Whether, and by whom, the simulation was ended before its stop time.
     pub fn ended(&self) -> Option<&Ended> {
-        self.ended.as_ref()
-    }
-
-    fn time_at(&self, tick: u64) -> f64 {
-        (self.start_ns + tick as i64 * self.step_ns) as f64 / 1e9
+        self.clock.ended.as_ref()
     }
 
     /// The communication steps taken so far.
     pub fn steps(&self) -> u64 {
-        self.tick
+        self.clock.steps
+    }
+
+    /// The time of the grid point `k` steps after the start [ns].
+    fn grid_ns(&self, k: u64) -> i64 {
+        self.clock.start_ns.saturating_add((k as i64).saturating_mul(self.clock.step_ns))
     }
 
     /// The number of steps from the start to the last communication point not beyond `stop`
     /// (allowing for 1 ns of rounding in `stop`).
     pub fn steps_to(&self, stop: f64) -> u64 {
-        let ns = (stop * 1e9).round() - self.start_ns as f64;
+        let ns = (stop * 1e9).round() - self.clock.start_ns as f64;
         if ns.is_nan() || ns < 0.0 {
             return 0;
         }
-        ((ns + 1.0) / self.step_ns as f64).floor().min(u64::MAX as f64) as u64
+        ((ns + 1.0) / self.clock.step_ns as f64).floor().min(u64::MAX as f64) as u64
     }
 
     /// Sets the time the run ends at, which [`Master::initialize`] gives every FMU in
     /// fmi2SetupExperiment, and returns the number of steps to it from the start time: at
     /// least one, or an error naming what is wrong with it or the step.
     pub fn stop_at(&mut self, stop: f64) -> Result<u64> {
-        let (start, step) = (self.time_at(0), self.step_ns as f64 / 1e9);
+        let (start, step) = (ns_to_s(self.clock.start_ns), self.clock.step_ns as f64 / 1e9);
         if !(stop.is_finite() && stop > start) {
             fail!(Run, "stop time {stop} s is not a finite time after the start time {start} s");
         }
@@ -133,29 +187,36 @@ impl<'s> Master<'s> {
     /// direct feedthrough consistent with the inputs of the current point. What the components
     /// receive does not change; an algorithm that cannot promise that refuses.
     pub fn pass_inputs_ahead(&mut self) -> Result<()> {
-        if !self.algorithm.pass_ahead(self.system)? {
-            fail!(Run, "the {} algorithm cannot set a step's inputs before the step", self.algorithm.name());
+        if !self.clock.algorithm.pass_ahead(self.system)? {
+            fail!(Run, "the {} algorithm cannot set a step's inputs before the step", self.clock.algorithm.name());
         }
         Ok(())
     }
 
     /// Advances the whole system by one communication step with the algorithm: one base step,
-    /// or the whole base steps the algorithm's [`Algorithm::span`] asks for (never beyond the
-    /// stop time of [`Master::run_until`]). When a component asks to end the simulation the step
+    /// or the whole base steps the algorithm's [`Algorithm::span`] asks for, never beyond the
+    /// limit of [`Master::run_until`] or [`Master::run_to`] (a step to the limit of `run_to` may
+    /// be shorter than the base step). When a component asks to end the simulation the step
     /// stops there, [`Master::ended`] says so, and no further step is taken.
     pub fn step(&mut self) -> Result<()> {
-        if let Some(e) = &self.ended {
+        if let Some(e) = &self.clock.ended {
             fail!(Run, "the simulation was ended by component '{}' at t = {} s", e.component, e.time);
         }
-        let t = self.time();
-        let base = self.time_at(self.tick + 1) - t;
-        let span = self.algorithm.span(self.system, t, base)?.clamp(1, self.last.saturating_sub(self.tick).max(1));
+        let (now, step_ns, limit) = (self.clock.now_ns, self.clock.step_ns, self.clock.limit_ns);
+        let t = ns_to_s(now);
+        let base = ns_to_s(now.saturating_add(step_ns)) - t;
+        let whole_steps_left = (limit.saturating_sub(now) / step_ns).max(1) as u64;
+        let span = self.clock.algorithm.span(self.system, t, base)?.clamp(1, whole_steps_left);
         // h from the integer grid, so that t + h lands exactly on a communication point of the
-        // fixed-step run (libcosim does the same).
-        let h = self.time_at(self.tick + span) - t;
-        match self.algorithm.step(self.system, t, h)? {
-            Some(e) => self.ended = Some(e),
-            None => self.tick += span,
+        // fixed-step run (libcosim does the same), or on the limit.
+        let next = now.saturating_add((span as i64).saturating_mul(step_ns)).min(limit.max(now + 1));
+        let h = ns_to_s(next) - t;
+        match self.clock.algorithm.step(self.system, t, h)? {
+            Some(e) => self.clock.ended = Some(e),
+            None => {
+                self.clock.now_ns = next;
+                self.clock.steps += span;
+            }
         }
         Ok(())
     }
@@ -165,21 +226,40 @@ impl<'s> Master<'s> {
     /// a component ends the simulation, showing every point reached to every observer in
     /// order. Each observer's `finish` then sees the last point.
     pub fn run_until(&mut self, stop: Option<f64>, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
-        let last = stop.map_or(u64::MAX, |s| self.steps_to(s));
-        self.last = last;
+        let limit = stop.map_or(i64::MAX, |s| self.grid_ns(self.steps_to(s)));
+        self.run_to_ns(limit, observers)
+    }
+
+    /// The step loop of [`Master::run_until`] to the time `t` exactly: whole steps while they
+    /// end at or before it, then, if `t` lies off the grid, one shorter step to it. This is what
+    /// a container does in each step of its host. `t` must be a whole number of nanoseconds at
+    /// or after the current point.
+    pub fn run_to(&mut self, t: f64, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
+        let ns = (t * 1e9).round();
+        if !(ns.is_finite() && ns.abs() < 9e18) || ((ns * 1e-9 - t).abs() > 1e-15 * t.abs().max(1.0)) {
+            fail!(Run, "time {t} s is not a whole number of nanoseconds");
+        }
+        if (ns as i64) < self.clock.now_ns {
+            fail!(Run, "time {t} s lies before the current point {} s", self.time());
+        }
+        self.run_to_ns(ns as i64, observers)
+    }
+
+    fn run_to_ns(&mut self, limit: i64, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
+        self.clock.limit_ns = limit;
         let outcome = loop {
             if let Some(i) = self.observe(observers)? {
                 break Outcome::Observer(i);
             }
-            if let Some(e) = &self.ended {
+            if let Some(e) = &self.clock.ended {
                 break Outcome::Ended(e.clone());
             }
-            if self.tick >= last {
+            if self.clock.now_ns >= limit {
                 break Outcome::StopTime;
             }
             self.step()?;
         };
-        self.last = u64::MAX;
+        self.clock.limit_ns = i64::MAX;
         for o in observers.iter_mut() {
             o.finish(&mut Observed::new(self))?;
         }
@@ -218,6 +298,11 @@ impl<'s> Master<'s> {
             other => fail!(Setting, "{} is not Boolean: {other:?}", self.system.name_of(v)),
         }
     }
+}
+
+/// Nanoseconds as seconds.
+fn ns_to_s(ns: i64) -> f64 {
+    ns as f64 / 1e9
 }
 
 #[cfg(test)]
@@ -271,6 +356,25 @@ pub(crate) mod tests {
         assert_eq!(m.steps_to(0.0), 0);
         assert!(m.stop_at(0.8).is_err(), "shorter than one step");
         assert_eq!(m.stop_at(1.7).unwrap(), 3);
+    }
+
+    #[test]
+    fn a_run_to_a_point_off_the_grid_ends_with_one_shorter_step_and_goes_on_by_whole_steps() {
+        let mut s = empty(0.0);
+        let mut m = Master::new(&mut s, Jacobi::boxed(), 0.25).unwrap();
+        let mut a = Count { seen: Vec::new(), stop_after: usize::MAX, finished: false };
+        assert_eq!(m.run_to(0.6, &mut [&mut a]).unwrap(), Outcome::StopTime);
+        assert_eq!(a.seen, [0.0, 0.25, 0.5, 0.6], "the last step is the shorter one");
+        let mut b = Count { seen: Vec::new(), stop_after: usize::MAX, finished: false };
+        m.run_to(1.2, &mut [&mut b]).unwrap();
+        assert_eq!(b.seen, [0.6, 0.85, 1.1, 1.2]);
+        assert_eq!(m.steps(), 6);
+        m.run_to(1.2, &mut []).unwrap();
+        assert_eq!((m.time(), m.steps()), (1.2, 6), "a run to where it is takes no step");
+        assert!(m.run_to(1.0, &mut []).is_err(), "a point before the current one is refused");
+        let clock = m.pause();
+        let m = Master::resume(&mut s, clock);
+        assert_eq!(m.clock_state(), ClockState { now_ns: 1_200_000_000, steps: 6, ended: None });
     }
 
     #[test]

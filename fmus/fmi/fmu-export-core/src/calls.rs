@@ -635,7 +635,7 @@ pub fn advance<M: Model, A: Abi>(
     }
     let outcome = outcome.map_err(|e| e.to_string())?;
     core.time = current + step;
-    model.calculate_values(&mut core.vars, core.time);
+    model.update(&mut core.vars, core.time).map_err(|e| e.to_string())?;
     finite(&core.vars)?;
     core.dirty = false;
     let beyond = model.max_step().filter(|(max, _)| step > max * (1.0 + TIME_MATCH));

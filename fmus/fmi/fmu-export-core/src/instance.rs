@@ -191,8 +191,8 @@ impl<M: Model, S: StateMachine> Core<M, M::Variables, S> {
             Phase::Instantiated | Phase::Configuration | Phase::Other => return Ok(()),
         }
         if self.dirty {
-            if let Some(model) = &self.model {
-                model.calculate_values(&mut self.vars, self.time);
+            if let Some(model) = &mut self.model {
+                model.update(&mut self.vars, self.time).map_err(|e| e.to_string())?;
                 finite(&self.vars)?;
             }
             self.dirty = false;

@@ -261,6 +261,15 @@ pub trait Model: Sized + Send + 'static {
     /// model's state. Called after every step and whenever an input changed before a get.
     fn calculate_values(&self, v: &mut Self::Variables, time: f64);
 
+    /// What the layer calls where [`Model::calculate_values`] is due: after every step and
+    /// whenever an input or parameter changed before a get. A model whose outputs follow from
+    /// its variables keeps this default; a container, whose outputs are those of the FMUs it
+    /// runs, passes its inputs on to them and reads their outputs here, which can fail.
+    fn update(&mut self, v: &mut Self::Variables, time: f64) -> Result<(), ModelError> {
+        self.calculate_values(v, time);
+        Ok(())
+    }
+
     /// Advances the model from `time` to `time + step`. Each Real input u holds its value, or,
     /// in a model with `canInterpolateInputs` run through FMI 2.0, follows u + rates[vr] (t - time),
     /// with `rates` (by value reference) as the master set them for this step and zero where it did
