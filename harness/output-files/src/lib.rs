@@ -6,11 +6,16 @@
 //! then written whole: into a temporary file in the target's directory, renamed over the target
 //! once complete, so that an interrupted or failed write leaves the old file or a whole new one,
 //! never half of one. A temporary file that a signal interrupts is removed by [`remove_all`].
+//!
+//! A new file gets the mode `open(2)` gives one (0666 less the umask), a replaced file keeps
+//! its mode, and a symbolic link is kept, the file it points to replaced. A FIFO, a character
+//! device or one of the process's own descriptors (`/dev/stdout`) is written to as it is,
+//! never replaced; what can be neither (a socket, a block device) is refused by name.
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 use std::io::Write;
-use std::os::unix::fs::MetadataExt;
+use std::os::unix::fs::{FileTypeExt, MetadataExt, OpenOptionsExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -45,6 +50,14 @@ pub enum Error {
         /// The path.
         path: PathBuf,
         /// What is wrong.
+        why: &'static str,
+    },
+    /// The output is something that can be neither replaced nor written to (a socket).
+    #[error("cannot write {}: it {why}", .path.display())]
+    Special {
+        /// The path.
+        path: PathBuf,
+        /// What it is.
         why: &'static str,
     },
     /// An I/O error, with the path it concerns.
@@ -106,12 +119,16 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 }
 
 /// Checks every output (its option and path) before any work: none is an input, none is another
-/// output, none is a directory, and each one's directory exists or is created.
+/// output, none is a directory or anything else that can be neither written whole nor streamed
+/// to, and each one's directory exists or is created.
 pub fn check(outputs: &[(&str, &Path)], inputs: &[PathBuf]) -> Result<(), Error> {
     for (i, (option, path)) in outputs.iter().enumerate() {
         let not_a_file = |why| Error::NotAFile { option: option.to_string(), path: path.to_path_buf(), why };
-        if path.file_name().is_none() || path.is_dir() {
+        if path.file_name().is_none() {
             return Err(not_a_file("is a directory, not a file"));
+        }
+        if let Kind::Refused(why) = kind(path) {
+            return Err(not_a_file(why));
         }
         if let Some(input) = inputs.iter().find(|input| same_file(path, input)) {
             return Err(Error::IsInput {
@@ -159,26 +176,108 @@ pub fn remove_all() {
     }
 }
 
+/// What a path names as an output, which decides how it is written.
+enum Kind {
+    /// A file to write whole: the path with its symbolic links followed, so that a link is kept
+    /// and the file it points to replaced.
+    Whole(PathBuf),
+    /// A FIFO, a character device or an open file of this process (`/dev/stdout`,
+    /// `/proc/self/fd/N`): written to as it is, since replacing it would not be writing to it.
+    Stream,
+    /// Something that can be neither replaced nor written to.
+    Refused(&'static str),
+}
+
+/// How `path` is written: the one decision every output goes through.
+fn kind(path: &Path) -> Kind {
+    let Some(real) = followed(path) else { return Kind::Stream };
+    match std::fs::metadata(&real).map(|m| m.file_type()) {
+        Err(_) => Kind::Whole(real),
+        Ok(t) if t.is_file() => Kind::Whole(real),
+        Ok(t) if t.is_fifo() || t.is_char_device() => Kind::Stream,
+        Ok(t) if t.is_dir() => Kind::Refused("is a directory, not a file"),
+        Ok(t) if t.is_block_device() => Kind::Refused("is a block device; give a file, a FIFO or a character device"),
+        Ok(t) if t.is_socket() => Kind::Refused("is a socket; give a file, a FIFO or a character device"),
+        Ok(_) => Kind::Refused("is not a file, a FIFO or a character device"),
+    }
+}
+
+/// `path` with its symbolic links followed, as far as they lead (a dangling link names the file
+/// it would create); `None` where a link is one of this process's descriptors, whose target is
+/// an open file rather than a path (a pipe, or a file the shell opened for appending).
+fn followed(path: &Path) -> Option<PathBuf> {
+    let mut path = path.to_path_buf();
+    // As many links as the kernel follows before it gives up (ELOOP).
+    for _ in 0..40 {
+        let Ok(to) = std::fs::read_link(&path) else { break };
+        let dir = parent(&path);
+        if dir == Path::new("/dev/fd") || (dir.starts_with("/proc") && dir.file_name() == Some("fd".as_ref())) {
+            return None;
+        }
+        path = if to.is_absolute() { to } else { dir.join(to) };
+    }
+    Some(path)
+}
+
+/// Where an output's bytes go.
+enum Sink {
+    /// A temporary file beside `target`, renamed over it on commit.
+    Whole { file: std::io::BufWriter<std::fs::File>, temporary: PathBuf, target: PathBuf },
+    /// The special file itself.
+    Stream(std::io::BufWriter<std::fs::File>),
+}
+
+/// Creates a temporary file beside `target`, as `open(2)` with mode 0666 creates a file: the
+/// user's umask applies (a private 0600, as temporary files usually are, would outlive the
+/// rename and make every output unreadable to the group).
+fn temporary_beside(target: &Path) -> std::io::Result<(std::fs::File, PathBuf)> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNT: AtomicU64 = AtomicU64::new(0);
+    let dir = parent(target);
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+    loop {
+        let n = COUNT.fetch_add(1, Ordering::Relaxed);
+        let path = dir.join(format!(".{name}.{}.{n}.{nanos:x}.partial", std::process::id()));
+        match std::fs::OpenOptions::new().write(true).create_new(true).mode(0o666).open(&path) {
+            Ok(file) => return Ok((file, path)),
+            // Another process's, or an earlier run's left by a crash: take the next name.
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1 << 20 => continue,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
 /// An output being written: a temporary file beside its target, which [`Output::commit`] renames
-/// into place, and which is removed if it is dropped uncommitted.
+/// into place, and which is removed if it is dropped uncommitted; or, for a FIFO or a device,
+/// the file itself, written to as the output is.
 pub struct Output {
     /// `None` once committed.
-    file: Option<std::io::BufWriter<tempfile::NamedTempFile>>,
+    sink: Option<Sink>,
     target: PathBuf,
 }
 
 impl Output {
-    /// Starts writing `target`.
+    /// Starts writing `target`: into a temporary file beside the file it is or will be, or,
+    /// where it is a FIFO, a character device or a descriptor, into it directly.
     pub fn create(target: &Path) -> Result<Output, Error> {
-        let dir = parent(target);
-        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let file = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".partial")
-            .tempfile_in(dir)
-            .map_err(io(target))?;
-        LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(file.path().to_path_buf());
-        Ok(Output { file: Some(std::io::BufWriter::new(file)), target: target.to_path_buf() })
+        let sink = match kind(target) {
+            Kind::Refused(why) => {
+                return Err(Error::Special { path: target.to_path_buf(), why });
+            }
+            // Appending, so that a descriptor that is a file a shell opened with `>>` keeps what
+            // it holds; a FIFO or a device ignores it. Opening a FIFO waits for its reader, as
+            // any writer into a pipe does.
+            Kind::Stream => Sink::Stream(std::io::BufWriter::new(
+                std::fs::OpenOptions::new().append(true).open(target).map_err(io(target))?,
+            )),
+            Kind::Whole(real) => {
+                let (file, temporary) = temporary_beside(&real).map_err(io(target))?;
+                LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(temporary.clone());
+                Sink::Whole { file: std::io::BufWriter::new(file), temporary, target: real }
+            }
+        };
+        Ok(Output { sink: Some(sink), target: target.to_path_buf() })
     }
 
     /// The file it will become.
@@ -186,34 +285,63 @@ impl Output {
         &self.target
     }
 
-    /// Flushes and renames the file into place.
+    /// Flushes and renames the file into place (a FIFO or a device: flushes).
     pub fn commit(mut self) -> Result<(), Error> {
         let target = self.target.clone();
-        let Some(file) = self.file.take() else { return Ok(()) };
-        let temporary = file.get_ref().path().to_path_buf();
-        LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| *p != temporary);
-        let file = file.into_inner().map_err(|e| Error::Io { path: target.clone(), io: e.into_error() })?;
-        file.as_file().sync_all().map_err(io(&target))?;
-        file.persist(&target).map_err(|e| Error::Io { path: target.clone(), io: e.error })?;
-        Ok(())
+        let failed = |io| Error::Io { path: target.clone(), io };
+        match self.sink.take() {
+            None => Ok(()),
+            Some(Sink::Stream(file)) => file.into_inner().map(drop).map_err(|e| failed(e.into_error())),
+            Some(Sink::Whole { file, temporary, target: real }) => {
+                let placed = file.into_inner().map_err(|e| e.into_error()).and_then(|file| {
+                    file.sync_all()?;
+                    // The replaced file's mode, as an editor saving it would keep it; without
+                    // the set-id and sticky bits, which a file written afresh should not inherit.
+                    if let Some(old) = std::fs::metadata(&real).ok().filter(|m| m.is_file()) {
+                        file.set_permissions(std::fs::Permissions::from_mode(old.permissions().mode() & 0o777))?;
+                    }
+                    std::fs::rename(&temporary, &real)
+                });
+                // Only now: a signal before the rename still removes the temporary file.
+                LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| *p != temporary);
+                placed.map_err(|e| {
+                    let _ = std::fs::remove_file(&temporary);
+                    failed(e)
+                })
+            }
+        }
     }
+
+    fn file(&mut self) -> Option<&mut std::io::BufWriter<std::fs::File>> {
+        match &mut self.sink {
+            None => None,
+            Some(Sink::Whole { file, .. } | Sink::Stream(file)) => Some(file),
+        }
+    }
+}
+
+/// A write error with the output's path in it: a trace's writer reports it as it gets it.
+fn naming(path: &Path) -> impl FnOnce(std::io::Error) -> std::io::Error + '_ {
+    move |e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
 }
 
 impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.file.as_mut().map_or(Ok(0), |f| f.write(buf))
+        let written = self.file().map_or(Ok(0), |f| f.write(buf));
+        written.map_err(naming(&self.target))
     }
 
     fn flush(&mut self) -> std::io::Result<()> {
-        self.file.as_mut().map_or(Ok(()), |f| f.flush())
+        let flushed = self.file().map_or(Ok(()), |f| f.flush());
+        flushed.map_err(naming(&self.target))
     }
 }
 
 impl Drop for Output {
     fn drop(&mut self) {
-        if let Some(file) = &self.file {
-            let temporary = file.get_ref().path();
+        if let Some(Sink::Whole { temporary, .. }) = &self.sink {
             LIVE.lock().unwrap_or_else(|e| e.into_inner()).retain(|p| p != temporary);
+            let _ = std::fs::remove_file(temporary);
         }
     }
 }
@@ -221,7 +349,8 @@ impl Drop for Output {
 /// Writes `bytes` to `target` whole.
 pub fn write(target: &Path, bytes: impl AsRef<[u8]>) -> Result<(), Error> {
     let mut out = Output::create(target)?;
-    out.write_all(bytes.as_ref()).map_err(io(target))?;
+    // Past the writer's own naming of the path, which the error names already.
+    out.file().map_or(Ok(()), |f| f.write_all(bytes.as_ref())).map_err(io(target))?;
     out.commit()
 }
 
