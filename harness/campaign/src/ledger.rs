@@ -7,6 +7,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
 use std::io::Write;
 use std::marker::PhantomData;
+use std::os::unix::fs::{FileTypeExt, OpenOptionsExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 
 /// The longest line a results file may hold: a record is a few hundred bytes.
@@ -25,7 +26,7 @@ struct Header {
 /// The system a results file was last run with ([`Experiment::system`]), if its first line
 /// names one: the default of a resume that gives none.
 pub fn recorded_system(results: &Path) -> Option<PathBuf> {
-    let file = std::fs::File::open(results).ok()?;
+    let file = open_regular(results, std::fs::OpenOptions::new().read(true), "read").ok()?;
     let mut first = String::new();
     std::io::BufRead::read_line(&mut std::io::BufReader::new(std::io::Read::take(file, MAX_LINE)), &mut first).ok()?;
     serde_json::from_str::<Header>(&first).ok()?.system_path
@@ -81,6 +82,7 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
         if !(1..=MAX_RUNS).contains(&runs) {
             fail!(Size, "runs: {runs} is not between 1 and {MAX_RUNS}, the most runs a campaign holds");
         }
+        check_results("results", results)?;
         let system_path = e.system().and_then(|p| p.canonicalize().ok());
         let header = Header { campaign: e.describe().map_err(|e| Error::Experiment(e.into()))?, seed, system_path };
         if let Some(dir) = results.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -92,13 +94,11 @@ impl<R: Serialize + DeserializeOwned, F: Fold<R>> Ledger<R, F> {
         if results.exists() {
             read_results(e, &header, results, &mut fold, &mut done)?;
         } else {
-            std::fs::write(results, to_json(&header)? + "\n")
+            open_regular(results, std::fs::OpenOptions::new().write(true).create(true).truncate(true), "write")?
+                .write_all((to_json(&header)? + "\n").as_bytes())
                 .map_err(io(format!("cannot write {}", results.display())))?;
         }
-        let out = std::fs::OpenOptions::new()
-            .append(true)
-            .open(results)
-            .map_err(io(format!("cannot append to {}", results.display())))?;
+        let out = open_regular(results, std::fs::OpenOptions::new().append(true), "append to")?;
         let finished = done.iter().filter(|d| **d).count() as u64;
         let bar = ProgressBar::new(runs).with_position(finished);
         bar.set_style(
@@ -231,12 +231,20 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
 ) -> Result<(), Error> {
     use std::io::BufRead;
     let name = results.display();
-    let file = std::fs::File::open(results).map_err(io(format!("cannot read {name}")))?;
+    let file = open_regular(results, std::fs::OpenOptions::new().read(true), "read")?;
+    let mode = file.metadata().map_err(io(format!("cannot read {name}")))?.permissions().mode();
     let mut reader = std::io::BufReader::new(file);
-    // The intact lines, kept in case the file must be rewritten without the others.
-    let tmp = results.with_extension("rewrite");
-    let mut intact =
-        std::io::BufWriter::new(std::fs::File::create(&tmp).map_err(io(format!("cannot write {}", tmp.display())))?);
+    // The intact lines, kept in case the file must be rewritten without the others; named after
+    // the whole name, as the lock file is (replacing the extension made `r.rewrite` its own).
+    // Beside the file its links lead to, so that the rename keeps the links.
+    let real = std::fs::canonicalize(results).map_err(io(format!("cannot read {name}")))?;
+    let tmp = beside(&real, ".rewrite");
+    let intact = open_regular(&tmp, std::fs::OpenOptions::new().write(true).create(true).truncate(true), "write")?;
+    // The results file's mode, which the rename would otherwise replace with the umask's.
+    intact
+        .set_permissions(std::fs::Permissions::from_mode(mode & 0o777))
+        .map_err(io(format!("cannot write {}", tmp.display())))?;
+    let mut intact = std::io::BufWriter::new(intact);
     let mut raw = Vec::new();
     let mut read_line = |raw: &mut Vec<u8>| -> Result<bool, Error> {
         raw.clear();
@@ -304,23 +312,76 @@ fn read_results<E: Experiment, F: Fold<E::Record>>(
     if dropped > 0 {
         // Replaced by the intact lines only, through the temporary file, so that a crash now
         // loses nothing either.
-        std::fs::rename(&tmp, results).map_err(io(format!("cannot replace {name}")))?;
+        std::fs::rename(&tmp, &real).map_err(io(format!("cannot replace {name}")))?;
     } else {
         let _ = std::fs::remove_file(&tmp);
     }
     Ok(())
 }
 
+/// `path` with `suffix` added to its whole name.
+fn beside(path: &Path, suffix: &str) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(suffix);
+    name.into()
+}
+
+/// What a file is where it is no regular file, by its metadata: a FIFO is not opened to find out,
+/// since opening one waits for its other end.
+fn special(path: &Path) -> Option<&'static str> {
+    let t = std::fs::metadata(path).ok()?.file_type();
+    Some(match () {
+        _ if t.is_file() => return None,
+        _ if t.is_fifo() => "a FIFO",
+        _ if t.is_char_device() => "a character device",
+        _ if t.is_block_device() => "a block device",
+        _ if t.is_socket() => "a socket",
+        _ if t.is_dir() => "a directory",
+        _ => "not a file",
+    })
+}
+
+/// Refuses a results file, or its lock file, that exists and is not a regular file (through its
+/// symbolic links), naming `option` and the path: a campaign reads its results file back and
+/// locks the other, which a FIFO would block forever and a device would not keep.
+pub fn check_results(option: &str, results: &Path) -> Result<(), Error> {
+    if let Some(what) = special(results) {
+        fail!(Results, "{option} {}: is {what}, not a regular file; give a file", results.display());
+    }
+    let lock = beside(results, ".lock");
+    if let Some(what) = special(&lock) {
+        fail!(
+            Results,
+            "{option} {}: its lock file {} is {what}, not a regular file; remove it or give another results file",
+            results.display(),
+            lock.display()
+        );
+    }
+    Ok(())
+}
+
+/// Opens a file of the campaign's, refusing one that is no regular file: without blocking on a
+/// FIFO that appeared since [`check_results`], and checked again on what was opened.
+fn open_regular(path: &Path, options: &mut std::fs::OpenOptions, doing: &str) -> Result<std::fs::File, Error> {
+    let failed = || io(format!("cannot {doing} {}", path.display()));
+    if let Some(what) = special(path) {
+        fail!(Results, "{}: is {what}, not a regular file", path.display());
+    }
+    let file = options.custom_flags(libc::O_NONBLOCK).open(path).map_err(failed())?;
+    if !file.metadata().map_err(failed())?.is_file() {
+        fail!(Results, "{}: is not a regular file", path.display());
+    }
+    Ok(file)
+}
+
 /// Holds `<results>.lock` exclusively for as long as it lives.
 pub(crate) fn lock(results: &Path) -> Result<std::fs::File, Error> {
-    let mut path = results.as_os_str().to_owned();
-    path.push(".lock");
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&path)
-        .map_err(io(format!("cannot create the lock file {}", Path::new(&path).display())))?;
+    let path = beside(results, ".lock");
+    let file = open_regular(
+        &path,
+        std::fs::OpenOptions::new().create(true).truncate(false).write(true),
+        "create the lock file",
+    )?;
     match file.try_lock() {
         Ok(()) => Ok(file),
         Err(std::fs::TryLockError::WouldBlock) => fail!(
@@ -328,6 +389,6 @@ pub(crate) fn lock(results: &Path) -> Result<std::fs::File, Error> {
             "{} is being written by another process (its lock file is held); wait for it or give another results file",
             results.display()
         ),
-        Err(std::fs::TryLockError::Error(err)) => Err(io(format!("cannot lock {}", Path::new(&path).display()))(err)),
+        Err(std::fs::TryLockError::Error(err)) => Err(io(format!("cannot lock {}", path.display()))(err)),
     }
 }

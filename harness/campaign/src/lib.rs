@@ -31,7 +31,7 @@ mod error;
 mod ledger;
 mod proportion;
 pub use error::{Error, ExperimentError};
-pub use ledger::{Ledger, Line, recorded_system, to_json_lines};
+pub use ledger::{Ledger, Line, check_results, recorded_system, to_json_lines};
 pub use proportion::{Proportion, clopper_pearson, clopper_pearson_at};
 
 /// One kind of Monte Carlo run.
@@ -215,6 +215,7 @@ pub fn complete_with<E: Experiment, F: Fold<E::Record>>(
 mod tests {
     use super::*;
     use crate::ledger::lock;
+    use std::os::unix::fs::FileTypeExt;
     use std::sync::atomic::AtomicU64;
 
     struct Dice {
@@ -324,6 +325,62 @@ mod tests {
         let third = dice(None);
         assert_eq!(all(&third, 20, 7, &path, 2).unwrap(), honest);
         assert_eq!(third.calls.load(Ordering::SeqCst), 0);
+    }
+
+    /// `f`'s outcome, or `None` if it did not return within seconds: a file that blocks must
+    /// fail the test, not hang it.
+    fn within<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Option<T> {
+        let (send, receive) = mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = send.send(f());
+        });
+        receive.recv_timeout(std::time::Duration::from_secs(20)).ok()
+    }
+
+    fn mkfifo(path: &Path) {
+        assert!(std::process::Command::new("mkfifo").arg(path).status().unwrap().success());
+    }
+
+    #[test]
+    fn a_results_or_lock_file_that_is_no_regular_file_is_refused_without_blocking() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("r.jsonl");
+        mkfifo(&fifo);
+        let named = format!("{}: is a FIFO, not a regular file", fifo.display());
+        let e = check_results("--results", &fifo).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("--results {named}")), "{e}");
+        let path = fifo.clone();
+        assert_eq!(within(move || recorded_system(&path)), Some(None), "reading a FIFO's first line waits forever");
+        let path = fifo.clone();
+        let e = within(move || all(&dice(None), 10, 7, &path, 1).map_err(|e| e.to_string())).expect("it blocked");
+        assert!(e.unwrap_err().starts_with(&format!("results {named}")));
+        assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+
+        let results = dir.path().join("s.jsonl");
+        let lock = dir.path().join("s.jsonl.lock");
+        mkfifo(&lock);
+        let path = results.clone();
+        let e = within(move || all(&dice(None), 10, 7, &path, 1).map_err(|e| e.to_string())).expect("it blocked");
+        let e = e.unwrap_err();
+        assert!(e.contains(&format!("its lock file {} is a FIFO", lock.display())), "{e}");
+        assert!(!results.exists(), "nothing is written before the refusal");
+    }
+
+    #[test]
+    fn a_rewritten_results_file_keeps_its_mode_and_may_have_any_name() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        // A results file whose name is the one the rewrite's temporary file once took.
+        for name in ["r.jsonl", "r.rewrite"] {
+            let path = dir.path().join(name);
+            let honest = all(&dice(None), 20, 7, &path, 1).unwrap();
+            std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o640)).unwrap();
+            let mut text = std::fs::read_to_string(&path).unwrap();
+            text.push_str("not json\n");
+            std::fs::write(&path, text).unwrap();
+            assert_eq!(all(&dice(None), 20, 7, &path, 1).unwrap(), honest, "{name}");
+            assert_eq!(std::fs::metadata(&path).unwrap().permissions().mode() & 0o777, 0o640, "{name}");
+        }
     }
 
     #[test]

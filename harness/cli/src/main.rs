@@ -280,6 +280,8 @@ fn cli() -> Result<()> {
                     base_steps,
                 )),
             };
+            // Before the results file is read for its system: a FIFO would block that read.
+            campaign::check_results("--results", &results)?;
             // The system a results file was started with (in Python, say), if it is still there;
             // else the packaged one.
             let system = match system {
