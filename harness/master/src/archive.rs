@@ -88,20 +88,106 @@ fn io_error(context: impl std::fmt::Display) -> impl FnOnce(std::io::Error) -> A
     move |io| ArchiveError::Io { context: context.to_string(), io }
 }
 
+/// An entry's path as the unpacking resolves it: `.` and empty parts dropped, `a/..` taken
+/// away, so that `./SystemStructure.ssd` and `a/../SystemStructure.ssd` are the one file
+/// `SystemStructure.ssd`. A `..` beyond the top stays (such an entry is refused anyway).
+fn normalised(name: &str) -> String {
+    let mut parts: Vec<&str> = Vec::new();
+    for part in name.split('/') {
+        match part {
+            "" | "." => {}
+            ".." if parts.last().is_some_and(|p| *p != "..") => {
+                parts.pop();
+            }
+            part => parts.push(part),
+        }
+    }
+    parts.join("/")
+}
+
+/// The names the archive's central directory stores, in its order and duplicates included, at
+/// most `most` of them (`None` beyond): the zip reader keeps one entry per name, the last, so a
+/// name stored twice is seen only here.
+fn stored_names(file: &std::fs::File, start: u64, most: usize) -> std::io::Result<Option<Vec<String>>> {
+    use std::io::{Seek, SeekFrom};
+    const CENTRAL_HEADER: [u8; 4] = [0x50, 0x4b, 0x01, 0x02];
+    let mut reader = std::io::BufReader::new(file);
+    reader.seek(SeekFrom::Start(start))?;
+    let mut names = Vec::new();
+    let mut fixed = [0u8; 46];
+    // The central directory ends where its headers do (at the end of central directory record).
+    while reader.read_exact(&mut fixed).is_ok() && fixed[..4] == CENTRAL_HEADER {
+        if names.len() == most {
+            return Ok(None);
+        }
+        let field = |at: usize| u16::from_le_bytes([fixed[at], fixed[at + 1]]);
+        let mut name = vec![0u8; field(28).into()];
+        reader.read_exact(&mut name)?;
+        names.push(String::from_utf8_lossy(&name).into_owned());
+        reader.seek_relative(i64::from(field(30)) + i64::from(field(32)))?;
+    }
+    Ok(Some(names))
+}
+
+/// Refuses an archive two of whose entries are one file once unpacked: stored twice under one
+/// name, or under names that resolve alike (`x` and `./x`). Which of the two a reader takes is
+/// its own choice (this one's zip reader took the last, others take the first), so one archive
+/// would be two systems, or two FMUs.
+fn refuse_duplicates(
+    archive: &Path,
+    zip: &mut zip::ZipArchive<&std::fs::File>,
+    file: &std::fs::File,
+    limits: Limits,
+) -> Result<(), ArchiveError> {
+    let not_zip = |zip| ArchiveError::Zip { path: archive.to_path_buf(), zip };
+    let cannot_read = || io_error(format!("cannot read {}", archive.display()));
+    let Some(stored) = stored_names(file, zip.central_directory_start(), limits.entries).map_err(cannot_read())? else {
+        refuse!("{} holds more than the {} entries allowed", archive.display(), limits.entries);
+    };
+    let mut seen = std::collections::HashMap::new();
+    for name in &stored {
+        if let Some(first) = seen.insert(normalised(name), name) {
+            if first == name {
+                refuse!("{}: entry '{name}' is stored twice; a reader may take either", archive.display());
+            }
+            refuse!("{}: entries '{first}' and '{name}' are one file; a reader may take either", archive.display());
+        }
+    }
+    // The names as the zip reader decoded them, which another decoding of the same bytes could
+    // have made equal though the stored bytes differ.
+    let mut decoded = std::collections::HashMap::new();
+    for i in 0..zip.len() {
+        let name = zip.by_index_raw(i).map_err(not_zip)?.name().to_string();
+        if let Some(first) = decoded.insert(normalised(&name), name.clone()) {
+            refuse!("{}: entries '{first}' and '{name}' are one file; a reader may take either", archive.display());
+        }
+    }
+    if stored.len() != zip.len() {
+        refuse!(
+            "{}: its directory stores {} entries under {} names; a reader may take any of those sharing one",
+            archive.display(),
+            stored.len(),
+            zip.len()
+        );
+    }
+    Ok(())
+}
+
 /// Unpacks `archive` into a new temporary directory.
 ///
-/// Every entry must stay inside the directory (no absolute paths, no `..`) and must not be a
-/// symbolic link. Sizes are bounded twice: the sizes the headers declare are checked against
+/// Every entry must stay inside the directory (no absolute paths, no `..`), must not be a
+/// symbolic link, and must be the only one of its path once `.` and `..` are resolved. Sizes are bounded twice: the sizes the headers declare are checked against
 /// `limits` before anything is written, and what an entry actually inflates to is cut off as it
 /// streams, at its declared size, so an archive that lies in its headers writes no more than it
 /// claimed.
 pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked, ArchiveError> {
     let file = std::fs::File::open(archive).map_err(io_error(format!("cannot open {}", archive.display())))?;
     let not_zip = |zip| ArchiveError::Zip { path: archive.to_path_buf(), zip };
-    let mut zip = zip::ZipArchive::new(file).map_err(not_zip)?;
+    let mut zip = zip::ZipArchive::new(&file).map_err(not_zip)?;
     if zip.len() > limits.entries {
         refuse!("{} holds {} entries, more than the {} allowed", archive.display(), zip.len(), limits.entries);
     }
+    refuse_duplicates(archive, &mut zip, &file, limits)?;
     let mut declared = 0u64;
     for i in 0..zip.len() {
         let entry = zip.by_index_raw(i).map_err(not_zip)?;
@@ -233,6 +319,57 @@ mod tests {
         let bomb = lying(&data, 1 << 20, 1000);
         let e = format!("{:#}", unpack(bomb.path(), Limits::default()).unwrap_err());
         assert!(e.contains("more than the 1000 bytes its header declares"), "{e}");
+    }
+
+    /// An archive of `entries` in which every name `from` is renamed `to` (of the same length),
+    /// in its local headers and its central directory: a zip writer stores no name twice.
+    fn renamed(entries: &[(&str, &[u8])], from: &str, to: &str) -> tempfile::NamedTempFile {
+        assert_eq!(from.len(), to.len());
+        let mut bytes = std::fs::read(archive(entries).path()).unwrap();
+        let mut at = 0;
+        while let Some(k) = bytes[at..].windows(from.len()).position(|w| w == from.as_bytes()) {
+            bytes[at + k..at + k + from.len()].copy_from_slice(to.as_bytes());
+            at += k + from.len();
+        }
+        let f = tempfile::NamedTempFile::new().unwrap();
+        std::fs::write(f.path(), bytes).unwrap();
+        f
+    }
+
+    #[test]
+    fn an_entry_stored_twice_is_refused_naming_it() {
+        for (name, other) in [
+            ("SystemStructure.ssd", "SystemStructure.ssX"),
+            ("resources/Integrator.fmu", "resources/Integrator.fmX"),
+            ("modelDescription.xml", "modelDescription.xmX"),
+            ("binaries/linux64/M.so", "binaries/linux64/M.sX"),
+        ] {
+            let a = renamed(&[(name, b"<one/>"), ("other", b"x"), (other, b"<two/>")], other, name);
+            let e = unpack(a.path(), Limits::default()).unwrap_err().to_string();
+            assert!(e.ends_with(&format!(": entry '{name}' is stored twice; a reader may take either")), "{e}");
+        }
+    }
+
+    #[test]
+    fn entries_whose_paths_resolve_alike_are_refused_naming_both() {
+        for (first, second) in [
+            ("SystemStructure.ssd", "./SystemStructure.ssd"),
+            ("resources/X.fmu", "resources/./X.fmu"),
+            ("resources/X.fmu", "resources//X.fmu"),
+            ("resources/X.fmu", "resources/a/../X.fmu"),
+            ("./modelDescription.xml", "modelDescription.xml"),
+            ("binaries/linux64/M.so", "./binaries/./linux64/M.so"),
+        ] {
+            let a = archive(&[(first, b"<one/>"), (second, b"<two/>")]);
+            let e = unpack(a.path(), Limits::default()).unwrap_err().to_string();
+            assert!(
+                e.ends_with(&format!(": entries '{first}' and '{second}' are one file; a reader may take either")),
+                "{e}"
+            );
+        }
+        // Alike only in part: two files.
+        let a = archive(&[("resources/X.fmu", b"1"), ("resources/X.fmu2", b"2"), ("X.fmu", b"3")]);
+        unpack(a.path(), Limits::default()).unwrap();
     }
 
     #[test]
