@@ -181,16 +181,39 @@ enum Kind {
     /// A file to write whole: the path with its symbolic links followed, so that a link is kept
     /// and the file it points to replaced.
     Whole(PathBuf),
-    /// A FIFO, a character device or an open file of this process (`/dev/stdout`,
-    /// `/proc/self/fd/N`): written to as it is, since replacing it would not be writing to it.
+    /// A FIFO, a character device or an open file of this process (`/proc/self/fd/N`): written
+    /// to as it is, since replacing it would not be writing to it.
     Stream,
+    /// This process's standard output or error (`/dev/stdout`, `/dev/fd/2`): written through
+    /// the process's own handle, so that the trace and what the command prints share one
+    /// offset and one order (a second open of a redirected file would write over the other).
+    Own(Standard),
     /// Something that can be neither replaced nor written to.
     Refused(&'static str),
 }
 
+/// Standard output or standard error.
+#[derive(Clone, Copy)]
+enum Standard {
+    Output,
+    Error,
+}
+
 /// How `path` is written: the one decision every output goes through.
 fn kind(path: &Path) -> Kind {
-    let Some(real) = followed(path) else { return Kind::Stream };
+    let real = match followed(path) {
+        Followed::Path(real) => real,
+        Followed::Descriptor(link) => {
+            let own = [Path::new("/dev/fd"), Path::new("/proc/self/fd"), Path::new("/proc/thread-self/fd")]
+                .contains(&parent(&link))
+                || parent(&link) == Path::new(&format!("/proc/{}/fd", std::process::id()));
+            return match link.file_name().and_then(|n| n.to_str()) {
+                Some("1") if own => Kind::Own(Standard::Output),
+                Some("2") if own => Kind::Own(Standard::Error),
+                _ => Kind::Stream,
+            };
+        }
+    };
     match std::fs::metadata(&real).map(|m| m.file_type()) {
         Err(_) => Kind::Whole(real),
         Ok(t) if t.is_file() => Kind::Whole(real),
@@ -202,21 +225,27 @@ fn kind(path: &Path) -> Kind {
     }
 }
 
-/// `path` with its symbolic links followed, as far as they lead (a dangling link names the file
-/// it would create); `None` where a link is one of this process's descriptors, whose target is
-/// an open file rather than a path (a pipe, or a file the shell opened for appending).
-fn followed(path: &Path) -> Option<PathBuf> {
+/// Where a path's symbolic links lead.
+enum Followed {
+    /// To this path (a dangling link: the file it would create).
+    Path(PathBuf),
+    /// To this link to a process's descriptor, whose target is an open file rather than a path
+    /// (a pipe, or a file a shell opened).
+    Descriptor(PathBuf),
+}
+
+fn followed(path: &Path) -> Followed {
     let mut path = path.to_path_buf();
     // As many links as the kernel follows before it gives up (ELOOP).
     for _ in 0..40 {
         let Ok(to) = std::fs::read_link(&path) else { break };
         let dir = parent(&path);
         if dir == Path::new("/dev/fd") || (dir.starts_with("/proc") && dir.file_name() == Some("fd".as_ref())) {
-            return None;
+            return Followed::Descriptor(path);
         }
         path = if to.is_absolute() { to } else { dir.join(to) };
     }
-    Some(path)
+    Followed::Path(path)
 }
 
 /// Where an output's bytes go.
@@ -224,7 +253,32 @@ enum Sink {
     /// A temporary file beside `target`, renamed over it on commit.
     Whole { file: std::io::BufWriter<std::fs::File>, temporary: PathBuf, target: PathBuf },
     /// The special file itself.
-    Stream(std::io::BufWriter<std::fs::File>),
+    Stream(std::io::BufWriter<Stream>),
+}
+
+/// A special file, opened, or the process's own standard output or error.
+enum Stream {
+    File(std::fs::File),
+    Output(std::io::Stdout),
+    Error(std::io::Stderr),
+}
+
+impl Write for Stream {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Stream::File(f) => f.write(buf),
+            Stream::Output(f) => f.write(buf),
+            Stream::Error(f) => f.write(buf),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Stream::File(f) => f.flush(),
+            Stream::Output(f) => f.flush(),
+            Stream::Error(f) => f.flush(),
+        }
+    }
 }
 
 /// Creates a temporary file beside `target`, as `open(2)` with mode 0666 creates a file: the
@@ -268,9 +322,11 @@ impl Output {
             // Appending, so that a descriptor that is a file a shell opened with `>>` keeps what
             // it holds; a FIFO or a device ignores it. Opening a FIFO waits for its reader, as
             // any writer into a pipe does.
-            Kind::Stream => Sink::Stream(std::io::BufWriter::new(
+            Kind::Stream => Sink::Stream(std::io::BufWriter::new(Stream::File(
                 std::fs::OpenOptions::new().append(true).open(target).map_err(io(target))?,
-            )),
+            ))),
+            Kind::Own(Standard::Output) => Sink::Stream(std::io::BufWriter::new(Stream::Output(std::io::stdout()))),
+            Kind::Own(Standard::Error) => Sink::Stream(std::io::BufWriter::new(Stream::Error(std::io::stderr()))),
             Kind::Whole(real) => {
                 let (file, temporary) = temporary_beside(&real).map_err(io(target))?;
                 LIVE.lock().unwrap_or_else(|e| e.into_inner()).push(temporary.clone());
@@ -312,10 +368,11 @@ impl Output {
         }
     }
 
-    fn file(&mut self) -> Option<&mut std::io::BufWriter<std::fs::File>> {
+    fn file(&mut self) -> Option<&mut dyn Write> {
         match &mut self.sink {
             None => None,
-            Some(Sink::Whole { file, .. } | Sink::Stream(file)) => Some(file),
+            Some(Sink::Whole { file, .. }) => Some(file),
+            Some(Sink::Stream(file)) => Some(file),
         }
     }
 }

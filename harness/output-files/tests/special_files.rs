@@ -176,3 +176,31 @@ fn a_new_output_gets_the_umasks_mode_and_a_replaced_one_keeps_its_own() {
     write(&old, "z").unwrap();
     assert_eq!(std::fs::metadata(&old).unwrap().permissions().mode() & 0o7777, 0o755);
 }
+
+#[test]
+fn the_processs_own_standard_output_is_written_through_its_own_handle() {
+    const CHILD: &str = "OUTPUT_FILES_TEST_STDOUT";
+    let mut stdout = std::io::stdout();
+    if std::env::var_os(CHILD).is_some() {
+        // What the command prints around the trace, to the same file.
+        stdout.write_all(b"before\n").unwrap();
+        write(Path::new("/dev/stdout"), "trace\n").unwrap();
+        stdout.write_all(b"after\n").unwrap();
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("out");
+    // As `> out` opens it: from its start, not appending.
+    let file = std::fs::File::create(&log).unwrap();
+    let inode = file.metadata().unwrap().ino();
+    let run = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "the_processs_own_standard_output_is_written_through_its_own_handle", "--test-threads=1"])
+        .env(CHILD, "1")
+        .stdout(file)
+        .status()
+        .unwrap();
+    assert!(run.success());
+    let text = std::fs::read_to_string(&log).unwrap();
+    assert!(text.contains("before\ntrace\nafter\n"), "{text:?}");
+    assert_eq!(std::fs::metadata(&log).unwrap().ino(), inode);
+}
