@@ -135,6 +135,37 @@ def test_an_archive_that_lies_about_its_sizes_writes_no_more_than_it_claimed(tmp
     assert list(tmp.iterdir()) == [], "the unpack directory is removed after the error"
 
 
+def with_entries(source, target, entries):
+    """`source` copied to `target` with `entries` (name to bytes) appended: a name it holds
+    already is stored twice, as zipfile (with a warning) and other writers allow."""
+    import warnings
+    shutil.copy(source, target)
+    with zipfile.ZipFile(target, "a") as z, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, data in entries.items():
+            z.writestr(name, data)
+    return target
+
+
+@pytest.mark.parametrize("archive, name, refused", [
+    ("arm.ssp", "SystemStructure.ssd", "entry 'SystemStructure.ssd' is stored twice"),
+    ("arm.ssp", "./SystemStructure.ssd", "entries 'SystemStructure.ssd' and './SystemStructure.ssd' are one file"),
+    ("arm.ssp", "resources/IfpMirror.fmu", "entry 'resources/IfpMirror.fmu' is stored twice"),
+    ("arm.ssp", "resources/a/../IfpMirror.fmu",
+     "entries 'resources/IfpMirror.fmu' and 'resources/a/../IfpMirror.fmu' are one file"),
+    ("IfpMirror.fmu", "modelDescription.xml", "entry 'modelDescription.xml' is stored twice"),
+    ("IfpMirror.fmu", "./modelDescription.xml", "entries 'modelDescription.xml' and './modelDescription.xml' are one file"),
+])
+def test_an_archive_holding_one_file_twice_is_refused_naming_both(tmp_path, archive, name, refused):
+    """Which of two entries of one path a reader takes is its own choice: one archive would be
+    two systems (or two FMUs) to two tools."""
+    path = with_entries(FMU_DIR / archive, tmp_path / archive, {name: b"<another/>"})
+    run = lisa_acq("simulate", str(path), "--stop", "0.1", "--trace", str(tmp_path / "t.csv"))
+    assert run.returncode == 1, run.stderr
+    assert refused in run.stderr and "a reader may take either" in run.stderr, run.stderr
+    assert "<another/>" not in run.stderr and not (tmp_path / "t.csv").exists()
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_an_interrupted_run_leaves_no_unpacked_fmus_behind(tmp_path, sig):
     tmp = tmp_path / "tmp"
@@ -269,6 +300,30 @@ def test_forged_and_damaged_campaign_lines_are_dropped_named_and_recomputed(tmp_
         assert f"{results}:{n}: dropped" in again.stderr and why in again.stderr, again.stderr
 
 
+def test_a_results_file_that_is_a_fifo_is_refused_naming_it_never_waited_on(tmp_path):
+    fifo = tmp_path / "r.jsonl"
+    os.mkfifo(fifo)
+    run = subprocess.run([LISA_ACQ, "mc", "hsm", "--runs", "10", "--results", str(fifo)], capture_output=True,
+                         text=True, timeout=60)
+    assert run.returncode == 1 and f"--results {fifo}: is a FIFO, not a regular file" in run.stderr, run.stderr
+    lock = tmp_path / "s.jsonl.lock"
+    os.mkfifo(lock)
+    run = subprocess.run([LISA_ACQ, "mc", "hsm", "--runs", "10", "--results", str(tmp_path / "s.jsonl")],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 1 and f"its lock file {lock} is a FIFO" in run.stderr, run.stderr
+    # Python's campaign, in a child: a regression blocks instead of failing.
+    run = child(f"""
+        import lisa_acq
+        try:
+            lisa_acq.campaign("hsm", runs=10, results={str(fifo)!r}, threads=1)
+        except lisa_acq.ResultsError as e:
+            print("refused:", e)
+        """, timeout=60)
+    assert f"refused: results {fifo}: is a FIFO, not a regular file" in run.stdout, (run.stdout, run.stderr)
+    assert all(p.is_fifo() for p in (fifo, lock)) and sorted(p.name for p in tmp_path.iterdir()) == [
+        "r.jsonl", "s.jsonl.lock"]
+
+
 # --- The command line --------------------------------------------------------------------------
 
 @pytest.mark.parametrize("args, named", [
@@ -357,6 +412,86 @@ def test_an_interrupted_simulate_leaves_the_old_trace_whole(tmp_path):
     assert p.returncode == 130, err
     assert trace.read_text() == "the old trace\n"
     assert [f.name for f in tmp_path.iterdir()] == ["t.csv"]
+
+
+# --- Outputs onto special files ----------------------------------------------------------------
+
+@pytest.mark.parametrize("to", ["pipe", "file"])
+def test_a_trace_onto_dev_stdout_is_the_standard_output_and_dev_stdout_is_untouched(tmp_path, to):
+    """The usual way to pipe a trace; as root, a trace that replaced its target replaced the
+    machine's (here the container's) /dev/stdout."""
+    before = os.lstat("/dev/stdout"), os.readlink("/dev/stdout")
+    out = tmp_path / "out.txt"
+    with open(out, "w") as f:  # As `> out.txt` opens it.
+        run = subprocess.run([LISA_ACQ, "simulate", str(FMU_DIR / "arm.ssp"), "--stop", "1", "--trace", "/dev/stdout"],
+                             stdout=subprocess.PIPE if to == "pipe" else f, stderr=subprocess.PIPE, text=True,
+                             timeout=300)
+    after = os.lstat("/dev/stdout"), os.readlink("/dev/stdout")
+    assert (after[0].st_ino, after[0].st_mode, after[1]) == (before[0].st_ino, before[0].st_mode, before[1])
+    assert run.returncode == 0, run.stderr
+    text = run.stdout if to == "pipe" else out.read_text()
+    # The trace whole, then what simulate prints after it, in that order.
+    assert text.startswith("time,"), text[:300]
+    rows = text.splitlines()
+    assert rows[-1].startswith("simulated '") and rows[-1].endswith("wrote /dev/stdout"), rows[-1]
+    assert len(rows) > 10 and all(len(r.split(",")) == len(rows[0].split(",")) for r in rows[1:-1])
+
+
+def test_a_trace_onto_a_fifo_or_a_link_to_one_streams_to_it_and_keeps_both(tmp_path):
+    import threading
+    fifo, link = tmp_path / "pipe", tmp_path / "link"
+    os.mkfifo(fifo)
+    os.symlink(fifo, link)
+    for target in (fifo, link):
+        got = []
+        reader = threading.Thread(target=lambda: got.append(fifo.read_text()), daemon=True)
+        reader.start()
+        run = subprocess.run([LISA_ACQ, "simulate", str(FMU_DIR / "arm.ssp"), "--stop", "1", "--trace", str(target)],
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        # Before waiting on the reader: a FIFO replaced by a file is never written to.
+        assert fifo.is_fifo() and link.is_symlink() and os.readlink(link) == str(fifo)
+        reader.join(timeout=60)
+        assert got and got[0].startswith("time,") and len(got[0].splitlines()) > 10, got
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "pipe"], "no temporary file is left"
+
+
+def test_a_trace_onto_a_full_device_is_an_error_naming_it_and_the_device_stays(tmp_path):
+    # Through a link, so that a regression replaces the link, not the machine's /dev/full.
+    full = tmp_path / "full"
+    os.symlink("/dev/full", full)
+    run = lisa_acq("simulate", str(FMU_DIR / "arm.ssp"), "--stop", "1", "--trace", str(full))
+    assert run.returncode == 1, run.stderr
+    assert str(full) in run.stderr and "No space left on device" in run.stderr, run.stderr
+    assert full.is_symlink() and os.readlink(full) == "/dev/full" and full.is_char_device()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["full"]
+
+
+def test_a_trace_onto_a_socket_is_refused_by_name_before_any_work(tmp_path):
+    import socket
+    path = tmp_path / "s.sock"
+    with socket.socket(socket.AF_UNIX) as s:
+        s.bind(str(path))
+        run = lisa_acq("simulate", str(FMU_DIR / "arm.ssp"), "--stop", "1", "--trace", str(path))
+    assert run.returncode == 1 and f"--trace {path}: is a socket" in run.stderr, run.stderr
+    assert path.is_socket()
+
+
+def test_outputs_get_the_umasks_mode_and_a_replaced_one_keeps_its_own(tmp_path):
+    trace = tmp_path / "t.csv"
+    args = [LISA_ACQ, "simulate", str(FMU_DIR / "arm.ssp"), "--stop", "1", "--trace", str(trace)]
+    run = subprocess.run(args, capture_output=True, text=True, umask=0o027)
+    assert run.returncode == 0, run.stderr
+    assert trace.stat().st_mode & 0o7777 == 0o640, oct(trace.stat().st_mode)
+    trace.chmod(0o604)
+    run = subprocess.run(args, capture_output=True, text=True, umask=0o077)
+    assert run.returncode == 0, run.stderr
+    assert trace.stat().st_mode & 0o7777 == 0o604, oct(trace.stat().st_mode)
+    results = tmp_path / "r.jsonl"
+    run = subprocess.run([LISA_ACQ, "mc", "hsm", "--runs", "10", "--results", str(results)], capture_output=True,
+                         text=True, umask=0o002, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert results.stat().st_mode & 0o7777 == 0o664, oct(results.stat().st_mode)
 
 
 # --- Every accepted value has a bounded cost ---------------------------------------------------
