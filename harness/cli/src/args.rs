@@ -87,6 +87,44 @@ pub(crate) enum Command {
         #[arg(long, value_name = "FILE.ssp")]
         write_system: Option<PathBuf>,
     },
+    /// Pack any system the master runs as one Co-Simulation FMU that steps its components at the
+    /// system's own step inside each step of its host
+    Container {
+        /// An .ssp, or an .ssd with its FMUs
+        system: PathBuf,
+        /// The container to write (.fmu)
+        #[arg(long)]
+        out: PathBuf,
+        /// FMI version of the container
+        #[arg(long, value_parser = ["2", "3"], default_value = "2")]
+        fmi_version: String,
+        /// Its model identifier, the name of its binary [default: the system's name]
+        #[arg(long)]
+        model_identifier: Option<String>,
+        /// Bind a parameter or input start value: component.variable=value, repeatable
+        #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE", value_parser = setting)]
+        settings: Vec<Setting>,
+        /// Master algorithm inside the container
+        #[arg(long, value_enum, default_value_t = AlgorithmChoice::Jacobi)]
+        algorithm: AlgorithmChoice,
+        /// Pass first time derivatives along the connections whose FMUs take them
+        #[arg(long)]
+        input_derivatives: bool,
+        /// The inner communication step [s] [default: the system's]
+        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        step: Option<f64>,
+        /// Directory to take FMUs from that a system names but does not hold
+        #[arg(long)]
+        fmu_dir: Option<PathBuf>,
+        /// Refuse a component whose model description breaks any rule of its standard
+        #[arg(long)]
+        strict: bool,
+        /// Directory holding the container's binary, liblisa_acq_container.so [default: the
+        /// portable build's, target/portable/..., where `lisa-acq package` made it, else the one
+        /// next to this executable]
+        #[arg(long)]
+        lib_dir: Option<PathBuf>,
+    },
     /// Simulate any FMI 2.0 CS FMU or SSP system with the fixed-step master and trace its outputs
     Simulate {
         /// An .fmu, .ssp or .ssd

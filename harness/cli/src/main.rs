@@ -30,6 +30,17 @@ fn exe_dir() -> Result<PathBuf> {
         .to_path_buf())
 }
 
+/// The container's binary: the portable build's where `lisa-acq package` made it, else the
+/// native one next to this executable.
+fn container_library() -> Result<PathBuf> {
+    let exe = exe_dir()?;
+    let portable = exe.parent().and_then(|t| t.parent()).map(packaging::portable::built_dir);
+    Ok(portable
+        .map(|d| d.join(packaging::container::LIBRARY))
+        .filter(|l| l.is_file())
+        .unwrap_or_else(|| exe.join(packaging::container::LIBRARY)))
+}
+
 /// A directory beside target/release: `target/<name>`.
 fn target_dir(name: &str) -> Result<PathBuf> {
     let exe = exe_dir()?;
@@ -165,6 +176,51 @@ fn cli() -> Result<()> {
                 summary,
                 write_system,
             })?;
+        }
+        Command::Container {
+            system,
+            out,
+            fmi_version,
+            model_identifier,
+            settings,
+            algorithm,
+            input_derivatives,
+            step,
+            fmu_dir,
+            strict,
+            lib_dir,
+        } => {
+            let library = match lib_dir {
+                Some(dir) => dir.join(packaging::container::LIBRARY),
+                None => container_library()?,
+            };
+            let options = packaging::container::ContainerOptions {
+                system,
+                fmu_dirs: fmu_dir.into_iter().collect(),
+                settings,
+                coupling: master::Coupling {
+                    gauss_seidel: matches!(algorithm, args::AlgorithmChoice::GaussSeidel),
+                    input_derivatives,
+                },
+                step,
+                standard: if fmi_version == "3" { master::Standard::Fmi3 } else { master::Standard::Fmi2 },
+                model_identifier,
+                conformance: master::Conformance::strict_if(strict),
+            };
+            let packed = packaging::container::write(&options, &library, &out)?;
+            println!(
+                "wrote {}: container {} of {} variables, {}",
+                packed.path.display(),
+                packed.model_identifier,
+                packed.variables,
+                packed.needs.summary()
+            );
+            if !packed.left_out.is_empty() {
+                eprintln!("note: not exposed ({}):", packed.left_out.len());
+                for why in &packed.left_out {
+                    eprintln!("  {why}");
+                }
+            }
         }
         Command::Simulate { path, settings, master, trace, trace_interval, trace_after_inputs, stop_when } => {
             simulate::simulate(&simulate::SimulateCommand {

@@ -13,6 +13,15 @@ pub enum Error {
     /// A build tool could not be started or failed.
     #[error("{0}")]
     Tool(String),
+    /// The system of a container could not be read or packed.
+    #[error(transparent)]
+    System(#[from] master::Error),
+    /// The system cannot be made a container.
+    #[error(transparent)]
+    Container(#[from] container_description::Error),
+    /// An output is refused or could not be written.
+    #[error(transparent)]
+    Output(#[from] output_files::Error),
     /// Reading or writing a file failed.
     #[error("{context}: {io}")]
     Io {

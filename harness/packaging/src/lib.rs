@@ -12,6 +12,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod container;
 mod error;
 pub mod portable;
 pub use error::{Error, Result};

@@ -129,7 +129,7 @@ pub fn platform_element(binaries: &str, measured: Option<&Needs>) -> String {
     }
 }
 
-/// Builds the four model cdylibs for the floor in `<workspace>/target/portable` and returns the
+/// Builds the four model cdylibs and the container's for the floor in `<workspace>/target/portable` and returns the
 /// directory holding them. The tools go to `<workspace>/target/portable-tools`, installed once.
 pub fn build(workspace: &Path) -> Result<PathBuf> {
     if !(workspace.join("Cargo.toml").is_file() && workspace.join("modeldescriptions").is_dir()) {
@@ -148,7 +148,12 @@ pub fn build(workspace: &Path) -> Result<PathBuf> {
         cargo(workspace, &["zigbuild", "--release", "--locked", "--target", &format!("{TRIPLE}{GLIBC_SUFFIX}")]);
     cargo.env("PATH", path).arg("--target-dir").arg(target.join("portable"));
     run(&mut cargo)?;
-    Ok(target.join("portable").join(TRIPLE).join("release"))
+    Ok(built_dir(workspace))
+}
+
+/// Where [`build`] leaves the libraries of `workspace`.
+pub fn built_dir(workspace: &Path) -> PathBuf {
+    workspace.join("target").join("portable").join(TRIPLE).join("release")
 }
 
 /// `cargo args`, in the workspace, for the model packages. Run under cargo (`cargo run`, a test
@@ -158,8 +163,8 @@ pub fn build(workspace: &Path) -> Result<PathBuf> {
 fn cargo(workspace: &Path, args: &[&str]) -> Command {
     let mut cargo = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
     cargo.current_dir(workspace).env_remove("CARGO_ENCODED_RUSTFLAGS").env_remove("RUSTC_WORKSPACE_WRAPPER").args(args);
-    for m in crate::MODELS {
-        cargo.args(["-p", &package_of(m.library)]);
+    for library in crate::MODELS.iter().map(|m| m.library).chain([crate::container::LIBRARY]) {
+        cargo.args(["-p", &package_of(library)]);
     }
     cargo
 }

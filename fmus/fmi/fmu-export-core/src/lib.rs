@@ -58,11 +58,44 @@ pub struct VariableInfo {
     /// The effective `initial` (explicit or the standard's default), `None` for inputs.
     pub initial: Option<Initial>,
     /// The lower bound of a Real or Integer variable; -infinity where the description gives none.
+    #[serde(with = "bound")]
     pub min: f64,
     /// The upper bound; +infinity where the description gives none.
+    #[serde(with = "bound")]
     pub max: f64,
     /// What it is in FMI 3.0, where that is more than its FMI 2.0 declaration.
     pub fmi3: Fmi3Role,
+}
+
+/// A bound as a number, or, where there is none, as `"inf"` or `"-inf"`: formats such as JSON
+/// have no infinities.
+mod bound {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Bound {
+        Finite(f64),
+        Unbounded(String),
+    }
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        match *x {
+            f64::INFINITY => Bound::Unbounded("inf".into()),
+            f64::NEG_INFINITY => Bound::Unbounded("-inf".into()),
+            x => Bound::Finite(x),
+        }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Bound::deserialize(d)? {
+            Bound::Finite(x) if !x.is_nan() => Ok(x),
+            Bound::Unbounded(u) if u == "inf" => Ok(f64::INFINITY),
+            Bound::Unbounded(u) if u == "-inf" => Ok(f64::NEG_INFINITY),
+            _ => Err(serde::de::Error::custom("a bound is a number, \"inf\" or \"-inf\"")),
+        }
+    }
 }
 
 /// What a variable is in FMI 3.0 beyond its FMI 2.0 declaration (the `<Fmi3>` vendor annotation
@@ -150,6 +183,11 @@ pub trait Variables: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// The variables of a new instance, at their start values; the error says why the instance
     /// cannot be made (a container whose resources are missing or malformed).
     fn instantiate(resources: Resources) -> Result<Self, ModelError>;
+
+    /// Takes over from `current`, the variables of the instance restoring a serialized state,
+    /// what the state does not carry: a container's description and resources. A generated set
+    /// carries everything.
+    fn adopt(&mut self, _current: &Self) {}
 
     /// Whether deserialized values fit the interface (every value reference holds a value of
     /// its type); a generated set, whose fields are its variables, always does.

@@ -40,7 +40,7 @@ pub fn decode<M: Model, A: Abi>(bytes: &[u8], current: &M::Variables) -> Result<
     if crc32fast::hash(body).to_le_bytes() != crc {
         return Err("serialized state is damaged (checksum mismatch)".to_string());
     }
-    let (format, id, guid, core): (u32, String, String, Saved<M, A::State>) =
+    let (format, id, guid, mut core): (u32, String, String, Saved<M, A::State>) =
         postcard::from_bytes(&body[magic.len()..]).map_err(|e| format!("serialized state cannot be decoded: {e}"))?;
     if format != A::STATE_FORMAT {
         return Err(format!("serialized state has format {format}, this FMU reads {}", A::STATE_FORMAT));
@@ -51,6 +51,7 @@ pub fn decode<M: Model, A: Abi>(bytes: &[u8], current: &M::Variables) -> Result<
         let shown = |s: &str| s.chars().take(64).collect::<String>();
         return Err(format!("state was serialized by {} {}, not by this FMU", shown(&id), shown(&guid)));
     }
+    core.vars.adopt(current);
     if core.vars.interface() != interface || !core.vars.consistent() {
         return Err("serialized state holds variables that are not this FMU's".to_string());
     }

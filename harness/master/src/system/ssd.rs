@@ -116,8 +116,13 @@ impl System {
 
     /// Writes [`System::to_ssd`] and every FMU the system uses into an `.ssp` archive.
     pub fn write_ssp(&self, path: &Path, step: f64) -> Result<()> {
+        Ok(output_files::write(path, self.to_ssp(step).within(|| path.display())?)?)
+    }
+
+    /// The `.ssp` of [`System::write_ssp`], in memory.
+    pub fn to_ssp(&self, step: f64) -> Result<Vec<u8>> {
         use std::io::Write as _;
-        let packing = |e: zip::result::ZipError| Error::io(format!("cannot pack {}", path.display()))(e.into());
+        let packing = |e: zip::result::ZipError| Error::io("cannot pack the system".to_string())(e.into());
         // Packed in memory (the zip writer seeks) and written whole, as every output is.
         let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
         let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
@@ -134,6 +139,6 @@ impl System {
                 packed.push(name);
             }
         }
-        Ok(output_files::write(path, zip.finish().map_err(packing)?.into_inner())?)
+        Ok(zip.finish().map_err(packing)?.into_inner())
     }
 }

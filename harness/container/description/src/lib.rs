@@ -1,0 +1,580 @@
+//! What a container FMU carries to run an SSP system inside each step of its host: the system
+//! itself, packed whole ([`SYSTEM`] under `resources/`), and this description of it
+//! ([`DESCRIPTION`]): the container's variables, each standing for one variable of one component,
+//! the inner step, and how the master couples the components. `lisa-acq container` makes it from
+//! the loaded system ([`Description::of_system`]) and writes it with the FMI 2.0 or FMI 3.0
+//! model description it implies ([`Description::model_description`]); the container's binary
+//! reads it back when instantiated ([`Description::read`]), so one binary serves every system.
+//!
+//! The interface: every component output is an output named `<component>.<variable>`, every
+//! component input that no connection sets is an input, and every parameter is a parameter, with
+//! the causality, variability, type, start (the system's binding, else the FMU's start), bounds
+//! and description of the component's variable. What the export layer cannot carry as one of
+//! FMI 2.0's types (arrays, Binary, 64-bit and unsigned 32-bit integers, Float32 inputs and
+//! parameters, structural parameters) is left out and listed in [`Made::left_out`].
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+use fmu_export_core::{BaseType, Causality, Fmi3Role, Initial, Interface, Variability, VariableInfo};
+use master::{Coupling, Declaration, Standard, System, Type, Value};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+use std::collections::HashSet;
+use std::fmt::Write as _;
+use std::io::Read as _;
+use std::path::Path;
+
+/// The description's file under the container's `resources/`.
+pub const DESCRIPTION: &str = "container.json";
+/// The system's archive under the container's `resources/`.
+pub const SYSTEM: &str = "system.ssp";
+/// The layout version of [`DESCRIPTION`]; a container reads only its own.
+const FORMAT: u32 = 1;
+/// The largest description read, in bytes: a system of 10 000 variables takes about 4 MB.
+const MAX_DESCRIPTION_BYTES: u64 = 64 << 20;
+/// The log categories of every container, those the export layer logs in.
+pub const LOG_CATEGORIES: [&str; 3] = ["logStatusError", "logStatusWarning", "logCalls"];
+
+/// Why a description could not be made or read.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The description, or what it was asked to be made of, is not one a container can run.
+    #[error("{0}")]
+    Invalid(String),
+    /// The system could not be read.
+    #[error(transparent)]
+    Master(#[from] master::Error),
+    /// A file could not be read.
+    #[error("{context}: {io}")]
+    Io {
+        /// What was being done, with the path.
+        context: String,
+        /// The operating system's error.
+        io: std::io::Error,
+    },
+}
+
+/// A start value, of the type the container gives the variable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Start {
+    /// A Real.
+    Real(f64),
+    /// An Integer.
+    Integer(i32),
+    /// A Boolean.
+    Boolean(bool),
+    /// A String.
+    String(String),
+}
+
+impl Start {
+    /// The value as the master passes it.
+    pub fn value(&self) -> Value {
+        match self {
+            Start::Real(x) => Value::Real(*x),
+            Start::Integer(x) => Value::Integer(*x),
+            Start::Boolean(b) => Value::Boolean(*b),
+            Start::String(s) => Value::String(s.clone()),
+        }
+    }
+
+    fn base_type(&self) -> BaseType {
+        match self {
+            Start::Real(_) => BaseType::Real,
+            Start::Integer(_) => BaseType::Integer,
+            Start::Boolean(_) => BaseType::Boolean,
+            Start::String(_) => BaseType::String,
+        }
+    }
+}
+
+/// One variable of the container and the component variable it stands for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Exposed {
+    /// What the export layer knows of it; its name is `<component>.<variable>`.
+    pub info: VariableInfo,
+    /// Its start value (parameters and inputs).
+    pub start: Option<Start>,
+    /// The component, as the system names it.
+    pub component: String,
+    /// The component's variable.
+    pub variable: String,
+    /// The component variable's description, if it has one.
+    pub description: Option<String>,
+}
+
+/// Everything a container knows of the system it runs beyond the system file itself.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Description {
+    /// Layout version.
+    pub format: u32,
+    /// The container's model identifier (its binary's name).
+    pub model_identifier: String,
+    /// Its GUID (FMI 2.0) and instantiation token (FMI 3.0): a digest of everything else here.
+    pub guid: String,
+    /// The system's name.
+    pub system: String,
+    /// The inner communication step [s], the system's: no inner step is longer.
+    pub step: f64,
+    /// How the master couples the components, as `lisa-acq simulate` would.
+    pub coupling: Coupling,
+    /// The system's default experiment: start, stop time [s].
+    pub start_time: f64,
+    /// The stop time [s], if the system gives one.
+    pub stop_time: Option<f64>,
+    /// Every component can get, set and serialize its FMU state, so the container can too.
+    pub can_serialize_state: bool,
+    /// The container's variables, by value reference.
+    pub variables: Vec<Exposed>,
+}
+
+/// A description made from a system, and what of the system it leaves out.
+pub struct Made {
+    /// The description.
+    pub description: Description,
+    /// The component variables not exposed, each with why.
+    pub left_out: Vec<String>,
+}
+
+/// The container's type for a component variable of type `t` and causality `c`, if it has one.
+fn exposed_type(t: Type, c: Causality) -> Option<BaseType> {
+    Some(match t {
+        Type::Float64 => BaseType::Real,
+        // Every Float32 is a Float64, not the other way round: only what the container reads.
+        Type::Float32 if c == Causality::Output => BaseType::Real,
+        Type::Int8 | Type::UInt8 | Type::Int16 | Type::UInt16 | Type::Int32 | Type::Enumeration32 => BaseType::Integer,
+        Type::Boolean => BaseType::Boolean,
+        Type::String => BaseType::String,
+        _ => return None,
+    })
+}
+
+/// The start of a variable of the container's type `t`, from the system's value.
+fn start_of(t: BaseType, value: Option<Value>) -> Option<Start> {
+    Some(match (t, value) {
+        (BaseType::Real, Some(v)) => Start::Real(v.number()?),
+        (BaseType::Real, None) => Start::Real(0.0),
+        (BaseType::Integer | BaseType::Enumeration, Some(v)) => {
+            Start::Integer(v.number().filter(|x| x.fract() == 0.0 && x.abs() <= i32::MAX as f64)? as i32)
+        }
+        (BaseType::Integer | BaseType::Enumeration, None) => Start::Integer(0),
+        (BaseType::Boolean, Some(Value::Boolean(b))) => Start::Boolean(b),
+        (BaseType::Boolean, None) => Start::Boolean(false),
+        (BaseType::String, Some(Value::String(s))) => Start::String(s),
+        (BaseType::String, None) => Start::String(String::new()),
+        _ => return None,
+    })
+}
+
+/// The description of a component variable, read from its FMU's model description.
+fn described(fmu: &master::Fmu, name: &str) -> Option<String> {
+    match &fmu.description {
+        master::fmu::Description::Fmi2(md) => md.variable(name).and_then(|v| v.description.clone()),
+        master::fmu::Description::Fmi3(md) => {
+            md.variables.iter().find(|v| v.name == name).and_then(|v| v.description.clone())
+        }
+    }
+}
+
+impl Description {
+    /// The description of a container of `system`, stepped inside by `step` [s] with `coupling`.
+    pub fn of_system(system: &System, model_identifier: &str, step: f64, coupling: Coupling) -> Result<Made, Error> {
+        if !is_c_identifier(model_identifier) {
+            return Err(Error::Invalid(format!(
+                "model identifier '{}' is not a C identifier (letters, digits and _, not starting with a digit)",
+                model_identifier.chars().take(64).collect::<String>()
+            )));
+        }
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(Error::Invalid(format!("step {step} s is not a positive finite time")));
+        }
+        let connected: HashSet<(usize, Type, u32)> = system
+            .connections
+            .iter()
+            .map(|c| (c.to.component, c.to.base_type.reference_space(), c.to.value_reference))
+            .collect();
+        let (mut variables, mut left_out) = (Vec::new(), Vec::new());
+        for (ci, c) in system.components.iter().enumerate() {
+            // One container variable per component variable: an alias (one value reference and
+            // type under another name) would be a second name for the same value.
+            let mut seen = HashSet::new();
+            for d in &c.fmu.variables {
+                let path = format!("{}.{}", c.name, d.name);
+                let exposed = match d.causality {
+                    Causality::Output => true,
+                    Causality::Input => !connected.contains(&(ci, d.r#type.reference_space(), d.value_reference)),
+                    Causality::Parameter => true,
+                    _ => false,
+                };
+                if !exposed || !seen.insert((d.r#type.reference_space(), d.value_reference)) {
+                    continue;
+                }
+                match expose(&path, d, variables.len() as u32) {
+                    Ok(info) => variables.push(Exposed {
+                        start: if d.causality == Causality::Output {
+                            None
+                        } else {
+                            Some(start_of(info.base_type, system.parameter(&path)?).ok_or_else(|| {
+                                Error::Invalid(format!("{path}: its start value is not a {}", info.base_type))
+                            })?)
+                        },
+                        info,
+                        component: c.name.clone(),
+                        variable: d.name.clone(),
+                        description: described(&c.fmu, &d.name),
+                    }),
+                    Err(why) => left_out.push(format!("{path}: {why}")),
+                }
+            }
+        }
+        let mut description = Description {
+            format: FORMAT,
+            model_identifier: model_identifier.to_string(),
+            guid: String::new(),
+            system: system.name.clone(),
+            step,
+            coupling,
+            start_time: system.start_time,
+            stop_time: system.stop_time,
+            can_serialize_state: system.components.iter().all(|c| c.fmu.description.can_serialize_state()),
+            variables,
+        };
+        description.guid = description.digest();
+        description.check()?;
+        Ok(Made { description, left_out })
+    }
+
+    /// A digest of the description but its GUID, as a GUID: a container of another system, or
+    /// of the same one with other variables, has another.
+    fn digest(&self) -> String {
+        use sha2::Digest as _;
+        let unsigned = Description { guid: String::new(), ..self.clone() };
+        let json = serde_json::to_vec(&unsigned).expect("a description serializes");
+        let h: Vec<String> = sha2::Sha256::digest(&json)[..16].iter().map(|b| format!("{b:02x}")).collect();
+        let h = h.concat();
+        format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
+    }
+
+    /// The description in `resources`, checked before any of it is used.
+    pub fn read(resources: &Path) -> Result<Description, Error> {
+        let path = resources.join(DESCRIPTION);
+        let io = |io| Error::Io { context: format!("cannot read {}", path.display()), io };
+        let mut text = Vec::new();
+        std::fs::File::open(&path).map_err(io)?.take(MAX_DESCRIPTION_BYTES + 1).read_to_end(&mut text).map_err(io)?;
+        if text.len() as u64 > MAX_DESCRIPTION_BYTES {
+            return Err(Error::Invalid(format!("{} is larger than {MAX_DESCRIPTION_BYTES} bytes", path.display())));
+        }
+        let d: Description = serde_json::from_slice(&text)
+            .map_err(|e| Error::Invalid(format!("{} is not a container description: {e}", path.display())))?;
+        d.check().map_err(|e| Error::Invalid(format!("{}: {e}", path.display())))?;
+        Ok(d)
+    }
+
+    /// The description as [`Description::read`] reads it.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a description serializes")
+    }
+
+    /// What a description must satisfy to be run: its layout, its digest, dense value
+    /// references, unique names that say which component variable they stand for, and starts
+    /// of the variables' types within their bounds.
+    fn check(&self) -> Result<(), Error> {
+        let bad = |why: String| Err(Error::Invalid(why));
+        if self.format != FORMAT {
+            return bad(format!("format {} is not this container's {FORMAT}", self.format));
+        }
+        if !is_c_identifier(&self.model_identifier) {
+            return bad("the model identifier is not a C identifier".into());
+        }
+        if !(self.step > 0.0 && self.step.is_finite() && self.start_time.is_finite()) {
+            return bad("the step or the start time is not a finite time (the step positive)".into());
+        }
+        if self.guid != self.digest() {
+            return bad("its GUID is not the digest of its contents (edited or damaged)".into());
+        }
+        let mut names = HashSet::new();
+        for (i, v) in self.variables.iter().enumerate() {
+            let name = &v.info.name;
+            if v.info.value_reference as usize != i {
+                return bad(format!("variable {i} has value reference {}", v.info.value_reference));
+            }
+            if *name != format!("{}.{}", v.component, v.variable) || !names.insert(name.clone()) {
+                return bad(format!("variable {i}: its name is used twice or does not name its component variable"));
+            }
+            if v.info.fmi3 != Fmi3Role::Same || v.info.base_type == BaseType::Enumeration {
+                return bad(format!("variable {i}: only FMI 2.0's Real, Integer, Boolean and String are exposed"));
+            }
+            let needs_start = v.info.causality != Causality::Output;
+            match &v.start {
+                Some(s) if needs_start && s.base_type() == v.info.base_type => {
+                    let x = match s {
+                        Start::Real(x) => Some(*x),
+                        Start::Integer(x) => Some(*x as f64),
+                        _ => None,
+                    };
+                    if x.is_some_and(|x| !(x >= v.info.min && x <= v.info.max)) {
+                        return bad(format!("variable {i}: its start lies outside its bounds"));
+                    }
+                }
+                None if !needs_start => {}
+                _ => return bad(format!("variable {i}: its start is missing, not allowed or of another type")),
+            }
+        }
+        Ok(())
+    }
+
+    /// What the export layer knows of the container.
+    pub fn interface(&self) -> Interface {
+        Interface {
+            model_identifier: Cow::Owned(self.model_identifier.clone()),
+            guid: Cow::Owned(self.guid.clone()),
+            table: Cow::Owned(self.variables.iter().map(|v| v.info.clone()).collect()),
+            log_categories: Cow::Owned(LOG_CATEGORIES.iter().map(|c| Cow::Borrowed(*c)).collect()),
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+        }
+    }
+
+    /// The container's `modelDescription.xml` in `standard`, with `platform` (the element that
+    /// says where its binary loads, or nothing) in the tool's annotation.
+    pub fn model_description(&self, standard: Standard, platform: &str) -> String {
+        let esc = |t: &str| quick_xml::escape::escape(t).into_owned();
+        let id = esc(&self.model_identifier);
+        let state = self.can_serialize_state;
+        let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        let what = format!(
+            "The SSP system '{}' run inside each step of its host by lisa-acq's master, at its own step of {} s",
+            self.system, self.step
+        );
+        let tool = format!("lisa-acq {} container", env!("CARGO_PKG_VERSION"));
+        let _ = match standard {
+            Standard::Fmi2 => writeln!(
+                x,
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{id}\" guid=\"{}\" description=\"{}\" \
+                 generationTool=\"{tool}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n  \
+                 <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
+                 canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" \
+                 canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" \
+                 canGetAndSetFMUstate=\"{state}\" canSerializeFMUstate=\"{state}\"/>",
+                self.guid,
+                esc(&what)
+            ),
+            Standard::Fmi3 => writeln!(
+                x,
+                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{id}\" instantiationToken=\"{}\" \
+                 description=\"{}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">\n  \
+                 <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
+                 canGetAndSetFMUState=\"{state}\" canSerializeFMUState=\"{state}\" hasEventMode=\"false\" \
+                 providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" \
+                 maxOutputDerivativeOrder=\"0\"/>",
+                self.guid,
+                esc(&what)
+            ),
+        };
+        x.push_str("  <LogCategories>\n");
+        for c in LOG_CATEGORIES {
+            let _ = writeln!(x, "    <Category name=\"{c}\"/>");
+        }
+        x.push_str("  </LogCategories>\n");
+        let mut experiment = format!("  <DefaultExperiment startTime=\"{:?}\"", self.start_time);
+        if let Some(stop) = self.stop_time {
+            let _ = write!(experiment, " stopTime=\"{stop:?}\"");
+        }
+        let _ = writeln!(x, "{experiment} stepSize=\"{:?}\"/>", self.step);
+        if standard == Standard::Fmi2 && !platform.is_empty() {
+            let _ = writeln!(
+                x,
+                "  <VendorAnnotations>\n    <Tool name=\"lisa-acq\">\n      {platform}\n    </Tool>\n  </VendorAnnotations>"
+            );
+        }
+        x.push_str("  <ModelVariables>\n");
+        if standard == Standard::Fmi3 {
+            let _ = writeln!(
+                x,
+                "    <Float64 name=\"time\" valueReference=\"{}\" causality=\"independent\" variability=\"continuous\"/>",
+                self.variables.len()
+            );
+        }
+        for v in &self.variables {
+            x.push_str(&variable_xml(v, standard));
+        }
+        x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
+        let outputs: Vec<&Exposed> = self.variables.iter().filter(|v| v.info.causality == Causality::Output).collect();
+        match standard {
+            Standard::Fmi2 => {
+                // FMI 2.0 numbers the variables from 1 in ModelStructure.
+                for list in ["Outputs", "InitialUnknowns"] {
+                    if !outputs.is_empty() {
+                        let _ = writeln!(x, "    <{list}>");
+                        for v in &outputs {
+                            let _ = writeln!(x, "      <Unknown index=\"{}\"/>", v.info.value_reference + 1);
+                        }
+                        let _ = writeln!(x, "    </{list}>");
+                    }
+                }
+            }
+            Standard::Fmi3 => {
+                for list in ["Output", "InitialUnknown"] {
+                    for v in &outputs {
+                        let _ = writeln!(x, "    <{list} valueReference=\"{}\"/>", v.info.value_reference);
+                    }
+                }
+            }
+        }
+        x.push_str("  </ModelStructure>\n");
+        if standard == Standard::Fmi3 && !platform.is_empty() {
+            let _ = writeln!(
+                x,
+                "  <Annotations>\n    <Annotation type=\"lisa-acq\">{platform}</Annotation>\n  </Annotations>"
+            );
+        }
+        x.push_str("</fmiModelDescription>\n");
+        x
+    }
+}
+
+/// The container's variable of the component variable `d` at `path`, with value reference
+/// `vr`, or why it has none.
+fn expose(path: &str, d: &Declaration, vr: u32) -> Result<VariableInfo, String> {
+    if d.is_array() || d.element.is_some() {
+        return Err("an array, which the container does not expose".into());
+    }
+    if d.structural {
+        return Err("a structural parameter, fixed at its start value".into());
+    }
+    let base_type = exposed_type(d.r#type, d.causality).ok_or_else(|| {
+        format!("a {} {:?}, which FMI 2.0's types cannot carry exactly", d.r#type.name(), d.causality)
+    })?;
+    let initial = match d.causality {
+        Causality::Output => Some(Initial::Calculated),
+        Causality::Parameter => Some(Initial::Exact),
+        _ => None,
+    };
+    // A Real output's variability is the component's; an Integer, Boolean or String is at most
+    // discrete, which FMI 2.0 requires.
+    let variability = match (base_type, d.variability) {
+        (BaseType::Real, v) => v,
+        (_, Variability::Continuous) => Variability::Discrete,
+        (_, v) => v,
+    };
+    let (min, max) = match base_type {
+        BaseType::Integer => {
+            let (lo, hi) = integer_range(d.r#type);
+            (d.range.0.max(lo), d.range.1.min(hi))
+        }
+        BaseType::Real => d.range,
+        _ => (f64::NEG_INFINITY, f64::INFINITY),
+    };
+    Ok(VariableInfo {
+        name: Cow::Owned(path.to_string()),
+        value_reference: vr,
+        base_type,
+        causality: d.causality,
+        variability,
+        initial,
+        min,
+        max,
+        fmi3: Fmi3Role::Same,
+    })
+}
+
+/// The values of an integer type the container carries as an FMI 2.0 Integer.
+fn integer_range(t: Type) -> (f64, f64) {
+    match t {
+        Type::Int8 => (i8::MIN as f64, i8::MAX as f64),
+        Type::UInt8 => (0.0, u8::MAX as f64),
+        Type::Int16 => (i16::MIN as f64, i16::MAX as f64),
+        Type::UInt16 => (0.0, u16::MAX as f64),
+        _ => (i32::MIN as f64, i32::MAX as f64),
+    }
+}
+
+/// One `<ScalarVariable>` (FMI 2.0) or typed variable element (FMI 3.0).
+fn variable_xml(v: &Exposed, standard: Standard) -> String {
+    let esc = |t: &str| quick_xml::escape::escape(t).into_owned();
+    let i = &v.info;
+    let causality = match i.causality {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    };
+    let variability = match i.variability {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    };
+    let mut attributes = format!(
+        "name=\"{}\" valueReference=\"{}\" causality=\"{causality}\" variability=\"{variability}\"",
+        esc(&i.name),
+        i.value_reference,
+    );
+    if let Some(initial) = i.initial {
+        let initial = match initial {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        };
+        let _ = write!(attributes, " initial=\"{initial}\"");
+    }
+    if let Some(d) = &v.description {
+        let _ = write!(attributes, " description=\"{}\"", esc(d));
+    }
+    let mut typed = String::new();
+    if matches!(i.base_type, BaseType::Real | BaseType::Integer) {
+        let bound = |x: f64| if i.base_type == BaseType::Integer { format!("{}", x as i64) } else { format!("{x:?}") };
+        if i.min.is_finite() {
+            let _ = write!(typed, " min=\"{}\"", bound(i.min));
+        }
+        if i.max.is_finite() {
+            let _ = write!(typed, " max=\"{}\"", bound(i.max));
+        }
+    }
+    let start = match &v.start {
+        Some(Start::Real(x)) => Some(format!("{x:?}")),
+        Some(Start::Integer(x)) => Some(x.to_string()),
+        Some(Start::Boolean(b)) => Some(b.to_string()),
+        Some(Start::String(s)) => Some(esc(s)),
+        None => None,
+    };
+    match standard {
+        Standard::Fmi2 => {
+            let element = match i.base_type {
+                BaseType::Real => "Real",
+                BaseType::Integer | BaseType::Enumeration => "Integer",
+                BaseType::Boolean => "Boolean",
+                BaseType::String => "String",
+            };
+            if let Some(s) = start {
+                let _ = write!(typed, " start=\"{s}\"");
+            }
+            format!("    <ScalarVariable {attributes}>\n      <{element}{typed}/>\n    </ScalarVariable>\n")
+        }
+        Standard::Fmi3 => {
+            let element = match i.base_type {
+                BaseType::Real => "Float64",
+                BaseType::Integer | BaseType::Enumeration => "Int32",
+                BaseType::Boolean => "Boolean",
+                BaseType::String => "String",
+            };
+            match (i.base_type, start) {
+                (BaseType::String, Some(s)) => {
+                    format!("    <String {attributes}>\n      <Start value=\"{s}\"/>\n    </String>\n")
+                }
+                (_, Some(s)) => format!("    <{element} {attributes}{typed} start=\"{s}\"/>\n"),
+                (_, None) => format!("    <{element} {attributes}{typed}/>\n"),
+            }
+        }
+    }
+}
+
+/// Whether `s` can name a binary and its C functions.
+fn is_c_identifier(s: &str) -> bool {
+    let mut c = s.chars();
+    c.next().is_some_and(|f| f.is_ascii_alphabetic() || f == '_') && c.all(|x| x.is_ascii_alphanumeric() || x == '_')
+}
