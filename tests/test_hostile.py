@@ -12,6 +12,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import textwrap
 import time
 import zipfile
@@ -613,6 +614,33 @@ def test_an_fmus_whole_life_under_valgrind_has_no_leak_or_invalid_access(model, 
     assert run.returncode == 0, run.stderr[-4000:]
     assert "definitely lost: 0 bytes in 0 blocks" in run.stderr, run.stderr[-2000:]
     assert "ERROR SUMMARY: 0 errors" in run.stderr, run.stderr[-2000:]
+
+
+def test_a_containers_whole_life_under_valgrind_has_no_leak_or_invalid_access(lifecycle, tmp_path):
+    """The same life for the arm's container: its system and FMUs loaded from its resources at
+    each instantiation, every inner instance and unpacked file released with it."""
+    from fmpy import extract, read_model_description
+    version, exe = lifecycle
+    path = fmu_path("Arm", version)
+    md = read_model_description(str(path))
+    unzipped = extract(str(path), unzipdir=str(tmp_path / "fmu"))
+    platform = {2: "linux64", 3: "x86_64-linux"}[version]
+    binary = os.path.join(unzipped, "binaries", platform, f"{md.coSimulation.modelIdentifier}.so")
+    token = md.guid if version == 2 else md.instantiationToken
+    resources = os.path.join(unzipped, "resources")
+    location = f"file://{resources}" if version == 2 else resources + "/"
+    reals = [v for v in md.modelVariables if v.type in ("Real", "Float64") and v.causality == "output"]
+    outputs = [str(v.valueReference) for v in reals][:60]
+    def unpacked():
+        return {n for n in os.listdir(tempfile.gettempdir()) if n.startswith("lisa-acq")}
+    before = unpacked()
+    run = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite", "--error-exitcode=99",
+                          str(exe), binary, token, "100", "-", ",".join(outputs), location],
+                         capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0, run.stderr[-4000:]
+    assert "definitely lost: 0 bytes in 0 blocks" in run.stderr, run.stderr[-2000:]
+    assert "ERROR SUMMARY: 0 errors" in run.stderr, run.stderr[-2000:]
+    assert unpacked() - before == set(), "every unpacked file is removed"
 
 
 def test_a_campaign_resumed_with_another_system_of_the_same_name_is_refused_naming_it(tmp_path):

@@ -3,12 +3,14 @@
  * deserialize/free the FMU state, reset, free the instance, dlclose. Built with -DFMI3 it drives
  * the binary's FMI 3.0 functions, without it the FMI 2.0 ones: the life is the same.
  *
- * Usage: lifecycle BINARY.so TOKEN STEPS INPUTS OUTPUTS
+ * Usage: lifecycle BINARY.so TOKEN STEPS INPUTS OUTPUTS [RESOURCES]
  * INPUTS: the comma-separated value references of the Real inputs, set to a changing value before
  * each step; OUTPUTS: those of the Reals read after each step, each VR or, for an FMI 3.0 array,
  * VR*N with N its number of values (either list may be "-", none). TOKEN is the GUID (FMI 2.0)
  * or instantiationToken (FMI 3.0). Exits non-zero on any status other than OK or Warning (which a
- * step longer than the model's max_step returns once). */
+ * step longer than the model's max_step returns once). RESOURCES is the resource location passed
+ * at instantiation (FMI 2.0 a file: URI, FMI 3.0 a directory path), which a container reads its
+ * system from; by default a location that does not exist. */
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -22,6 +24,8 @@
 
 #define MAX_REFS 64
 #define MAX_VALUES 4096
+
+static const char *resources = "file:///nonexistent";
 
 #define LOAD(prefix, name)                                                \
     F.name = (__typeof__(F.name))dlsym(lib, #prefix #name);               \
@@ -88,7 +92,7 @@ static int load(void *lib) {
 }
 
 static Instance instantiate(const char *token) {
-    return F.InstantiateCoSimulation("lifecycle", token, "file:///nonexistent", fmi3False, fmi3False, fmi3False,
+    return F.InstantiateCoSimulation("lifecycle", token, resources, fmi3False, fmi3False, fmi3False,
                                        fmi3False, NULL, 0, NULL, logger, NULL);
 }
 static Status initialize(Instance c) {
@@ -178,7 +182,7 @@ static int load(void *lib) {
 static fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
 
 static Instance instantiate(const char *token) {
-    return F.Instantiate("lifecycle", fmi2CoSimulation, token, "file:///nonexistent", &callbacks, fmi2False,
+    return F.Instantiate("lifecycle", fmi2CoSimulation, token, resources, &callbacks, fmi2False,
                            fmi2False);
 }
 static Status initialize(Instance c) {
@@ -227,10 +231,11 @@ static int refs_of(const char *list, unsigned *refs, size_t *nvalues) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 6) {
-        fprintf(stderr, "usage: lifecycle BINARY.so TOKEN STEPS INPUTS OUTPUTS\n");
+    if (argc != 6 && argc != 7) {
+        fprintf(stderr, "usage: lifecycle BINARY.so TOKEN STEPS INPUTS OUTPUTS [RESOURCES]\n");
         return 1;
     }
+    if (argc == 7) resources = argv[6];
     int steps = atoi(argv[3]);
     unsigned inputs[MAX_REFS], all[MAX_REFS];
     size_t ninput_values = 0, nvalues = 0;

@@ -83,6 +83,8 @@ impl Variables for Values {
             "no resource location a container can read (fmuResourceLocation must be a file: URI, resourcePath a \
              directory): the container's system and description are there",
         )?;
+        // The master's temporary directories reach std::thread::current on the host's threads.
+        fmi2_export::keep_loaded();
         let description = Description::read(resources)?;
         let values =
             description.variables.iter().map(|v| v.start.clone().unwrap_or_else(|| zero(v.info.base_type))).collect();

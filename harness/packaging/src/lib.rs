@@ -9,6 +9,7 @@
 //! archive holds the description generated from the same file (with the platform as an
 //! `Annotation`), the same binary (it exports both standards' functions, whose names never
 //! collide) under `binaries/x86_64-linux/`, the documentation and `documentation/licenses/`.
+//! The systems are also packed as containers ([`container`], [`CONTAINERS`]).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -109,9 +110,31 @@ pub fn package_all(lib_dir: &Path, out: &Path, out3: &Path) -> Result<Vec<Packed
         for (name, ssd) in SYSTEMS {
             written.push(Packed { path: package_system(name, ssd, dir)?, needs: None });
         }
+        for (name, id) in CONTAINERS {
+            let options = container::ContainerOptions {
+                system: dir.join(format!("{name}.ssp")),
+                fmu_dirs: Vec::new(),
+                settings: Vec::new(),
+                coupling: master::Coupling::default(),
+                step: None,
+                standard: match standard {
+                    Standard::Fmi2 => master::Standard::Fmi2,
+                    Standard::Fmi3 => master::Standard::Fmi3,
+                },
+                model_identifier: Some(id.to_string()),
+                conformance: master::Conformance::Strict,
+            };
+            let packed = container::write(&options, &lib_dir.join(container::LIBRARY), &dir.join(format!("{id}.fmu")))?;
+            written.push(Packed { path: packed.path, needs: Some(packed.needs) });
+        }
     }
     Ok(written)
 }
+
+/// The systems also packed as containers, with their model identifiers: for a host that steps
+/// slower than the camera needs.
+pub const CONTAINERS: [(&str, &str); 3] =
+    [("arm", "Arm"), ("constellation", "Constellation"), ("single_scan", "SingleScan")];
 
 /// The system descriptions of `systems/`, packed as `.ssp` next to the FMUs.
 pub const SYSTEMS: [(&str, &str); 3] = [

@@ -25,7 +25,7 @@ pub mod serialized_state;
 
 pub use fmu_export_core::{
     BaseType, Causality, Fmi3Role, Initial, Interface, MAX_TIME, MIN_STEP, Model, ModelError, Resources, StepOutcome,
-    Variability, VariableInfo, Variables, input_rate, saved_as_copy, serde,
+    Variability, VariableInfo, Variables, input_rate, keep_loaded, saved_as_copy, serde,
 };
 
 /// Emits the FMI 2.0 common and Co-Simulation C functions for one [`Model`] type; use it once in

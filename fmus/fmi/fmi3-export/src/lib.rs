@@ -28,7 +28,7 @@ pub mod instance;
 
 pub use fmu_export_core::{
     BaseType, Causality, Fmi3Role, Initial, Interface, Model, ModelError, Resources, StepOutcome, Variability,
-    VariableInfo, Variables, saved_as_copy, serde,
+    VariableInfo, Variables, keep_loaded, saved_as_copy, serde,
 };
 
 /// Emits every FMI 3.0 function for one [`Model`] type; use it once in the model's `cdylib`

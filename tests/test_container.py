@@ -1,0 +1,194 @@
+"""The containers: a system packed as one FMU that runs its components at their own step inside
+each step of its host. Imported as a system simulator would (fmpy, libcosim), at host steps far
+longer than the camera's 2.5 ms, they must give the answer of the system run at its own step by
+lisa-acq: the very same numbers where the host step is a multiple of the inner one."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import fmpy
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from conftest import FMU3_DIR, FMU_DIR, LISA_ACQ, ROOT, SystemFile, fmu_path
+from test_import import integrator, system  # noqa: F401 (fixture)
+
+CONTAINERS = ["Arm", "Constellation", "SingleScan"]
+SYSTEM_OF = {"Arm": "arm", "Constellation": "constellation", "SingleScan": "single_scan"}
+
+
+def lisa_acq(*args):
+    return subprocess.run([LISA_ACQ, *args], capture_output=True, text=True)
+
+
+def last_row(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return rows[-1]
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The final outputs of `lisa-acq simulate` of each standard's arm system at its own step."""
+    rows = {}
+    for version, directory in [(2, FMU_DIR), (3, FMU3_DIR)]:
+        trace = tmp_path_factory.mktemp("reference") / "arm.csv"
+        run = lisa_acq("simulate", str(directory / "arm.ssp"), "--trace", str(trace), "--trace-interval", "300")
+        assert run.returncode == 0, run.stderr
+        rows[version] = {k: float(v) for k, v in last_row(trace).items()}
+    return rows
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("name", CONTAINERS)
+def test_every_packaged_container_is_valid_for_fmpy(name, version):
+    path = fmu_path(name, version)
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    assert md.coSimulation.canHandleVariableCommunicationStepSize
+    assert float(md.defaultExperiment.stepSize) == SystemFile(SYSTEM_OF[name]).step, "the system's step is the container's"
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    assert len(outputs) > 10 and all("." in n for n in outputs), "every output is <component>.<variable>"
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("host_step", [0.1, 1.0])
+def test_the_arm_container_at_a_hosts_step_gives_the_systems_answer_exactly(host_step, version, reference):
+    result = fmpy.simulate_fmu(str(fmu_path("Arm", version)), output_interval=host_step)
+    assert result["time"][-1] == pytest.approx(300.0)
+    ours = reference[version]
+    assert ours["m12.pointed_time"] > 0 and ours["m21.pointed_time"] > 0, "the arm establishes its link"
+    for name in ("m12.pointed_time", "m21.pointed_time"):
+        assert float(result[name][-1]) == ours[name]
+    outputs = [n for n in result.dtype.names if n != "time" and n in ours]
+    assert len(outputs) > 20
+    differing = {n: (float(result[n][-1]), ours[n]) for n in outputs if float(result[n][-1]) != ours[n]}
+    assert not differing
+
+
+def test_libcosim_runs_two_containers_side_by_side_with_the_systems_answer(reference):
+    arm = str(fmu_path("Arm"))
+    for step_ns in (100_000_000, 1_000_000_000):
+        run = subprocess.run([sys.executable, str(ROOT / "tests" / "cosim_container.py"), str(step_ns), "300", arm, arm],
+                             capture_output=True, text=True, timeout=600)
+        assert run.returncode == 0, run.stderr[-3000:]
+        out = json.loads(run.stdout.strip().splitlines()[-1])
+        assert out["time"] == pytest.approx(300.0)
+        for instance in ("container0", "container1"):
+            for name in ("m12.pointed_time", "m21.pointed_time"):
+                assert out["final"][instance][name] == reference[2][name], (step_ns, instance, name)
+
+
+def test_two_instances_and_two_containers_in_one_fmpy_process_keep_apart(reference, tmp_path):
+    """Two instances of one container share its loaded binary; each runs its own system. A
+    second container beside them runs its own."""
+    arm, scan = fmu_path("Arm"), fmu_path("SingleScan")
+    unzipped = {p: extract(str(p), unzipdir=str(tmp_path / p.stem)) for p in (arm, scan)}
+    slaves = []
+    for i, path in enumerate([arm, arm, scan]):
+        md = read_model_description(str(path))
+        s = FMU2Slave(guid=md.guid, unzipDirectory=unzipped[path], modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName=f"i{i}")
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        slaves.append((s, md))
+    vrs = {v.name: v.valueReference for v in slaves[0][1].modelVariables}
+    t = 0.0
+    for _ in range(60):
+        for s, _ in slaves:
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=5.0)
+        t += 5.0
+    for s, _ in slaves[:2]:
+        got = s.getReal([vrs["m12.pointed_time"], vrs["m21.pointed_time"]])
+        assert got == [reference[2]["m12.pointed_time"], reference[2]["m21.pointed_time"]]
+    for s, _ in slaves:
+        s.terminate()
+        s.freeInstance()
+
+
+def test_the_fmu_state_of_a_container_is_the_whole_systems(tmp_path):
+    path = fmu_path("Arm")
+    md = read_model_description(str(path))
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    vrs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path), unzipdir=str(tmp_path / "u")),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="state")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    t = 0.0
+    while t < 20.0:
+        s.doStep(currentCommunicationPoint=t, communicationStepSize=1.0)
+        t += 1.0
+    state = s.getFMUstate()
+    serialized = s.serializeFMUstate(state)
+    s.freeFMUstate(state)
+
+    def run_on(t):
+        while t < 60.0:
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=1.0)
+            t += 1.0
+        return s.getReal(vrs)
+
+    first = run_on(20.0)
+    restored = s.deSerializeFMUstate(serialized)
+    s.setFMUstate(restored)
+    s.freeFMUstate(restored)
+    assert run_on(20.0) == first, "the system goes on from the restored state as it did the first time"
+    s.terminate()
+    s.freeInstance()
+
+
+def test_a_container_of_foreign_fmus_takes_a_shorter_last_step_where_the_hosts_is_no_multiple(
+        integrator, tmp_path):  # noqa: F811 (fixture)
+    """Two of tests/foreign's integrators in a chain, inside steps of 0.1 s, stepped by a host at
+    0.25 s: each host step is 0.1, 0.1 and 0.05 s inside, never longer than 0.1 s."""
+    ssd = system(tmp_path, integrator)
+    container = tmp_path / "Two.fmu"
+    run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(container), "--model-identifier", "Two")
+    assert run.returncode == 0, run.stderr
+    assert validate_fmu(str(container)) == []
+    result = fmpy.simulate_fmu(str(container), output_interval=0.25, stop_time=1.0)
+    assert result["a.steps"][-1] == 12, "three inner steps per host step"
+    inner = [0.1, 0.1, 0.05] * 4
+    a = b = 0.0
+    for h in inner:  # Jacobi: b takes a's output from the start of each step
+        a, b = a + 2.0 * 1.0 * h, b + 2.0 * a * h
+    assert result["a.x"][-1] == pytest.approx(a, rel=1e-12)
+    assert result["b.x"][-1] == pytest.approx(b, rel=1e-12)
+    assert "b.u" not in result.dtype.names, "a connected input is the system's own"
+    md = read_model_description(str(container))
+    assert {v.name for v in md.modelVariables if v.causality == "input"} == {"a.u"}
+    assert {v.name for v in md.modelVariables if v.causality == "parameter"} == {"a.k", "b.k"}
+
+
+def test_the_container_command_refuses_what_it_cannot_make_naming_it(integrator, tmp_path):  # noqa: F811
+    ssd = system(tmp_path, integrator)
+    run = lisa_acq("container", str(ssd), "--out", str(tmp_path / "x.fmu"))
+    assert run.returncode != 0 and "--step" in run.stderr, run.stderr
+    run = lisa_acq("container", str(ssd), "--step", "0.1", "--model-identifier", "1x", "--out", str(tmp_path / "x.fmu"))
+    assert run.returncode != 0 and "C identifier" in run.stderr, run.stderr
+    run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(ssd))
+    assert run.returncode != 0 and "reads" in run.stderr, run.stderr
+    assert not (tmp_path / "x.fmu").exists()
+
+
+def test_a_container_whose_description_was_edited_is_refused_at_instantiation(tmp_path):
+    import zipfile
+    edited = tmp_path / "Arm.fmu"
+    with zipfile.ZipFile(fmu_path("Arm")) as src, zipfile.ZipFile(edited, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "resources/container.json":
+                data = data.replace(b'"step": 0.0025', b'"step": 0.25')
+            dst.writestr(item, data)
+    run = lisa_acq("simulate", str(edited), "--trace", str(tmp_path / "t.csv"), "--step", "1")
+    assert run.returncode != 0
+    assert "not the digest of its contents" in run.stderr, run.stderr
