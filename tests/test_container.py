@@ -53,6 +53,8 @@ def test_every_packaged_container_is_valid_for_fmpy(name, version):
     assert float(md.defaultExperiment.stepSize) == SystemFile(SYSTEM_OF[name]).step, "the system's step is the container's"
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     assert len(outputs) > 10 and all("." in n for n in outputs), "every output is <component>.<variable>"
+    units = {v.name: v.unit for v in md.modelVariables}
+    assert "rad" in units.values() and "rad" in {u.name for u in md.unitDefinitions}, "units are carried over"
 
 
 @pytest.mark.parametrize("version", [2, 3])

@@ -102,6 +102,68 @@ pub struct Exposed {
     pub variable: String,
     /// The component variable's description, if it has one.
     pub description: Option<String>,
+    /// Its unit (a Real's), one of [`Description::units`].
+    pub unit: Option<String>,
+    /// Its display unit, one of its unit's.
+    pub display_unit: Option<String>,
+}
+
+/// A unit one of the container's variables has, as its component defines it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnitDefinition {
+    /// Its name.
+    pub name: String,
+    /// Its SI exponents (kg, m, s, A, K, mol, cd, rad), factor and offset, if defined.
+    pub base: Option<([i32; 8], f64, f64)>,
+    /// Its display units: name, factor and offset (FMI 3.0's inverse ones are left out).
+    pub display: Vec<(String, f64, f64)>,
+}
+
+impl UnitDefinition {
+    fn of(u: &model_description::Unit) -> UnitDefinition {
+        UnitDefinition {
+            name: u.name.clone(),
+            base: u.base_unit.as_ref().map(|b| ([b.kg, b.m, b.s, b.a, b.k, b.mol, b.cd, b.rad], b.factor, b.offset)),
+            display: u
+                .display_units
+                .iter()
+                .filter(|d| !d.inverse)
+                .map(|d| (d.name.clone(), d.factor, d.offset))
+                .collect(),
+        }
+    }
+
+    fn xml(&self) -> String {
+        let esc = |t: &str| quick_xml::escape::escape(t).into_owned();
+        let mut x = format!("    <Unit name=\"{}\">", esc(&self.name));
+        if let Some((e, factor, offset)) = &self.base {
+            x.push_str("<BaseUnit");
+            for (name, k) in ["kg", "m", "s", "A", "K", "mol", "cd", "rad"].iter().zip(e) {
+                if *k != 0 {
+                    let _ = write!(x, " {name}=\"{k}\"");
+                }
+            }
+            if *factor != 1.0 {
+                let _ = write!(x, " factor=\"{factor:?}\"");
+            }
+            if *offset != 0.0 {
+                let _ = write!(x, " offset=\"{offset:?}\"");
+            }
+            x.push_str("/>");
+        }
+        for (name, factor, offset) in &self.display {
+            let _ = write!(x, "<DisplayUnit name=\"{}\"", esc(name));
+            if *factor != 1.0 {
+                let _ = write!(x, " factor=\"{factor:?}\"");
+            }
+            if *offset != 0.0 {
+                let _ = write!(x, " offset=\"{offset:?}\"");
+            }
+            x.push_str("/>");
+        }
+        x.push_str("</Unit>\n");
+        x
+    }
 }
 
 /// Everything a container knows of the system it runs beyond the system file itself.
@@ -127,6 +189,8 @@ pub struct Description {
     pub can_serialize_state: bool,
     /// The container's variables, by value reference.
     pub variables: Vec<Exposed>,
+    /// The units of its variables.
+    pub units: Vec<UnitDefinition>,
 }
 
 /// A description made from a system, and what of the system it leaves out.
@@ -167,14 +231,41 @@ fn start_of(t: BaseType, value: Option<Value>) -> Option<Start> {
     })
 }
 
-/// The description of a component variable, read from its FMU's model description.
-fn described(fmu: &master::Fmu, name: &str) -> Option<String> {
-    match &fmu.description {
-        master::fmu::Description::Fmi2(md) => md.variable(name).and_then(|v| v.description.clone()),
-        master::fmu::Description::Fmi3(md) => {
-            md.variables.iter().find(|v| v.name == name).and_then(|v| v.description.clone())
+/// What a component variable's model description says of it beyond its declaration: its
+/// description, its unit with the unit's definition, and its display unit.
+struct Said<'a> {
+    description: Option<String>,
+    unit: Option<(String, Option<&'a model_description::Unit>)>,
+    display_unit: Option<String>,
+}
+
+fn said<'a>(fmu: &'a master::Fmu, name: &str) -> Said<'a> {
+    let (description, unit, display_unit, units) = match &fmu.description {
+        master::fmu::Description::Fmi2(md) => {
+            let v = md.variable(name);
+            let units = md.unit_definitions.as_ref().map_or(&[][..], |u| &u.units[..]);
+            (
+                v.and_then(|v| v.description.clone()),
+                v.and_then(|v| v.unit()).map(str::to_string),
+                v.and_then(|v| v.real.as_ref()).and_then(|r| r.display_unit.clone()),
+                units,
+            )
         }
-    }
+        master::fmu::Description::Fmi3(md) => {
+            let v = md.variables.iter().find(|v| v.name == name);
+            (
+                v.and_then(|v| v.description.clone()),
+                v.and_then(|v| v.unit.clone()),
+                v.and_then(|v| v.display_unit.clone()),
+                &md.unit_definitions[..],
+            )
+        }
+    };
+    let unit = unit.map(|u| {
+        let defined = units.iter().find(|d| d.name == u);
+        (u, defined)
+    });
+    Said { description, unit, display_unit }
 }
 
 impl Description {
@@ -194,7 +285,7 @@ impl Description {
             .iter()
             .map(|c| (c.to.component, c.to.base_type.reference_space(), c.to.value_reference))
             .collect();
-        let (mut variables, mut left_out) = (Vec::new(), Vec::new());
+        let (mut variables, mut left_out, mut units) = (Vec::new(), Vec::new(), Vec::new());
         for (ci, c) in system.components.iter().enumerate() {
             // One container variable per component variable: an alias (one value reference and
             // type under another name) would be a second name for the same value.
@@ -211,19 +302,40 @@ impl Description {
                     continue;
                 }
                 match expose(&path, d, variables.len() as u32) {
-                    Ok(info) => variables.push(Exposed {
-                        start: if d.causality == Causality::Output {
-                            None
-                        } else {
-                            Some(start_of(info.base_type, system.parameter(&path)?).ok_or_else(|| {
-                                Error::Invalid(format!("{path}: its start value is not a {}", info.base_type))
-                            })?)
-                        },
-                        info,
-                        component: c.name.clone(),
-                        variable: d.name.clone(),
-                        description: described(&c.fmu, &d.name),
-                    }),
+                    Ok(info) => {
+                        let said = said(&c.fmu, &d.name);
+                        let real = info.base_type == BaseType::Real;
+                        let (unit, display_unit) =
+                            match said.unit.filter(|_| real) {
+                                Some((name, definition)) => {
+                                    let definition = definition.map(UnitDefinition::of).unwrap_or_else(|| {
+                                        UnitDefinition { name: name.clone(), base: None, display: Vec::new() }
+                                    });
+                                    let display =
+                                        said.display_unit.filter(|d| definition.display.iter().any(|x| x.0 == *d));
+                                    if !units.iter().any(|u: &UnitDefinition| u.name == name) {
+                                        units.push(definition);
+                                    }
+                                    (Some(name), display)
+                                }
+                                None => (None, None),
+                            };
+                        variables.push(Exposed {
+                            start: if d.causality == Causality::Output {
+                                None
+                            } else {
+                                Some(start_of(info.base_type, system.parameter(&path)?).ok_or_else(|| {
+                                    Error::Invalid(format!("{path}: its start value is not a {}", info.base_type))
+                                })?)
+                            },
+                            info,
+                            component: c.name.clone(),
+                            variable: d.name.clone(),
+                            description: said.description,
+                            unit,
+                            display_unit,
+                        })
+                    }
                     Err(why) => left_out.push(format!("{path}: {why}")),
                 }
             }
@@ -239,6 +351,7 @@ impl Description {
             stop_time: system.stop_time,
             can_serialize_state: system.components.iter().all(|c| c.fmu.description.can_serialize_state()),
             variables,
+            units,
         };
         description.guid = description.digest();
         description.check()?;
@@ -301,6 +414,14 @@ impl Description {
             }
             if *name != format!("{}.{}", v.component, v.variable) || !names.insert(name.clone()) {
                 return bad(format!("variable {i}: its name is used twice or does not name its component variable"));
+            }
+            if let Some(u) = &v.unit {
+                let Some(defined) = self.units.iter().find(|d| d.name == *u) else {
+                    return bad(format!("variable {i}: its unit is not one of the description's"));
+                };
+                if v.display_unit.as_ref().is_some_and(|d| !defined.display.iter().any(|x| x.0 == *d)) {
+                    return bad(format!("variable {i}: its display unit is not one of its unit's"));
+                }
             }
             if v.info.fmi3 != Fmi3Role::Same || v.info.base_type == BaseType::Enumeration {
                 return bad(format!("variable {i}: only FMI 2.0's Real, Integer, Boolean and String are exposed"));
@@ -372,6 +493,13 @@ impl Description {
                 esc(&what)
             ),
         };
+        if !self.units.is_empty() {
+            x.push_str("  <UnitDefinitions>\n");
+            for u in &self.units {
+                x.push_str(&u.xml());
+            }
+            x.push_str("  </UnitDefinitions>\n");
+        }
         x.push_str("  <LogCategories>\n");
         for c in LOG_CATEGORIES {
             let _ = writeln!(x, "    <Category name=\"{c}\"/>");
@@ -526,6 +654,12 @@ fn variable_xml(v: &Exposed, standard: Standard) -> String {
         let _ = write!(attributes, " description=\"{}\"", esc(d));
     }
     let mut typed = String::new();
+    if let Some(u) = &v.unit {
+        let _ = write!(typed, " unit=\"{}\"", esc(u));
+    }
+    if let Some(d) = &v.display_unit {
+        let _ = write!(typed, " displayUnit=\"{}\"", esc(d));
+    }
     if matches!(i.base_type, BaseType::Real | BaseType::Integer) {
         let bound = |x: f64| if i.base_type == BaseType::Integer { format!("{}", x as i64) } else { format!("{x:?}") };
         if i.min.is_finite() {
@@ -577,4 +711,142 @@ fn variable_xml(v: &Exposed, standard: Standard) -> String {
 fn is_c_identifier(s: &str) -> bool {
     let mut c = s.chars();
     c.next().is_some_and(|f| f.is_ascii_alphabetic() || f == '_') && c.all(|x| x.is_ascii_alphanumeric() || x == '_')
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A description of two components' variables: a Real output with a unit and an Integer
+    /// parameter.
+    fn sample() -> Description {
+        let info = |name: &str, vr, base_type, causality, variability, initial, (min, max)| VariableInfo {
+            name: Cow::Owned(name.to_string()),
+            value_reference: vr,
+            base_type,
+            causality,
+            variability,
+            initial,
+            min,
+            max,
+            fmi3: Fmi3Role::Same,
+        };
+        let mut d = Description {
+            format: FORMAT,
+            model_identifier: "Pair".into(),
+            guid: String::new(),
+            system: "pair".into(),
+            step: 0.0025,
+            coupling: Coupling::default(),
+            start_time: 0.0,
+            stop_time: Some(10.0),
+            can_serialize_state: true,
+            variables: vec![
+                Exposed {
+                    info: info(
+                        "a.y",
+                        0,
+                        BaseType::Real,
+                        Causality::Output,
+                        Variability::Continuous,
+                        Some(Initial::Calculated),
+                        (f64::NEG_INFINITY, f64::INFINITY),
+                    ),
+                    start: None,
+                    component: "a".into(),
+                    variable: "y".into(),
+                    description: Some("an angle & more".into()),
+                    unit: Some("rad".into()),
+                    display_unit: Some("urad".into()),
+                },
+                Exposed {
+                    info: info(
+                        "b.n",
+                        1,
+                        BaseType::Integer,
+                        Causality::Parameter,
+                        Variability::Fixed,
+                        Some(Initial::Exact),
+                        (1.0, 10.0),
+                    ),
+                    start: Some(Start::Integer(3)),
+                    component: "b".into(),
+                    variable: "n".into(),
+                    description: None,
+                    unit: None,
+                    display_unit: None,
+                },
+            ],
+            units: vec![UnitDefinition {
+                name: "rad".into(),
+                base: Some(([0, 0, 0, 0, 0, 0, 0, 1], 1.0, 0.0)),
+                display: vec![("urad".into(), 1e6, 0.0)],
+            }],
+        };
+        d.guid = d.digest();
+        d
+    }
+
+    fn written(d: &Description) -> tempfile::TempDir {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join(DESCRIPTION), d.to_json()).unwrap();
+        dir
+    }
+
+    #[test]
+    fn a_description_reads_back_as_written() {
+        let d = sample();
+        assert_eq!(Description::read(written(&d).path()).unwrap(), d);
+    }
+
+    #[test]
+    fn a_description_edited_or_inconsistent_is_refused_naming_why() {
+        let mut edited = sample();
+        edited.step = 0.25;
+        let e = Description::read(written(&edited).path()).unwrap_err().to_string();
+        assert!(e.contains("not the digest of its contents"), "{e}");
+        let resealed = |change: &dyn Fn(&mut Description)| {
+            let mut d = sample();
+            change(&mut d);
+            d.guid = d.digest();
+            Description::read(written(&d).path()).unwrap_err().to_string()
+        };
+        assert!(resealed(&|d| d.variables[1].info.value_reference = 7).contains("value reference 7"));
+        assert!(resealed(&|d| d.variables[1].start = Some(Start::Integer(11))).contains("outside its bounds"));
+        assert!(resealed(&|d| d.variables[1].start = None).contains("start is missing"));
+        assert!(resealed(&|d| d.units.clear()).contains("unit is not one of"));
+        assert!(resealed(&|d| d.variables[0].info.name = "b.n".into()).contains("used twice"));
+        assert!(resealed(&|d| d.format = 2).contains("format 2"));
+    }
+
+    #[test]
+    fn a_file_that_is_no_description_is_refused_naming_the_file_not_echoing_it() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join(DESCRIPTION), "\u{1b}[31m not json").unwrap();
+        let e = Description::read(dir.path()).unwrap_err().to_string();
+        assert!(e.contains(DESCRIPTION) && !e.contains('\u{1b}'), "{e}");
+    }
+
+    #[test]
+    fn the_model_descriptions_keep_every_rule_of_both_standards() {
+        let d = sample();
+        let platform = "<Platform binaries=\"linux64\"/>";
+        let md =
+            model_description::ModelDescription::parse_checked(&d.model_description(Standard::Fmi2, platform)).unwrap();
+        assert_eq!(md.guid, d.guid);
+        assert_eq!(md.variable("a.y").and_then(|v| v.unit()), Some("rad"));
+        let md3 =
+            model_description::fmi3::ModelDescription::parse_checked(&d.model_description(Standard::Fmi3, platform))
+                .unwrap();
+        assert_eq!(md3.instantiation_token, d.guid);
+        assert_eq!(md3.variables.len(), 3, "the two and the independent variable time");
+    }
+
+    #[test]
+    fn the_interface_is_the_variables_in_order() {
+        let i = sample().interface();
+        assert_eq!(i.table.len(), 2);
+        assert_eq!(i.table[1].name, "b.n");
+        assert_eq!(i.log_categories.len(), LOG_CATEGORIES.len());
+    }
 }
