@@ -199,7 +199,6 @@ pub enum Fmi2 {}
 
 impl Abi for Fmi2 {
     const STANDARD: &'static str = "FMI 2.0";
-    const HANDLE_TAG: u64 = 0x4c49_5341_2d41_4351; // "LISA-ACQ"
     const STATE_MAGIC: &'static [u8; 8] = b"LISAACQS";
     const STATE_FORMAT: u32 = 1;
     const ARRAYS: bool = false;

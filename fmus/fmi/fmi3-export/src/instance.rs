@@ -183,7 +183,6 @@ pub enum Fmi3 {}
 
 impl Abi for Fmi3 {
     const STANDARD: &'static str = "FMI 3.0";
-    const HANDLE_TAG: u64 = 0x4c49_5341_2d41_4333; // "LISA-AC3"
     const STATE_MAGIC: &'static [u8; 8] = b"LISAACQ3";
     const STATE_FORMAT: u32 = 1;
     const ARRAYS: bool = true;

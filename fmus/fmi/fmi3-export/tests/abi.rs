@@ -384,3 +384,27 @@ fn a_second_thread_in_the_same_instance_gets_an_error_not_a_crash() {
     assert!((get(c as Fmi3Instance, TIME) - steps as f64 * 0.01).abs() < 1e-9);
     unsafe { fmi3FreeInstance(c as Fmi3Instance) };
 }
+
+#[test]
+fn freed_twice_freed_and_other_interface_instances_are_refused_unread() {
+    let log = Log::default();
+    let c = initialized(&log, &[]);
+    // An FMI 3.0 instance through the FMI 2.0 functions of the same library, freeing included.
+    let f = common::library().functions;
+    unsafe {
+        assert_eq!((f.do_step)(c, 0.0, 1.0, 0), fmi2_export::ffi::status::ERROR);
+        (f.free_instance)(c);
+    }
+    assert_eq!(step(c, 0.0, 1.0).0, status::OK, "still a live FMI 3.0 instance");
+    unsafe { fmi3FreeInstance(c) };
+    assert_eq!(step(c, 1.0, 1.0).0, status::ERROR);
+    assert_eq!(unsafe { fmi3Reset(c) }, status::ERROR);
+    unsafe { fmi3FreeInstance(c) };
+    // Pointers never handed out.
+    let mut junk = [0u64; 64];
+    for p in [0x10 as Fmi3Instance, junk.as_mut_ptr() as Fmi3Instance] {
+        assert_eq!(step(p, 0.0, 1.0).0, status::ERROR);
+        unsafe { fmi3FreeInstance(p) };
+    }
+    assert_eq!(junk, [0u64; 64]);
+}

@@ -1,7 +1,8 @@
 //! The bodies of the functions both standards have, generic over the model and the ABI; each ABI
 //! crate's `extern "C"` symbols are these with its own C types and function names.
 //!
-//! Every function goes through [`guarded`], which rejects unknown instance pointers, checks the
+//! Every function goes through [`guarded`], which rejects instance pointers that are not live
+//! instances of this model and ABI in this library's registry (never reading through them), checks the
 //! call against the state machine, and turns a model error or a panic into a logged error, so no
 //! panic ever unwinds into the importer.
 //!
@@ -73,19 +74,18 @@ pub fn guarded<M: Model, A: Abi>(
     }
 }
 
-/// [`guarded`] on the instance behind the pointer `c`.
+/// [`guarded`] on the instance behind the pointer `c`, if it is a live one of this model and ABI.
 ///
 /// # Safety
-/// `c` is NULL or an instance of this model made through ABI `A` (the module's contract).
+/// None on `c`, which the registry checks; the body's own pointer arguments as the
+/// [module's contract](self) says.
 pub unsafe fn with_instance<M: Model, A: Abi>(
     c: Ptr,
     call: A::Call,
     body: impl FnOnce(&mut Instance<M, A>) -> Result<Status, String>,
 ) -> Status {
-    // SAFETY: `c` is NULL or an instance of this model (this function's contract); `from_ptr`
-    // refuses a pointer whose tag is not this model's and ABI's.
-    let handle = unsafe { Handle::<M, A>::from_ptr(c) };
-    guarded(handle, call, body)
+    let lease = Handle::<M, A>::lease(c);
+    guarded(lease.as_deref(), call, body)
 }
 
 /// A value-reference count, refused before anything is read or allocated when it exceeds the
@@ -209,7 +209,7 @@ pub fn new_instance<M: Model, A: Abi>(
 ) -> Ptr {
     let handle = Handle::<M, A>::new(logger, logging_on, vars, resources);
     handle.enter().expect("a new instance is free").debug(|| call.name().to_string());
-    Box::into_raw(Box::new(handle)) as Ptr
+    handle.register()
 }
 
 /// Whether ABI `A` has the variable: the variables of FMI 3.0 alone are not FMI 2.0's.
@@ -498,45 +498,33 @@ pub unsafe fn string(info: &VariableInfo, x: *const c_char) -> Result<String, St
 }
 
 /// The body of the functions that free an instance (fmi2FreeInstance, fmi3FreeInstance), with the
-/// FMU states it still holds.
+/// FMU states it still holds. A pointer that is not a live instance (freed already, another
+/// model's, made up) is ignored: the function returns nothing to refuse with. An instance another
+/// thread is inside a call on is freed for every later call at once, and its memory goes when
+/// that call leaves.
 ///
 /// # Safety
-/// `c` as the [module's contract](self) says.
+/// None on `c`, which the registry checks.
 pub unsafe fn free_instance<M: Model, A: Abi>(c: Ptr, call: A::Call) {
-    let mut free = false;
-    let body = |inst: &mut Instance<M, A>| {
-        // States not freed by the importer go with their instance.
-        for s in inst.states.drain() {
-            // SAFETY: every recorded state came from Box::into_raw in `store` and is freed once,
-            // here or in `free_fmu_state`, which removes it from the record.
-            drop(unsafe { Box::from_raw(s as *mut Snapshot<M, A>) });
-        }
-        // Retired while this call still holds the instance: a call arriving from now on is
-        // refused without entering.
-        // SAFETY: `c` was just found live by `guarded`.
-        if let Some(handle) = unsafe { Handle::<M, A>::from_ptr(c) } {
-            handle.retire();
-        }
-        free = true;
-        Ok(status::OK)
+    let Some(lease) = Handle::<M, A>::lease(c) else {
+        return;
     };
-    // SAFETY: `c` as this function's contract says.
-    unsafe { with_instance::<M, A>(c, call, body) };
-    if free {
-        // SAFETY: `c` came from Box::into_raw in `new_instance` and was just checked to be live.
-        let handle = unsafe { &*(c as *const Handle<M, A>) };
-        // A call that found the instance live before it was retired may have entered since: the
-        // memory goes only once no call is inside, and the flag is then kept, so none enters.
-        let entered = loop {
-            match handle.enter() {
-                Some(e) => break e,
-                None => std::hint::spin_loop(),
-            }
-        };
-        std::mem::forget(entered);
-        // SAFETY: as above; no other call is inside or can enter, and this is the last use.
-        let handle = unsafe { Box::from_raw(c as *mut Handle<M, A>) };
-        let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
+    if lease.free()
+        && let Some(inst) = lease.enter()
+    {
+        inst.debug(|| call.name().to_string());
+    }
+    // The memory (the instance, its model, its FMU states) goes with the last lease: this one,
+    // or that of the call inside.
+    drop(lease);
+}
+
+/// Releases the FMU states an instance still holds, when it goes.
+pub(crate) fn free_states<M: Model, A: Abi>(states: &mut std::collections::HashSet<usize>) {
+    for s in states.drain() {
+        // SAFETY: every recorded state came from Box::into_raw in `store` and is freed once,
+        // here or in `free_fmu_state`, which removes it from the record.
+        drop(unsafe { Box::from_raw(s as *mut Snapshot<M, A>) });
     }
 }
 
@@ -910,7 +898,6 @@ pub unsafe fn unsupported<M: Model, A: Abi>(c: Ptr, call: A::Call, why: impl FnO
 /// # Safety
 /// `c` as the [module's contract](self) says.
 pub unsafe fn interface_has<M: Model, A: Abi>(c: Ptr, test: impl FnOnce(&Interface) -> bool) -> bool {
-    // SAFETY: `c` as this function's contract says; `from_ptr` refuses a pointer of another ABI.
-    let handle = unsafe { Handle::<M, A>::from_ptr(c) };
-    handle.and_then(|h| h.enter()).is_some_and(|inst| test(inst.core.vars.interface()))
+    let lease = Handle::<M, A>::lease(c);
+    lease.as_deref().and_then(|h| h.enter()).is_some_and(|inst| test(inst.core.vars.interface()))
 }

@@ -1,14 +1,19 @@
 //! One FMU instance, whichever standard's ABI it was made by: the traits an ABI fills in (its
 //! states, functions and logger), the serializable core (everything an FMU state snapshot
-//! holds), the handle behind the C pointer with its busy guard, and the logger.
+//! holds), the handle behind the C pointer with its busy guard, the registry of live handles,
+//! and the logger.
 
 use crate::{BaseType, Causality, Model, Variables};
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
+use std::any::TypeId;
 use std::cell::UnsafeCell;
-use std::collections::HashSet;
+use std::collections::{BTreeMap, HashSet};
 use std::ffi::CString;
 use std::fmt::Debug;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ptr::NonNull;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// A status as both standards number it (`fmi2Status`, `fmi3Status`: a C `int`/`enum` with the
 /// same values for OK to Fatal).
@@ -80,9 +85,6 @@ pub trait Log: Clone + 'static {
 pub trait Abi: 'static {
     /// The standard, for messages: "FMI 2.0".
     const STANDARD: &'static str;
-    /// The tag of a live handle made by this ABI: a handle of the other ABI (or of nothing) is
-    /// refused by [`Handle::from_ptr`].
-    const HANDLE_TAG: u64;
     /// First bytes of a state this ABI serializes.
     const STATE_MAGIC: &'static [u8; 8];
     /// Version of this ABI's serialized layout.
@@ -270,15 +272,77 @@ pub const CATEGORY_WARNING: &str = "logStatusWarning";
 /// [`Handle::enter`], which lets one thread in at a time: the standards forbid concurrent calls on
 /// one instance, and a second thread gets an error instead of a data race.
 ///
-/// `repr(C)` puts the tag first whatever the ABI, so [`Handle::from_ptr`] reads it at the same
-/// place in a handle of either ABI and refuses the other's.
-#[repr(C)]
+/// A handle is reached from a C pointer only through [`Handle::lease`], which finds it in this
+/// library's registry of live handles first: a pointer that is not there is never dereferenced.
 pub struct Handle<M: Model, A: Abi> {
-    magic: AtomicU64,
     busy: AtomicBool,
     /// The logger, usable without entering the instance.
     pub logger: A::Logger,
     instance: UnsafeCell<Instance<M, A>>,
+}
+
+/// A handle this library handed out and has not released.
+struct Registered {
+    /// The handle's type, `Handle<M, A>`: one model's and one ABI's. Another model's handle (in
+    /// the same library: a test binary, or a library exporting both ABIs) is not one of ours.
+    kind: TypeId,
+    /// The leases held now: the calls inside.
+    leases: usize,
+    /// The importer freed the instance; its memory goes when the last lease does.
+    freed: bool,
+}
+
+/// The handles live in this library, by address. A static of the export core is one per shared
+/// library (each FMU binary links its own copy), so a handle of another FMU's binary, whatever
+/// its model or ABI, is simply absent; one freed is removed before its memory goes.
+///
+/// An address freed and then handed out again by the allocator for a new instance of the same
+/// model names that new instance: a stale pointer then reaches a live instance of the right type,
+/// which is wrong but not unsound.
+static LIVE: Mutex<BTreeMap<usize, Registered>> = Mutex::new(BTreeMap::new());
+
+fn live() -> MutexGuard<'static, BTreeMap<usize, Registered>> {
+    // No code panics while holding the lock, so a poisoned map is still consistent.
+    LIVE.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// One call's hold on a live handle: while it exists the handle's memory stays, even if the
+/// instance is freed meanwhile (by another thread); the last lease of a freed handle releases it.
+pub struct Lease<M: Model, A: Abi> {
+    handle: NonNull<Handle<M, A>>,
+}
+
+impl<M: Model, A: Abi> std::ops::Deref for Lease<M, A> {
+    type Target = Handle<M, A>;
+    fn deref(&self) -> &Handle<M, A> {
+        // SAFETY: the registry counts this lease, and a handle is released only once its count
+        // is zero, so the allocation made in `register` is alive.
+        unsafe { self.handle.as_ref() }
+    }
+}
+
+impl<M: Model, A: Abi> Drop for Lease<M, A> {
+    fn drop(&mut self) {
+        let key = self.handle.as_ptr() as usize;
+        let last = {
+            let mut live = live();
+            let entry = live.get_mut(&key).expect("a leased handle is registered");
+            entry.leases -= 1;
+            let last = entry.leases == 0 && entry.freed;
+            if last {
+                live.remove(&key);
+            }
+            last
+        };
+        if last {
+            // SAFETY: the handle came from Box::into_raw in `register`; it is no longer in the
+            // registry and this was its last lease, so nothing can reach it and this is its
+            // only release.
+            let handle = unsafe { Box::from_raw(self.handle.as_ptr()) };
+            // A model's drop that panics must not unwind into the importer.
+            let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
+        }
+    }
 }
 
 /// Exclusive access to an instance for the duration of one call.
@@ -312,23 +376,29 @@ impl<M: Model, A: Abi> Handle<M, A> {
     /// logging on or off in every category.
     pub fn new(logger: A::Logger, logging_on: bool, vars: M::Variables, resources: Option<std::path::PathBuf>) -> Self {
         Handle {
-            magic: AtomicU64::new(A::HANDLE_TAG),
             busy: AtomicBool::new(false),
             instance: UnsafeCell::new(Instance::new(logger.clone(), logging_on, vars, resources)),
             logger,
         }
     }
 
-    /// The handle behind a component pointer, or `None` for NULL or a pointer that is not a live
-    /// instance of this model.
-    ///
-    /// # Safety
-    /// `c` must be NULL or a pointer returned by this model's instantiation function.
-    pub unsafe fn from_ptr<'a>(c: *mut std::ffi::c_void) -> Option<&'a Self> {
-        // SAFETY: `c` is NULL or a Handle this model made (this function's contract); the tag is
-        // then read to refuse one that was retired or made by the other ABI.
-        let handle = unsafe { (c as *const Self).as_ref() }?;
-        (handle.magic.load(Ordering::Acquire) == A::HANDLE_TAG).then_some(handle)
+    /// The pointer the importer gets for this handle, recorded as live.
+    pub fn register(self) -> *mut std::ffi::c_void {
+        let p = Box::into_raw(Box::new(self));
+        let entry = Registered { kind: TypeId::of::<Self>(), leases: 0, freed: false };
+        live().insert(p as usize, entry);
+        p.cast()
+    }
+
+    /// A lease on the handle behind a component pointer, or `None` for NULL, a pointer this
+    /// library did not hand out, one of another model or ABI, or one freed. Nothing behind the
+    /// pointer is read before the registry says it is a live handle of this type.
+    pub fn lease(c: *mut std::ffi::c_void) -> Option<Lease<M, A>> {
+        let handle = NonNull::new(c.cast())?;
+        let mut live = live();
+        let entry = live.get_mut(&(c as usize)).filter(|e| e.kind == TypeId::of::<Self>() && !e.freed)?;
+        entry.leases += 1;
+        Some(Lease { handle })
     }
 
     /// The instance, if no other thread is inside a call on it.
@@ -342,10 +412,16 @@ impl<M: Model, A: Abi> Handle<M, A> {
             None
         }
     }
+}
 
-    /// Marks the handle dead so a later call through a dangling pointer is more likely refused.
-    pub fn retire(&self) {
-        self.magic.store(0, Ordering::Release);
+impl<M: Model, A: Abi> Lease<M, A> {
+    /// Frees the instance for every call from now on: no new lease is given, and the memory goes
+    /// when the last lease held (this one, or that of a call still inside on another thread) is
+    /// dropped. False if it was freed already (by another thread since this lease was taken).
+    pub fn free(&self) -> bool {
+        let mut live = live();
+        let entry = live.get_mut(&(self.handle.as_ptr() as usize)).expect("a leased handle is registered");
+        !std::mem::replace(&mut entry.freed, true)
     }
 }
 
@@ -373,6 +449,13 @@ pub struct Instance<M: Model, A: Abi> {
     /// They are consumed by that step, so a master that stops setting them gets the zero-order
     /// hold, and are not part of the FMU state, which is taken at a communication point.
     pub input_rates: Vec<f64>,
+}
+
+impl<M: Model, A: Abi> Drop for Instance<M, A> {
+    fn drop(&mut self) {
+        // States the importer did not free go with their instance.
+        crate::calls::free_states::<M, A>(&mut self.states);
+    }
 }
 
 impl<M: Model, A: Abi> Instance<M, A> {

@@ -6,7 +6,7 @@
 macro_rules! one_output_variables {
     ($identifier:literal, $guid:literal, [$($category:literal),*]) => {
         #[derive(Default, Clone, serde::Serialize, serde::Deserialize)]
-        struct Vars {
+        pub(crate) struct Vars {
             y: f64,
         }
 
