@@ -286,8 +286,8 @@ pub(crate) enum Command {
         /// Simulated time of the master comparison [s] (fmpy's Python loop runs a tenth of it)
         #[arg(long, default_value_t = 200.0, value_parser = seconds)]
         seconds: f64,
-        /// Communication step of the master comparison [s]
-        #[arg(long, default_value_t = 1e-3, value_parser = positive, allow_negative_numbers = true)]
+        /// Communication step of the master comparison [s], a whole number of nanoseconds
+        #[arg(long, default_value_t = 1e-3, value_parser = step, allow_negative_numbers = true)]
         step: f64,
         /// Python with fmpy and libcosimpy for the master comparison
         #[arg(long, default_value = "target/test-venv/bin/python")]
@@ -374,6 +374,13 @@ pub(crate) fn positive(text: &str) -> Result<f64, String> {
     Ok(x)
 }
 
+/// A communication step: a whole positive number of nanoseconds, the master's rule.
+pub(crate) fn step(text: &str) -> Result<f64, String> {
+    let x = finite(text)?;
+    master::step_ns(x, master::StepSource::Given).map_err(|e| e.to_string())?;
+    Ok(x)
+}
+
 /// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
 pub(crate) fn speed(text: &str) -> Result<f64, String> {
     use ifp_mirror_variables::{INTERFACE, vr};
@@ -436,8 +443,8 @@ pub(crate) struct MasterArgs {
     /// Ecos, so that the same file gives the same answer there
     #[arg(long)]
     pub(crate) input_derivatives: bool,
-    /// Communication step [s] [default: the file's]
-    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    /// Communication step [s], a whole number of nanoseconds [default: the file's]
+    #[arg(long, value_parser = step, allow_negative_numbers = true)]
     pub(crate) step: Option<f64>,
     /// Stop time [s] [default: the file's]
     #[arg(long, value_parser = finite, allow_negative_numbers = true)]

@@ -22,7 +22,7 @@ pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi, LongSteps};
 pub use coupling::Coupling;
 pub use error::{Error, Result, Within};
 pub use fmu::{Conformance, Declaration, Fmu, Standard};
-pub use master::{Master, Outcome};
+pub use master::{Master, Outcome, StepSource, step_ns};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;
 pub use system::{Setting, System, Variable, identity};

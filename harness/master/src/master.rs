@@ -62,21 +62,64 @@ pub enum Outcome {
     Ended(Ended),
 }
 
-impl<'s> Master<'s> {
-    /// A master stepping `system` by `step` [s] with `algorithm` (planned here, once).
-    pub fn new(system: &'s mut System, mut algorithm: Box<dyn Algorithm>, step: f64) -> Result<Master<'s>> {
-        if !(step > 0.0 && step.is_finite()) {
-            fail!(Run, "step size must be positive, got {step}");
+/// Where a communication step came from, for the message that refuses it.
+#[derive(Debug, Clone, Copy)]
+pub enum StepSource<'a> {
+    /// Given with the run: `--step`, or `step=` in Python.
+    Given,
+    /// The step size the file states (an FMU's DefaultExperiment, a system's
+    /// FixedStepAlgorithm annotation).
+    File(&'a std::path::Path),
+    /// Chosen by the program (a study's base step), described.
+    Program(&'a str),
+}
+
+impl std::fmt::Display for StepSource<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepSource::Given => write!(f, "given with --step (step= in Python)"),
+            StepSource::File(path) => write!(f, "the step size {} states", path.display()),
+            StepSource::Program(what) => write!(f, "{what}"),
         }
-        let whole_ns = |x: f64, what: &str| -> Result<i64> {
-            let ns = (x * 1e9).round();
-            if (ns * 1e-9 - x).abs() > 1e-15 * x.abs().max(1.0) || ns.abs() > 9e18 {
-                fail!(Run, "{what} {x} s is not a whole number of nanoseconds");
-            }
-            Ok(ns as i64)
+    }
+}
+
+/// `x` [s] as whole nanoseconds, the master's time quantum, if it is one up to the rounding of
+/// its decimal form (a millionth of a nanosecond up to 1 s, relative beyond) and fits the clock.
+fn whole_ns(x: f64) -> Option<i64> {
+    let ns = (x * 1e9).round();
+    (ns.is_finite() && ns.abs() <= 9e18 && (ns * 1e-9 - x).abs() <= 1e-15 * x.abs().max(1.0)).then_some(ns as i64)
+}
+
+/// The communication step `step` [s] in the master's quantum, or why it cannot be one, naming it
+/// and where it came from: the one rule for every step a run is given. A step must be a whole
+/// positive number of nanoseconds: one that rounds to 0 ns would make the clock stand still, and
+/// one between two would make every point drift from the step asked for.
+pub fn step_ns(step: f64, source: StepSource<'_>) -> Result<i64> {
+    match whole_ns(step) {
+        Some(ns) if ns > 0 && step > 0.0 => Ok(ns),
+        _ if !(step > 0.0 && step.is_finite()) => {
+            fail!(Run, "step size {step} s ({source}) is not a finite time greater than 0")
+        }
+        _ => fail!(
+            Run,
+            "step size {step:e} s ({source}) is not a whole positive number of nanoseconds, the master's time \
+             quantum (nearest: {} ns)",
+            (step * 1e9).round().min(9e18)
+        ),
+    }
+}
+
+impl<'s> Master<'s> {
+    /// A master stepping `system` by `step` [s] with `algorithm` (planned here, once). A caller
+    /// that knows where the step came from checks it with [`step_ns`] first, so that the
+    /// message names it; here it is checked again, as chosen by the program.
+    pub fn new(system: &'s mut System, mut algorithm: Box<dyn Algorithm>, step: f64) -> Result<Master<'s>> {
+        let step_ns = step_ns(step, StepSource::Program("given to the master"))?;
+        let start = system.start_time;
+        let Some(start_ns) = whole_ns(start) else {
+            fail!(Run, "start time {start} s is not a whole number of nanoseconds");
         };
-        let start_ns = whole_ns(system.start_time, "start time")?;
-        let step_ns = whole_ns(step, "step size")?;
         algorithm.plan(system)?;
         let clock = Clock { algorithm, start_ns, step_ns, now_ns: start_ns, steps: 0, limit_ns: i64::MAX, ended: None };
         Ok(Master { system, clock })
@@ -132,13 +175,15 @@ impl<'s> Master<'s> {
     }
 
     /// The number of steps from the start to the last communication point not beyond `stop`
-    /// (allowing for 1 ns of rounding in `stop`).
+    /// (allowing for 1 ns of rounding in `stop`, but for a step of 1 ns, where that would be a
+    /// step beyond it).
     pub fn steps_to(&self, stop: f64) -> u64 {
         let ns = (stop * 1e9).round() - self.clock.start_ns as f64;
         if ns.is_nan() || ns < 0.0 {
             return 0;
         }
-        ((ns + 1.0) / self.clock.step_ns as f64).floor().min(u64::MAX as f64) as u64
+        let slack = (self.clock.step_ns - 1).min(1) as f64;
+        ((ns + slack) / self.clock.step_ns as f64).floor().min(u64::MAX as f64) as u64
     }
 
     /// Sets the time the run ends at, which [`Master::initialize`] gives every FMU in
@@ -235,14 +280,13 @@ impl<'s> Master<'s> {
     /// a container does in each step of its host. `t` must be a whole number of nanoseconds at
     /// or after the current point.
     pub fn run_to(&mut self, t: f64, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
-        let ns = (t * 1e9).round();
-        if !(ns.is_finite() && ns.abs() < 9e18) || ((ns * 1e-9 - t).abs() > 1e-15 * t.abs().max(1.0)) {
+        let Some(ns) = whole_ns(t) else {
             fail!(Run, "time {t} s is not a whole number of nanoseconds");
-        }
-        if (ns as i64) < self.clock.now_ns {
+        };
+        if ns < self.clock.now_ns {
             fail!(Run, "time {t} s lies before the current point {} s", self.time());
         }
-        self.run_to_ns(ns as i64, observers)
+        self.run_to_ns(ns, observers)
     }
 
     fn run_to_ns(&mut self, limit: i64, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
@@ -343,6 +387,34 @@ pub(crate) mod tests {
             self.finished = true;
             Ok(())
         }
+    }
+
+    #[test]
+    fn a_step_that_is_not_a_whole_positive_number_of_nanoseconds_is_refused_naming_it() {
+        for step in [1e-300, 1e-16, 4e-10, 1.5e-9, 0.0, -1e-3, f64::NAN, f64::INFINITY] {
+            let mut s = empty(0.0);
+            let e = Master::new(&mut s, Jacobi::boxed(), step).err().unwrap_or_else(|| panic!("{step} accepted"));
+            assert!(e.to_string().starts_with("step size "), "{e}");
+        }
+        let e = step_ns(1e-16, StepSource::Given).unwrap_err().to_string();
+        assert!(e.contains("1e-16 s (given with --step (step= in Python))"), "{e}");
+        assert!(e.contains("nearest: 0 ns"), "{e}");
+        let e = step_ns(1e-300, StepSource::File(std::path::Path::new("x.fmu"))).unwrap_err().to_string();
+        assert!(e.contains("the step size x.fmu states"), "{e}");
+        assert_eq!(step_ns(0.0025, StepSource::Given).unwrap(), 2_500_000);
+        assert_eq!(step_ns(1e-9, StepSource::Given).unwrap(), 1);
+        assert_eq!(step_ns(7.0, StepSource::Given).unwrap(), 7_000_000_000);
+    }
+
+    #[test]
+    fn a_one_nanosecond_step_lands_on_the_integer_grid_without_drift() {
+        let mut s = empty(0.0);
+        let mut m = Master::new(&mut s, Jacobi::boxed(), 1e-9).unwrap();
+        let mut a = Count { seen: Vec::new(), stop_after: usize::MAX, finished: false };
+        assert_eq!(m.run_until(Some(1e-8), &mut [&mut a]).unwrap(), Outcome::StopTime);
+        let expected: Vec<f64> = (0..=10).map(|k| k as f64 / 1e9).collect();
+        assert_eq!(a.seen, expected);
+        assert_eq!(m.steps(), 10);
     }
 
     #[test]

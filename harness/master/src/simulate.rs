@@ -5,7 +5,7 @@
 use crate::coupling::Coupling;
 use crate::error::{Error, Result};
 use crate::trace::Sink;
-use crate::{Conformance, Master, Outcome, Progress, Setting, StopWhen, System, Trace};
+use crate::{Conformance, Master, Outcome, Progress, Setting, StepSource, StopWhen, System, Trace, step_ns};
 use std::path::{Path, PathBuf};
 
 /// What to simulate.
@@ -66,11 +66,22 @@ pub fn simulate<S: Sink>(
     o: &SimulationOptions,
     trace: impl FnOnce(&System, u64) -> Result<Trace<S>>,
 ) -> Result<Simulated<S>> {
+    // The step given is refused before any FMU is loaded, the file's once it is read.
+    if let Some(step) = o.step {
+        step_ns(step, StepSource::Given)?;
+    }
     let mut system = load(&o.path, &o.fmu_dirs, &o.settings, o.conformance)?;
     o.coupling.apply(&mut system);
-    let step = o.step.or(system.step_size).ok_or_else(|| {
-        Error::Run("no step size: the file states none; give one (--step, or step= in Python)".into())
-    })?;
+    let step = match o.step {
+        Some(step) => step,
+        None => {
+            let step = system.step_size.ok_or_else(|| {
+                Error::Run("no step size: the file states none; give one (--step, or step= in Python)".into())
+            })?;
+            step_ns(step, StepSource::File(&o.path))?;
+            step
+        }
+    };
     let stop = o.stop.or(system.stop_time).ok_or_else(|| {
         Error::Run("no stop time: the file states none; give one (--stop, or stop= in Python)".into())
     })?;

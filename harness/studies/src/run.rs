@@ -112,14 +112,24 @@ pub struct Acquisition {
 impl Prepared {
     /// Loads and configures `s.system`.
     pub fn new(s: &Setup) -> Result<Prepared> {
+        // The step given is refused before any FMU is loaded, the file's once it is read.
+        if let Some(step) = s.step {
+            master::step_ns(step, master::StepSource::Given)?;
+        }
         let mut system = System::load(&s.system, &s.fmu_dirs, &s.settings, s.conformance)?;
         s.coupling.apply(&mut system);
         let arms = arms(&system)?;
         let chosen = configure(&mut system, &arms, s.seed, s.as_written, s.sigma_n, &s.settings)?;
-        let step = s
-            .step
-            .or(system.step_size)
-            .ok_or_else(|| Error::Study("no step size: give --step or an OSP FixedStepAlgorithm annotation".into()))?;
+        let step = match s.step {
+            Some(step) => step,
+            None => {
+                let step = system.step_size.ok_or_else(|| {
+                    Error::Study("no step size: give --step or an OSP FixedStepAlgorithm annotation".into())
+                })?;
+                master::step_ns(step, master::StepSource::File(&s.system))?;
+                step
+            }
+        };
         let stop = s.stop.or(system.stop_time).unwrap_or(300.0);
         let (light_time, reorient_time) = delays(&system, &arms)?;
         Ok(Prepared { system, arms, chosen, step, stop, light_time, reorient_time, coupling: s.coupling, seed: s.seed })

@@ -222,3 +222,20 @@ fn a_second_thread_in_the_same_instance_gets_an_error_not_a_crash() {
     assert_eq!(s, status::OK);
     assert!((time - steps as f64 * 0.01).abs() < 1e-9, "{time}");
 }
+
+#[test]
+fn one_nanosecond_steps_from_an_integer_clock_are_taken_at_any_time() {
+    // A master counting whole nanoseconds hands over t_k = k / 1e9 s and h = t_(k+1) - t_k,
+    // which is 1e-9 s only up to the rounding of the two times (9.999999999999999e-10 at the
+    // third step from 0, further off at larger times).
+    for start_ns in [0i64, 1_000_000_000, 1_000_000_000_000] {
+        let mut i = instance("ns");
+        i.setup_experiment(start_ns as f64 / 1e9, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        for k in start_ns..start_ns + 20 {
+            let (t, next) = (k as f64 / 1e9, (k + 1) as f64 / 1e9);
+            i.do_step(t, next - t).unwrap_or_else(|e| panic!("step {k} ns: {e}"));
+        }
+    }
+}

@@ -600,7 +600,10 @@ pub fn advance<M: Model, A: Abi>(
     step: f64,
 ) -> Result<Stepped, String> {
     let core = &mut inst.core;
-    if !(step >= MIN_STEP && current + step <= MAX_TIME && current + step > current) {
+    // A master on an integer-nanosecond clock hands over a step of one nanosecond as the
+    // difference of two times, off from MIN_STEP by their rounding (a few ulps of the time).
+    let rounding = 4.0 * f64::EPSILON * (current.abs() + step.abs());
+    if !(step >= MIN_STEP - rounding && current + step <= MAX_TIME && current + step > current) {
         return Err(format!(
             "communicationStepSize {step} is not at least {MIN_STEP:e} s or ends beyond {MAX_TIME:e} s"
         ));
