@@ -69,6 +69,9 @@ pub struct Declaration {
     pub range: (f64, f64),
     /// The declared type it takes its attributes from (an enumeration's, for SSP connectors).
     pub declared_type: Option<String>,
+    /// An Enumeration's item values, the only values it takes (empty for the other types, and
+    /// for an Enumeration whose declared type is missing, which a lenient read lets through).
+    pub items: Vec<i64>,
     /// For one element of an array (`name[i,j]`): its place among the array's values, and how
     /// many values the array holds.
     pub element: Option<(u32, u32)>,
@@ -173,11 +176,20 @@ impl Declaration {
             shape,
             range: (bound(v.min, f64::NEG_INFINITY), bound(v.max, f64::INFINITY)),
             declared_type: v.declared_type.clone(),
+            items: match t {
+                Type::Enumeration64 => md
+                    .type_definitions
+                    .iter()
+                    .find(|d| Some(&d.name) == v.declared_type.as_ref())
+                    .map(|d| d.items.iter().map(|(_, value)| *value).collect())
+                    .unwrap_or_default(),
+                _ => Vec::new(),
+            },
             element: None,
         })
     }
 
-    fn of_fmi2(v: &ScalarVariable) -> Result<Declaration> {
+    fn of_fmi2(md: &ModelDescription, v: &ScalarVariable) -> Result<Declaration> {
         let t = match v.base_type()? {
             model_description::BaseType::Real => Type::Float64,
             model_description::BaseType::Integer => Type::Int32,
@@ -202,6 +214,17 @@ impl Declaration {
             shape: Vec::new(),
             range: v.range(),
             declared_type: v.enumeration.as_ref().and_then(|e| e.declared_type.clone()),
+            items: match (t, v.enumeration.as_ref().and_then(|e| e.declared_type.as_ref())) {
+                (Type::Enumeration32, Some(declared)) => md
+                    .type_definitions
+                    .iter()
+                    .flat_map(|d| &d.simple_types)
+                    .find(|d| &d.name == declared)
+                    .and_then(|d| d.enumeration.as_ref())
+                    .map(|e| e.items.iter().map(|i| i64::from(i.value)).collect())
+                    .unwrap_or_default(),
+                _ => Vec::new(),
+            },
             element: None,
         })
     }
@@ -291,7 +314,7 @@ impl Read {
         let variables = description
             .variables()
             .iter()
-            .map(Declaration::of_fmi2)
+            .map(|v| Declaration::of_fmi2(&description, v))
             .collect::<Result<Vec<_>>>()
             .within(|| shown)
             .map_err(Err)?;

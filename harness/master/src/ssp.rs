@@ -622,7 +622,18 @@ impl SystemFile {
                     component.name
                 ),
             };
+            // A set that gives one parameter twice means two systems to two readers.
+            let mut names = std::collections::HashSet::new();
             for p in &set.parameters.parameters {
+                if !names.insert(p.name.as_str()) {
+                    fail!(
+                        SystemFile,
+                        "component '{}': the parameter set {} gives '{}' twice; give each parameter once",
+                        component.name,
+                        binding.source.as_deref().map_or("inline in the system".to_string(), |s| format!("'{s}'")),
+                        p.name
+                    );
+                }
                 out.push((p.name.clone(), p.value().within(|| format!("component '{}'", component.name))?));
             }
         }
@@ -677,6 +688,24 @@ mod tests {
         assert_eq!(f.description.system.connections.connections[0].end_connector, "u");
         let e = f.description.default_experiment.as_ref().unwrap();
         assert_eq!((e.stop_time, e.step_size()), (Some(10.0), Some(0.01)));
+    }
+
+    #[test]
+    fn a_parameter_set_giving_one_parameter_twice_is_refused_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.ssd");
+        let twice = SSD.replace(
+            r#"<ssv:Parameter name="n"><ssv:Integer value="3"/></ssv:Parameter>"#,
+            r#"<ssv:Parameter name="n"><ssv:Integer value="3"/></ssv:Parameter>
+            <ssv:Parameter name="k"><ssv:Real value="7"/></ssv:Parameter>"#,
+        );
+        std::fs::write(&path, twice).unwrap();
+        let f = SystemFile::open(&path).unwrap();
+        let e = f.parameters(&f.description.system.elements.components[0]).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "component 'a': the parameter set inline in the system gives 'k' twice; give each parameter once"
+        );
     }
 
     #[test]

@@ -50,6 +50,17 @@ fn bind_checked(
     if v.is_array() {
         fail!(Setting, "parameter {component_name}.{name}: an array; this master sets scalars only");
     }
+    if !v.items.is_empty()
+        && let Some(i) = value.integer()
+        && !v.items.iter().any(|&item| i128::from(item) == i)
+    {
+        fail!(
+            Setting,
+            "parameter {component_name}.{name}: {i} is not an item of its enumeration type{} (items: {})",
+            v.declared_type.as_deref().map(|d| format!(" '{}'", shown_name(d))).unwrap_or_default(),
+            shown_items(&v.items)
+        );
+    }
     if let Some(x) = value.number().filter(|_| !matches!(value, Value::Boolean(_))) {
         let (min, max) = v.range;
         if !x.is_finite() || x < min || x > max {
@@ -60,6 +71,25 @@ fn bind_checked(
     parameters.retain(|(p, _)| *p != var);
     parameters.push((var, value));
     Ok(())
+}
+
+/// A name from a file, cut short for a message.
+fn shown_name(name: &str) -> String {
+    const MOST: usize = 64;
+    match name.char_indices().nth(MOST) {
+        Some((at, _)) => format!("{}... ({} bytes more)", &name[..at], name.len() - at),
+        None => name.to_string(),
+    }
+}
+
+/// An enumeration's item values for a message, the first few of many.
+fn shown_items(items: &[i64]) -> String {
+    const MOST: usize = 12;
+    let first: Vec<String> = items.iter().take(MOST).map(i64::to_string).collect();
+    match items.len().checked_sub(MOST).filter(|&more| more > 0) {
+        Some(more) => format!("{} and {more} more", first.join(", ")),
+        None => first.join(", "),
+    }
 }
 
 /// [`bind_checked`] of a value a caller gives (a [`Setting`]), converted to the variable's type
@@ -102,14 +132,22 @@ pub(super) fn connector_type(t: Type) -> &'static str {
     }
 }
 
-/// Applies the callers' settings, checked as the file's own values are.
+/// Applies the callers' settings, checked as the file's own values are. A variable given two
+/// values (`--set p=1 --set p=2`, or a name and its alias) is refused: which was meant is not
+/// for the master to guess.
 fn apply(planned: &mut [Planned], settings: &[Setting]) -> Result<()> {
+    let mut given: Vec<(Variable, String)> = Vec::new();
     for s in settings {
         let Some(ci) = planned.iter().position(|p| p.name == s.component) else {
             fail!(Setting, "set {}: the system has no component '{}'", s.path(), s.component)
         };
         let p = &mut planned[ci];
         bind_given(&mut p.parameters, ci, &p.name, &p.fmu, &s.variable, &s.value)?;
+        let var = p.fmu.variable(&s.variable)?.variable(ci);
+        if let Some((_, first)) = given.iter().find(|(v, _)| *v == var) {
+            fail!(Setting, "set {}: given twice (first as {first}); give each variable one value", s.path());
+        }
+        given.push((var, shown_name(&s.to_string())));
     }
     Ok(())
 }
@@ -401,4 +439,63 @@ fn resolve(root: &Path, source: &str, fmu_dirs: &[PathBuf]) -> Result<PathBuf> {
         eprintln!("note: '{source}' is not in the system; using {} from --fmu-dir", found.display());
     }
     Ok(found)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An FMI 2.0 FMU whose binary is never loaded (the settings are refused before): a Real
+    /// parameter `p` and an Enumeration parameter `mode` of items 1 and 3.
+    fn fmu(dir: &Path) -> PathBuf {
+        const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{m}" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="M"/>
+  <TypeDefinitions>
+    <SimpleType name="Mode"><Enumeration><Item name="a" value="1"/><Item name="c" value="3"/></Enumeration></SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="p" valueReference="0" causality="parameter" variability="fixed" initial="exact"><Real start="1"/></ScalarVariable>
+    <ScalarVariable name="mode" valueReference="1" causality="parameter" variability="fixed" initial="exact"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
+        let path = dir.join("M.fmu");
+        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+        for (name, bytes) in [("modelDescription.xml", MD.as_bytes()), ("binaries/linux64/M.so", b"not loaded")] {
+            zip.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+            std::io::Write::write_all(&mut zip, bytes).unwrap();
+        }
+        zip.finish().unwrap();
+        path
+    }
+
+    fn refused(path: &Path, settings: &[&str]) -> String {
+        let settings: Vec<Setting> = settings.iter().map(|s| s.parse().unwrap()).collect();
+        match System::single(path, &settings, Conformance::Lenient) {
+            Err(Error::Setting(m)) => m,
+            Err(other) => panic!("{settings:?}: not a setting's error: {other}"),
+            Ok(_) => panic!("{settings:?} accepted"),
+        }
+    }
+
+    #[test]
+    fn an_enumeration_takes_only_its_items() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = fmu(dir.path());
+        let e = refused(&path, &["M.mode=2"]);
+        assert_eq!(e, "parameter M.mode: 2 is not an item of its enumeration type 'Mode' (items: 1, 3)");
+        // An item passes the settings, and the run goes on to the binary (not one here).
+        let settings = ["M.mode=3".parse().unwrap()];
+        let e = System::single(&path, &settings, Conformance::Lenient).err().unwrap();
+        assert!(matches!(e, Error::Fmu(_) | Error::Call { .. }), "{e}");
+    }
+
+    #[test]
+    fn a_variable_set_twice_is_refused_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = fmu(dir.path());
+        let e = refused(&path, &["M.p=1", "M.mode=1", "M.p=2"]);
+        assert_eq!(e, "set M.p: given twice (first as M.p=1); give each variable one value");
+    }
 }

@@ -103,10 +103,10 @@ impl Value {
         }
     }
 
-    /// This value as a value of type `t`, where the conversion is exact: an integer as a float
-    /// that holds it, a whole number within range as an integer of any width, 0 or 1 as a
-    /// Boolean, hexadecimal text as Binary. A Real becomes a Float32 rounded to the nearest, as
-    /// the text the user typed would be. Anything else is refused, naming both types.
+    /// This value as a value of type `t`, where the conversion is exact: a number as a float
+    /// that holds it ([`exact_float`]), a whole number within range as an integer of any width,
+    /// 0 or 1 as a Boolean, hexadecimal text as Binary. Anything else is refused, naming both
+    /// types; the caller names the variable.
     pub fn to_type(&self, t: Type) -> Result<Value> {
         let kind = self.natural_type().name();
         if self.natural_type() == t || (t == Type::Enumeration32 && matches!(self, Value::Integer(_))) {
@@ -125,10 +125,11 @@ impl Value {
             ),
             (Value::String(s), _) => fail!(Setting, "'{s}' is not a{} {}", article(t), t.name()),
             (_, Type::String) => fail!(Setting, "a {kind} value for a String variable: give the text in double quotes"),
-            (Value::Real(x), Type::Float32) if x.is_nan() || (*x as f32).is_finite() == x.is_finite() => {
-                Value::Float32(*x as f32)
-            }
-            (Value::Real(x), Type::Float32) => fail!(Setting, "{x} is beyond the range of a Float32"),
+            (Value::Real(x), Type::Float32) => match exact_float(*x) {
+                Some(y) => Value::Float32(y),
+                None if (*x as f32).is_infinite() => fail!(Setting, "{x} is beyond the range of a Float32"),
+                None => fail!(Setting, "{x:?} is not exactly a Float32 (the nearest is {:?})", *x as f32),
+            },
             (Value::Float32(x), Type::Float64) => Value::Real(f64::from(*x)),
             (Value::Boolean(_), _) => fail!(Setting, "a Boolean value for a{} {} variable", article(t), t.name()),
             (value, Type::Boolean) => match value.integer() {
@@ -136,10 +137,8 @@ impl Value {
                 _ => fail!(Setting, "{} is not a Boolean (true/false)", Shown(value)),
             },
             (value, Type::Float64 | Type::Float32) => match value.integer() {
-                // Exact: 2^24 and 2^53 bound the integers each float holds.
-                Some(i) if i.unsigned_abs() <= if t == Type::Float32 { 1 << 24 } else { 1 << 53 } => {
-                    if t == Type::Float32 { Value::Float32(i as f32) } else { Value::Real(i as f64) }
-                }
+                Some(i) if t == Type::Float32 && (i as f32) as i128 == i => Value::Float32(i as f32),
+                Some(i) if t == Type::Float64 && (i as f64) as i128 == i => Value::Real(i as f64),
                 _ => fail!(Setting, "{} is not exactly a{} {}", Shown(value), article(t), t.name()),
             },
             (value, _) => {
@@ -158,6 +157,20 @@ impl Value {
             }
         })
     }
+}
+
+/// The Float32 a Real given as decimal text stands for, if it is exactly one: its nearest
+/// Float32, when that reads back (in its shortest decimal form) as the Real itself, so that the
+/// text `0.1` is the Float32 0.1 while `1e-46` (which would become 0, or -0 from `-1e-46`) and
+/// `16777217.0` (which would become 16777216) are refused, as the integer 16777217 is. A NaN or
+/// infinity stays one (the range check decides on it); a finite value beyond the range is not a
+/// Float32.
+pub(super) fn exact_float(x: f64) -> Option<f32> {
+    let y = x as f32;
+    if !x.is_finite() {
+        return Some(y);
+    }
+    (y.is_finite() && y.to_string().parse::<f64>() == Ok(x)).then_some(y)
 }
 
 /// "n" before a type name that starts with a vowel, for "an Integer".
@@ -240,6 +253,22 @@ mod tests {
         assert_eq!(Value::literal("abc").to_type(Type::Float64).unwrap_err().to_string(), "'abc' is not a Real");
         let e = Value::Integer(3).to_type(Type::String).unwrap_err().to_string();
         assert!(e.contains("double quotes"), "{e}");
+    }
+
+    #[test]
+    fn a_float_takes_a_number_only_if_it_holds_it_exactly() {
+        // Underflow to 0 or -0 is no more exact than 2^24 + 1, as a Real or an integer.
+        for text in ["1e-46", "-1e-46", "16777217.0", "16777217", "0.333333333333", "1e39"] {
+            let e = Value::literal(text).to_type(Type::Float32).err().unwrap_or_else(|| panic!("{text} taken"));
+            assert!(e.to_string().contains("Float32"), "{e}");
+        }
+        let e = Value::literal("1e-46").to_type(Type::Float32).unwrap_err().to_string();
+        assert_eq!(e, "1e-46 is not exactly a Float32 (the nearest is 0.0)");
+        for (text, y) in [("0.1", 0.1f32), ("-2.5e-3", -2.5e-3), ("33554432", 33554432.0), ("0", 0.0), ("-0.0", -0.0)] {
+            assert_eq!(Value::literal(text).to_type(Type::Float32).unwrap(), Value::Float32(y), "{text}");
+        }
+        assert!(Value::literal("9007199254740993").to_type(Type::Float64).is_err(), "2^53 + 1");
+        assert_eq!(Value::literal("9007199254740994").to_type(Type::Float64).unwrap(), Value::Real(9007199254740994.0));
     }
 
     #[test]
