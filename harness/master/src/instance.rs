@@ -89,6 +89,15 @@ impl Instance {
         }
     }
 
+    /// Ends the simulation of this instance (fmi2Terminate, fmi3Terminate): an error here is the
+    /// run's, since the FMU may flush or check what it computed only now.
+    pub fn terminate(&mut self) -> Result<()> {
+        match self {
+            Instance::Fmi2(i) => Ok(i.terminate()?),
+            Instance::Fmi3 { instance, .. } => Ok(instance.terminate()?),
+        }
+    }
+
     /// Its FMU state now, serialized (get, serialize and free the state): what a container's
     /// own FMU state holds of each component.
     pub fn save_state(&mut self) -> Result<Vec<u8>> {
@@ -318,7 +327,10 @@ impl Instance {
                     );
                 }
                 let reached = i.get_real_status(status_kind::LAST_SUCCESSFUL_TIME)?;
-                Ok(Step::Ended { at: reached.clamp(t, t + h), signal: "fmi2Terminated" })
+                Ok(Step::Ended {
+                    at: reached_within(name, "fmi2LastSuccessfulTime", reached, t, h)?,
+                    signal: "fmi2Terminated",
+                })
             }
             Instance::Fmi3 { instance, .. } => {
                 let s = instance.do_step(t, h)?;
@@ -340,7 +352,7 @@ impl Instance {
                 }
                 if s.terminate_simulation {
                     return Ok(Step::Ended {
-                        at: s.last_successful_time.clamp(t, t + h),
+                        at: reached_within(name, "lastSuccessfulTime", s.last_successful_time, t, h)?,
                         signal: "terminateSimulation",
                     });
                 }
@@ -354,5 +366,33 @@ impl Instance {
                 Ok(Step::Taken { warned: s.status == fmi3_import::ffi::status::WARNING })
             }
         }
+    }
+}
+
+/// The time a component that ended the simulation says it reached, within the step from `t` by
+/// `h` (clamped there, as a few ulps off is rounding); a time that is no number is refused, so
+/// that a run is never reported as ending at NaN.
+fn reached_within(name: &str, what: &str, reached: f64, t: f64, h: f64) -> Result<f64> {
+    if !reached.is_finite() {
+        fail!(
+            Fmu,
+            "component '{name}' ended the simulation in the step from t = {t} with {what} = {reached}, which is \
+             not a time; the run did not complete"
+        );
+    }
+    Ok(reached.clamp(t, t + h))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_component_that_ends_the_run_at_no_time_fails_it() {
+        let e = reached_within("c", "lastSuccessfulTime", f64::NAN, 1.0, 0.5).unwrap_err().to_string();
+        assert!(e.contains("component 'c' ended the simulation in the step from t = 1 with lastSuccessfulTime = NaN"));
+        assert!(reached_within("c", "lastSuccessfulTime", f64::INFINITY, 1.0, 0.5).is_err());
+        assert_eq!(reached_within("c", "lastSuccessfulTime", 1.25, 1.0, 0.5).unwrap(), 1.25);
+        assert_eq!(reached_within("c", "lastSuccessfulTime", 9.0, 1.0, 0.5).unwrap(), 1.5, "clamped to the step");
     }
 }

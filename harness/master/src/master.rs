@@ -228,6 +228,16 @@ impl<'s> Master<'s> {
         Ok(())
     }
 
+    /// Ends the simulation of every component (fmi2Terminate, fmi3Terminate) once a run is over,
+    /// at the stop time or where a component ended it. An error is the run's, naming the
+    /// component: a run whose FMUs did not terminate cleanly did not complete.
+    pub fn terminate(&mut self) -> Result<()> {
+        for c in &mut self.system.components {
+            c.instance.terminate().within(|| format!("component '{}': at the end of the run", c.name))?;
+        }
+        Ok(())
+    }
+
     /// Sets, now, the inputs the next step would set, for observers that want outputs with
     /// direct feedthrough consistent with the inputs of the current point. What the components
     /// receive does not change; an algorithm that cannot promise that refuses.

@@ -96,6 +96,7 @@ pub fn simulate<S: Sink>(
     let mut progress = Progress::new(m.time(), stop, step);
     m.initialize()?;
     let outcome = m.run_until(Some(stop), &mut [&mut condition, &mut trace, &mut progress])?;
+    m.terminate()?;
     let why = match outcome {
         Outcome::Ended(e) => format!("component '{}' asked to end the simulation ({})", e.component, e.how),
         Outcome::Observer(_) => format!("stop condition {} met", o.stop_when.join(" & ")),

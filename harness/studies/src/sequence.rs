@@ -288,6 +288,7 @@ pub fn acquire<'a>(
     let mut observers: Vec<&mut dyn master::Observer> = vec![&mut rec];
     observers.extend(watchers.iter_mut().map(|w| &mut **w as &mut dyn master::Observer));
     master.run_until(Some(stop), &mut observers)?;
+    master.terminate()?;
     let end = master.time();
     drop(observers);
     Ok((rec, end))
@@ -405,10 +406,15 @@ impl campaign::Experiment for FullSequence {
         }
         w.fresh = false;
         configure(&mut w.system, &w.arms, seed, false, self.sigma_n, &[])?;
-        let step = self
-            .step
-            .or(w.system.step_size)
-            .ok_or_else(|| Error::Study("the system file gives no step size".into()))?;
+        let step = match self.step {
+            Some(step) => step,
+            None => {
+                let step =
+                    w.system.step_size.ok_or_else(|| Error::Study("the system file gives no step size".into()))?;
+                master::step_ns(step, master::StepSource::File(&self.system))?;
+                step
+            }
+        };
         let stop = w.system.stop_time.unwrap_or(300.0);
         self.coupling.apply(&mut w.system);
         let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, false, &mut [])?;
