@@ -194,6 +194,17 @@ fn cli() -> Result<()> {
                 Some(dir) => dir.join(packaging::container::LIBRARY),
                 None => container_library()?,
             };
+            let modified = |p: &std::path::Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+            if let (Some(lib), Some(exe)) =
+                (modified(&library), std::env::current_exe().ok().and_then(|e| modified(&e)))
+                && lib < exe
+            {
+                eprintln!(
+                    "warning: the container's binary {} is older than this lisa-acq; if they were built from \
+                     different sources the container refuses its description: rebuild it (lisa-acq package)",
+                    library.display()
+                );
+            }
             let options = packaging::container::ContainerOptions {
                 system,
                 fmu_dirs: fmu_dir.into_iter().collect(),

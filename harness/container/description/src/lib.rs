@@ -404,7 +404,11 @@ impl Description {
             return bad("the step or the start time is not a finite time (the step positive)".into());
         }
         if self.guid != self.digest() {
-            return bad("its GUID is not the digest of its contents (edited or damaged)".into());
+            return bad(
+                "its GUID is not the digest of its contents (edited, damaged, or written by another build of lisa-acq \
+                 than this container's binary)"
+                    .into(),
+            );
         }
         let mut names = HashSet::new();
         for (i, v) in self.variables.iter().enumerate() {
