@@ -307,7 +307,8 @@ pub(crate) enum Command {
     /// Speed comparisons run side by side (ratios): jitter output, light-time wait, HSM vs exact
     Bench {
         /// models: the model comparisons; master: the master's cost per FMU step beside libcosim
-        /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy); campaigns: runs/s
+        /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy); containers: the
+        /// arm's container stepped at 100 ms against its system at 2.5 ms; campaigns: runs/s
         /// of every single-scan model at 0.2, 6, 30 and 200 urad/s, long against base steps, one
         /// against two threads, and the peak memory of campaigns of 1e4 and 1e5 runs
         #[arg(value_enum, default_value_t = BenchChoice::All)]
@@ -315,7 +316,7 @@ pub(crate) enum Command {
         /// Alternating rounds per model comparison
         #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u64).range(1..=10_000))]
         rounds: u64,
-        /// Alternating rounds of the master comparison
+        /// Alternating rounds of the master and container comparisons
         #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=1000))]
         master_rounds: u64,
         /// Pass-through FMUs in the master comparison's chain
@@ -502,6 +503,7 @@ pub(crate) enum BenchChoice {
     All,
     Models,
     Master,
+    Containers,
     Campaigns,
 }
 

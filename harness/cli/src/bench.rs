@@ -127,6 +127,37 @@ pub fn run(fmu_dir: &Path, rounds: usize) -> Result<()> {
     Ok(())
 }
 
+/// Runs `path` (a system, or a container as a one-component system) with the master at `step`
+/// to the system's stop time, with nothing watching.
+fn simulate_untraced(path: &Path, step: f64) -> Result<()> {
+    let mut system = master::simulate::load(path, &[], &[], master::Conformance::Lenient)?;
+    let stop = system.stop_time.ok_or_else(|| anyhow::anyhow!("{} states no stop time", path.display()))?;
+    let mut m = master::Master::new(&mut system, master::Jacobi::boxed(), step)?;
+    m.stop_at(stop)?;
+    m.initialize()?;
+    m.run_until(Some(stop), &mut [])?;
+    Ok(())
+}
+
+/// What a container costs its host beyond the system it runs: the arm's container stepped at
+/// 100 ms by the master, as a system simulator would, against the master's own step loop over
+/// the arm's system at its 2.5 ms, the container's inner step; both loaded anew each round.
+pub fn containers(fmu_dir: &Path, rounds: usize) -> Result<()> {
+    let (container, system) = (fmu_dir.join("Arm.fmu"), fmu_dir.join("arm.ssp"));
+    let inner = master::System::load(&system, &[], &[], master::Conformance::Lenient)?
+        .step_size
+        .ok_or_else(|| anyhow::anyhow!("{} states no step", system.display()))?;
+    compare(
+        "the arm's acquisition, 300 s: its container in a host stepping at 100 ms, and its system",
+        Way {
+            label: "Arm.fmu stepped at 100 ms (its system at 2.5 ms inside)",
+            work: Box::new(|| simulate_untraced(&container, 0.1)),
+        },
+        Way { label: "arm.ssp stepped by the master at 2.5 ms", work: Box::new(|| simulate_untraced(&system, inner)) },
+        rounds,
+    )
+}
+
 /// Runs of `e` per second on one thread, with one worker, timed on a second pass over the same
 /// seeds: the worker is built, and the far field's table entries the runs look at computed
 /// (each on first use, once per process), once per campaign, not per run.

@@ -402,6 +402,9 @@ fn cli() -> Result<()> {
             if matches!(what, BenchChoice::All | BenchChoice::Models) {
                 bench::run(&target_dir("fmu")?, rounds as usize)?;
             }
+            if matches!(what, BenchChoice::All | BenchChoice::Containers) {
+                bench::containers(&target_dir("fmu")?, master_rounds as usize)?;
+            }
             if matches!(what, BenchChoice::All | BenchChoice::Campaigns) {
                 bench::campaigns(&target_dir("fmu")?, &std::env::current_exe()?, scale)?;
             }
