@@ -446,3 +446,19 @@ def test_the_readme_s_python_example_runs_as_written(tmp_path):
     out = subprocess.run([sys.executable, "-c", readme_python_example()], cwd=tmp_path, check=True,
                          capture_output=True, text=True, timeout=600).stdout
     assert "P_fail" in out
+
+
+def test_the_package_carries_the_containers_and_makes_one_of_any_system(tmp_path):
+    for name in ("Arm", "Constellation", "SingleScan"):
+        for version in (2, 3):
+            assert validate_fmu(str(lisa_acq.fmu_path(name, fmi_version=version))) == []
+    out = lisa_acq.container("arm", tmp_path / "Mine.fmu", model_identifier="Mine")
+    assert validate_fmu(str(out)) == []
+    assert read_model_description(str(out)).coSimulation.modelIdentifier == "Mine"
+    hosted = lisa_acq.simulate(out, step=1.0, frame=False)
+    system = lisa_acq.simulate(lisa_acq.system_path("arm"), trace_interval=300.0, frame=False)
+    for name in ("m12.pointed_time", "m21.pointed_time"):
+        assert hosted[f"Mine.{name}"][-1] == system[name][-1]
+    with pytest.raises(lisa_acq.OptionError, match="fmi_version 4"):
+        lisa_acq.container("arm", tmp_path / "x.fmu", fmi_version=4)
+

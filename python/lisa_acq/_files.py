@@ -6,6 +6,7 @@ from pathlib import Path
 from ._errors import OptionError
 
 FMUS = ("AttitudeControl", "IfpMirror", "FarFieldLink", "AcquisitionCamera")
+CONTAINERS = ("Arm", "Constellation", "SingleScan")
 SYSTEMS = ("arm", "constellation", "single_scan")
 
 _DATA = Path(__file__).resolve().parent / "data"
@@ -25,9 +26,11 @@ def _file(name, names, suffix, kind, fmi_version):
 
 def fmu_path(name, fmi_version=2):
     """The ``.fmu`` archive of model ``name``: "AttitudeControl", "IfpMirror", "FarFieldLink" or
-    "AcquisitionCamera", as a :class:`pathlib.Path` that fmpy and libcosim open as it is; an FMI
-    2.0 Co-Simulation FMU, or with ``fmi_version=3`` the FMI 3.0 one of the same model."""
-    return _file(name, FMUS, ".fmu", "FMU", fmi_version)
+    "AcquisitionCamera", or of a system as a container ("Arm", "Constellation", "SingleScan":
+    the system run at its own step inside each step of a slower host), as a
+    :class:`pathlib.Path` that fmpy and libcosim open as it is; an FMI 2.0 Co-Simulation FMU, or
+    with ``fmi_version=3`` the FMI 3.0 one."""
+    return _file(name, FMUS + CONTAINERS, ".fmu", "FMU", fmi_version)
 
 
 def system_path(name, fmi_version=2):

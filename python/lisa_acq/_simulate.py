@@ -124,6 +124,37 @@ class Acquisition:
     end: float
 
 
+def container(system, out, *, fmi_version=2, model_identifier=None, step=None, set=None, fmu_dirs=(),
+              algorithm="jacobi", input_derivatives=False, strict=False):
+    """Pack ``system`` (a name of :func:`system_path` or a path to an ``.ssp``, or an ``.ssd`` with
+    its FMUs) as one Co-Simulation FMU at ``out``, as ``lisa-acq container`` does: inside each
+    step of its host it runs the system at ``step`` [s] (default the system's) with the master's
+    ``algorithm`` and returns with the host's communication point reached. ``set`` binds
+    parameters and input starts as in :func:`simulate`. Every component output is an output
+    ``component.variable``, every unconnected input an input, every parameter a parameter.
+
+    Returns the path written; what the container does not expose is said as a warning each."""
+    from ._files import fmu_path
+
+    _check_algorithm(algorithm)
+    _, _, left_out = _native.container(
+        Path(resolve_system(system)),
+        Path(out),
+        Path(fmu_path("Arm")),
+        fmi_version=fmi_version,
+        model_identifier=model_identifier,
+        step=step,
+        sets=_sets(set),
+        fmu_dirs=[Path(d) for d in fmu_dirs],
+        gauss_seidel=algorithm == "gauss-seidel",
+        input_derivatives=input_derivatives,
+        strict=strict,
+    )
+    for line in left_out:
+        warnings.warn(f"not exposed: {line}", stacklevel=2)
+    return Path(out)
+
+
 def run(
     system="constellation",
     seed=1,

@@ -62,6 +62,19 @@ fn master_class(e: &master::Error) -> &'static str {
     }
 }
 
+/// A container refused or not written, named as the master's errors are.
+fn packaging_error(e: packaging::Error) -> PyErr {
+    use packaging::Error as P;
+    let class = match &e {
+        P::System(m) => master_class(m),
+        P::Container(container_description::Error::Master(m)) => master_class(m),
+        P::Container(_) => "SystemFileError",
+        P::Output(_) | P::Io { .. } => "FileError",
+        P::Missing(_) | P::Binary(_) | P::Tool(_) => "Error",
+    };
+    raise(class, e.to_string())
+}
+
 fn campaign_class(e: &campaign::Error) -> &'static str {
     use campaign::Error as C;
     match e {
@@ -156,6 +169,51 @@ fn simulate<'py>(
     info.set_item("ended", s.why)?;
     info.set_item("warnings", s.warnings)?;
     Ok((columns, info))
+}
+
+/// Packs `system` as a container into `out` (`lisa-acq container`), its binary taken from the
+/// container `binary_from` (one the package carries); returns the model identifier, the number
+/// of variables and what was not exposed.
+#[pyfunction]
+#[pyo3(signature = (system, out, binary_from, fmi_version=2, model_identifier=None, step=None, sets=Vec::new(),
+                    fmu_dirs=Vec::new(), gauss_seidel=false, input_derivatives=false, strict=false))]
+#[allow(clippy::too_many_arguments)]
+fn container(
+    py: Python<'_>,
+    system: PathBuf,
+    out: PathBuf,
+    binary_from: PathBuf,
+    fmi_version: u8,
+    model_identifier: Option<String>,
+    step: Option<f64>,
+    sets: Vec<(String, Py<PyAny>)>,
+    fmu_dirs: Vec<PathBuf>,
+    gauss_seidel: bool,
+    input_derivatives: bool,
+    strict: bool,
+) -> PyResult<(String, usize, Vec<String>)> {
+    let standard = match fmi_version {
+        2 => master::Standard::Fmi2,
+        3 => master::Standard::Fmi3,
+        v => return Err(option_error(format!("fmi_version {v}: a container is FMI 2 or 3"))),
+    };
+    let o = packaging::container::ContainerOptions {
+        system,
+        fmu_dirs,
+        settings: settings(py, sets)?,
+        coupling: coupling(gauss_seidel, input_derivatives),
+        step,
+        standard,
+        model_identifier,
+        conformance: master::Conformance::strict_if(strict),
+    };
+    let packed = py
+        .detach(|| {
+            let binary = packaging::container::binary_of(&binary_from)?;
+            packaging::container::write_with(&o, binary, &binary_from.display().to_string(), &out)
+        })
+        .map_err(packaging_error)?;
+    Ok((packed.model_identifier, packed.variables, packed.left_out))
 }
 
 /// A trace's columns by name, "time" first: NumPy arrays, Strings as lists of str, integers
@@ -578,6 +636,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PAPER_SIGMA_N", (PaperController::Low.paper().rms, PaperController::Mid.paper().rms))?;
     m.add_class::<Ledger>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(container, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(analyse, m)?)?;
     m.add_function(wrap_pyfunction!(radius_of_detection, m)?)?;

@@ -63,6 +63,37 @@ fn identifier_of(name: &str) -> String {
 
 /// Packs the container of `o.system` into `out`, its binary taken from `library`.
 pub fn write(o: &ContainerOptions, library: &Path, out: &Path) -> Result<Packed> {
+    let binary = std::fs::read(library).map_err(io(format!(
+        "cannot read the container's binary {} (build it: cargo build --release)",
+        library.display()
+    )))?;
+    write_with(o, binary, &library.display().to_string(), out)
+}
+
+/// The container's binary inside a container archive (every container holds the same one),
+/// for a tool that carries containers but not the binary alone (the Python package).
+pub fn binary_of(container: &Path) -> Result<Vec<u8>> {
+    let file = std::fs::File::open(container).map_err(io(format!("cannot open {}", container.display())))?;
+    let bad = |why: String| Error::Missing(format!("{}: {why}", container.display()));
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| bad(format!("not a zip archive ({e})")))?;
+    let name = (0..zip.len())
+        .filter_map(|i| zip.name_for_index(i).map(str::to_string))
+        .find(|n| n.starts_with("binaries/") && n.ends_with(".so"))
+        .ok_or_else(|| bad("holds no binary".into()))?;
+    let mut entry = zip.by_name(&name).map_err(|e| bad(format!("cannot read {name} ({e})")))?;
+    // A container's binary is a few megabytes; more is not one.
+    const MOST: u64 = 256 << 20;
+    if entry.size() > MOST {
+        return Err(bad(format!("{name} is larger than {MOST} bytes")));
+    }
+    let mut bytes = Vec::with_capacity(entry.size() as usize);
+    std::io::Read::read_to_end(&mut std::io::Read::take(&mut entry, MOST), &mut bytes)
+        .map_err(io(format!("cannot read {name} of {}", container.display())))?;
+    Ok(bytes)
+}
+
+/// [`write`] with the binary given, `shown` naming where it came from.
+pub fn write_with(o: &ContainerOptions, binary: Vec<u8>, shown: &str, out: &Path) -> Result<Packed> {
     let mut system = master::simulate::load(&o.system, &o.fmu_dirs, &o.settings, o.conformance)?;
     output_files::check(&[("--out", out)], &system.inputs)?;
     o.coupling.apply(&mut system);
@@ -72,11 +103,7 @@ pub fn write(o: &ContainerOptions, library: &Path, out: &Path) -> Result<Packed>
     let id = o.model_identifier.clone().unwrap_or_else(|| identifier_of(&system.name));
     let made = Description::of_system(&system, &id, step, o.coupling)?;
     let ssp = system.to_ssp(step)?;
-    let binary = std::fs::read(library).map_err(io(format!(
-        "cannot read the container's binary {} (build it: cargo build --release)",
-        library.display()
-    )))?;
-    let needs = Needs::read(&binary).map_err(|why| Error::Binary(format!("{}: {why}", library.display())))?;
+    let needs = Needs::read(&binary).map_err(|why| Error::Binary(format!("{shown}: {why}")))?;
     let measured = (!needs.beyond_floor().is_empty()).then_some(&needs);
     let platform = platform_element(o.standard.platform(), measured);
     let xml = made.description.model_description(o.standard, &platform);

@@ -347,13 +347,72 @@ pub struct FullSequence {
     pub step: Option<f64>,
     /// How the master couples the FMUs.
     pub coupling: Coupling,
+    /// Run the system as its container in a host that steps at its own step, instead of
+    /// stepping the system itself.
+    pub host: Option<InHost>,
 }
 
-/// A loaded system and its arms, reset between runs.
+/// A system run as its container (`lisa-acq container`) by a host stepping slower than the
+/// system: each run is configured on the system as ever, and every parameter of the container
+/// takes the configured system's value.
+#[derive(Debug, Clone)]
+pub struct InHost {
+    /// The container of the system (Arm.fmu, Constellation.fmu of `lisa-acq package`).
+    pub container: PathBuf,
+    /// The host's communication step [s].
+    pub step: f64,
+}
+
+/// A loaded system and its arms, reset between runs; with a host, the system is only configured
+/// and its container is run.
 pub struct SequenceWorker {
     system: System,
     arms: Vec<Arm>,
     fresh: bool,
+    hosted: Option<Hosted>,
+}
+
+/// A container loaded as a system of one component, with the arms' variables found in it.
+struct Hosted {
+    system: System,
+    arms: Vec<Arm>,
+    /// Its parameters, as the configured system names them.
+    parameters: Vec<String>,
+}
+
+impl Arm {
+    /// The same arm with its variables those of the container `outer` of `inner`, whose
+    /// variable `<component>.<variable>` stands for each of the inner system's, and its
+    /// components named as the container's component addresses them.
+    fn within(&self, inner: &System, outer: &System) -> Result<Arm> {
+        let c = &outer.components[0].name;
+        let mapped = |v: &Variable| outer.variable(&format!("{c}.{}", inner.name_of(v)));
+        let v = &self.vars;
+        let named = |n: &str| format!("{c}.{n}");
+        Ok(Arm {
+            scanner: self.scanner,
+            waiter: self.waiter,
+            names: ArmNames {
+                scanner_mirror: named(&self.names.scanner_mirror),
+                waiter_mirror: named(&self.names.waiter_mirror),
+                link_out: named(&self.names.link_out),
+            },
+            vars: ArmVariables {
+                receiver_camera_detected: mapped(&v.receiver_camera_detected)?,
+                receiver_camera_time: mapped(&v.receiver_camera_time)?,
+                receiver_camera_locked: mapped(&v.receiver_camera_locked)?,
+                receiver_mirror_pointed_time: mapped(&v.receiver_mirror_pointed_time)?,
+                scanner_camera_time: mapped(&v.scanner_camera_time)?,
+                scanner_mirror_pointed_time: mapped(&v.scanner_mirror_pointed_time)?,
+                scanner_deflect: [mapped(&v.scanner_deflect[0])?, mapped(&v.scanner_deflect[1])?],
+                scanner_scanning: mapped(&v.scanner_scanning)?,
+                receiver_power: mapped(&v.receiver_power)?,
+                receiver_snr: mapped(&v.receiver_snr)?,
+                scanner_power: mapped(&v.scanner_power)?,
+                scanner_snr: mapped(&v.scanner_snr)?,
+            },
+        })
+    }
 }
 
 impl campaign::Experiment for FullSequence {
@@ -372,6 +431,11 @@ impl campaign::Experiment for FullSequence {
         // Named only when not the defaults, so that earlier results still resume.
         if let Some(step) = self.step {
             d["step"] = step.into();
+        }
+        if let Some(host) = &self.host {
+            d["container"] = host.container.file_name().map(|f| f.to_string_lossy().to_string()).into();
+            d["container_identity"] = master::identity(&host.container, &[])?.into();
+            d["host_step"] = host.step.into();
         }
         crate::single_scan::describe_coupling(self.coupling, &mut d);
         Ok(d)
@@ -397,7 +461,23 @@ impl campaign::Experiment for FullSequence {
     fn worker(&self) -> Result<SequenceWorker> {
         let system = System::load(&self.system, &self.fmu_dirs, &[], master::Conformance::default())?;
         let arms = arms(&system)?;
-        Ok(SequenceWorker { system, arms, fresh: true })
+        let hosted = match &self.host {
+            None => None,
+            Some(host) => {
+                let outer = System::single(&host.container, &[], master::Conformance::default())?;
+                let c = &outer.components[0];
+                let parameters = c
+                    .fmu
+                    .variables
+                    .iter()
+                    .filter(|d| d.causality == model_description::Causality::Parameter)
+                    .map(|d| d.name.clone())
+                    .collect();
+                let arms = arms.iter().map(|a| a.within(&system, &outer)).collect::<Result<_>>()?;
+                Some(Hosted { system: outer, arms, parameters })
+            }
+        };
+        Ok(SequenceWorker { system, arms, fresh: true, hosted })
     }
 
     fn run(&self, w: &mut SequenceWorker, seed: u64) -> Result<Vec<Timeline>> {
@@ -416,6 +496,18 @@ impl campaign::Experiment for FullSequence {
             }
         };
         let stop = w.system.stop_time.unwrap_or(300.0);
+        if let (Some(host), Some(h)) = (&self.host, &mut w.hosted) {
+            // The container is configured as the system was; what it couples inside is its own.
+            let c = h.system.components[0].name.clone();
+            for p in &h.parameters {
+                if let Some(value) = w.system.parameter(p)? {
+                    h.system.set(&format!("{c}.{p}"), value)?;
+                }
+            }
+            let (rec, _) = acquire(&mut h.system, &h.arms, master::Jacobi::boxed(), host.step, stop, false, &mut [])?;
+            h.system.reset()?;
+            return Ok(rec.timelines);
+        }
         self.coupling.apply(&mut w.system);
         let (rec, _) = acquire(&mut w.system, &w.arms, self.coupling.algorithm(), step, stop, false, &mut [])?;
         Ok(rec.timelines)

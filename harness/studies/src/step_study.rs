@@ -9,17 +9,20 @@
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
 use crate::error::{Error, Result};
-use crate::sequence::FullSequence;
+use crate::sequence::{FullSequence, InHost, Timeline};
 use crate::single_scan::{Exact, ScanSetup, Tally};
 use campaign::Proportion;
 use master::Coupling;
 use plotters::prelude::*;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use units::URAD;
 /// The communication steps of the study [s].
 pub const STEPS: [f64; 8] = [0.001, 0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
+/// The step of the systems' files, which their containers step at inside [s].
+pub const CONTAINER_INNER_STEP: f64 = 0.0025;
 /// The scan speeds of the single-scan campaigns: Fig. 4's two design points' slow end and the
 /// constellation's speed [rad/s].
 pub const SPEEDS: [f64; 2] = [6.0 * URAD, 200.0 * URAD];
@@ -74,11 +77,49 @@ pub struct ScanPoint {
     pub p_fail: Proportion,
 }
 
+/// The host steps at which the containers run [s]: a system simulator's.
+pub const HOST_STEPS: [f64; 6] = [0.01, 0.05, 0.1, 0.2, 1.0, 10.0];
+
+/// A system's container in a host stepping at one step, beside the system at its own.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct HostedPoint {
+    /// "arm" or "constellation".
+    pub system: &'static str,
+    /// The host's communication step [s].
+    pub host_step: f64,
+    /// The share of runs in which every arm was established within the stop time.
+    pub established: Proportion,
+    /// Mean over the established runs of the time the last arm was established [s].
+    pub mean_time: f64,
+    /// Every event the FMUs time (the receiver's detection and re-pointing, the scanner's
+    /// detection and re-pointing) of every arm of every run is the same, to the last bit, as
+    /// the system's at its own step with Jacobi and held inputs. The link's establishment is
+    /// seen by the host, at its next communication point.
+    pub identical: bool,
+}
+
+/// Per run, per arm, the events the FMUs time themselves, which a host stepping slower than the
+/// system does not move.
+fn stamped(runs: &BTreeMap<u64, Vec<Timeline>>) -> Vec<(u64, Vec<[Option<f64>; 4]>)> {
+    runs.iter()
+        .map(|(&run, arms)| {
+            (
+                run,
+                arms.iter()
+                    .map(|t| [t.receiver_hit, t.receiver_pointed, t.scanner_detects, t.scanner_pointed])
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
 /// The study's result: what docs/step-size.md and its plot show.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Study {
     /// Full acquisitions at every step and coupling.
     pub sequences: Vec<SequencePoint>,
+    /// The containers at every host step.
+    pub hosted: Vec<HostedPoint>,
     /// Single scans at every speed, step and coupling.
     pub scans: Vec<ScanPoint>,
     /// Held inputs first, then input derivatives.
@@ -136,8 +177,11 @@ fn advise(sequences: &[SequencePoint], scans: &[ScanPoint], input_derivatives: b
 
 /// Runs (or resumes) every campaign of the study.
 pub fn compute(o: &StepStudyOptions) -> Result<Study> {
-    let mut sequences = Vec::new();
-    for (system, runs) in [("arm", o.arm_runs), ("constellation", o.constellation_runs)] {
+    let (mut sequences, mut hosted) = (Vec::new(), Vec::new());
+    for ((system, runs), container) in
+        [("arm", o.arm_runs), ("constellation", o.constellation_runs)].into_iter().zip(["Arm", "Constellation"])
+    {
+        let mut own = None;
         for coupling in Coupling::ALL {
             for step in STEPS {
                 let e = FullSequence {
@@ -146,10 +190,16 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
                     sigma_n: crate::paper::JITTER[0].rms,
                     step: Some(step),
                     coupling,
+                    host: None,
                 };
                 let tag = coupling.tag();
                 let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let times: crate::sequence::EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
+                if coupling == Coupling::default() && step == CONTAINER_INNER_STEP {
+                    // The same results file again, every run's record kept: nothing is recomputed.
+                    let runs: BTreeMap<u64, Vec<Timeline>> = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
+                    own = Some(stamped(&runs));
+                }
                 sequences.push(SequencePoint {
                     system,
                     coupling,
@@ -158,6 +208,27 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
                     mean_time: times.mean(),
                 });
             }
+        }
+        for host_step in HOST_STEPS {
+            let e = FullSequence {
+                system: o.fmu_dir.join(format!("{system}.ssp")),
+                fmu_dirs: Vec::new(),
+                sigma_n: crate::paper::JITTER[0].rms,
+                step: None,
+                coupling: Coupling::default(),
+                host: Some(InHost { container: o.fmu_dir.join(format!("{container}.fmu")), step: host_step }),
+            };
+            let path = o.campaigns.join(format!("{container}-{}ms-n{runs}-s{}.jsonl", host_step * 1e3, o.seed));
+            let records: BTreeMap<u64, Vec<Timeline>> = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
+            let mut times = crate::sequence::EstablishedTimes::default();
+            records.iter().for_each(|(&run, arms)| campaign::Fold::add(&mut times, run, arms));
+            hosted.push(HostedPoint {
+                system,
+                host_step,
+                established: campaign::clopper_pearson(times.established, times.runs),
+                mean_time: times.mean(),
+                identical: own.as_ref() == Some(&stamped(&records)),
+            });
         }
     }
     let mut scans = Vec::new();
@@ -192,7 +263,7 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
         }
     }
     let advice = [false, true].map(|d| advise(&sequences, &scans, d));
-    Ok(Study { sequences, scans, advice })
+    Ok(Study { sequences, hosted, scans, advice })
 }
 
 /// docs/step-size.md: the tables and what they tell a user choosing a step.
@@ -266,6 +337,36 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
                 let _ = writeln!(m, "| {system} | {} | {} |", step * 1e3, cells.join(" | "));
             }
         }
+    }
+    let _ = writeln!(
+        m,
+        "\n## The containers at a system simulator's step\n\n\
+         `target/fmu/Arm.fmu` and `Constellation.fmu` (`lisa-acq container`) run their system at its \
+         {} ms inside each step of their host, here lisa-acq's master holding the inputs, with the same \
+         runs' configurations (every parameter of the container set to the configured system's value). \
+         Each cell: runs established / runs, the mean time at which the host sees the last arm \
+         established [s], and whether every event the FMUs time (each arm's detections and re-pointings) \
+         is identical, run by run, to the system's at {} ms with Jacobi. The establishment itself \
+         happens inside at the system's time; the host sees it at its next communication point, so its \
+         mean time rounds up to the host step. A host step that is not a multiple of the inner one \
+         ends each host step with a shorter inner step.\n",
+        CONTAINER_INNER_STEP * 1e3,
+        CONTAINER_INNER_STEP * 1e3
+    );
+    let steps: Vec<String> = HOST_STEPS.iter().map(|h| format!("{} ms", h * 1e3)).collect();
+    let _ = writeln!(m, "| system | {} |\n|---|{}", steps.join(" | "), "---|".repeat(steps.len()));
+    for system in ["arm", "constellation"] {
+        let cells: Vec<String> = study
+            .hosted
+            .iter()
+            .filter(|p| p.system == system)
+            .map(|p| {
+                let time = if p.established.successes > 0 { format!("{:.3}", p.mean_time) } else { "-".into() };
+                let same = if p.identical { "identical" } else { "differs" };
+                format!("{}/{}, {time}, {same}", p.established.successes, p.established.trials)
+            })
+            .collect();
+        let _ = writeln!(m, "| {system} | {} |", cells.join(" | "));
     }
     let _ = writeln!(
         m,

@@ -55,6 +55,7 @@ pub fn compute(c: &Context) -> Result<Constellation> {
             sigma_n: PaperController::Low.paper().rms,
             step: None,
             coupling: Coupling::default(),
+            host: None,
         };
         let path = o.out.join("campaigns").join(format!("sequence-{name}-n{runs}-s{}.jsonl", o.seed));
         let times: EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
