@@ -5,6 +5,7 @@ lisa-acq: the very same numbers where the host step is a multiple of the inner o
 
 import csv
 import json
+import shutil
 import subprocess
 import sys
 
@@ -194,3 +195,83 @@ def test_a_container_whose_description_was_edited_is_refused_at_instantiation(tm
     run = lisa_acq("simulate", str(edited), "--trace", str(tmp_path / "t.csv"), "--step", "1")
     assert run.returncode != 0
     assert "not the digest of its contents" in run.stderr, run.stderr
+
+
+def test_the_open_arm_takes_its_attitudes_from_the_host_and_establishes_its_link(tmp_path):
+    """ArmOpen leaves the platform to the host: here two AttitudeControl FMUs, stepped by fmpy
+    beside the container at 100 ms, whose attitudes are set on its inputs a1.att_x ... a2.att_y
+    before each step (held over the step, as a host does)."""
+    def slave(path, name):
+        md = read_model_description(str(path))
+        s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path), unzipdir=str(tmp_path / name)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        return s, {v.name: v.valueReference for v in md.modelVariables}
+
+    arm, avr = slave(fmu_path("ArmOpen"), "arm")
+    assert {n for n in avr if n.endswith((".att_x", ".att_y")) and n.startswith("a")} == {
+        "a1.att_x", "a1.att_y", "a2.att_x", "a2.att_y"}
+    attitudes = [slave(fmu_path("AttitudeControl"), f"a{i}") for i in (1, 2)]
+    t, h = 0.0, 0.1
+    while t < 120.0:
+        for i, (a, vr) in enumerate(attitudes, start=1):
+            x, y = a.getReal([vr["att_x"], vr["att_y"]])
+            arm.setReal([avr[f"a{i}.att_x"], avr[f"a{i}.att_y"]], [x, y])
+        for s, _ in [(arm, None), *attitudes]:
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        t += h
+    pointed = arm.getReal([avr["m12.pointed_time"], avr["m21.pointed_time"]])
+    assert all(p > 0 for p in pointed), pointed
+    for s, _ in [(arm, None), *attitudes]:
+        s.terminate()
+        s.freeInstance()
+
+
+BOUNDED = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" name="fed" version="1.0">
+  <ssd:System name="fed">
+    <ssd:Connectors>
+      <ssd:Connector name="u_both" kind="input"><ssc:Real/></ssd:Connector>
+      <ssd:Connector name="x_of_a" kind="output"><ssc:Real/></ssd:Connector>
+    </ssd:Connectors>
+    <ssd:Elements>
+      <ssd:Component name="a" source="resources/Integrator.fmu">
+        <ssd:Connectors><ssd:Connector name="u" kind="input"><ssc:Real/></ssd:Connector>
+          <ssd:Connector name="x" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors>
+      </ssd:Component>
+      <ssd:Component name="b" source="resources/Integrator.fmu">
+        <ssd:Connectors><ssd:Connector name="u" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startConnector="u_both" endElement="a" endConnector="u"/>
+      <ssd:Connection startConnector="u_both" endElement="b" endConnector="u"/>
+      <ssd:Connection startElement="a" startConnector="x" endConnector="x_of_a"/>{extra}
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+"""
+
+
+def test_the_systems_own_connectors_are_the_containers_variables_of_their_kind(integrator, tmp_path):  # noqa: F811
+    (tmp_path / "resources").mkdir()
+    shutil.copy(integrator, tmp_path / "resources" / "Integrator.fmu")
+    ssd = tmp_path / "fed.ssd"
+    ssd.write_text(BOUNDED.format(extra=""))
+    out = tmp_path / "Fed.fmu"
+    run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(out))
+    assert run.returncode == 0, run.stderr
+    assert validate_fmu(str(out)) == []
+    md = read_model_description(str(out))
+    by_causality = {c: {v.name for v in md.modelVariables if v.causality == c} for c in ("input", "output")}
+    assert by_causality == {"input": {"u_both"}, "output": {"x_of_a"}}, by_causality
+    result = fmpy.simulate_fmu(str(out), output_interval=0.25, stop_time=1.0, start_values={"u_both": 3.0})
+    assert result["x_of_a"][-1] == pytest.approx(2.0 * 3.0 * 1.0, rel=1e-12), "u_both sets a.u (and b.u)"
+    ssd.write_text(BOUNDED.format(extra='\n      <ssd:Connection startElement="a" startConnector="x" endConnector="x_of_a"/>'))
+    run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(tmp_path / "Twice.fmu"))
+    assert run.returncode != 0 and "already fed" in run.stderr, run.stderr

@@ -6,8 +6,8 @@ from pathlib import Path
 from ._errors import OptionError
 
 FMUS = ("AttitudeControl", "IfpMirror", "FarFieldLink", "AcquisitionCamera")
-CONTAINERS = ("Arm", "Constellation", "SingleScan")
-SYSTEMS = ("arm", "constellation", "single_scan")
+CONTAINERS = ("Arm", "Constellation", "SingleScan", "ArmOpen", "ConstellationOpen")
+SYSTEMS = ("arm", "constellation", "single_scan", "arm_open", "constellation_open")
 
 _DATA = Path(__file__).resolve().parent / "data"
 _FOLDERS = {2: _DATA, 3: _DATA / "fmi3"}
@@ -26,8 +26,9 @@ def _file(name, names, suffix, kind, fmi_version):
 
 def fmu_path(name, fmi_version=2):
     """The ``.fmu`` archive of model ``name``: "AttitudeControl", "IfpMirror", "FarFieldLink" or
-    "AcquisitionCamera", or of a system as a container ("Arm", "Constellation", "SingleScan":
-    the system run at its own step inside each step of a slower host), as a
+    "AcquisitionCamera", or of a system as a container ("Arm", "Constellation", "SingleScan",
+    "ArmOpen", "ConstellationOpen": the system run at its own step inside each step of a slower
+    host), as a
     :class:`pathlib.Path` that fmpy and libcosim open as it is; an FMI 2.0 Co-Simulation FMU, or
     with ``fmi_version=3`` the FMI 3.0 one."""
     return _file(name, FMUS + CONTAINERS, ".fmu", "FMU", fmi_version)
@@ -35,8 +36,10 @@ def fmu_path(name, fmi_version=2):
 
 def system_path(name, fmi_version=2):
     """The ``.ssp`` system ``name``: "arm" (one two-way arm), "constellation" (three spacecraft,
-    three arms) or "single_scan" (one scan, the exact model's system); each holds its FMUs, of
-    FMI 2.0 or, with ``fmi_version=3``, of FMI 3.0."""
+    three arms), "single_scan" (one scan, the exact model's system), or "arm_open" and
+    "constellation_open" (without AttitudeControl: each spacecraft's attitude ``a<i>.att_x``,
+    ``a<i>.att_y`` an input of the system); each holds its FMUs, of FMI 2.0 or, with
+    ``fmi_version=3``, of FMI 3.0."""
     return _file(name, SYSTEMS, ".ssp", "system", fmi_version)
 
 

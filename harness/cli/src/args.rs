@@ -119,9 +119,9 @@ pub(crate) enum Command {
         /// Refuse a component whose model description breaks any rule of its standard
         #[arg(long)]
         strict: bool,
-        /// Directory holding the container's binary, liblisa_acq_container.so [default: the
-        /// portable build's, target/portable/..., where `lisa-acq package` made it, else the one
-        /// next to this executable]
+        /// Directory holding the container's binary, liblisa_acq_container.so [default: the newer
+        /// of the portable build's, target/portable/..., where `lisa-acq package` made it, and the
+        /// one next to this executable]
         #[arg(long)]
         lib_dir: Option<PathBuf>,
     },

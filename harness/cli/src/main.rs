@@ -30,15 +30,18 @@ fn exe_dir() -> Result<PathBuf> {
         .to_path_buf())
 }
 
-/// The container's binary: the portable build's where `lisa-acq package` made it, else the
-/// native one next to this executable.
+/// The container's binary: the newer of the portable build's (where `lisa-acq package` made it)
+/// and the native one next to this executable, so that a stale build is never packed beside a
+/// description it would refuse.
 fn container_library() -> Result<PathBuf> {
     let exe = exe_dir()?;
     let portable = exe.parent().and_then(|t| t.parent()).map(packaging::portable::built_dir);
-    Ok(portable
-        .map(|d| d.join(packaging::container::LIBRARY))
-        .filter(|l| l.is_file())
-        .unwrap_or_else(|| exe.join(packaging::container::LIBRARY)))
+    let modified = |p: &PathBuf| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let candidates = portable.into_iter().chain([exe.clone()]).map(|d| d.join(packaging::container::LIBRARY));
+    Ok(candidates
+        .filter_map(|l| modified(&l).map(|m| (m, l)))
+        .max_by_key(|(m, _)| *m)
+        .map_or_else(|| exe.join(packaging::container::LIBRARY), |(_, l)| l))
 }
 
 /// A directory beside target/release: `target/<name>`.
@@ -194,17 +197,6 @@ fn cli() -> Result<()> {
                 Some(dir) => dir.join(packaging::container::LIBRARY),
                 None => container_library()?,
             };
-            let modified = |p: &std::path::Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-            if let (Some(lib), Some(exe)) =
-                (modified(&library), std::env::current_exe().ok().and_then(|e| modified(&e)))
-                && lib < exe
-            {
-                eprintln!(
-                    "warning: the container's binary {} is older than this lisa-acq; if they were built from \
-                     different sources the container refuses its description: rebuild it (lisa-acq package)",
-                    library.display()
-                );
-            }
             let options = packaging::container::ContainerOptions {
                 system,
                 fmu_dirs: fmu_dir.into_iter().collect(),

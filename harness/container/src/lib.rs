@@ -229,7 +229,10 @@ impl Model for Container {
             .variables
             .iter()
             .filter(|x| x.info.causality != Causality::Output)
-            .map(|x| Setting::new(&x.component, &x.variable, v.values[x.info.value_reference as usize].value()))
+            .flat_map(|x| {
+                let value = v.values[x.info.value_reference as usize].value();
+                x.targets.iter().map(move |t| Setting::new(&t.component, &t.variable, value.clone()))
+            })
             .collect();
         let mut system = System::load(&setup.resources.join(SYSTEM), &[], &settings, Conformance::Lenient)?;
         d.coupling.apply(&mut system);
@@ -239,12 +242,14 @@ impl Model for Container {
         system.stop_time = None;
         let (mut into, mut out_of) = (Vec::new(), Vec::new());
         for x in &d.variables {
-            let bound = Bound { vr: x.info.value_reference, inner: system.variable(&x.info.name)? };
-            match x.info.causality {
-                Causality::Output => out_of.push(bound),
-                Causality::Input => into.push(bound),
-                Causality::Parameter if x.info.variability == Variability::Tunable => into.push(bound),
-                _ => {}
+            for t in &x.targets {
+                let bound = Bound { vr: x.info.value_reference, inner: system.variable(&t.path())? };
+                match x.info.causality {
+                    Causality::Output => out_of.push(bound),
+                    Causality::Input => into.push(bound),
+                    Causality::Parameter if x.info.variability == Variability::Tunable => into.push(bound),
+                    _ => {}
+                }
             }
         }
         let mut m = Master::new(&mut system, d.coupling.algorithm(), d.step)?;

@@ -25,6 +25,6 @@ pub use fmu::{Conformance, Declaration, Fmu, Standard};
 pub use master::{Master, Outcome, StepSource, step_ns};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;
-pub use system::{Setting, System, Variable, identity};
+pub use system::{Boundary, Setting, System, Variable, identity};
 pub use trace::Trace;
 pub use types::Type;

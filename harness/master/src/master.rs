@@ -287,12 +287,15 @@ impl<'s> Master<'s> {
 
     /// The step loop of [`Master::run_until`] to the time `t` exactly: whole steps while they
     /// end at or before it, then, if `t` lies off the grid, one shorter step to it. This is what
-    /// a container does in each step of its host. `t` must be a whole number of nanoseconds at
-    /// or after the current point.
+    /// a container does in each step of its host. `t` is taken to the nearest nanosecond (a
+    /// host's times are sums of floating-point steps, off whole nanoseconds by their rounding)
+    /// and must not lie before the current point.
     pub fn run_to(&mut self, t: f64, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
-        let Some(ns) = whole_ns(t) else {
-            fail!(Run, "time {t} s is not a whole number of nanoseconds");
-        };
+        let ns = (t * 1e9).round();
+        if !(ns.is_finite() && ns.abs() <= 9e18) {
+            fail!(Run, "time {t} s lies beyond the master's clock");
+        }
+        let ns = ns as i64;
         if ns < self.clock.now_ns {
             fail!(Run, "time {t} s lies before the current point {} s", self.time());
         }
@@ -371,6 +374,7 @@ pub(crate) mod tests {
             name: "empty".into(),
             components: Vec::new(),
             connections: Vec::new(),
+            boundary: Vec::new(),
             start_time,
             stop_time: None,
             step_size: None,

@@ -37,6 +37,10 @@ pub struct SsdSystem {
     /// Its `name` attribute.
     #[serde(rename = "@name")]
     pub name: String,
+    /// Its `Connectors` child element: the system's own connectors, which connections without
+    /// a start or end element join to its components.
+    #[serde(rename = "Connectors", default)]
+    pub connectors: Connectors,
     /// Its `Elements` child element(s).
     #[serde(rename = "Elements", default)]
     pub elements: Elements,
@@ -270,18 +274,35 @@ pub struct Connections {
     pub connections: Vec<SsdConnection>,
 }
 
+impl SsdConnection {
+    /// `start.connector -> end.connector`, the system's own connectors without an element, for
+    /// messages.
+    pub fn shown(&self) -> String {
+        let end = |element: &Option<String>, connector: &str| match element {
+            Some(e) => format!("{e}.{connector}"),
+            None => connector.to_string(),
+        };
+        format!(
+            "{} -> {}",
+            end(&self.start_element, &self.start_connector),
+            end(&self.end_element, &self.end_connector)
+        )
+    }
+}
+
 /// The `<ssd:Connection>` element.
 #[derive(Debug, Clone, Deserialize)]
 pub struct SsdConnection {
-    /// Its `startElement` attribute.
-    #[serde(rename = "@startElement")]
-    pub start_element: String,
+    /// Its `startElement` attribute; none where the connection starts at a connector of the
+    /// system itself.
+    #[serde(rename = "@startElement", default)]
+    pub start_element: Option<String>,
     /// Its `startConnector` attribute.
     #[serde(rename = "@startConnector")]
     pub start_connector: String,
-    /// Its `endElement` attribute.
-    #[serde(rename = "@endElement")]
-    pub end_element: String,
+    /// Its `endElement` attribute; none where the connection ends at a connector of the system.
+    #[serde(rename = "@endElement", default)]
+    pub end_element: Option<String>,
     /// Its `endConnector` attribute.
     #[serde(rename = "@endConnector")]
     pub end_connector: String,
@@ -396,13 +417,7 @@ impl SystemStructureDescription {
             }
         }
         for k in &s.connections.connections {
-            add(
-                &k.annotations,
-                format!(
-                    "connection {}.{} -> {}.{}",
-                    k.start_element, k.start_connector, k.end_element, k.end_connector
-                ),
-            );
+            add(&k.annotations, format!("connection {}", k.shown()));
         }
         if let Some(e) = &self.default_experiment {
             for x in e.annotations.iter().flat_map(|a| &a.annotations) {
@@ -554,13 +569,10 @@ impl SystemFile {
             if let Some(t) = k.transformation() {
                 fail!(
                     SystemFile,
-                    "{}: connection {}.{} -> {}.{} has an ssc:{t}, which this master does not apply (the value would pass \
+                    "{}: connection {} has an ssc:{t}, which this master does not apply (the value would pass \
                      unchanged, and the run would be wrong)",
                     path.display(),
-                    k.start_element,
-                    k.start_connector,
-                    k.end_element,
-                    k.end_connector
+                    k.shown()
                 );
             }
         }

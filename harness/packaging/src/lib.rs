@@ -133,14 +133,21 @@ pub fn package_all(lib_dir: &Path, out: &Path, out3: &Path) -> Result<Vec<Packed
 
 /// The systems also packed as containers, with their model identifiers: for a host that steps
 /// slower than the camera needs.
-pub const CONTAINERS: [(&str, &str); 3] =
-    [("arm", "Arm"), ("constellation", "Constellation"), ("single_scan", "SingleScan")];
+pub const CONTAINERS: [(&str, &str); 5] = [
+    ("arm", "Arm"),
+    ("constellation", "Constellation"),
+    ("single_scan", "SingleScan"),
+    ("arm_open", "ArmOpen"),
+    ("constellation_open", "ConstellationOpen"),
+];
 
 /// The system descriptions of `systems/`, packed as `.ssp` next to the FMUs.
-pub const SYSTEMS: [(&str, &str); 3] = [
+pub const SYSTEMS: [(&str, &str); 5] = [
     ("arm", include_str!("../../../systems/arm.ssd")),
     ("constellation", include_str!("../../../systems/constellation.ssd")),
     ("single_scan", include_str!("../../../systems/single_scan.ssd")),
+    ("arm_open", include_str!("../../../systems/arm_open.ssd")),
+    ("constellation_open", include_str!("../../../systems/constellation_open.ssd")),
 ];
 
 /// `<name>.ssp`: `SystemStructure.ssd` and, under `resources/`, every FMU it names.

@@ -7,19 +7,27 @@ use crate::URAD;
 use crate::naming::{attitude, camera, link, mirror};
 
 /// The files of `systems/` and their text.
-pub fn all() -> [(&'static str, String); 3] {
+pub fn all() -> [(&'static str, String); 5] {
+    const ARM: &str = "One arm: SC1 scans, SC2 waits.";
+    const CONSTELLATION: &str =
+        "Three arms acquired in parallel: each spacecraft scans on one transceiver and waits on the other.";
+    const OPEN: &str = " Open: no AttitudeControl; each spacecraft's attitude a<i>.att_x, a<i>.att_y is an input \
+                        of the system, for a host that simulates its own platform.";
     [
-        ("arm.ssd", two_way("arm", "One arm: SC1 scans, SC2 waits.", &[1, 2], &[(1, 2)])),
+        ("arm.ssd", two_way("arm", ARM, &[1, 2], &[(1, 2)], false)),
+        ("constellation.ssd", two_way("constellation", CONSTELLATION, &[1, 2, 3], &[(1, 2), (2, 3), (3, 1)], false)),
+        ("single_scan.ssd", single_scan()),
+        ("arm_open.ssd", two_way("arm_open", &format!("{ARM}{OPEN}"), &[1, 2], &[(1, 2)], true)),
         (
-            "constellation.ssd",
+            "constellation_open.ssd",
             two_way(
-                "constellation",
-                "Three arms acquired in parallel: each spacecraft scans on one transceiver and waits on the other.",
+                "constellation_open",
+                &format!("{CONSTELLATION}{OPEN}"),
                 &[1, 2, 3],
                 &[(1, 2), (2, 3), (3, 1)],
+                true,
             ),
         ),
-        ("single_scan.ssd", single_scan()),
     ]
 }
 
@@ -99,13 +107,20 @@ impl Component {
 }
 
 /// Every spacecraft of `spacecraft` gets an AttitudeControl, and each of the `arms` (scanner,
-/// waiter) a transceiver on both spacecraft, each seeing the other's beam through a link.
-fn two_way(name: &str, description: &str, spacecraft: &[u8], arms: &[(u8, u8)]) -> String {
+/// waiter) a transceiver on both spacecraft, each seeing the other's beam through a link. An
+/// `open` system has no AttitudeControl: the system's own inputs `a<i>.att_x`, `a<i>.att_y`
+/// (the names of the closed system's attitudes) set spacecraft i's mirrors.
+fn two_way(name: &str, description: &str, spacecraft: &[u8], arms: &[(u8, u8)], open: bool) -> String {
     let transceivers: Vec<(u8, u8)> = arms.iter().flat_map(|&(s, w)| [(s, w), (w, s)]).collect();
     let mut parts = Vec::new();
     let mut wires: Vec<(String, String, String, String)> = Vec::new();
     let mut connect = |a: &str, x: &str, b: &str, y: &str| wires.push((a.into(), x.into(), b.into(), y.into()));
+    let mut inputs = Vec::new();
     for &i in spacecraft {
+        if open {
+            inputs.extend(["x", "y"].map(|axis| format!("{}.att_{axis}", attitude(i))));
+            continue;
+        }
         parts.push(Component {
             name: attitude(i),
             fmu: "AttitudeControl",
@@ -180,7 +195,11 @@ fn two_way(name: &str, description: &str, spacecraft: &[u8], arms: &[(u8, u8)]) 
         let (a, m, m_back, c, c_back, l) =
             (attitude(i), mirror(i, j), mirror(j, i), camera(i, j), camera(j, i), link(i, j));
         for axis in ["x", "y"] {
-            connect(&a, &format!("att_{axis}"), &m, &format!("att_{axis}"));
+            // The system's own input has no element: its name is the attitude's whole path.
+            match open {
+                false => connect(&a, &format!("att_{axis}"), &m, &format!("att_{axis}")),
+                true => connect("", &format!("{a}.att_{axis}"), &m, &format!("att_{axis}")),
+            }
             connect(&m, &format!("point_{axis}"), &l, &format!("tx_point_{axis}"));
             connect(&m_back, &format!("point_{axis}"), &l, &format!("rx_point_{axis}"));
             connect(&l, &format!("spot_{axis}"), &c_back, &format!("spot_{axis}"));
@@ -196,7 +215,7 @@ fn two_way(name: &str, description: &str, spacecraft: &[u8], arms: &[(u8, u8)]) 
         connect(&c, "centroid_time", &m, "target_time");
         connect(&c, "detection_time", &m, "detection_time");
     }
-    finish(name, description, &parts, &wires)
+    finish(name, description, &inputs, &parts, &wires)
 }
 
 /// The single-scan system: SC1 scans toward SC2's camera.
@@ -277,10 +296,24 @@ fn single_scan() -> String {
         wires.push((l.clone(), format!("spot_{axis}"), c.clone(), format!("spot_{axis}")));
     }
     wires.push((l, "sensor_power".into(), c, "sensor_power".into()));
-    finish("single_scan", "One scan of SC1 toward SC2's camera, for failure-probability campaigns.", &parts, &wires)
+    finish(
+        "single_scan",
+        "One scan of SC1 toward SC2's camera, for failure-probability campaigns.",
+        &[],
+        &parts,
+        &wires,
+    )
 }
 
-fn finish(name: &str, description: &str, parts: &[Component], wires: &[(String, String, String, String)]) -> String {
+/// The system `name` of `parts` and `wires` (a wire from "" starts at the system's own input of
+/// that name), with the system's Real inputs `inputs`.
+fn finish(
+    name: &str,
+    description: &str,
+    inputs: &[String],
+    parts: &[Component],
+    wires: &[(String, String, String, String)],
+) -> String {
     let mut s = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription\n    \
          xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"\n    \
@@ -288,14 +321,23 @@ fn finish(name: &str, description: &str, parts: &[Component], wires: &[(String, 
          xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"\n    \
          xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\"\n    \
          name=\"{name}\" version=\"1.0\">\n  <!-- Generated by lisa-acq systems. {description} -->\n  \
-         <ssd:System name=\"{name}\">\n    <ssd:Elements>\n"
+         <ssd:System name=\"{name}\">\n"
     );
+    if !inputs.is_empty() {
+        s += "    <ssd:Connectors>\n";
+        for input in inputs {
+            s += &format!("      <ssd:Connector name=\"{input}\" kind=\"input\"><ssc:Real/></ssd:Connector>\n");
+        }
+        s += "    </ssd:Connectors>\n";
+    }
+    s += "    <ssd:Elements>\n";
     s += &parts.iter().map(Component::render).collect::<Vec<_>>().join("\n");
     s += "\n    </ssd:Elements>\n    <ssd:Connections>\n";
     s += &wires
         .iter()
         .map(|(a, x, b, y)| {
-            format!("      <ssd:Connection startElement=\"{a}\" startConnector=\"{x}\" endElement=\"{b}\" endConnector=\"{y}\"/>")
+            let start = if a.is_empty() { String::new() } else { format!("startElement=\"{a}\" ") };
+            format!("      <ssd:Connection {start}startConnector=\"{x}\" endElement=\"{b}\" endConnector=\"{y}\"/>")
         })
         .collect::<Vec<_>>()
         .join("\n");

@@ -92,20 +92,35 @@ impl Start {
 /// One variable of the container and the component variable it stands for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Exposed {
-    /// What the export layer knows of it; its name is `<component>.<variable>`.
+    /// What the export layer knows of it; its name is `<component>.<variable>`, or the system
+    /// connector's.
     pub info: VariableInfo,
     /// Its start value (parameters and inputs).
     pub start: Option<Start>,
-    /// The component, as the system names it.
-    pub component: String,
-    /// The component's variable.
-    pub variable: String,
+    /// The component variables it stands for: one, or every one a system connector sets.
+    pub targets: Vec<Target>,
     /// The component variable's description, if it has one.
     pub description: Option<String>,
     /// Its unit (a Real's), one of [`Description::units`].
     pub unit: Option<String>,
     /// Its display unit, one of its unit's.
     pub display_unit: Option<String>,
+}
+
+/// A component variable a container variable stands for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    /// The component, as the system names it.
+    pub component: String,
+    /// The component's variable.
+    pub variable: String,
+}
+
+impl Target {
+    /// `component.variable`, as the master names it in the system.
+    pub fn path(&self) -> String {
+        format!("{}.{}", self.component, self.variable)
+    }
 }
 
 /// A unit one of the container's variables has, as its component defines it.
@@ -286,58 +301,51 @@ impl Description {
             .map(|c| (c.to.component, c.to.base_type.reference_space(), c.to.value_reference))
             .collect();
         let (mut variables, mut left_out, mut units) = (Vec::new(), Vec::new(), Vec::new());
+        // Where the system declares connectors of a kind, those are the container's variables
+        // of that kind; of the other kinds, every component's.
+        let declared = |k: Causality| system.boundary.iter().any(|b| b.causality == k);
         for (ci, c) in system.components.iter().enumerate() {
             // One container variable per component variable: an alias (one value reference and
             // type under another name) would be a second name for the same value.
             let mut seen = HashSet::new();
             for d in &c.fmu.variables {
-                let path = format!("{}.{}", c.name, d.name);
                 let exposed = match d.causality {
-                    Causality::Output => true,
-                    Causality::Input => !connected.contains(&(ci, d.r#type.reference_space(), d.value_reference)),
-                    Causality::Parameter => true,
+                    Causality::Output | Causality::Parameter => !declared(d.causality),
+                    Causality::Input => {
+                        !declared(Causality::Input)
+                            && !connected.contains(&(ci, d.r#type.reference_space(), d.value_reference))
+                    }
                     _ => false,
                 };
                 if !exposed || !seen.insert((d.r#type.reference_space(), d.value_reference)) {
                     continue;
                 }
-                match expose(&path, d, variables.len() as u32) {
-                    Ok(info) => {
-                        let said = said(&c.fmu, &d.name);
-                        let real = info.base_type == BaseType::Real;
-                        let (unit, display_unit) =
-                            match said.unit.filter(|_| real) {
-                                Some((name, definition)) => {
-                                    let definition = definition.map(UnitDefinition::of).unwrap_or_else(|| {
-                                        UnitDefinition { name: name.clone(), base: None, display: Vec::new() }
-                                    });
-                                    let display =
-                                        said.display_unit.filter(|d| definition.display.iter().any(|x| x.0 == *d));
-                                    if !units.iter().any(|u: &UnitDefinition| u.name == name) {
-                                        units.push(definition);
-                                    }
-                                    (Some(name), display)
-                                }
-                                None => (None, None),
-                            };
-                        variables.push(Exposed {
-                            start: if d.causality == Causality::Output {
-                                None
-                            } else {
-                                Some(start_of(info.base_type, system.parameter(&path)?).ok_or_else(|| {
-                                    Error::Invalid(format!("{path}: its start value is not a {}", info.base_type))
-                                })?)
-                            },
-                            info,
-                            component: c.name.clone(),
-                            variable: d.name.clone(),
-                            description: said.description,
-                            unit,
-                            display_unit,
-                        })
-                    }
+                let path = format!("{}.{}", c.name, d.name);
+                let vr = variables.len() as u32;
+                match exposed_as(system, &path, &[(ci, d)], vr, &mut units)? {
+                    Ok(x) => variables.push(x),
                     Err(why) => left_out.push(format!("{path}: {why}")),
                 }
+            }
+        }
+        for b in &system.boundary {
+            let targets: Vec<(usize, &Declaration)> = b
+                .variables
+                .iter()
+                .filter_map(|v| {
+                    let fmu = &system.components[v.component].fmu;
+                    let name = fmu.name_of(v.value_reference, v.base_type)?;
+                    Some((v.component, fmu.variable(name).ok()?))
+                })
+                .collect();
+            if targets.is_empty() {
+                left_out.push(format!("system connector {}: joined to no component", b.name));
+                continue;
+            }
+            let vr = variables.len() as u32;
+            match exposed_as(system, &b.name, &targets, vr, &mut units)? {
+                Ok(x) => variables.push(x),
+                Err(why) => left_out.push(format!("system connector {}: {why}", b.name)),
             }
         }
         let mut description = Description {
@@ -390,7 +398,7 @@ impl Description {
     }
 
     /// What a description must satisfy to be run: its layout, its digest, dense value
-    /// references, unique names that say which component variable they stand for, and starts
+    /// references, unique names each standing for a component variable (an output for one), and starts
     /// of the variables' types within their bounds.
     fn check(&self) -> Result<(), Error> {
         let bad = |why: String| Err(Error::Invalid(why));
@@ -416,8 +424,11 @@ impl Description {
             if v.info.value_reference as usize != i {
                 return bad(format!("variable {i} has value reference {}", v.info.value_reference));
             }
-            if *name != format!("{}.{}", v.component, v.variable) || !names.insert(name.clone()) {
-                return bad(format!("variable {i}: its name is used twice or does not name its component variable"));
+            if !names.insert(name.clone()) {
+                return bad(format!("variable {i}: its name is used twice"));
+            }
+            if v.targets.is_empty() || (v.info.causality == Causality::Output && v.targets.len() != 1) {
+                return bad(format!("variable {i}: it stands for no component variable, or an output for several"));
             }
             if let Some(u) = &v.unit {
                 let Some(defined) = self.units.iter().find(|d| d.name == *u) else {
@@ -564,6 +575,58 @@ impl Description {
         x.push_str("</fmiModelDescription>\n");
         x
     }
+}
+
+/// The container's variable `name`, value reference `vr`, standing for the component variables
+/// `targets` (one, or every one a system connector sets; the first gives the declaration), with
+/// the unit it has added to `units`; or why there is none.
+fn exposed_as(
+    system: &System,
+    name: &str,
+    targets: &[(usize, &Declaration)],
+    vr: u32,
+    units: &mut Vec<UnitDefinition>,
+) -> Result<Result<Exposed, String>, Error> {
+    let (ci, d) = targets[0];
+    let info = match expose(name, d, vr) {
+        Ok(info) => info,
+        Err(why) => return Ok(Err(why)),
+    };
+    for &(_, other) in &targets[1..] {
+        if exposed_type(other.r#type, other.causality) != Some(info.base_type) {
+            return Ok(Err(format!("sets variables of types {} and {}", d.r#type.name(), other.r#type.name())));
+        }
+    }
+    let fmu = &system.components[ci].fmu;
+    let said = said(fmu, &d.name);
+    let (unit, display_unit) = match said.unit.filter(|_| info.base_type == BaseType::Real) {
+        Some((unit, definition)) => {
+            let definition = definition.map(UnitDefinition::of).unwrap_or_else(|| UnitDefinition {
+                name: unit.clone(),
+                base: None,
+                display: Vec::new(),
+            });
+            let display = said.display_unit.filter(|d| definition.display.iter().any(|x| x.0 == *d));
+            if !units.iter().any(|u| u.name == unit) {
+                units.push(definition);
+            }
+            (Some(unit), display)
+        }
+        None => (None, None),
+    };
+    let path = format!("{}.{}", system.components[ci].name, d.name);
+    let start = match d.causality {
+        Causality::Output => None,
+        _ => Some(
+            start_of(info.base_type, system.parameter(&path)?)
+                .ok_or_else(|| Error::Invalid(format!("{path}: its start value is not a {}", info.base_type)))?,
+        ),
+    };
+    let targets = targets
+        .iter()
+        .map(|&(c, v)| Target { component: system.components[c].name.clone(), variable: v.name.clone() })
+        .collect();
+    Ok(Ok(Exposed { info, start, targets, description: said.description, unit, display_unit }))
 }
 
 /// The container's variable of the component variable `d` at `path`, with value reference
@@ -757,8 +820,7 @@ mod tests {
                         (f64::NEG_INFINITY, f64::INFINITY),
                     ),
                     start: None,
-                    component: "a".into(),
-                    variable: "y".into(),
+                    targets: vec![Target { component: "a".into(), variable: "y".into() }],
                     description: Some("an angle & more".into()),
                     unit: Some("rad".into()),
                     display_unit: Some("urad".into()),
@@ -774,8 +836,7 @@ mod tests {
                         (1.0, 10.0),
                     ),
                     start: Some(Start::Integer(3)),
-                    component: "b".into(),
-                    variable: "n".into(),
+                    targets: vec![Target { component: "b".into(), variable: "n".into() }],
                     description: None,
                     unit: None,
                     display_unit: None,

@@ -252,11 +252,22 @@ impl System {
         }
         let mut connections = Vec::new();
         let mut connected: HashMap<(usize, Type, u32), String> = HashMap::new();
+        // The system's own connectors, each with the component variables it joins.
+        let mut boundary: Vec<Boundary> = Vec::new();
+        for k in &d.system.connectors.connectors {
+            let causality = match k.kind.as_str() {
+                "input" => Causality::Input,
+                "output" => Causality::Output,
+                "parameter" => Causality::Parameter,
+                other => fail!(SystemFile, "system connector {}: kind '{other}' is not supported", k.name),
+            };
+            if boundary.iter().any(|b| b.name == k.name) {
+                fail!(SystemFile, "system connector {} is declared twice", k.name);
+            }
+            boundary.push(Boundary { name: k.name.clone(), causality, variables: Vec::new() });
+        }
         for conn in &d.system.connections.connections {
-            let what = format!(
-                "connection {}.{} -> {}.{}",
-                conn.start_element, conn.start_connector, conn.end_element, conn.end_connector
-            );
+            let what = format!("connection {}", conn.shown());
             let endpoint = |element: &str, connector: &str| -> Result<(usize, std::borrow::Cow<'_, Declaration>)> {
                 let Some(&ci) = index.get(element) else { fail!(SystemFile, "{what}: no component '{element}'") };
                 let declared =
@@ -266,8 +277,51 @@ impl System {
                 }
                 connector_variable(&planned[ci].fmu, connector).map(|v| (ci, v))
             };
-            let (fi, fv) = endpoint(&conn.start_element, &conn.start_connector)?;
-            let (ti, tv) = endpoint(&conn.end_element, &conn.end_connector)?;
+            let (start, end) = match (&conn.start_element, &conn.end_element) {
+                (Some(start), Some(end)) => (start, end),
+                (None, None) => fail!(SystemFile, "{what}: joins two of the system's own connectors"),
+                (None, Some(end)) => {
+                    // A system input or parameter into the components' own.
+                    let Some(b) = boundary.iter_mut().find(|b| b.name == conn.start_connector) else {
+                        fail!(SystemFile, "{what}: the system declares no connector '{}'", conn.start_connector)
+                    };
+                    let (ti, tv) = endpoint(end, &conn.end_connector)?;
+                    if b.causality == Causality::Output || tv.causality != b.causality || tv.element.is_some() {
+                        fail!(
+                            SystemFile,
+                            "{what}: a system {:?} connector can only set a whole component {:?} ({} is {:?})",
+                            b.causality,
+                            b.causality,
+                            conn.end_connector,
+                            tv.causality
+                        );
+                    }
+                    if let Some(first) =
+                        connected.insert((ti, tv.r#type.reference_space(), tv.value_reference), what.clone())
+                    {
+                        fail!(SystemFile, "{what}: {end}.{} is already set by {first}", conn.end_connector);
+                    }
+                    b.variables.push(tv.variable(ti));
+                    continue;
+                }
+                (Some(start), None) => {
+                    // A component output out of the system.
+                    let Some(b) = boundary.iter_mut().find(|b| b.name == conn.end_connector) else {
+                        fail!(SystemFile, "{what}: the system declares no connector '{}'", conn.end_connector)
+                    };
+                    let (fi, fv) = endpoint(start, &conn.start_connector)?;
+                    if b.causality != Causality::Output || fv.causality != Causality::Output {
+                        fail!(SystemFile, "{what}: only a component output can feed a system output connector");
+                    }
+                    if !b.variables.is_empty() {
+                        fail!(SystemFile, "{what}: system output {} is already fed by another output", b.name);
+                    }
+                    b.variables.push(fv.variable(fi));
+                    continue;
+                }
+            };
+            let (fi, fv) = endpoint(start, &conn.start_connector)?;
+            let (ti, tv) = endpoint(end, &conn.end_connector)?;
             if !matches!(fv.causality, Causality::Output | Causality::CalculatedParameter) {
                 fail!(
                     SystemFile,
@@ -303,12 +357,7 @@ impl System {
             }
             // Aliases are one value: connecting two of their names sets it twice.
             if let Some(first) = connected.insert((ti, tt.reference_space(), tv.value_reference), what.clone()) {
-                fail!(
-                    SystemFile,
-                    "{what}: input {}.{} is already set by {first}",
-                    conn.end_element,
-                    conn.end_connector
-                );
+                fail!(SystemFile, "{what}: input {end}.{} is already set by {first}", conn.end_connector);
             }
             let (fv, tv) = (&*fv, &*tv);
             let continuous_real = |v: &Declaration| {
@@ -321,6 +370,15 @@ impl System {
                 && planned[fi].fmu.max_output_derivative_order >= 1
                 && planned[ti].fmu.can_interpolate_inputs;
             connections.push(Connection { from: fv.variable(fi), to: tv.variable(ti), derivatives });
+        }
+        let joined_nothing: Vec<&str> =
+            boundary.iter().filter(|b| b.variables.is_empty()).map(|b| b.name.as_str()).collect();
+        if !joined_nothing.is_empty() {
+            warnings.push(format!(
+                "{}: system connectors joined to no component: {}",
+                path.display(),
+                joined_nothing.join(", ")
+            ));
         }
         let mut unconnected: Vec<String> = inputs
             .iter()
@@ -355,6 +413,7 @@ impl System {
             name: d.system.name.clone(),
             components,
             connections,
+            boundary,
             start_time: experiment.and_then(|e| e.start_time).unwrap_or(0.0),
             stop_time: experiment.and_then(|e| e.stop_time),
             step_size: experiment.and_then(|e| e.step_size()),
@@ -378,6 +437,7 @@ impl System {
             name,
             components: instantiate(planned)?,
             connections: Vec::new(),
+            boundary: Vec::new(),
             start_time: experiment.start_time.unwrap_or(0.0),
             stop_time: experiment.stop_time,
             step_size: experiment.step_size,

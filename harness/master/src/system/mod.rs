@@ -47,6 +47,20 @@ pub struct Connection {
     pub derivatives: bool,
 }
 
+/// A connector of the system itself (SSD `Connectors` on the system element) and the component
+/// variables it joins: every input or parameter a system input or parameter sets, or the one
+/// output a system output reads. The master steps the components; what sets or reads the
+/// system's connectors is whatever runs the system (a container's host).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundary {
+    /// The connector's name.
+    pub name: String,
+    /// Its kind: Input, Output or Parameter.
+    pub causality: Causality,
+    /// The component variables it joins.
+    pub variables: Vec<Variable>,
+}
+
 /// One component: an instance of an FMU, with its bound parameters.
 pub struct Component {
     /// Its name in the system.
@@ -68,6 +82,8 @@ pub struct System {
     pub components: Vec<Component>,
     /// The connections, in declaration order.
     pub connections: Vec<Connection>,
+    /// The system's own connectors, in declaration order.
+    pub boundary: Vec<Boundary>,
     /// The default experiment's start time [s].
     pub start_time: f64,
     /// The default experiment's stop time [s], if it gives one.
