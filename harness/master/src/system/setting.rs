@@ -104,7 +104,7 @@ impl Value {
     }
 
     /// This value as a value of type `t`, where the conversion is exact: a number as a float
-    /// that holds it ([`exact_float`]), a whole number within range as an integer of any width,
+    /// that holds it (its nearest Float32 reads back as it), a whole number within range as an integer of any width,
     /// 0 or 1 as a Boolean, hexadecimal text as Binary. Anything else is refused, naming both
     /// types; the caller names the variable.
     pub fn to_type(&self, t: Type) -> Result<Value> {
