@@ -384,12 +384,22 @@ pub fn step_component(system: &mut System, i: usize, t: f64, h: f64) -> Result<O
         Step::Taken { warned: true } => {
             // A warning does not stop the run, but the user must see it: once per process for each
             // component and message, since campaigns run the same system many times.
+            // What is remembered is bounded too: an FMU warning with a new text every step would
+            // otherwise grow it (and the time to search it) with the run.
+            const MOST_SAID: usize = 256;
             static SAID: std::sync::Mutex<Vec<(String, String)>> = std::sync::Mutex::new(Vec::new());
             for m in c.instance.take_log() {
                 let mut said = SAID.lock().unwrap_or_else(|e| e.into_inner());
                 let key = (c.name.clone(), m);
+                if said.len() > MOST_SAID {
+                    break;
+                }
                 if !said.contains(&key) {
-                    eprintln!("warning: component '{}' at t = {t} s: {}", key.0, key.1);
+                    if said.len() == MOST_SAID {
+                        eprintln!("warning: {MOST_SAID} different warnings said; no further ones are");
+                    } else {
+                        eprintln!("warning: component '{}' at t = {t} s: {}", crate::shown(&key.0), key.1);
+                    }
                     said.push(key);
                 }
             }

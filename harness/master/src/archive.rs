@@ -84,6 +84,15 @@ macro_rules! refuse {
     ($($arg:tt)*) => { return Err(ArchiveError::Refused(format!($($arg)*))) };
 }
 
+/// The most bytes of an entry's name a message quotes.
+const MAX_NAME_BYTES: usize = 256;
+
+/// An entry's name (or a path made of one) as a message quotes it: cut, control characters
+/// escaped. The name is the archive's, which anyone may have written.
+fn quoted(name: &str) -> String {
+    crate::shown(&crate::cut(name, MAX_NAME_BYTES)).into_owned()
+}
+
 fn io_error(context: impl std::fmt::Display) -> impl FnOnce(std::io::Error) -> ArchiveError {
     move |io| ArchiveError::Io { context: context.to_string(), io }
 }
@@ -147,7 +156,9 @@ fn refuse_duplicates(
     let mut seen = std::collections::HashMap::new();
     for name in &stored {
         if let Some(first) = seen.insert(normalised(name), name) {
-            if first == name {
+            let same = first == name;
+            let (first, name) = (quoted(first), quoted(name));
+            if same {
                 refuse!("{}: entry '{name}' is stored twice; a reader may take either", archive.display());
             }
             refuse!("{}: entries '{first}' and '{name}' are one file; a reader may take either", archive.display());
@@ -159,6 +170,7 @@ fn refuse_duplicates(
     for i in 0..zip.len() {
         let name = zip.by_index_raw(i).map_err(not_zip)?.name().to_string();
         if let Some(first) = decoded.insert(normalised(&name), name.clone()) {
+            let (first, name) = (quoted(&first), quoted(&name));
             refuse!("{}: entries '{first}' and '{name}' are one file; a reader may take either", archive.display());
         }
     }
@@ -195,7 +207,7 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked, ArchiveError> 
             refuse!(
                 "{}: entry '{}' declares {} bytes, more than the {} allowed",
                 archive.display(),
-                entry.name(),
+                quoted(entry.name()),
                 entry.size(),
                 limits.entry_bytes
             );
@@ -213,7 +225,7 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked, ArchiveError> 
     let unpacked = Unpacked { dir };
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(not_zip)?;
-        let name = entry.name().to_string();
+        let name = quoted(entry.name());
         let Some(relative) = entry.enclosed_name() else {
             refuse!("{}: entry '{name}' would land outside the unpack directory", archive.display());
         };
@@ -222,13 +234,16 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked, ArchiveError> 
         }
         let target = unpacked.path().join(relative);
         if entry.is_dir() {
-            std::fs::create_dir_all(&target).map_err(io_error(format!("cannot create {}", target.display())))?;
+            std::fs::create_dir_all(&target)
+                .map_err(io_error(format!("cannot create {}", quoted(&target.display().to_string()))))?;
             continue;
         }
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(io_error(format!("cannot create {}", parent.display())))?;
+            std::fs::create_dir_all(parent)
+                .map_err(io_error(format!("cannot create {}", quoted(&parent.display().to_string()))))?;
         }
-        let mut out = std::fs::File::create(&target).map_err(io_error(format!("cannot write {}", target.display())))?;
+        let mut out = std::fs::File::create(&target)
+            .map_err(io_error(format!("cannot write {}", quoted(&target.display().to_string()))))?;
         let budget = entry.size();
         let written = std::io::copy(&mut (&mut entry).take(budget + 1), &mut out)
             .map_err(io_error(format!("{}: cannot unpack entry '{name}'", archive.display())))?;
@@ -286,6 +301,15 @@ mod tests {
         z.finish().unwrap();
         let e = unpack(f.path(), Limits::default()).unwrap_err().to_string();
         assert!(e.contains("symbolic link"), "{e}");
+    }
+
+    #[test]
+    fn entry_names_are_quoted_cut_and_escaped() {
+        let long = format!("\x1b[31m{}", "n".repeat(60_000));
+        let a = archive(&[(long.as_str(), &[0u8; 4096])]);
+        let e = unpack(a.path(), Limits { entry_bytes: 1000, ..Limits::default() }).unwrap_err().to_string();
+        assert!(e.len() < 1000 && !e.contains('\x1b'), "{} bytes: {}", e.len(), &e[..200.min(e.len())]);
+        assert!(e.contains("entry '\\x1b[31mnnn") && e.contains("more bytes cut]' declares 4096 bytes"), "{e}");
     }
 
     #[test]

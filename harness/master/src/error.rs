@@ -1,7 +1,18 @@
 //! What can go wrong in the master, by what the user has to look at: an FMU, one of its calls, a
 //! system file, a setting, the run itself, or a file written or read. Each variant's message
 //! already holds the context it was raised in (the component, the file, the option), so callers
-//! show `to_string()` and tell the cases apart by variant.
+//! show `to_string()` and tell the cases apart by variant. What a message quotes of a file or an
+//! FMU (names, paths inside archives, log messages) is shown here, once, as `bounded` makes it:
+//! cut and with its control characters escaped, whoever built the message.
+
+/// A message as shown: cut to [`MAX_MESSAGE_BYTES`], its control characters escaped. One
+/// message may list many breaches or log lines, so its bound is several of one quoted text's.
+fn bounded(message: &str) -> String {
+    fmu_import_core::shown(&fmu_import_core::cut(message, MAX_MESSAGE_BYTES)).into_owned()
+}
+
+/// The most bytes of one error message shown; the rest is cut, saying how much.
+pub const MAX_MESSAGE_BYTES: usize = 16 * 1024;
 
 /// A failed call into an FMU, of either standard.
 #[derive(Debug, thiserror::Error)]
@@ -21,10 +32,10 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// An FMU archive, its model description or its binary is refused.
-    #[error("{0}")]
+    #[error("{}", bounded(.0))]
     Fmu(String),
     /// An FMU returned an error or fatal status (with what it logged during the call).
-    #[error("{}{call}", prefix(.context))]
+    #[error("{}{}", bounded(&prefix(.context)), bounded(&call.to_string()))]
     Call {
         /// Where the call was made (the component, the phase), empty if nowhere in particular.
         context: String,
@@ -32,19 +43,19 @@ pub enum Error {
         call: CallError,
     },
     /// A system file (SSP, SSD, SSV) is refused: its XML, a component, a connector, a connection.
-    #[error("{0}")]
+    #[error("{}", bounded(.0))]
     SystemFile(String),
     /// A setting (a parameter, `--set`) names no variable or gives one a value it cannot take.
-    #[error("{0}")]
+    #[error("{}", bounded(.0))]
     Setting(String),
     /// The run cannot go on: its times, the algorithm, a component that ended it.
-    #[error("{0}")]
+    #[error("{}", bounded(.0))]
     Run(String),
     /// An output file is refused (it is an input, or named twice) or cannot be written.
-    #[error(transparent)]
+    #[error("{}", bounded(&.0.to_string()))]
     Output(#[from] output_files::Error),
     /// Reading or writing a file failed.
-    #[error(transparent)]
+    #[error("{}", bounded(&.0.to_string()))]
     Io(#[from] output_files::IoFailure),
 }
 

@@ -22,6 +22,9 @@ pub use algorithm::{Algorithm, Ended, GaussSeidel, Jacobi, LongSteps};
 pub use coupling::Coupling;
 pub use error::{Error, Result, Within};
 pub use fmu::{Conformance, Declaration, Fmu, Standard};
+/// How text from a file or an FMU is shown: control characters escaped ([`shown`]), long texts
+/// cut ([`bounded`]); every message of the master shows what it quotes this way.
+pub use fmu_import_core::{bounded, cut, shown};
 pub use master::{Master, Outcome, StepSource, step_ns};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;

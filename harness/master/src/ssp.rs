@@ -452,11 +452,9 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<String> {
 }
 
 fn parse<'a, T: Deserialize<'a>>(xml: &'a str, what: &Path) -> Result<T> {
-    quick_xml::de::from_str(xml).map_err(|e| {
-        // The reason names the construct that failed, never what the file holds.
-        let reason = model_description::reader_reason(&e.to_string());
-        Error::SystemFile(format!("{} is not a readable SSP 1.0 file: {reason}", what.display()))
-    })
+    // The reason names the construct that failed, never what the file holds.
+    model_description::from_xml(xml)
+        .map_err(|reason| Error::SystemFile(format!("{} is not a readable SSP 1.0 file: {reason}", what.display())))
 }
 
 /// Checks that `source`, the value of `attribute`, is a relative URI reference that stays inside
@@ -706,6 +704,26 @@ mod tests {
             e,
             "component 'a': the parameter set inline in the system gives 'k' twice; give each parameter once"
         );
+    }
+
+    #[test]
+    fn a_system_file_with_characters_xml_forbids_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.ssd");
+        for (escape, said) in [("&#27;", "character reference &#27; (U+001B)"), ("\x1b", "character U+001B")] {
+            std::fs::write(&path, SSD.replacen("name=\"a\"", &format!("name=\"a{escape}[2J\""), 1)).unwrap();
+            let e = SystemFile::open(&path).unwrap_err().to_string();
+            assert!(e.contains("is not a readable SSP 1.0 file: line "), "{e}");
+            assert!(e.ends_with(&format!("{said} is not allowed in XML 1.0")) && !e.contains('\x1b'), "{e}");
+        }
+    }
+
+    #[test]
+    fn errors_show_what_they_quote_escaped_and_cut() {
+        let e = Error::Setting(format!("'a\x1b[2Jb\r\n' {}", "x".repeat(100_000)));
+        let shown = e.to_string();
+        assert!(shown.starts_with("'a\\x1b[2Jb\\r\\n' xxx") && !shown.contains(['\x1b', '\r', '\n']), "{shown:.40}");
+        assert!(shown.len() < crate::error::MAX_MESSAGE_BYTES + 40 && shown.ends_with("more bytes cut]"));
     }
 
     #[test]

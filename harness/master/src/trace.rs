@@ -149,7 +149,9 @@ impl Trace<Csv> {
         let mut writer = csv::Writer::from_writer(output_files::Output::create(path)?);
         let (names, variables): (Vec<Vec<String>>, Vec<Variable>) = outputs(system).into_iter().unzip();
         let mut header = vec!["time".to_string()];
-        header.extend(names.into_iter().flatten());
+        // A name may hold what XML allows and a terminal acts on (&#13;, &#10;): shown escaped,
+        // so that `head trace.csv` shows the columns and nothing else.
+        header.extend(names.into_iter().flatten().map(|n| crate::shown(&n).into_owned()));
         writer.write_record(&header).map_err(|e| Error::io(format!("cannot write {}", path.display()))(e.into()))?;
         Ok(Trace::new(Csv(Some(writer)), variables, every))
     }

@@ -3,8 +3,15 @@
 //! instance's messages are collected in, and the error of a failed call with what was logged.
 //! The two standards number their statuses alike and differ only in the statuses' names, which
 //! each importer gives through its [`Standard`].
+//!
+//! Text an FMU or a file hands over is shown, never trusted: [`shown`] escapes what a terminal
+//! would act on, [`cut`] bounds its length, and the log book keeps the last [`MAX_MESSAGES`]
+//! messages of [`MAX_MESSAGE_BYTES`] each, counting the others, so an FMU that logs every step
+//! costs the same memory at the millionth step as at the first.
 
 #![warn(missing_docs)]
+use std::borrow::Cow;
+use std::collections::VecDeque;
 use std::ffi::{CStr, CString};
 use std::fmt;
 use std::marker::PhantomData;
@@ -18,17 +25,79 @@ pub trait Standard {
     fn status_name(status: i32) -> &'static str;
 }
 
-/// A C string from the FMU, copied: NULL is empty, invalid UTF-8 replaced.
+/// The most bytes of one message (or name, or category) from an FMU that are kept; the rest is
+/// cut, saying how much.
+pub const MAX_MESSAGE_BYTES: usize = 4096;
+
+/// The most messages a [`LogBook`] holds between two takes: the latest, those before them
+/// counted.
+pub const MAX_MESSAGES: usize = 100;
+
+/// The category of what the importer itself adds to a book.
+pub const IMPORTER_CATEGORY: &str = "lisa-acq";
+
+/// A C string from the FMU, copied: NULL is empty, invalid UTF-8 replaced, at most
+/// [`MAX_MESSAGE_BYTES`] of it copied and the rest said as cut.
 ///
 /// # Safety
 /// `s` is NULL or a NUL-terminated string valid for the call.
 pub unsafe fn lossy(s: *const c_char) -> String {
     if s.is_null() {
-        String::new()
-    } else {
-        // SAFETY: NUL-terminated and valid (this function's contract).
-        unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned()
+        return String::new();
     }
+    // SAFETY: NUL-terminated and valid (this function's contract).
+    let bytes = unsafe { CStr::from_ptr(s) }.to_bytes();
+    // Only the kept part is copied: a message of hundreds of megabytes is measured, not held.
+    let kept = &bytes[..bytes.len().min(MAX_MESSAGE_BYTES)];
+    let mut text = String::from_utf8_lossy(kept).into_owned();
+    if kept.len() < bytes.len() {
+        text.push_str(&cut_note(bytes.len() - kept.len()));
+    }
+    text
+}
+
+fn cut_note(bytes: usize) -> String {
+    format!(" [... {bytes} more bytes cut]")
+}
+
+/// `text` cut to at most `max_bytes` (at a character boundary), saying how many bytes were cut.
+pub fn cut(text: &str, max_bytes: usize) -> Cow<'_, str> {
+    if text.len() <= max_bytes {
+        return Cow::Borrowed(text);
+    }
+    let end = (0..=max_bytes).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
+    Cow::Owned(format!("{}{}", &text[..end], cut_note(text.len() - end)))
+}
+
+/// Text from a file or an FMU as it may be shown on a terminal or in a one-line record: every
+/// control character (C0 including tab, CR and LF, DEL, C1) and every bidirectional formatting
+/// character written as an escape (`\x1b`, `\r`, `\n`, `\t`, `\u{202e}`), so that what it holds can
+/// neither move the cursor, recolour the screen, forge a line of its own nor reorder what is
+/// read. Everything else is kept as it is.
+pub fn shown(text: &str) -> Cow<'_, str> {
+    let unsafe_char = |c: char| {
+        c.is_control() || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+    };
+    if !text.chars().any(unsafe_char) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        match c {
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if (c as u32) < 0x80 && unsafe_char(c) => out.push_str(&format!("\\x{:02x}", c as u32)),
+            c if unsafe_char(c) => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// What may be shown of a text from outside: [`cut`] to [`MAX_MESSAGE_BYTES`], then [`shown`].
+pub fn bounded(text: &str) -> String {
+    shown(&cut(text, MAX_MESSAGE_BYTES)).into_owned()
 }
 
 /// One message an FMU logged.
@@ -59,11 +128,25 @@ impl<S: Standard> fmt::Display for LogMessage<S> {
 }
 
 /// The environment handed to the FMU with the logger: where the messages of one instance are
-/// collected.
+/// collected, the last [`MAX_MESSAGES`] kept, each as [`bounded`] makes it.
 #[derive(Default)]
 pub struct LogBook<S> {
     instance: String,
-    messages: Mutex<Vec<LogMessage<S>>>,
+    messages: Mutex<Kept<S>>,
+}
+
+/// The messages a book holds, and what it let go since the last take.
+struct Kept<S> {
+    messages: VecDeque<LogMessage<S>>,
+    dropped: u64,
+    /// The most severe status among those dropped.
+    worst_dropped: i32,
+}
+
+impl<S> Default for Kept<S> {
+    fn default() -> Self {
+        Kept { messages: VecDeque::new(), dropped: 0, worst_dropped: 0 }
+    }
 }
 
 impl<S> LogBook<S> {
@@ -82,14 +165,40 @@ impl<S> LogBook<S> {
         self as *const Self as *mut c_void
     }
 
-    /// Adds a message.
+    /// Adds a message, its texts cut and escaped ([`bounded`]); the oldest one goes, counted,
+    /// when the book holds [`MAX_MESSAGES`].
     pub fn push(&self, m: LogMessage<S>) {
-        self.messages.lock().unwrap_or_else(|e| e.into_inner()).push(m);
+        let m = LogMessage {
+            instance: bounded(&m.instance),
+            category: bounded(&m.category),
+            message: bounded(&m.message),
+            ..m
+        };
+        let mut kept = self.messages.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.messages.len() >= MAX_MESSAGES
+            && let Some(old) = kept.messages.pop_front()
+        {
+            kept.dropped += 1;
+            kept.worst_dropped = kept.worst_dropped.max(old.status);
+        }
+        kept.messages.push_back(m);
     }
 
-    /// Takes every message logged since the last call.
+    /// Takes every message kept since the last call, led by one saying how many earlier ones
+    /// were not kept, if any were not (with the most severe status among them).
     pub fn take(&self) -> Vec<LogMessage<S>> {
-        std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()))
+        let kept = std::mem::take(&mut *self.messages.lock().unwrap_or_else(|e| e.into_inner()));
+        let mut out = Vec::with_capacity(kept.messages.len() + 1);
+        if kept.dropped > 0 {
+            out.push(LogMessage::new(
+                self.instance.clone(),
+                kept.worst_dropped,
+                IMPORTER_CATEGORY.into(),
+                format!("({} earlier messages not kept: the log holds the last {MAX_MESSAGES})", kept.dropped),
+            ));
+        }
+        out.extend(kept.messages);
+        out
     }
 }
 
@@ -211,6 +320,61 @@ impl Drop for Dylib {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(Debug)]
+    struct Test;
+    impl Standard for Test {
+        fn status_name(_: i32) -> &'static str {
+            "status"
+        }
+    }
+
+    #[test]
+    fn control_characters_are_shown_as_escapes() {
+        assert_eq!(shown("plain: µ ünïcode"), "plain: µ ünïcode");
+        assert!(matches!(shown("plain"), Cow::Borrowed(_)));
+        assert_eq!(shown("a\x1b[2Jb\rc\nd\te\x7f\u{9b}f"), "a\\x1b[2Jb\\rc\\nd\\te\\x7f\\u{9b}f");
+        assert_eq!(shown("abc\u{202e}txt.exe"), "abc\\u{202e}txt.exe");
+    }
+
+    #[test]
+    fn long_texts_are_cut_saying_how_much() {
+        assert_eq!(cut("short", 10), "short");
+        assert_eq!(cut("0123456789abc", 10), "0123456789 [... 3 more bytes cut]");
+        // Never inside a character: é is two bytes.
+        assert_eq!(cut("éé", 3), "é [... 2 more bytes cut]");
+        let huge = CString::new(vec![b'x'; 3 * MAX_MESSAGE_BYTES]).unwrap();
+        // SAFETY: a NUL-terminated string.
+        let copied = unsafe { lossy(huge.as_ptr()) };
+        assert!(copied.len() < MAX_MESSAGE_BYTES + 40, "{}", copied.len());
+        assert!(copied.ends_with(&format!(" [... {} more bytes cut]", 2 * MAX_MESSAGE_BYTES)), "{copied}");
+    }
+
+    #[test]
+    fn the_book_keeps_the_last_messages_and_counts_the_others() {
+        let book = LogBook::<Test>::new("inst");
+        for i in 0..1000 {
+            book.push(LogMessage::new("inst".into(), if i == 3 { 3 } else { 0 }, "log".into(), format!("step {i}")));
+        }
+        let taken = book.take();
+        assert_eq!(taken.len(), MAX_MESSAGES + 1);
+        assert_eq!(taken[0].message, format!("(900 earlier messages not kept: the log holds the last {MAX_MESSAGES})"));
+        assert_eq!(taken[0].status, 3, "the worst status dropped is said");
+        assert_eq!(taken[1].message, "step 900");
+        assert_eq!(taken.last().unwrap().message, "step 999");
+        assert!(book.take().is_empty(), "the count starts again");
+    }
+
+    #[test]
+    fn the_book_keeps_messages_cut_and_escaped() {
+        let book = LogBook::<Test>::new("inst");
+        let long = "y".repeat(10 * MAX_MESSAGE_BYTES);
+        book.push(LogMessage::new("in\x1bst".into(), 0, "c\rat".into(), format!("\x1b]0;owned\x07{long}")));
+        let m = &book.take()[0];
+        assert_eq!((m.instance.as_str(), m.category.as_str()), ("in\\x1bst", "c\\rat"));
+        assert!(m.message.starts_with("\\x1b]0;owned\\x07yyy") && !m.message.contains('\x1b'), "{}", &m.message[..40]);
+        assert!(m.message.len() < MAX_MESSAGE_BYTES + 40 && m.message.ends_with("more bytes cut]"));
+    }
 
     #[test]
     fn a_missing_library_is_named() {

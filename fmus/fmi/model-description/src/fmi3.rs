@@ -666,8 +666,7 @@ impl ModelDescription {
         if !version.starts_with("3.") {
             return Err(Invalid::Version(crate::cut(&version, 16)));
         }
-        let raw: RawDescription =
-            quick_xml::de::from_str(xml).map_err(|e| Invalid::Unreadable(crate::reader_reason(&e.to_string())))?;
+        let raw: RawDescription = crate::from_xml(xml).map_err(Invalid::Unreadable)?;
         raw.into_typed().map_err(Invalid::Unreadable)
     }
 
@@ -1113,7 +1112,7 @@ fn by_reference(vars: &[Variable]) -> HashMap<u32, &Variable> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::RuleSet;
 

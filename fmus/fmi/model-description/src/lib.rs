@@ -675,6 +675,56 @@ pub fn reader_reason(reason: &str) -> String {
     cut(&out, 160)
 }
 
+/// Whether `c` is a character XML 1.0 allows in a document (its production `Char`): tab, LF, CR
+/// and everything from U+0020 but U+FFFE and U+FFFF (Rust's `char` holds no surrogates).
+fn xml_char(c: u32) -> bool {
+    matches!(c, 0x9 | 0xA | 0xD | 0x20..=0xD7FF | 0xE000..=0xFFFD | 0x10000..=0x10FFFF)
+}
+
+/// Refuses a document holding a character XML 1.0 forbids (the control characters other than
+/// tab, LF and CR; U+FFFE, U+FFFF), written raw or as a character reference (`&#27;`,
+/// `&#x1b;`), which the XML reader would otherwise pass on into names and texts a terminal
+/// acts on. The reason names the character and its line, never the text around it. A
+/// reference inside a comment or CDATA section, where it is no reference, is refused too: no
+/// description of ours or anyone's needs one there.
+pub fn xml_characters(xml: &str) -> Result<(), String> {
+    let line = |at: usize| xml[..at].bytes().filter(|&b| b == b'\n').count() + 1;
+    if let Some((at, c)) = xml.char_indices().find(|&(_, c)| !xml_char(c as u32)) {
+        return Err(format!("line {}: character U+{:04X} is not allowed in XML 1.0", line(at), c as u32));
+    }
+    let mut rest = 0;
+    while let Some(found) = xml[rest..].find("&#") {
+        let at = rest + found;
+        let body = &xml[at + 2..];
+        let end = body.find(';').filter(|&e| e <= 12).unwrap_or(0);
+        let (digits, radix) = match body[..end].strip_prefix(['x']) {
+            Some(hex) => (hex, 16),
+            None => (&body[..end], 10),
+        };
+        // A malformed reference is the XML reader's to refuse; a well-formed one must name a Char.
+        if let Ok(c) = u32::from_str_radix(digits, radix)
+            && !digits.is_empty()
+            && !xml_char(c)
+        {
+            return Err(format!(
+                "line {}: character reference &#{}; (U+{c:04X}) is not allowed in XML 1.0",
+                line(at),
+                &body[..end]
+            ));
+        }
+        rest = at + 2;
+    }
+    Ok(())
+}
+
+/// Reads `xml` as `T`, the one way this workspace reads its XML (FMI 2.0 and 3.0 descriptions,
+/// SSP files): [`xml_characters`] first, then the serde reader; the reason is
+/// [`reader_reason`]'s, never the file's text.
+pub fn from_xml<'de, T: serde::Deserialize<'de>>(xml: &'de str) -> Result<T, String> {
+    xml_characters(xml)?;
+    quick_xml::de::from_str(xml).map_err(|e| reader_reason(&e.to_string()))
+}
+
 /// The `fmiVersion` attribute of the root element, read without reading the rest of the
 /// document, so that an importer can choose the reader of the standard the file is of.
 pub fn fmi_version(xml: &str) -> Result<String, Invalid> {
@@ -719,16 +769,16 @@ impl ModelDescription {
     /// the file is of), never the file's content beyond a short excerpt of the reader's reason.
     pub fn parse(xml: &str) -> Result<Self, Invalid> {
         let version = |md_version: &str| (md_version != "2.0").then(|| Invalid::Version(cut(md_version, 16)));
-        match quick_xml::de::from_str::<ModelDescription>(xml) {
+        match from_xml::<ModelDescription>(xml) {
             Ok(md) => match version(&md.fmi_version) {
                 Some(e) => Err(e),
                 None => Ok(md),
             },
-            Err(e) => {
+            Err(reason) => {
                 let other = fmi_version(xml).ok();
                 match other.as_deref().and_then(version) {
                     Some(e) => Err(e),
-                    None => Err(Invalid::Unreadable(reader_reason(&e.to_string()))),
+                    None => Err(Invalid::Unreadable(reason)),
                 }
             }
         }
@@ -1068,6 +1118,25 @@ mod tests {
         assert_eq!(md.variables().len(), 3);
         assert_eq!(md.variable("k").unwrap().start(), Some(Start::Integer(3)));
         assert_eq!(md.co_simulation.unwrap().model_identifier, "T");
+    }
+
+    #[test]
+    fn characters_xml_forbids_are_refused_raw_or_as_references() {
+        let named = |name: &str| doc(&GOOD.replace("name=\"y\"", &format!("name=\"{name}\"")), "", "");
+        assert!(ModelDescription::parse(&named("y&#9;&#10;&#13;&#x20;")).is_ok(), "tab, LF, CR and space are Chars");
+        for (name, said) in [
+            ("y\x1b[2J", "line 8: character U+001B is not allowed in XML 1.0"),
+            ("y&#27;[2J", "line 8: character reference &#27; (U+001B) is not allowed in XML 1.0"),
+            ("y&#x1B;", "line 8: character reference &#x1B; (U+001B) is not allowed in XML 1.0"),
+            ("y&#0;", "line 8: character reference &#0; (U+0000) is not allowed in XML 1.0"),
+            ("y\u{fffe}", "line 8: character U+FFFE is not allowed in XML 1.0"),
+        ] {
+            let e = ModelDescription::parse(&named(name)).unwrap_err().to_string();
+            assert!(e.ends_with(said) && !e.contains('\x1b'), "{name:?}: {e}");
+        }
+        let fmi3 = crate::fmi3::tests::GOOD.replacen("name=\"", "name=\"&#27;", 1);
+        let e = crate::fmi3::ModelDescription::parse(&fmi3).unwrap_err().to_string();
+        assert!(e.contains("character reference &#27; (U+001B) is not allowed in XML 1.0"), "{e}");
     }
 
     fn problems(vars: &str, outputs: &str, initial: &str) -> String {

@@ -359,7 +359,7 @@ impl System {
             stop_time: experiment.and_then(|e| e.stop_time),
             step_size: experiment.and_then(|e| e.step_size()),
             input_derivatives: false,
-            warnings,
+            warnings: warnings.iter().map(|w| crate::bounded(w)).collect(),
             inputs: read,
             _archive: file.unpacked,
         })
@@ -382,7 +382,7 @@ impl System {
             stop_time: experiment.stop_time,
             step_size: experiment.step_size,
             input_derivatives: false,
-            warnings,
+            warnings: warnings.iter().map(|w| crate::bounded(w)).collect(),
             inputs: vec![path.to_path_buf()],
             _archive: None,
         })
