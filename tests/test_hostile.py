@@ -683,3 +683,51 @@ def test_an_input_the_physics_cannot_compute_is_an_error_naming_the_variable(tmp
 def test_a_campaign_count_beyond_the_limit_is_refused_up_front(runs):
     run = lisa_acq("mc", "hsm", "--runs", runs)
     assert run.returncode == 2 and "--runs" in run.stderr and "100000000" in run.stderr, run.stderr
+
+
+# --- One option table for the command line and Python -----------------------------------------
+
+# What each function of the extension needs besides the keyword tried: paths that do not exist,
+# so that a call getting past its option checks fails on the file instead (another class).
+NATIVE_CALLS = {
+    "simulate": lambda native, kw: native.simulate(path="missing.fmu", **kw),
+    "run": lambda native, kw: native.run(system="missing.ssp", **kw),
+    "analyse": lambda native, kw: native.analyse(**{"controller": "low", "speed": 6e-6, "attitude_fmu": "missing.fmu", **kw}),
+    "radius_of_detection": lambda native, kw: native.radius_of_detection(**{"speed": 6e-6, **kw}),
+    "check_campaign": lambda native, kw: native.check_campaign(
+        {"model": "hsm", "controller": "low", "speed": 6e-6, "track_width": None, "sigma_uc": native.SIGMA_UC,
+         "confidence": native.CONFIDENCE, "jitter": "platform", "system": "missing.ssp", "long_steps": True, **kw},
+        10, 1),
+}
+
+TRIED = [math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e308, 1e100, 1e-300, 1e-16]
+
+
+def number_cases():
+    from lisa_acq import _native
+    return [(name, function) for name, functions in _native.NUMBER_OPTIONS for function in functions]
+
+
+@pytest.mark.parametrize("name,function", number_cases())
+def test_every_number_keyword_is_checked_as_the_command_line_checks_it(name, function):
+    """Generated from the shared table: each function refuses a value of each of its number
+    keywords exactly when the table does (as `lisa-acq`'s value parsers do), with an OptionError
+    naming the keyword, before it reads any file."""
+    from lisa_acq import OptionError, _native
+    assert function in NATIVE_CALLS, f"the table names {function}, which this test cannot call"
+    for x in TRIED:
+        try:
+            _native.check_number(name, x)
+            refused = False
+        except OptionError:
+            refused = True
+        try:
+            NATIVE_CALLS[function](_native, {name: x})
+            raised = None
+        except Exception as e:  # noqa: BLE001 (any class but OptionError is the file's)
+            raised = e
+        if refused:
+            assert isinstance(raised, OptionError) and name in str(raised), (function, name, x, raised)
+        else:
+            assert not isinstance(raised, OptionError), (function, name, x, raised)
+

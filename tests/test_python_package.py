@@ -321,11 +321,11 @@ def test_a_campaign_refuses_what_it_cannot_run(tmp_path):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"track_width": -1e-6}, "track_width: -1 urad is not a finite number greater than 0"),
+    ({"track_width": -1e-6}, "track_width: -1 urad lies outside [0.001, 1000] urad"),
     ({"track_width": float("nan")}, "track_width: NaN urad"),
-    ({"sigma_uc": 0.0}, "sigma_uc: 0 urad is not a finite number greater than 0"),
-    ({"confidence": -1.0}, "confidence: -1 is not a finite number greater than 0"),
-    ({"speed": 0.0, "track_width": 5e-6}, "speed: 0 urad/s is not a finite number greater than 0"),
+    ({"sigma_uc": 0.0}, "sigma_uc: 0 urad lies outside [0.01, 10000] urad"),
+    ({"confidence": -1.0}, "confidence: -1 lies outside [0.1, 10]"),
+    ({"speed": 0.0, "track_width": 5e-6}, "speed: 0 urad/s lies outside [0.01, 100000] urad/s"),
     ({"runs": 0}, "runs: 0 is not an integer from 1"),
     ({"runs": -1}, "runs: -1 is not an integer from 1"),
     ({"runs": 10**12}, "runs: 1000000000000 is not between 1 and 100000000"),

@@ -29,6 +29,25 @@ fn option_error(message: impl std::fmt::Display) -> PyErr {
     raise("OptionError", message.to_string())
 }
 
+/// Checks the numbers of a call against `studies::options::NUMBERS`, the table `lisa-acq`'s
+/// value parsers check with, before anything else of the call is done.
+fn numbers(given: &[(&str, Option<f64>)]) -> PyResult<()> {
+    for &(name, x) in given {
+        studies::options::check_some(name, x).map_err(error)?;
+    }
+    Ok(())
+}
+
+/// Checks `x` (SI) as the option `name` of `studies::options::NUMBERS`; `OptionError` if it is
+/// out of range: what every function taking the keyword does first.
+#[pyfunction]
+fn check_number(name: &str, x: f64) -> PyResult<f64> {
+    if !studies::options::NUMBERS.iter().any(|n| n.name == name) {
+        return Err(option_error(format!("{name} is no number option")));
+    }
+    studies::options::check(name, x).map_err(error)
+}
+
 fn raise(class: &str, message: String) -> PyErr {
     Python::attach(|py| {
         let class = py.import("lisa_acq._errors").and_then(|m| m.getattr(class));
@@ -133,6 +152,7 @@ fn simulate<'py>(
     input_derivatives: bool,
     strict: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    numbers(&[("stop", stop), ("step", step), ("trace_interval", trace_interval)])?;
     let o = master::simulate::SimulationOptions {
         path,
         fmu_dirs,
@@ -201,6 +221,7 @@ fn run(
     plot: Option<PathBuf>,
     strict: bool,
 ) -> PyResult<String> {
+    numbers(&[("sigma_n", sigma_n), ("step", step), ("stop", stop), ("trace_interval", Some(trace_interval))])?;
     let setup = studies::run::Setup {
         system,
         fmu_dirs,
@@ -251,6 +272,14 @@ fn analyse(
     confidence: Option<f64>,
     arms: u32,
 ) -> PyResult<String> {
+    numbers(&[
+        ("speed", Some(speed)),
+        ("sigma_n", sigma_n),
+        ("track_width", track_width),
+        ("rd", rd),
+        ("sigma_uc", sigma_uc),
+        ("confidence", confidence),
+    ])?;
     let inputs = studies::analytic::Inputs {
         controller: controller.parse::<PaperController>().map_err(option_error)?,
         speed,
@@ -270,6 +299,7 @@ fn analyse(
 #[pyfunction]
 #[pyo3(signature = (speed, window_path=1e-6))]
 fn radius_of_detection(speed: f64, window_path: f64) -> PyResult<f64> {
+    numbers(&[("speed", Some(speed)), ("window_path", Some(window_path))])?;
     studies::radius::Sensor::defaults().and_then(|s| s.rd(speed, window_path)).map_err(error)
 }
 
@@ -576,6 +606,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SIGMA_UC", studies::design::sigma_uc())?;
     m.add("CONFIDENCE", studies::design::confidence())?;
     m.add("PAPER_SIGMA_N", (PaperController::Low.paper().rms, PaperController::Mid.paper().rms))?;
+    // The number options of the table and the functions taking each, for the tests that
+    // enumerate them.
+    let table: Vec<(&str, Vec<&str>)> = studies::options::NUMBERS.iter().map(|n| (n.name, n.python.to_vec())).collect();
+    m.add("NUMBER_OPTIONS", table)?;
     m.add_class::<Ledger>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
@@ -585,6 +619,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compute_shard, m)?)?;
     m.add_function(wrap_pyfunction!(run_seed, m)?)?;
     m.add_function(wrap_pyfunction!(check_campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(check_number, m)?)?;
     m.add_function(wrap_pyfunction!(results_name, m)?)?;
     m.add_function(wrap_pyfunction!(forget_worker, m)?)?;
     for f in [

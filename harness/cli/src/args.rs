@@ -42,7 +42,7 @@ pub(crate) enum Command {
         #[arg(long, value_parser = choice::<PaperController>())]
         controller: Option<PaperController>,
         /// Length of the simulated series [s]
-        #[arg(long, default_value_t = 20000.0, value_parser = duration, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 20000.0, value_parser = number("duration"), allow_negative_numbers = true)]
         duration: f64,
         /// Seed of the noise realisation
         #[arg(long, default_value_t = 1)]
@@ -66,7 +66,7 @@ pub(crate) enum Command {
         #[arg(long)]
         as_written: bool,
         /// RMS jitter sigma_n the track width is designed for [urad]
-        #[arg(long, default_value_t = 0.7, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.7, value_parser = number("sigma_n"), allow_negative_numbers = true)]
         sigma_n: f64,
         #[command(flatten)]
         master: MasterArgs,
@@ -74,7 +74,7 @@ pub(crate) enum Command {
         #[arg(long)]
         trace: Option<PathBuf>,
         /// Interval between trace rows [s]
-        #[arg(long, default_value_t = 0.01, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.01, value_parser = number("trace_interval"), allow_negative_numbers = true)]
         trace_interval: f64,
         /// Plot of the scans with the receivers and the detection points [default: target/figures/run.svg]
         #[arg(long)]
@@ -111,7 +111,7 @@ pub(crate) enum Command {
         #[arg(long)]
         input_derivatives: bool,
         /// The inner communication step [s] [default: the system's]
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = number("step"), allow_negative_numbers = true)]
         step: Option<f64>,
         /// Directory to take FMUs from that a system names but does not hold
         #[arg(long)]
@@ -139,7 +139,7 @@ pub(crate) enum Command {
         #[arg(long)]
         trace: PathBuf,
         /// Interval between trace rows [s] [default: every step]
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = number("trace_interval"), allow_negative_numbers = true)]
         trace_interval: Option<f64>,
         /// Read each trace row after the inputs of its point are set, as Ecos does, so that outputs
         /// with direct feedthrough show their value for those inputs [default: as the step left
@@ -158,13 +158,13 @@ pub(crate) enum Command {
         #[arg(long, value_parser = choice::<PaperController>())]
         controller: Option<PaperController>,
         /// The allowed P_fail
-        #[arg(long, default_value_t = acquisition::analytic::DESIGN_P_FAIL, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = acquisition::analytic::DESIGN_P_FAIL, value_parser = number("p_fail"), allow_negative_numbers = true)]
         p_fail: f64,
         /// Two-sided level of the Clopper-Pearson interval whose upper bound must stay at or below the target
-        #[arg(long, default_value_t = 0.95, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 0.95, value_parser = number("confidence_level"), allow_negative_numbers = true)]
         confidence_level: f64,
         /// Scan speeds gamma [urad/s] [default: 1,3,6,10,30,100,200; with --quick 30,200]
-        #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', value_parser = number("speeds"), allow_negative_numbers = true)]
         speeds: Vec<f64>,
         #[command(flatten)]
         region: RegionArgs,
@@ -187,11 +187,11 @@ pub(crate) enum Command {
         #[arg(long)]
         nominal: bool,
         /// The robust set's factors on sigma_n, LOW,HIGH (the corners of the box are checked)
-        #[arg(long, value_delimiter = ',', default_value = "0.5,1.5", allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', default_value = "0.5,1.5", value_parser = number("sigma_n_range"), allow_negative_numbers = true)]
         sigma_n_range: Vec<f64>,
         /// The robust set's factors on the jitter's correlation times (the controller's
         /// bandwidth slowed or sped up), LOW,HIGH
-        #[arg(long, value_delimiter = ',', default_value = "0.5,2", allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', default_value = "0.5,2", value_parser = number("tau_range"), allow_negative_numbers = true)]
         tau_range: Vec<f64>,
         /// Leave the no-jitter limit out of the robust set (then gap-filling widths, D_t > 2 R_d,
         /// may be allowed)
@@ -215,16 +215,16 @@ pub(crate) enum Command {
         #[arg(long, value_parser = choice::<PaperController>(), default_value = "low")]
         controller: PaperController,
         /// Scan speed gamma [urad/s]
-        #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 6.0, value_parser = number("speed"), allow_negative_numbers = true)]
         speed: f64,
         /// RMS jitter sigma_n [urad] [default: the paper's 0.7 or 1.4 for the controller]
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = number("sigma_n"), allow_negative_numbers = true)]
         sigma_n: Option<f64>,
         /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = number("track_width"), allow_negative_numbers = true)]
         track_width: Option<f64>,
         /// Radius of detection R_d [urad] [default: from the camera and link defaults at this speed]
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = number("rd"), allow_negative_numbers = true)]
         rd: Option<f64>,
         #[command(flatten)]
         region: RegionArgs,
@@ -240,10 +240,10 @@ pub(crate) enum Command {
         #[arg(long, value_parser = choice::<PaperController>(), default_value = "low")]
         controller: PaperController,
         /// Scan speed gamma [urad/s]
-        #[arg(long, default_value_t = 6.0, value_parser = speed, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 6.0, value_parser = number("speed"), allow_negative_numbers = true)]
         speed: f64,
         /// Track width D_t [urad] [default: the width for an analytical P_fail of 4.55 %]
-        #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_parser = number("track_width"), allow_negative_numbers = true)]
         track_width: Option<f64>,
         #[command(flatten)]
         region: RegionArgs,
@@ -292,13 +292,13 @@ pub(crate) enum Command {
     /// Radius of detection and track widths against scan speed (Fig. 3)
     Rd {
         /// RMS jitter levels sigma_n for the track-width curves [urad]
-        #[arg(long, value_delimiter = ',', default_values_t = [0.7, 1.4], value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', default_values_t = [0.7, 1.4], value_parser = number("sigma"), allow_negative_numbers = true)]
         sigma: Vec<f64>,
         /// Path of the beam during one window, gamma * t_int [urad]
-        #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 1.0, value_parser = number("window_path"), allow_negative_numbers = true)]
         window_path: f64,
         /// Tabulate only these scan speeds [urad/s] instead of the Fig. 3 range (no plot)
-        #[arg(long, value_delimiter = ',', value_parser = speed, allow_negative_numbers = true)]
+        #[arg(long, value_delimiter = ',', value_parser = number("at"), allow_negative_numbers = true)]
         at: Vec<f64>,
         /// Directory for the plot [default: target/figures]
         #[arg(long)]
@@ -322,10 +322,10 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(2..=1000))]
         components: u64,
         /// Simulated time of the master comparison [s] (fmpy's Python loop runs a tenth of it)
-        #[arg(long, default_value_t = 200.0, value_parser = seconds)]
+        #[arg(long, default_value_t = 200.0, value_parser = number("seconds"))]
         seconds: f64,
         /// Communication step of the master comparison [s], a whole number of nanoseconds
-        #[arg(long, default_value_t = 1e-3, value_parser = step, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 1e-3, value_parser = number("step"), allow_negative_numbers = true)]
         step: f64,
         /// Python with fmpy and libcosimpy for the master comparison
         #[arg(long, default_value = "target/test-venv/bin/python")]
@@ -335,7 +335,7 @@ pub(crate) enum Command {
         #[arg(long)]
         no_peers: bool,
         /// Runs of the campaign comparison, as a multiple of its defaults
-        #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = 1.0, value_parser = number("scale"), allow_negative_numbers = true)]
         scale: f64,
     },
     /// The acquisition against the communication step (1 to 200 ms, Jacobi and Gauss-Seidel):
@@ -394,60 +394,10 @@ pub(crate) fn all_cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// A finite number.
-pub(crate) fn finite(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        Ok(x) => Err(format!("{x} is not a finite number")),
-        Err(e) => Err(e.to_string()),
-    }
-}
-
-/// A finite number greater than zero.
-pub(crate) fn positive(text: &str) -> Result<f64, String> {
-    let x = finite(text)?;
-    if !(x > 0.0) {
-        return Err(format!("{x} is not a finite number greater than 0"));
-    }
-    Ok(x)
-}
-
-/// A communication step: a whole positive number of nanoseconds, the master's rule.
-pub(crate) fn step(text: &str) -> Result<f64, String> {
-    let x = finite(text)?;
-    master::step_ns(x, master::StepSource::Given).map_err(|e| e.to_string())?;
-    Ok(x)
-}
-
-/// A scan speed in urad/s, within the range IfpMirror's model description gives `scan_speed`.
-pub(crate) fn speed(text: &str) -> Result<f64, String> {
-    use ifp_mirror_variables::{INTERFACE, vr};
-    let x = positive(text)?;
-    let info = &INTERFACE.table[vr::SCAN_SPEED as usize];
-    let (min, max) = (info.min * 1e6, info.max * 1e6);
-    if !(min..=max).contains(&x) {
-        return Err(format!("{x} urad/s lies outside [{min}, {max}] urad/s, the range IfpMirror accepts"));
-    }
-    Ok(x)
-}
-
-/// A series length for the jitter statistics: long enough for a PSD (100 s at 20 Hz is 2000
-/// samples) and short enough to finish (1e7 s).
-pub(crate) fn duration(text: &str) -> Result<f64, String> {
-    let x = positive(text)?;
-    if !(100.0..=1e7).contains(&x) {
-        return Err(format!("{x} s lies outside [100, 1e7] s"));
-    }
-    Ok(x)
-}
-
-/// The simulated time of the master comparison: at least a second, at most a day.
-pub(crate) fn seconds(text: &str) -> Result<f64, String> {
-    let x = positive(text)?;
-    if !(1.0..=86_400.0).contains(&x) {
-        return Err(format!("{x} s lies outside [1, 86400] s"));
-    }
-    Ok(x)
+/// The value parser of the number option `name`: its range is the one of
+/// `studies::options::NUMBERS`, which Python checks too.
+pub(crate) fn number(name: &'static str) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync + 'static {
+    move |text| studies::options::parse(name, text).map_err(|e| e.why)
 }
 
 /// The figures `reproduce` makes: 2 to 7, and 8 for the constellation times.
@@ -463,10 +413,10 @@ pub(crate) fn figure(text: &str) -> Result<u32, String> {
 #[derive(clap::Args)]
 pub(crate) struct RegionArgs {
     /// Pointing uncertainty sigma_uc [urad]
-    #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = studies::design::sigma_uc() / units::URAD, value_parser = number("sigma_uc"), allow_negative_numbers = true)]
     pub(crate) sigma_uc: f64,
     /// Scan region R_uc = F sigma_uc
-    #[arg(long, default_value_t = studies::design::confidence(), value_parser = positive, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = studies::design::confidence(), value_parser = number("confidence"), allow_negative_numbers = true)]
     pub(crate) confidence: f64,
 }
 
@@ -482,10 +432,10 @@ pub(crate) struct MasterArgs {
     #[arg(long)]
     pub(crate) input_derivatives: bool,
     /// Communication step [s], a whole number of nanoseconds [default: the file's]
-    #[arg(long, value_parser = step, allow_negative_numbers = true)]
+    #[arg(long, value_parser = number("step"), allow_negative_numbers = true)]
     pub(crate) step: Option<f64>,
     /// Stop time [s] [default: the file's]
-    #[arg(long, value_parser = finite, allow_negative_numbers = true)]
+    #[arg(long, value_parser = number("stop"), allow_negative_numbers = true)]
     pub(crate) stop: Option<f64>,
     /// Directory to take FMUs from that a system names but does not hold (used only when given,
     /// and each use is reported)
@@ -532,4 +482,60 @@ pub(crate) fn choice<T: Choice + Send + Sync>() -> impl clap::builder::TypedValu
 /// A `--set`: `component.variable=value`, its value read by its form.
 pub(crate) fn setting(text: &str) -> Result<Setting, String> {
     text.parse::<Setting>().map_err(|e| format!("{e:#}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+    use clap::builder::ValueParser;
+    use studies::options::NUMBERS;
+
+    /// What scripts give a number option, beside values in range.
+    const TRIED: [&str; 14] =
+        ["nan", "NaN", "inf", "-inf", "0", "-0", "-1", "1e308", "1e100", "1e-300", "1e-16", "0.5", "6", "1000"];
+
+    /// Every (command, option) of the command line that takes a number, generated from clap's
+    /// own definition of the commands: none may escape the shared table, and each must check
+    /// exactly as the table (and with it Python) does.
+    #[test]
+    fn every_number_option_of_every_command_is_checked_by_the_shared_table() {
+        let f64_type = ValueParser::new(|s: &str| s.parse::<f64>()).type_id();
+        let cli = Cli::command();
+        let mut found: Vec<(String, String)> = Vec::new();
+        for command in cli.get_subcommands() {
+            for arg in command.get_arguments() {
+                if arg.get_value_parser().type_id() != f64_type {
+                    continue;
+                }
+                let id = arg.get_id().as_str().to_string();
+                let n = NUMBERS
+                    .iter()
+                    .find(|n| n.name == id && n.commands.contains(&command.get_name()))
+                    .unwrap_or_else(|| panic!("{} --{id} takes a number the table does not list", command.get_name()));
+                for text in TRIED {
+                    let alone = clap::Command::new("t").arg(arg.clone().required(false));
+                    let clap = alone.try_get_matches_from(["t", &format!("--{}", arg.get_long().unwrap()), text]);
+                    let table = studies::options::parse(n.name, text);
+                    assert_eq!(
+                        clap.is_ok(),
+                        table.is_ok(),
+                        "{} --{id} {text}: clap {:?}, table {table:?}",
+                        command.get_name(),
+                        clap.as_ref().err().map(|e| e.to_string())
+                    );
+                }
+                found.push((command.get_name().to_string(), id));
+            }
+        }
+        for n in NUMBERS {
+            for command in n.commands {
+                assert!(
+                    found.contains(&(command.to_string(), n.name.to_string())),
+                    "the table lists {command} --{}, which the command line does not take as a number",
+                    n.name
+                );
+            }
+        }
+    }
 }

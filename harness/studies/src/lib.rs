@@ -12,6 +12,7 @@ pub mod figures;
 pub mod jitter;
 pub mod link;
 pub mod naming;
+pub mod options;
 pub mod paper;
 pub mod plot;
 pub mod radius;

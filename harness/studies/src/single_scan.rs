@@ -552,31 +552,10 @@ impl Campaign {
     /// before anything runs: the one check of the command line and of Python.
     pub fn check(&self, runs: u64, threads: usize) -> Result<(), InvalidOption> {
         let invalid = |option, why: String| Err(InvalidOption { option, why });
-        let positive = |option, x: f64, unit: &str, scale: f64| {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                invalid(option, format!("{}{unit} is not a finite number greater than 0", x / scale))
-            }
-        };
-        let info = &ifp_mirror_variables::INTERFACE.table[ifp_mirror_variables::vr::SCAN_SPEED as usize];
-        positive("speed", self.speed, " urad/s", URAD)?;
-        if !(info.min..=info.max).contains(&self.speed) {
-            return invalid(
-                "speed",
-                format!(
-                    "{} urad/s lies outside [{}, {}] urad/s, the range IfpMirror accepts",
-                    self.speed / URAD,
-                    info.min / URAD,
-                    info.max / URAD
-                ),
-            );
-        }
-        if let Some(d) = self.track_width {
-            positive("track_width", d, " urad", URAD)?;
-        }
-        positive("sigma_uc", self.sigma_uc, " urad", URAD)?;
-        positive("confidence", self.confidence, "", 1.0)?;
+        crate::options::check("speed", self.speed)?;
+        crate::options::check_some("track_width", self.track_width)?;
+        crate::options::check("sigma_uc", self.sigma_uc)?;
+        crate::options::check("confidence", self.confidence)?;
         if !(1..=campaign::MAX_RUNS).contains(&runs) {
             return invalid(
                 "runs",

@@ -100,16 +100,18 @@ pub struct UncertaintySet {
 }
 
 impl UncertaintySet {
-    /// The set from the factors as given (`LOW,HIGH` each), checked: two finite factors, the
-    /// above 0, the first not above the second.
+    /// The set from the factors as given (`LOW,HIGH` each), checked: two factors in the range
+    /// of [`crate::options::NUMBERS`], the first not above the second.
     pub fn new(sigma_n: &[f64], tau: &[f64], no_jitter: bool) -> Result<UncertaintySet, InvalidOption> {
         let range = |option, x: &[f64]| -> Result<[f64; 2], InvalidOption> {
             let invalid = |why: String| Err(InvalidOption { option, why });
             let &[lo, hi] = x else {
                 return invalid(format!("{x:?}: expected two factors LOW,HIGH"));
             };
-            if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
-                return invalid(format!("{lo},{hi}: expected finite factors with 0 < LOW <= HIGH"));
+            crate::options::check(option, lo)?;
+            crate::options::check(option, hi)?;
+            if lo > hi {
+                return invalid(format!("{lo},{hi}: expected LOW <= HIGH"));
             }
             Ok([lo, hi])
         };
