@@ -731,3 +731,23 @@ def test_every_number_keyword_is_checked_as_the_command_line_checks_it(name, fun
         else:
             assert not isinstance(raised, OptionError), (function, name, x, raised)
 
+
+# --- A component that ends the process ---------------------------------------------------------
+
+@pytest.mark.parametrize("code", [0, 3])
+def test_an_fmu_calling_exit_in_a_step_fails_the_run_and_leaves_nothing(tmp_path, code):
+    """exit(0) inside fmi2DoStep used to end lisa-acq with status 0, no trace and no word, and
+    exit(3) left the unpack directory and the trace's temporary file behind."""
+    from conftest import foreign_fmu
+    fmu = foreign_fmu(tmp_path, "Integrator", "integrator.c", "modelDescription.xml",
+                      defines=("EXIT_AT_STEP=3", f"EXIT_CODE={code}"))
+    out = tmp_path / "out"
+    out.mkdir()
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    run = subprocess.run([LISA_ACQ, "simulate", str(fmu), "--trace", str(out / "t.csv")], capture_output=True,
+                         text=True, env={**os.environ, "TMPDIR": str(tmp)}, timeout=60)
+    assert run.returncode != 0, run.stderr
+    assert "a component ended the process during the run (exit() called from an FMU); the run did not complete" \
+        in run.stderr, run.stderr
+    assert os.listdir(out) == [] and os.listdir(tmp) == [], (os.listdir(out), os.listdir(tmp))

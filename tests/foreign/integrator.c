@@ -123,6 +123,15 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noPri
     m->x += m->k * m->u * h;
     m->time = t + h;
     m->steps++;
+#ifdef LOG_EVERY_STEP
+    /* One OK message per step, with what a terminal acts on: the log book must stay bounded and
+     * show it escaped. */
+    m->cb.logger(m->cb.componentEnvironment, m->name, fmi2OK, "logAll", "step %d \x1b[31mdone\x1b[0m\r", m->steps);
+#endif
+#ifdef EXIT_AT_STEP
+    /* A component that ends the host process inside a step. */
+    if (m->steps == EXIT_AT_STEP) exit(EXIT_CODE);
+#endif
     return fmi2OK;
 }
 

@@ -79,13 +79,42 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// Set when lisa-acq itself ends the process (an interrupt), so that [`at_exit`] does not take
+/// that for a component's exit.
+static ENDING_OURSELVES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Runs at every `exit()` of the process, ours or an FMU's. A component that calls `exit()`
+/// inside a step would otherwise end lisa-acq with the status it chose (0 too), no trace and no
+/// word: here the run in progress is said not to have completed, and the unpacked FMUs and
+/// unfinished outputs are removed, whatever the status. (abort() and signals that kill bypass
+/// exit handlers: their leftovers stay.)
+extern "C" fn at_exit() {
+    master::archive::remove_all();
+    output_files::remove_all();
+    if master::run_in_progress() && !ENDING_OURSELVES.load(std::sync::atomic::Ordering::SeqCst) {
+        let said = b"lisa-acq: a component ended the process during the run (exit() called from an FMU); \
+                     the run did not complete\n";
+        // SAFETY: writes a static buffer to the standard error descriptor, then ends the process
+        // at once: the exit handlers already run and the FMU's own state are not touched again.
+        unsafe {
+            libc::write(libc::STDERR_FILENO, said.as_ptr().cast(), said.len());
+            libc::_exit(1);
+        }
+    }
+}
+
 fn cli() -> Result<()> {
     // Like any Unix tool, end quietly when the reader of our output (`| head`) goes away.
     // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
+    // SAFETY: registers a function of this program that lives as long as the process.
+    if unsafe { libc::atexit(at_exit) } != 0 {
+        anyhow::bail!("cannot install the exit handler");
+    }
     // Interrupted (SIGINT, SIGTERM, SIGHUP): leave no unpacked FMUs behind. Campaign results are
     // flushed line by line, so nothing finished is lost.
     ctrlc::set_handler(|| {
+        ENDING_OURSELVES.store(true, std::sync::atomic::Ordering::SeqCst);
         master::archive::remove_all();
         output_files::remove_all();
         eprintln!("lisa-acq: interrupted");

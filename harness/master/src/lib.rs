@@ -25,7 +25,7 @@ pub use fmu::{Conformance, Declaration, Fmu, Standard};
 /// How text from a file or an FMU is shown: control characters escaped ([`shown`]), long texts
 /// cut ([`bounded`]); every message of the master shows what it quotes this way.
 pub use fmu_import_core::{bounded, cut, shown};
-pub use master::{Master, Outcome, StepSource, step_ns};
+pub use master::{Master, Outcome, StepSource, run_in_progress, step_ns};
 pub use observer::{Flow, Observed, Observer, Progress, StopWhen};
 pub use ssp::Value;
 pub use system::{Setting, System, Variable, identity};

@@ -15,6 +15,33 @@ use crate::observer::{Flow, Observed, Observer};
 use crate::ssp::Value;
 use crate::system::{System, Variable};
 
+/// Step loops running in this process now (campaigns run several at once).
+static RUNNING: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// Whether a step loop ([`Master::run_until`], [`Master::run_to`]) is running in this process.
+/// A process that ends while one is (an FMU calling `exit()` inside a step) did not complete its
+/// run, whatever status it ends with: the binary's exit handler asks this to say so.
+pub fn run_in_progress() -> bool {
+    RUNNING.load(std::sync::atomic::Ordering::SeqCst) > 0
+}
+
+/// Counts one step loop for [`run_in_progress`] while it lives, however the loop ends (an error,
+/// a panic).
+struct Running;
+
+impl Running {
+    fn start() -> Running {
+        RUNNING.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        Running
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        RUNNING.fetch_sub(1, std::sync::atomic::Ordering::SeqCst);
+    }
+}
+
 /// The step loop over one system: integer time, one algorithm, observers.
 pub struct Master<'s> {
     /// The system it steps.
@@ -300,6 +327,7 @@ impl<'s> Master<'s> {
     }
 
     fn run_to_ns(&mut self, limit: i64, observers: &mut [&mut dyn Observer]) -> Result<Outcome> {
+        let _running = Running::start();
         self.clock.limit_ns = limit;
         let outcome = loop {
             if let Some(i) = self.observe(observers)? {
