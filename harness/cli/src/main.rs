@@ -298,15 +298,16 @@ fn cli() -> Result<()> {
             out,
             system,
         } => {
+            // Every option is checked before --out is made.
+            let set = studies::scan_design::UncertaintySet::new(&sigma_n_range, &tau_range, !exclude_no_jitter)
+                .map_err(|e| anyhow::anyhow!(e.cli()))?;
+            if jitter == JitterMode::Frozen {
+                anyhow::bail!("--jitter frozen: the exact model runs the platform jitter or none");
+            }
             let out = out.map_or_else(|| target_dir("design"), Ok)?;
             output_files::check_dir("--out", &out)?;
             let default_speeds: &[f64] =
                 if quick { &[30.0, 200.0] } else { &[1.0, 3.0, 6.0, 10.0, 30.0, 100.0, 200.0] };
-            if jitter == JitterMode::Frozen {
-                anyhow::bail!("--jitter frozen: the exact model runs the platform jitter or none");
-            }
-            let set = studies::scan_design::UncertaintySet::new(&sigma_n_range, &tau_range, !exclude_no_jitter)
-                .map_err(|e| anyhow::anyhow!(e.cli()))?;
             design_report::run(
                 &studies::scan_design::DesignOptions {
                     controllers: controller.map_or(PaperController::ALL.to_vec(), |c| vec![c]),
