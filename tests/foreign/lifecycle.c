@@ -1,6 +1,7 @@
 /* The whole life of an FMU's binary as a plain C importer lives it, for running under valgrind:
  * dlopen, instantiate, initialize, step with inputs set and outputs read, get/set/serialize/
- * deserialize/free the FMU state, reset, free the instance, dlclose. Built with -DFMI3 it drives
+ * deserialize/free the FMU state, reset, free the instance (then, as a careless importer
+ * would, step it and free it again, which must be refused), dlclose. Built with -DFMI3 it drives
  * the binary's FMI 3.0 functions, without it the FMI 2.0 ones: the life is the same.
  *
  * Usage: lifecycle BINARY.so TOKEN STEPS INPUTS OUTPUTS [RESOURCES]
@@ -283,6 +284,13 @@ int main(int argc, char **argv) {
             if (round == 0) CHECK(FREE_STATE(c, &saved))
             CHECK(TERMINATE(c))
             CHECK(RESET(c))
+        }
+        FREE_INSTANCE(c);
+        /* An importer that breaks the rules: the freed instance used again and freed again. The
+         * layer must refuse it without reading freed memory (valgrind says whether it did). */
+        if (ok(do_step(c, 0.0, 0.01))) {
+            fprintf(stderr, "a step on a freed instance was accepted\n");
+            return 5;
         }
         FREE_INSTANCE(c);
     }

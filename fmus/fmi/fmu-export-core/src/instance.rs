@@ -331,6 +331,11 @@ impl<M: Model, A: Abi> Drop for Lease<M, A> {
             let last = entry.leases == 0 && entry.freed;
             if last {
                 live.remove(&key);
+                if live.is_empty() {
+                    // An empty map keeps its root node; dropped, the library holds no memory
+                    // once its last instance is gone, and an importer that unloads it leaks none.
+                    *live = BTreeMap::new();
+                }
             }
             last
         };
