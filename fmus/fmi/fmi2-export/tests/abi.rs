@@ -214,7 +214,8 @@ fn a_second_thread_in_the_same_instance_gets_an_error_not_a_crash() {
         });
     });
     let log = logged(&i);
-    for line in log.lines() {
+    // The log book keeps the last messages and says how many it dropped.
+    for line in log.lines().filter(|l| !l.contains("earlier messages not kept")) {
         assert!(line.contains("instance in use by another thread"), "{line}");
     }
     let mut time = 0.0;
