@@ -101,3 +101,8 @@ def test_the_step_study_writes_its_report(tmp_path):
     # At the systems' own step every acquisition closes.
     own = [p for p in data["sequences"] if p["step"] == 0.0025]
     assert all(p["established"]["successes"] == p["established"]["trials"] for p in own), own
+    # The containers at a system simulator's steps, up to 10 s: the system's answer, run by run.
+    hosted = data["hosted"]
+    assert sorted({p["host_step"] for p in hosted}) == [0.01, 0.05, 0.1, 0.2, 1.0, 10.0] and len(hosted) == 12
+    assert all(p["identical"] and p["established"]["successes"] == p["established"]["trials"] for p in hosted), hosted
+    assert "## The containers at a system simulator's step" in report
