@@ -308,7 +308,9 @@ pub(crate) enum Command {
     Bench {
         /// models: the model comparisons; master: the master's cost per FMU step beside libcosim
         /// and fmpy (needs a C compiler and a Python with fmpy and libcosimpy); containers: the
-        /// arm's container stepped at 100 ms against its system at 2.5 ms; campaigns: runs/s
+        /// arm's container stepped at 100 ms against its system at 2.5 ms; logging: the peak
+        /// memory of a run of an FMU that logs every step (a C compiler and fmpy's headers);
+        /// campaigns: runs/s
         /// of every single-scan model at 0.2, 6, 30 and 200 urad/s, long against base steps, one
         /// against two threads, and the peak memory of campaigns of 1e4 and 1e5 runs
         #[arg(value_enum, default_value_t = BenchChoice::All)]
@@ -454,6 +456,7 @@ pub(crate) enum BenchChoice {
     Models,
     Master,
     Containers,
+    Logging,
     Campaigns,
 }
 

@@ -424,6 +424,9 @@ fn cli() -> Result<()> {
             if matches!(what, BenchChoice::All | BenchChoice::Models) {
                 bench::run(&target_dir("fmu")?, rounds as usize)?;
             }
+            if matches!(what, BenchChoice::All | BenchChoice::Logging) {
+                master_bench::logging(&python, &std::env::current_exe()?)?;
+            }
             if matches!(what, BenchChoice::All | BenchChoice::Containers) {
                 bench::containers(&target_dir("fmu")?, master_rounds as usize)?;
             }

@@ -148,6 +148,66 @@ pub fn run(o: &MasterBench) -> Result<()> {
     Ok(())
 }
 
+/// What a run of an FMU that logs at every step costs in memory: tests/foreign's integrator built
+/// to log one message (with terminal escapes) per step, simulated by whole `lisa-acq` processes
+/// (`exe`) over 10^5 and 10^6 steps; the peak resident memory of each, which the log book keeps
+/// bounded. `python` finds the FMI headers fmpy ships.
+pub fn logging(python: &Path, exe: &Path) -> Result<()> {
+    let dir = tempfile::tempdir()?;
+    let headers =
+        python_output(python, "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))", &[])?;
+    std::fs::write(dir.path().join("integrator.c"), include_str!("../../../tests/foreign/integrator.c"))?;
+    let so = dir.path().join("Integrator.so");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = Command::new(&cc)
+        .args(["-shared", "-fPIC", "-O2", "-DLOG_EVERY_STEP"])
+        .arg(format!("-I{}", headers.trim()))
+        .arg(dir.path().join("integrator.c"))
+        .arg("-o")
+        .arg(&so)
+        .output()
+        .with_context(|| format!("cannot run the C compiler '{cc}' (set CC)"))?;
+    if !built.status.success() {
+        bail!("{cc} could not build integrator.c: {}", String::from_utf8_lossy(&built.stderr));
+    }
+    let fmu = dir.path().join("Integrator.fmu");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&fmu)?);
+    zip.start_file("modelDescription.xml", SimpleFileOptions::default())?;
+    zip.write_all(include_str!("../../../tests/foreign/modelDescription.xml").as_bytes())?;
+    zip.start_file("binaries/linux64/Integrator.so", SimpleFileOptions::default())?;
+    zip.write_all(&std::fs::read(&so)?)?;
+    zip.finish()?;
+    println!("Peak memory of a whole `lisa-acq simulate` of an FMU that logs one message per step");
+    for steps in [100_000u64, 1_000_000] {
+        let child = Command::new(exe)
+            .arg("simulate")
+            .arg(&fmu)
+            .args(["--step", "0.001", "--stop", &(steps / 1000).to_string(), "--trace-interval", "100", "--trace"])
+            .arg(dir.path().join("t.csv"))
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()?;
+        let (ok, peak) = peak_of(child)?;
+        anyhow::ensure!(ok, "lisa-acq simulate failed");
+        println!("  {steps:>9} steps: {:.1} MiB", peak / 1048576.0);
+    }
+    Ok(())
+}
+
+/// Waits for `child`; whether it exited with 0, and its own peak resident memory [bytes] (the
+/// kernel's accounting of that one process, not of every child so far).
+fn peak_of(child: std::process::Child) -> Result<(bool, f64)> {
+    let pid = child.id() as libc::pid_t;
+    let mut status = 0;
+    // SAFETY: a zeroed rusage is a valid out-parameter.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: `pid` is our child, not yet waited for (`child` is never waited on after this);
+    // `status` and `usage` are writable.
+    let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    anyhow::ensure!(reaped == pid, "cannot wait for process {pid}");
+    Ok((libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0, usage.ru_maxrss as f64 * 1024.0))
+}
+
 /// Compiles standard `s`'s pass-through FMU against the FMI headers fmpy ships (in `headers`)
 /// and packs it.
 fn build_passthrough(dir: &Path, headers: &str, s: &Standard) -> Result<PathBuf> {
