@@ -138,7 +138,7 @@ def test_the_nominal_design_trusts_the_jitter_and_the_set_is_an_option(tmp_path)
     assert s["robust"]["set"] == [NOMINAL, {"sigma_n": 0.8, "tau": 1.0}, {"sigma_n": 1.2, "tau": 1.0}]
     for args, message in [(["--sigma-n-range", "1.5,0.5"], "--sigma-n-range: 1.5,0.5"),
                           (["--tau-range", "2"], "--tau-range: [2.0]: expected two factors"),
-                          (["--tau-range", "0,2"], "--tau-range: 0,2"),
+                          (["--tau-range", "0,2"], "'0' for '--tau-range <TAU_RANGE>': 0 lies outside"),
                           (["--robust", "--nominal"], "cannot be used with")]:
         run = run_design(tmp_path / "bad", "--controller", "mid", *args)
         assert run.returncode != 0 and message in run.stderr, run.stderr

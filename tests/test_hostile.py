@@ -343,7 +343,7 @@ def test_a_results_file_that_is_a_fifo_is_refused_naming_it_never_waited_on(tmp_
     ("simulate {fmu}/arm.ssp --stop NaN --trace {tmp}/t.csv", "--stop"),
     ("simulate {fmu}/arm.ssp --stop -1 --trace {tmp}/t.csv", "stop time -1 s"),
     ("simulate {fmu}/arm.ssp --step 1e9 --trace {tmp}/t.csv", "step size 1000000000 s is longer"),
-    ("simulate {fmu}/arm.ssp --step 1e-12 --trace {tmp}/t.csv", "not a whole number of nanoseconds"),
+    ("simulate {fmu}/arm.ssp --step 1e-12 --trace {tmp}/t.csv", "not a whole positive number of nanoseconds"),
     ("simulate {fmu}/arm.ssp --set m12.scan_speed=nan --trace {tmp}/t.csv", "m12.scan_speed"),
     ("run --trace-interval 0", "--trace-interval"),
 ])

@@ -56,7 +56,7 @@ def test_the_native_build_says_what_it_needs_and_traces_as_the_portable_one(tmp_
                          capture_output=True, text=True)
     # The FMI 3.0 archives go beside the FMI 2.0 ones, not over target/fmu3.
     assert sorted(p.name for p in (native / "fmi3").iterdir()) == sorted(p.name for p in native.glob("*.fmu")) + \
-        ["arm.ssp", "constellation.ssp", "single_scan.ssp"]
+        ["arm.ssp", "arm_open.ssp", "constellation.ssp", "constellation_open.ssp", "single_scan.ssp"]
     for model in MODELS:
         with zipfile.ZipFile(native / f"{model}.fmu") as z:
             data = z.read(f"binaries/linux64/{model}.so")

@@ -12,7 +12,7 @@ use std::ffi::CString;
 use std::fmt::Debug;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr::NonNull;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// A status as both standards number it (`fmi2Status`, `fmi3Status`: a C `int`/`enum` with the
@@ -273,8 +273,14 @@ pub const CATEGORY_WARNING: &str = "logStatusWarning";
 /// one instance, and a second thread gets an error instead of a data race.
 ///
 /// A handle is reached from a C pointer only through [`Handle::lease`], which finds it in this
-/// library's registry of live handles first: a pointer that is not there is never dereferenced.
+/// library's registry of live handles first. `repr(C)` puts the tag first, where a copy of this
+/// library that did not make the handle finds it.
+#[repr(C)]
 pub struct Handle<M: Model, A: Abi> {
+    /// [`Handle::tag`] while the handle lives, 0 once freed: how another copy of this binary in
+    /// the process recognises it (an importer that loads an FMU's binary more than once and
+    /// calls one copy's functions on an instance another made; Ecos does).
+    tag: AtomicU64,
     busy: AtomicBool,
     /// The logger, usable without entering the instance.
     pub logger: A::Logger,
@@ -306,10 +312,46 @@ fn live() -> MutexGuard<'static, BTreeMap<usize, Registered>> {
     LIVE.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
+/// The addresses of the handles this library freed last, a ring without heap memory (which an
+/// unloaded library would leak): a pointer freed here is refused without reading it, though the
+/// registry no longer knows it, and not taken for another copy's.
+static FREED: Mutex<([usize; 256], usize)> = Mutex::new(([0; 256], 0));
+
+fn freed() -> MutexGuard<'static, ([usize; 256], usize)> {
+    FREED.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// The 8 bytes at `p`, read by the kernel (process_vm_readv on this process), so that an
+/// address that is not mapped is refused instead of faulting: the tag of a pointer this library's
+/// registry does not know is read only this way. Where the kernel refuses the call (a sandbox that
+/// filters it), the bytes are read directly, as an importer's contract allows.
+fn read_tag(p: *const u64) -> Option<u64> {
+    let mut out = 0u64;
+    let local = libc::iovec { iov_base: (&mut out as *mut u64).cast(), iov_len: 8 };
+    let remote = libc::iovec { iov_base: p.cast_mut().cast(), iov_len: 8 };
+    // SAFETY: `local` is 8 writable bytes of ours; the kernel checks `remote` and fails with
+    // EFAULT where it is not readable, writing nothing.
+    let n = unsafe { libc::process_vm_readv(libc::getpid(), &local, 1, &remote, 1, 0) };
+    if n == 8 {
+        return Some(out);
+    }
+    match std::io::Error::last_os_error().raw_os_error() {
+        Some(libc::EPERM | libc::ENOSYS) if p.is_aligned() => {
+            // SAFETY: the importer passes an instance this FMU's instantiation function returned
+            // (the module's contract), through some copy of this binary: a Handle, its tag first.
+            Some(unsafe { (*(p as *const AtomicU64)).load(Ordering::Acquire) })
+        }
+        _ => None,
+    }
+}
+
 /// One call's hold on a live handle: while it exists the handle's memory stays, even if the
 /// instance is freed meanwhile (by another thread); the last lease of a freed handle releases it.
 pub struct Lease<M: Model, A: Abi> {
     handle: NonNull<Handle<M, A>>,
+    /// Counted in this library's registry; else a handle another copy of the binary made,
+    /// recognised by its tag, whose memory that copy's registry does not hold.
+    registered: bool,
 }
 
 impl<M: Model, A: Abi> std::ops::Deref for Lease<M, A> {
@@ -324,6 +366,19 @@ impl<M: Model, A: Abi> std::ops::Deref for Lease<M, A> {
 impl<M: Model, A: Abi> Drop for Lease<M, A> {
     fn drop(&mut self) {
         let key = self.handle.as_ptr() as usize;
+        if !self.registered {
+            // SAFETY: the handle's tag said it was live when this lease was taken, and the
+            // importer's contract (one call at a time per instance, none after FreeInstance)
+            // keeps it so; freed (tag 0) by this lease's FreeInstance, this is its release.
+            let handle = unsafe { self.handle.as_ref() };
+            if handle.tag.load(Ordering::Acquire) == 0 {
+                // SAFETY: made by Box::into_raw in `register` of another copy of this binary,
+                // whose allocator is the process's; freed once, here.
+                let handle = unsafe { Box::from_raw(self.handle.as_ptr()) };
+                let _ = catch_unwind(AssertUnwindSafe(|| drop(handle)));
+            }
+            return;
+        }
         let last = {
             let mut live = live();
             let entry = live.get_mut(&key).expect("a leased handle is registered");
@@ -331,6 +386,10 @@ impl<M: Model, A: Abi> Drop for Lease<M, A> {
             let last = entry.leases == 0 && entry.freed;
             if last {
                 live.remove(&key);
+                let mut ring = freed();
+                let at = ring.1;
+                ring.0[at] = key;
+                ring.1 = (at + 1) % ring.0.len();
                 if live.is_empty() {
                     // An empty map keeps its root node; dropped, the library holds no memory
                     // once its last instance is gone, and an importer that unloads it leaks none.
@@ -381,6 +440,7 @@ impl<M: Model, A: Abi> Handle<M, A> {
     /// logging on or off in every category.
     pub fn new(logger: A::Logger, logging_on: bool, vars: M::Variables, resources: Option<std::path::PathBuf>) -> Self {
         Handle {
+            tag: AtomicU64::new(Self::tag()),
             busy: AtomicBool::new(false),
             instance: UnsafeCell::new(Instance::new(logger.clone(), logging_on, vars, resources)),
             logger,
@@ -392,18 +452,42 @@ impl<M: Model, A: Abi> Handle<M, A> {
         let p = Box::into_raw(Box::new(self));
         let entry = Registered { kind: TypeId::of::<Self>(), leases: 0, freed: false };
         live().insert(p as usize, entry);
+        // The address is live again: no longer one freed.
+        freed().0.iter_mut().filter(|a| **a == p as usize).for_each(|a| *a = 0);
         p.cast()
+    }
+
+    /// The tag of a live handle of this type: the same in every copy of one binary (a hash of
+    /// the type's identity with fixed keys), another for another model or ABI.
+    fn tag() -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::hash::DefaultHasher::new();
+        TypeId::of::<Self>().hash(&mut h);
+        h.finish() | 1
     }
 
     /// A lease on the handle behind a component pointer, or `None` for NULL, a pointer this
     /// library did not hand out, one of another model or ABI, or one freed. Nothing behind the
     /// pointer is read before the registry says it is a live handle of this type.
     pub fn lease(c: *mut std::ffi::c_void) -> Option<Lease<M, A>> {
-        let handle = NonNull::new(c.cast())?;
-        let mut live = live();
-        let entry = live.get_mut(&(c as usize)).filter(|e| e.kind == TypeId::of::<Self>() && !e.freed)?;
-        entry.leases += 1;
-        Some(Lease { handle })
+        let handle: NonNull<Self> = NonNull::new(c.cast())?;
+        {
+            let mut live = live();
+            if let Some(entry) = live.get_mut(&(c as usize)) {
+                if entry.kind != TypeId::of::<Self>() || entry.freed {
+                    return None;
+                }
+                entry.leases += 1;
+                return Some(Lease { handle, registered: true });
+            }
+        }
+        if freed().0.contains(&(c as usize)) {
+            return None;
+        }
+        // Not one of this copy's: a handle another copy of this binary made, if its tag says so.
+        let tag = read_tag(c.cast_const().cast())?;
+        // Made only when it is one: a lease dropped reads its handle (an eager `then_some` did).
+        if tag == Self::tag() { Some(Lease { handle, registered: false }) } else { None }
     }
 
     /// The instance, if no other thread is inside a call on it.
@@ -424,6 +508,10 @@ impl<M: Model, A: Abi> Lease<M, A> {
     /// when the last lease held (this one, or that of a call still inside on another thread) is
     /// dropped. False if it was freed already (by another thread since this lease was taken).
     pub fn free(&self) -> bool {
+        if !self.registered {
+            return self.tag.swap(0, Ordering::AcqRel) != 0;
+        }
+        self.tag.store(0, Ordering::Release);
         let mut live = live();
         let entry = live.get_mut(&(self.handle.as_ptr() as usize)).expect("a leased handle is registered");
         !std::mem::replace(&mut entry.freed, true)
