@@ -3,7 +3,6 @@ each step of its host. Imported as a system simulator would (fmpy, libcosim), at
 longer than the camera's 2.5 ms, they must give the answer of the system run at its own step by
 lisa-acq: the very same numbers where the host step is a multiple of the inner one."""
 
-import csv
 import json
 import shutil
 import subprocess
@@ -15,21 +14,11 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from conftest import FMU3_DIR, FMU_DIR, LISA_ACQ, ROOT, SystemFile, fmu_path
-from test_import import integrator, system  # noqa: F401 (fixture)
+from conftest import FMU3_DIR, FMU_DIR, ROOT, SystemFile, fmu_path
+from test_import import integrator, last_row, lisa_acq, system  # noqa: F401 (fixture)
 
 CONTAINERS = ["Arm", "Constellation", "SingleScan"]
 SYSTEM_OF = {"Arm": "arm", "Constellation": "constellation", "SingleScan": "single_scan"}
-
-
-def lisa_acq(*args):
-    return subprocess.run([LISA_ACQ, *args], capture_output=True, text=True)
-
-
-def last_row(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return rows[-1]
 
 
 @pytest.fixture(scope="module")
