@@ -106,3 +106,7 @@ def test_the_step_study_writes_its_report(tmp_path):
     assert sorted({p["host_step"] for p in hosted}) == [0.01, 0.05, 0.1, 0.2, 1.0, 10.0] and len(hosted) == 12
     assert all(p["identical"] and p["established"]["successes"] == p["established"]["trials"] for p in hosted), hosted
     assert "## The containers at a system simulator's step" in report
+    # The open arm, its attitudes from AttitudeControl FMUs the host steps at 100 ms.
+    open_arm = data["open_arm"]
+    assert open_arm["host_step"] == 0.1 and open_arm["p_fail"]["trials"] == 1, open_arm
+    assert open_arm["p_fail"]["successes"] == 0 and open_arm["p_fail_system"]["successes"] == 0, open_arm

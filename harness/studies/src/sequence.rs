@@ -357,7 +357,10 @@ pub struct FullSequence {
 /// takes the configured system's value.
 #[derive(Debug, Clone)]
 pub struct InHost {
-    /// The container of the system (Arm.fmu, Constellation.fmu of `lisa-acq package`).
+    /// The container of the system (Arm.fmu, Constellation.fmu of `lisa-acq package`), or a
+    /// host system (`.ssp`, `.ssd`) holding it as its component [`CONTAINER`] beside components
+    /// of the system's own (an open arm's AttitudeControls), which are configured as the
+    /// system's of their names.
     pub container: PathBuf,
     /// The host's communication step [s].
     pub step: f64,
@@ -372,20 +375,23 @@ pub struct SequenceWorker {
     hosted: Option<Hosted>,
 }
 
-/// A container loaded as a system of one component, with the arms' variables found in it.
+/// The name of the container in a host system of [`InHost`].
+pub const CONTAINER: &str = "container";
+
+/// A container loaded as a system of one component, or a host system holding it, with the arms'
+/// variables found in it.
 struct Hosted {
     system: System,
     arms: Vec<Arm>,
-    /// Its parameters, as the configured system names them.
-    parameters: Vec<String>,
+    /// Its parameters, each with the configured system's variable that gives its value.
+    parameters: Vec<(String, String)>,
 }
 
 impl Arm {
     /// The same arm with its variables those of the container `outer` of `inner`, whose
     /// variable `<component>.<variable>` stands for each of the inner system's, and its
     /// components named as the container's component addresses them.
-    fn within(&self, inner: &System, outer: &System) -> Result<Arm> {
-        let c = &outer.components[0].name;
+    fn within(&self, inner: &System, outer: &System, c: &str) -> Result<Arm> {
         let mapped = |v: &Variable| outer.variable(&format!("{c}.{}", inner.name_of(v)));
         let v = &self.vars;
         let named = |n: &str| format!("{c}.{n}");
@@ -464,16 +470,30 @@ impl campaign::Experiment for FullSequence {
         let hosted = match &self.host {
             None => None,
             Some(host) => {
-                let outer = System::single(&host.container, &[], master::Conformance::default())?;
-                let c = &outer.components[0];
-                let parameters = c
+                let outer = master::simulate::load(&host.container, &[], &[], master::Conformance::default())?;
+                let c = match outer.components.iter().find(|c| c.name == CONTAINER) {
+                    Some(c) => c,
+                    None if outer.components.len() == 1 => &outer.components[0],
+                    None => fail!(Study, "{}: no component '{CONTAINER}'", host.container.display()),
+                };
+                let is_parameter = |d: &&master::Declaration| d.causality == model_description::Causality::Parameter;
+                let mut parameters: Vec<(String, String)> = c
                     .fmu
                     .variables
                     .iter()
-                    .filter(|d| d.causality == model_description::Causality::Parameter)
-                    .map(|d| d.name.clone())
+                    .filter(is_parameter)
+                    .map(|d| (format!("{}.{}", c.name, d.name), d.name.clone()))
                     .collect();
-                let arms = arms.iter().map(|a| a.within(&system, &outer)).collect::<Result<_>>()?;
+                // The host's own components of the system's names take their parameters too.
+                for k in outer.components.iter().filter(|k| k.name != c.name) {
+                    for d in k.fmu.variables.iter().filter(is_parameter) {
+                        let path = format!("{}.{}", k.name, d.name);
+                        if system.variable(&path).is_ok() {
+                            parameters.push((path.clone(), path));
+                        }
+                    }
+                }
+                let arms = arms.iter().map(|a| a.within(&system, &outer, &c.name)).collect::<Result<_>>()?;
                 Some(Hosted { system: outer, arms, parameters })
             }
         };
@@ -498,10 +518,9 @@ impl campaign::Experiment for FullSequence {
         let stop = w.system.stop_time.unwrap_or(300.0);
         if let (Some(host), Some(h)) = (&self.host, &mut w.hosted) {
             // The container is configured as the system was; what it couples inside is its own.
-            let c = h.system.components[0].name.clone();
-            for p in &h.parameters {
-                if let Some(value) = w.system.parameter(p)? {
-                    h.system.set(&format!("{c}.{p}"), value)?;
+            for (outer, inner) in &h.parameters {
+                if let Some(value) = w.system.parameter(inner)? {
+                    h.system.set(outer, value)?;
                 }
             }
             let (rec, _) = acquire(&mut h.system, &h.arms, master::Jacobi::boxed(), host.step, stop, false, &mut [])?;

@@ -113,9 +113,30 @@ fn stamped(runs: &BTreeMap<u64, Vec<Timeline>>) -> Vec<(u64, Vec<[Option<f64>; 4
         .collect()
 }
 
+/// The open arm (`ArmOpen.fmu`) in a host that steps its two AttitudeControl FMUs beside it
+/// and passes their attitudes to its inputs, held over each host step.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct OpenArm {
+    /// The host's communication step [s].
+    pub host_step: f64,
+    /// The share of runs in which the link was not established within the stop time.
+    pub p_fail: Proportion,
+    /// The same of the closed system at its own step, on the same runs' configurations.
+    pub p_fail_system: Proportion,
+    /// Mean over the established runs of the time the host sees the link established [s].
+    pub mean_time: f64,
+    /// The same of the closed system at its own step [s].
+    pub mean_time_system: f64,
+}
+
+/// The host step of the open arm's point [s].
+pub const OPEN_ARM_HOST_STEP: f64 = 0.1;
+
 /// The study's result: what docs/step-size.md and its plot show.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct Study {
+    /// The open arm in a host at [`OPEN_ARM_HOST_STEP`].
+    pub open_arm: OpenArm,
     /// Full acquisitions at every step and coupling.
     pub sequences: Vec<SequencePoint>,
     /// The containers at every host step.
@@ -178,6 +199,7 @@ fn advise(sequences: &[SequencePoint], scans: &[ScanPoint], input_derivatives: b
 /// Runs (or resumes) every campaign of the study.
 pub fn compute(o: &StepStudyOptions) -> Result<Study> {
     let (mut sequences, mut hosted) = (Vec::new(), Vec::new());
+    let mut arm_system = None;
     for ((system, runs), container) in
         [("arm", o.arm_runs), ("constellation", o.constellation_runs)].into_iter().zip(["Arm", "Constellation"])
     {
@@ -195,6 +217,9 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
                 let tag = coupling.tag();
                 let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let times: crate::sequence::EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
+                if coupling == Coupling::default() && step == CONTAINER_INNER_STEP && system == "arm" {
+                    arm_system = Some(times);
+                }
                 if coupling == Coupling::default() && step == CONTAINER_INNER_STEP {
                     // The same results file again, every run's record kept: nothing is recomputed.
                     let runs: BTreeMap<u64, Vec<Timeline>> = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
@@ -262,8 +287,84 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
             }
         }
     }
+    let open_arm = open_arm(o, arm_system.ok_or_else(|| Error::Study("no arm at 2.5 ms".into()))?)?;
     let advice = [false, true].map(|d| advise(&sequences, &scans, d));
-    Ok(Study { sequences, hosted, scans, advice })
+    Ok(Study { open_arm, sequences, hosted, scans, advice })
+}
+
+/// The host system of the open arm: `ArmOpen.fmu` as its component `container` and an
+/// AttitudeControl per spacecraft, `a<i>.att_x`, `a<i>.att_y` into the container's inputs of
+/// those names, written with copies of both FMUs into `dir`.
+fn open_arm_host(o: &StepStudyOptions, dir: &Path) -> Result<PathBuf> {
+    let io = |what: &Path| {
+        let what = what.display().to_string();
+        move |e: std::io::Error| Error::Study(format!("cannot write {what}: {e}"))
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    for fmu in ["ArmOpen.fmu", "AttitudeControl.fmu"] {
+        std::fs::copy(o.fmu_dir.join(fmu), dir.join(fmu)).map_err(io(&dir.join(fmu)))?;
+    }
+    let mut ssd = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<ssd:SystemStructureDescription \
+         xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" \
+         xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" name=\"arm_open_host\" version=\"1.0\">\n  \
+         <ssd:System name=\"arm_open_host\">\n    <ssd:Elements>\n",
+    );
+    let real =
+        |name: &str, kind: &str| format!("<ssd:Connector name=\"{name}\" kind=\"{kind}\"><ssc:Real/></ssd:Connector>");
+    let inputs: String =
+        [1, 2].iter().flat_map(|i| ["x", "y"].map(|a| real(&format!("a{i}.att_{a}"), "input"))).collect();
+    ssd += &format!(
+        "      <ssd:Component name=\"{}\" source=\"ArmOpen.fmu\"><ssd:Connectors>{inputs}</ssd:Connectors></ssd:Component>\n",
+        crate::sequence::CONTAINER
+    );
+    for i in [1, 2] {
+        ssd += &format!(
+            "      <ssd:Component name=\"a{i}\" source=\"AttitudeControl.fmu\"><ssd:Connectors>{}{}</ssd:Connectors></ssd:Component>\n",
+            real("att_x", "output"),
+            real("att_y", "output")
+        );
+    }
+    ssd += "    </ssd:Elements>\n    <ssd:Connections>\n";
+    for i in [1, 2] {
+        for a in ["x", "y"] {
+            ssd += &format!(
+                "      <ssd:Connection startElement=\"a{i}\" startConnector=\"att_{a}\" endElement=\"{}\" endConnector=\"a{i}.att_{a}\"/>\n",
+                crate::sequence::CONTAINER
+            );
+        }
+    }
+    ssd += &format!(
+        "    </ssd:Connections>\n  </ssd:System>\n  <ssd:DefaultExperiment startTime=\"0\" stopTime=\"{:?}\"/>\n</ssd:SystemStructureDescription>\n",
+        crate::systems::STOP
+    );
+    let path = dir.join("host.ssd");
+    std::fs::write(&path, ssd).map_err(io(&path))?;
+    Ok(path)
+}
+
+/// The open arm in its host at [`OPEN_ARM_HOST_STEP`], beside the closed arm at its own step.
+fn open_arm(o: &StepStudyOptions, system: crate::sequence::EstablishedTimes) -> Result<OpenArm> {
+    let host = open_arm_host(o, &o.campaigns.join("arm-open-host"))?;
+    let e = FullSequence {
+        system: o.fmu_dir.join("arm.ssp"),
+        fmu_dirs: Vec::new(),
+        sigma_n: crate::paper::JITTER[0].rms,
+        step: None,
+        coupling: Coupling::default(),
+        host: Some(InHost { container: host, step: OPEN_ARM_HOST_STEP }),
+    };
+    let runs = o.arm_runs;
+    let path = o.campaigns.join(format!("ArmOpen-{}ms-n{runs}-s{}.jsonl", OPEN_ARM_HOST_STEP * 1e3, o.seed));
+    let times: crate::sequence::EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
+    let failed = |t: &crate::sequence::EstablishedTimes| campaign::clopper_pearson(t.runs - t.established, t.runs);
+    Ok(OpenArm {
+        host_step: OPEN_ARM_HOST_STEP,
+        p_fail: failed(&times),
+        p_fail_system: failed(&system),
+        mean_time: times.mean(),
+        mean_time_system: system.mean(),
+    })
 }
 
 /// docs/step-size.md: the tables and what they tell a user choosing a step.
@@ -368,6 +469,30 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
             .collect();
         let _ = writeln!(m, "| {system} | {} |", cells.join(" | "));
     }
+    let a = &study.open_arm;
+    let interval = |p: &Proportion| format!("{:.1} % [{:.1}, {:.1}] %", 100.0 * p.value, 100.0 * p.low, 100.0 * p.high);
+    let _ = writeln!(
+        m,
+        "\n## The open arm in a host that simulates its own platform\n\n\
+         `ArmOpen.fmu` has no AttitudeControl: here the host steps one AttitudeControl FMU per \
+         spacecraft beside it at {} ms and sets their attitudes on its inputs `a<i>.att_x`, `a<i>.att_y` \
+         before each step, with the runs' configurations (seeds included). P_fail, the share of runs not \
+         established within 300 s, with its 95 % interval: **{}** in the host, against {} for the arm at \
+         its own {} ms; the host sees the last arm established at {:.3} s on average, the system at {:.3} s.\n\n\
+         Holding the attitude over a host step costs the mirrors the attitude's motion within it: the \
+         platform turns at a few tenths of a urad/s (the traces' `a<i>.rate_x`), so a held attitude lags \
+         by some tens of nrad, far below the receiver's size and the centroid error, while the spiral, \
+         the far field and the camera run inside the container at its own step. The same seeds draw the \
+         same jitter, so the runs differ from the closed arm's only by the attitude the mirrors see being \
+         the AttitudeControl's at the host's points, held between them, and by the host seeing the link \
+         at its next point.\n",
+        a.host_step * 1e3,
+        interval(&a.p_fail),
+        interval(&a.p_fail_system),
+        CONTAINER_INNER_STEP * 1e3,
+        a.mean_time,
+        a.mean_time_system
+    );
     let _ = writeln!(
         m,
         "\n## Single-scan P_fail of the exact model (design track width, 50 mHz controller, Jacobi)\n\n\
