@@ -167,6 +167,8 @@ def test_the_container_command_refuses_what_it_cannot_make_naming_it(integrator,
     assert run.returncode != 0 and "--step" in run.stderr, run.stderr
     run = lisa_acq("container", str(ssd), "--step", "0.1", "--model-identifier", "1x", "--out", str(tmp_path / "x.fmu"))
     assert run.returncode != 0 and "C identifier" in run.stderr, run.stderr
+    run = lisa_acq("container", str(ssd), "--step", "1e-12", "--out", str(tmp_path / "x.fmu"))
+    assert run.returncode != 0 and "--step" in run.stderr and "nanoseconds" in run.stderr, run.stderr
     run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(ssd))
     assert run.returncode != 0 and "reads" in run.stderr, run.stderr
     assert not (tmp_path / "x.fmu").exists()

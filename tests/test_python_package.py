@@ -461,4 +461,7 @@ def test_the_package_carries_the_containers_and_makes_one_of_any_system(tmp_path
         assert hosted[f"Mine.{name}"][-1] == system[name][-1]
     with pytest.raises(lisa_acq.OptionError, match="fmi_version 4"):
         lisa_acq.container("arm", tmp_path / "x.fmu", fmi_version=4)
+    with pytest.raises(lisa_acq.Error, match="nanoseconds"):
+        lisa_acq.container("arm", tmp_path / "x.fmu", step=1e-12)
+    assert not (tmp_path / "x.fmu").exists()
 

@@ -97,9 +97,16 @@ pub fn write_with(o: &ContainerOptions, binary: Vec<u8>, shown: &str, out: &Path
     let mut system = master::simulate::load(&o.system, &o.fmu_dirs, &o.settings, o.conformance)?;
     output_files::check(&[("--out", out)], &system.inputs)?;
     o.coupling.apply(&mut system);
-    let step = o.step.or(system.step_size).ok_or_else(|| {
-        Error::Missing(format!("{} states no step size: give the inner step (--step)", o.system.display()))
-    })?;
+    let step = match o.step {
+        Some(step) => step,
+        None => system.step_size.ok_or_else(|| {
+            Error::Missing(format!("{} states no step size: give the inner step (--step)", o.system.display()))
+        })?,
+    };
+    // The master's one rule, here, where the CLI and Python both make containers: a step its
+    // integer clock cannot keep would be refused only when the container is instantiated.
+    let source = if o.step.is_some() { master::StepSource::Given } else { master::StepSource::File(&o.system) };
+    master::step_ns(step, source)?;
     let id = o.model_identifier.clone().unwrap_or_else(|| identifier_of(&system.name));
     let made = Description::of_system(&system, &id, step, o.coupling)?;
     let ssp = system.to_ssp(step)?;

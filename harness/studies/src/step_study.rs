@@ -22,7 +22,7 @@ use units::URAD;
 /// The communication steps of the study [s].
 pub const STEPS: [f64; 8] = [0.001, 0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
 /// The step of the systems' files, which their containers step at inside [s].
-pub const CONTAINER_INNER_STEP: f64 = 0.0025;
+pub const CONTAINER_INNER_STEP: f64 = crate::systems::STEP;
 /// The scan speeds of the single-scan campaigns: Fig. 4's two design points' slow end and the
 /// constellation's speed [rad/s].
 pub const SPEEDS: [f64; 2] = [6.0 * URAD, 200.0 * URAD];
