@@ -62,6 +62,28 @@ def test_the_arm_container_at_a_hosts_step_gives_the_systems_answer_exactly(host
     assert not differing
 
 
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("name", ["Arm", "Constellation"])
+def test_a_container_shows_each_arms_timeline_as_lisa_acq_run_times_it(name, version, tmp_path):
+    """At a host step of 1 s the host reads each phase at the time it happened inside, to the
+    bit, and the link state of every arm is established."""
+    summary = tmp_path / "summary.json"
+    directory = {2: FMU_DIR, 3: FMU3_DIR}[version]
+    run = lisa_acq("run", "--as-written", str(directory / f"{SYSTEM_OF[name]}.ssp"), "--summary", str(summary))
+    assert run.returncode == 0, run.stderr
+    arms = json.loads(summary.read_text())["arms"]
+    assert len(arms) == {"Arm": 1, "Constellation": 3}[name]
+    result = fmpy.simulate_fmu(str(fmu_path(name, version)), output_interval=1.0)
+    for arm in arms:
+        prefix = f"arm{arm['scanner']}{arm['waiter']}"
+        for phase, time in arm["timeline"].items():
+            assert time is not None and time > 0, (prefix, phase)
+            assert float(result[f"{prefix}.{phase}"][-1]) == time, (prefix, phase)
+        assert int(result[f"{prefix}.link_state"][-1]) == 5
+        first = result[f"{prefix}.receiver_hit"]
+        assert float(first[0]) == -1.0, "no phase before it happens"
+
+
 def test_libcosim_runs_two_containers_side_by_side_with_the_systems_answer(reference):
     arm = str(fmu_path("Arm"))
     for step_ns in (100_000_000, 1_000_000_000):

@@ -18,6 +18,7 @@ LAYERS = [
     "fmus/models",
     "harness/output-files",
     "harness/master",
+    "harness/timeline",
     "harness/container",
     "harness/campaign",
     "harness/studies",

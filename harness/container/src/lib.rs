@@ -7,7 +7,9 @@
 //! its own, runs the system with the master's one step loop, algorithm and step, as
 //! `lisa-acq simulate` would, to the host's communication point (the last inner step shorter
 //! where the host's step is not a multiple of the inner one), and reads the components' outputs
-//! into its own. Each instance loads its own copy of the system and its FMUs, which go, with the
+//! into its own. The timeline of each arm of an acquisition system is followed at every inner
+//! step, as `lisa-acq run` follows it, so a host stepping at 1 s sees each phase at the time it
+//! happened. Each instance loads its own copy of the system and its FMUs, which go, with the
 //! files they were unpacked into, when it is freed; no state is kept per process.
 //!
 //! The FMI glue is the export layers' (`fmi2-export`, `fmi3-export`), as for every lisa-acq FMU:
@@ -16,10 +18,11 @@
 
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
-use container_description::{Description, SYSTEM, Start};
+use acquisition_timeline::{Timeline, Watch};
+use container_description::{Description, SYSTEM, Shows, Start};
 use fmi2_export::{BaseType, Causality, Interface, Model, ModelError, Resources, StepOutcome, Variability, Variables};
 use master::master::{Clock, ClockState};
-use master::{Conformance, Master, Outcome, Setting, System, Value, Variable};
+use master::{Conformance, Flow, Master, Observed, Outcome, Setting, System, Value, Variable};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::path::PathBuf;
@@ -149,6 +152,25 @@ struct Bound {
     inner: Variable,
 }
 
+/// An arm of the system followed inside, at every inner step.
+struct Followed {
+    watch: Watch,
+    light_time: f64,
+    timeline: Timeline,
+}
+
+/// Follows the arms' timelines at every communication point of the system.
+struct Following<'a>(&'a mut [Followed]);
+
+impl master::Observer for Following<'_> {
+    fn observe(&mut self, m: &mut Observed) -> master::Result<Flow> {
+        for arm in self.0.iter_mut() {
+            arm.timeline.observe(&arm.watch, m, arm.light_time)?;
+        }
+        Ok(Flow::Continue)
+    }
+}
+
 /// A running container: its system, the master's clock between the host's steps, and which of
 /// its variables pass into the system and out of it.
 pub struct Container {
@@ -163,14 +185,17 @@ pub struct Container {
     /// What each of `into` was last set to on its component (`None`: not yet, or not since a
     /// state was restored).
     written: Vec<Option<Start>>,
+    /// The arms of the description, as far as their timelines have come.
+    arms: Vec<Followed>,
 }
 
-/// What an FMU state holds of a container: where its master is and every component's own
-/// serialized FMU state.
+/// What an FMU state holds of a container: where its master is, every component's own
+/// serialized FMU state and the arms' timelines.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Saved {
     clock: ClockState,
     components: Vec<Vec<u8>>,
+    timelines: Vec<Timeline>,
 }
 
 /// A component's value as the container's variable of type `t` holds it; `None` where it does
@@ -208,11 +233,14 @@ impl Container {
         Ok(())
     }
 
-    /// Runs `f` on the master of the system, with its clock.
-    fn with_master<T>(&mut self, f: impl FnOnce(&mut Master) -> master::Result<T>) -> Result<T, ModelError> {
+    /// Runs `f` on the master of the system, with its clock, and the arms followed.
+    fn with_master<T>(
+        &mut self,
+        f: impl FnOnce(&mut Master, &mut [Followed]) -> master::Result<T>,
+    ) -> Result<T, ModelError> {
         let clock = self.clock.take().ok_or("the container's master was lost in a failed step")?;
         let mut m = Master::resume(&mut self.system, clock);
-        let result = f(&mut m);
+        let result = f(&mut m, &mut self.arms);
         self.clock = Some(m.pause());
         Ok(result?)
     }
@@ -252,12 +280,26 @@ impl Model for Container {
                 }
             }
         }
+        let arms = d
+            .arms
+            .iter()
+            .map(|a| {
+                Ok(Followed {
+                    watch: Watch::of(&system, a.scanner, a.waiter)?,
+                    light_time: acquisition_timeline::light_time(
+                        &system,
+                        &acquisition_timeline::naming::link(a.scanner, a.waiter),
+                    )?,
+                    timeline: Timeline::default(),
+                })
+            })
+            .collect::<master::Result<_>>()?;
         let mut m = Master::new(&mut system, d.coupling.algorithm(), d.step)?;
         m.initialize()?;
         let clock = Some(m.pause());
         // The settings put every input and parameter on its component at initialization.
         let written = into.iter().map(|b| Some(v.values[b.vr as usize].clone())).collect();
-        Ok(Container { setup, system, clock, into, out_of, written })
+        Ok(Container { setup, system, clock, into, out_of, written, arms })
     }
 
     fn calculate_values(&self, _: &mut Values, _: f64) {}
@@ -271,12 +313,21 @@ impl Model for Container {
                 format!("{} answered a value that is not of its type", self.setup.interface.table[b.vr as usize].name)
             })?;
         }
+        for x in &self.setup.description.variables {
+            if let Some(d) = x.derived {
+                let timeline = &self.arms[d.arm as usize].timeline;
+                v.values[x.info.value_reference as usize] = match d.shows {
+                    Shows::Time(phase) => Start::Real(timeline.at(phase).unwrap_or(-1.0)),
+                    Shows::LinkState => Start::Integer(timeline.link_state()),
+                };
+            }
+        }
         Ok(())
     }
 
     fn do_step(&mut self, v: &mut Values, _rates: &[f64], time: f64, step: f64) -> Result<StepOutcome, ModelError> {
         self.pass_in(v)?;
-        let outcome = self.with_master(|m| m.run_to(time + step, &mut []))?;
+        let outcome = self.with_master(|m, arms| m.run_to(time + step, &mut [&mut Following(arms)]))?;
         Ok(match outcome {
             Outcome::Ended(e) => StepOutcome::Terminate(format!(
                 "component '{}' of the system ended the simulation at t = {} s ({})",
@@ -290,10 +341,11 @@ impl Model for Container {
         if !self.setup.description.can_serialize_state {
             return Err("a component of the system cannot serialize its FMU state, so the container cannot".into());
         }
-        let clock = self.with_master(|m| Ok(m.clock_state()))?;
+        let clock = self.with_master(|m, _| Ok(m.clock_state()))?;
         let components =
             self.system.components.iter_mut().map(|c| c.instance.save_state()).collect::<Result<_, _>>()?;
-        Ok(Saved { clock, components })
+        let timelines = self.arms.iter().map(|a| a.timeline).collect();
+        Ok(Saved { clock, components, timelines })
     }
 
     fn restore(live: Option<Self>, saved: &Saved, v: &Values, start_time: f64) -> Result<Self, ModelError> {
@@ -301,13 +353,14 @@ impl Model for Container {
             Some(c) => c,
             None => Container::initialize(v, start_time)?,
         };
-        if saved.components.len() != c.system.components.len() {
-            return Err("the FMU state holds another number of components than the system".into());
+        if saved.components.len() != c.system.components.len() || saved.timelines.len() != c.arms.len() {
+            return Err("the FMU state holds another number of components or arms than the system".into());
         }
         for (component, bytes) in c.system.components.iter_mut().zip(&saved.components) {
             component.instance.restore_state(bytes)?;
         }
-        c.with_master(|m| m.set_clock_state(&saved.clock))?;
+        c.with_master(|m, _| m.set_clock_state(&saved.clock))?;
+        c.arms.iter_mut().zip(&saved.timelines).for_each(|(a, t)| a.timeline = *t);
         // The components' inputs are now the state's: each is set again at the next step.
         c.written.iter_mut().for_each(|w| *w = None);
         Ok(c)

@@ -11,7 +11,6 @@ pub mod error;
 pub mod figures;
 pub mod jitter;
 pub mod link;
-pub mod naming;
 pub mod options;
 pub mod paper;
 pub mod plot;
@@ -24,5 +23,6 @@ pub mod single_scan;
 pub mod step_study;
 pub mod systems;
 
+pub use acquisition_timeline::naming;
 pub use error::{Error, Result};
 pub use units::URAD;

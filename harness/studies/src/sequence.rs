@@ -6,6 +6,8 @@
 use crate::design::design_track_width;
 use crate::error::{Error, Result, fail};
 use crate::radius::Sensor;
+pub use acquisition_timeline::Timeline;
+use acquisition_timeline::{Watch, light_time, scanners};
 use master::Coupling;
 use master::{Algorithm, Flow, Master, Setting, System, Value, Variable};
 use rand::{Rng, SeedableRng};
@@ -36,12 +38,7 @@ pub struct ArmNames {
 }
 
 struct ArmVariables {
-    receiver_camera_detected: Variable,
-    receiver_camera_time: Variable,
-    receiver_camera_locked: Variable,
-    receiver_mirror_pointed_time: Variable,
-    scanner_camera_time: Variable,
-    scanner_mirror_pointed_time: Variable,
+    timeline: Watch,
     scanner_deflect: [Variable; 2],
     scanner_scanning: Variable,
     receiver_power: Variable,
@@ -65,42 +62,18 @@ pub struct Light {
     pub scanner_snr: f64,
 }
 
-/// Event times of one arm's acquisition [s].
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Timeline {
-    /// The receiver's camera detects the scanning beam.
-    pub receiver_hit: Option<f64>,
-    /// The receiver's mirror points at the scanner, T_rd after its detection.
-    pub receiver_pointed: Option<f64>,
-    /// The scanner's camera detects the receiver's beam.
-    pub scanner_detects: Option<f64>,
-    /// The scanner's mirror points at the receiver.
-    pub scanner_pointed: Option<f64>,
-    /// The receiver sees the beam the scanner sent after re-pointing, and locks: the link.
-    pub established: Option<f64>,
-}
-
 /// The arms of a system: every scanning mirror `m<i><j>` (role 0) with its counterpart.
 pub fn arms(system: &System) -> Result<Vec<Arm>> {
-    use crate::naming::{camera, link, mirror, parse_mirror, variable};
+    use crate::naming::{camera, link, mirror, variable};
     let mut arms = Vec::new();
-    for c in &system.components {
-        let Some((i, j)) = parse_mirror(&c.name) else { continue };
-        if system.parameter(&variable(&c.name, "role"))? != Some(Value::Integer(0)) {
-            continue;
-        }
+    for (i, j) in scanners(system)? {
         let v = |component: String, name: &str| system.variable(&variable(&component, name));
         arms.push(Arm {
             scanner: i,
             waiter: j,
             names: ArmNames { scanner_mirror: mirror(i, j), waiter_mirror: mirror(j, i), link_out: link(i, j) },
             vars: ArmVariables {
-                receiver_camera_detected: v(camera(j, i), "detected")?,
-                receiver_camera_time: v(camera(j, i), "detection_time")?,
-                receiver_camera_locked: v(camera(j, i), "locked")?,
-                receiver_mirror_pointed_time: v(mirror(j, i), "pointed_time")?,
-                scanner_camera_time: v(camera(i, j), "detection_time")?,
-                scanner_mirror_pointed_time: v(mirror(i, j), "pointed_time")?,
+                timeline: Watch::of(system, i, j)?,
                 scanner_deflect: [v(mirror(i, j), "deflect_x")?, v(mirror(i, j), "deflect_y")?],
                 scanner_scanning: v(mirror(i, j), "scanning")?,
                 receiver_power: v(link(i, j), "sensor_power")?,
@@ -197,8 +170,7 @@ pub struct Recording<'a> {
 }
 
 impl master::Observer for Recording<'_> {
-    /// Reads the event outputs. The link counts as established once the receiver sees the beam
-    /// the scanner sent after re-pointing, one light time after it.
+    /// Reads the event outputs ([`Timeline::observe`]).
     fn observe(&mut self, m: &mut master::Observed) -> master::Result<Flow> {
         let t = m.time();
         for (k, arm) in self.arms.iter().enumerate() {
@@ -216,18 +188,7 @@ impl master::Observer for Recording<'_> {
                 let (x, y) = (m.real(&v.scanner_deflect[0])?, m.real(&v.scanner_deflect[1])?);
                 self.spirals[k].push((t, x, y));
             }
-            let tl = &mut self.timelines[k];
-            let when = |x: f64| (x >= 0.0).then_some(x);
-            if tl.receiver_hit.is_none() && m.boolean(&v.receiver_camera_detected)? {
-                tl.receiver_hit = when(m.real(&v.receiver_camera_time)?);
-            }
-            tl.receiver_pointed = tl.receiver_pointed.or(when(m.real(&v.receiver_mirror_pointed_time)?));
-            tl.scanner_detects = tl.scanner_detects.or(when(m.real(&v.scanner_camera_time)?));
-            tl.scanner_pointed = tl.scanner_pointed.or(when(m.real(&v.scanner_mirror_pointed_time)?));
-            let arrived = tl.scanner_pointed.is_some_and(|p| t >= p + self.light_time);
-            if tl.established.is_none() && arrived && m.boolean(&v.receiver_camera_locked)? {
-                tl.established = Some(t);
-            }
+            self.timelines[k].observe(&v.timeline, m, self.light_time)?;
         }
         let done = self.timelines.iter().all(|t| t.established.is_some());
         Ok(if done { Flow::Stop } else { Flow::Continue })
@@ -258,7 +219,7 @@ pub fn configure(
 
 /// One light time of the system's arms and the mirrors' reorientation time [s].
 pub fn delays(system: &System, arms: &[Arm]) -> Result<(f64, f64)> {
-    let light_time = real(system, &format!("{}.distance", arms[0].names.link_out))? / far_field::SPEED_OF_LIGHT;
+    let light_time = light_time(system, &arms[0].names.link_out)?;
     let reorient_time = real(system, &format!("{}.reorient_time", arms[0].names.waiter_mirror))?;
     Ok((light_time, reorient_time))
 }
@@ -404,12 +365,7 @@ impl Arm {
                 link_out: named(&self.names.link_out),
             },
             vars: ArmVariables {
-                receiver_camera_detected: mapped(&v.receiver_camera_detected)?,
-                receiver_camera_time: mapped(&v.receiver_camera_time)?,
-                receiver_camera_locked: mapped(&v.receiver_camera_locked)?,
-                receiver_mirror_pointed_time: mapped(&v.receiver_mirror_pointed_time)?,
-                scanner_camera_time: mapped(&v.scanner_camera_time)?,
-                scanner_mirror_pointed_time: mapped(&v.scanner_mirror_pointed_time)?,
+                timeline: v.timeline.map(mapped)?,
                 scanner_deflect: [mapped(&v.scanner_deflect[0])?, mapped(&v.scanner_deflect[1])?],
                 scanner_scanning: mapped(&v.scanner_scanning)?,
                 receiver_power: mapped(&v.receiver_power)?,

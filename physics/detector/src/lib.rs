@@ -18,8 +18,7 @@ use units::InvalidParameter;
 
 /// Planck constant [J s] (exact, SI definition).
 pub const PLANCK: f64 = 6.626_070_15e-34;
-/// Speed of light [m/s] (exact).
-pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
+use units::SPEED_OF_LIGHT;
 
 /// The acquisition sensor: optics, pixels, noise and stray light, as the AcquisitionCamera's
 /// parameters give them.

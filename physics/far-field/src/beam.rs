@@ -17,8 +17,7 @@ use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use units::InvalidParameter;
 
-/// Speed of light in vacuum [m/s] (exact, SI definition).
-pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
+use units::SPEED_OF_LIGHT;
 
 /// g(v) by composite Simpson quadrature; the number of panels grows with v so that every
 /// oscillation of J0 is resolved (error below 1e-7 of g(0) for v up to a few hundred).

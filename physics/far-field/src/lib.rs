@@ -8,6 +8,6 @@ pub mod beam;
 pub mod budget;
 pub mod delay;
 
-pub use beam::{FarField, Geometry, Profile, SPEED_OF_LIGHT};
+pub use beam::{FarField, Geometry, Profile};
 pub use budget::PowerChain;
 pub use delay::DelayLine;

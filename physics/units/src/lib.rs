@@ -10,6 +10,10 @@
 /// One micro-radian [rad].
 pub const URAD: f64 = 1e-6;
 
+/// Speed of light in vacuum [m/s] (exact, SI definition): the far field's light time, a
+/// photon's energy, and when a re-pointed beam reaches the other spacecraft.
+pub const SPEED_OF_LIGHT: f64 = 299_792_458.0;
+
 /// A parameter outside the range its physics (or its model's encoding) allows: a width that is
 /// not positive, an efficiency above 1, a mode index no mode has. Its message reads
 /// "{name} must {requirement}, got {value}".

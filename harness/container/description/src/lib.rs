@@ -9,13 +9,18 @@
 //! The interface: every component output is an output named `<component>.<variable>`, every
 //! component input that no connection sets is an input, and every parameter is a parameter, with
 //! the causality, variability, type, start (the system's binding, else the FMU's start), bounds
-//! and description of the component's variable. What the export layer cannot carry as one of
+//! and description of the component's variable. Beside them, for each arm of an acquisition
+//! system found by its components' names (`acquisition-timeline`), what a mission simulator
+//! watches: the time of each phase of the arm's timeline, `arm<i><j>.<phase>` (-1 until it
+//! happens), and `arm<i><j>.link_state`, the furthest phase reached ([`WatchedArm`]). What the
+//! export layer cannot carry as one of
 //! FMI 2.0's types (arrays, Binary, 64-bit and unsigned 32-bit integers, Float32 inputs and
 //! parameters, structural parameters) is left out and listed in [`Made::left_out`].
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+use acquisition_timeline::Phase;
 use fmu_export_core::{BaseType, Causality, Fmi3Role, Initial, Interface, Variability, VariableInfo};
 use master::{Coupling, Declaration, Standard, System, Type, Value};
 use serde::{Deserialize, Serialize};
@@ -30,7 +35,7 @@ pub const DESCRIPTION: &str = "container.json";
 /// The system's archive under the container's `resources/`.
 pub const SYSTEM: &str = "system.ssp";
 /// The layout version of [`DESCRIPTION`]; a container reads only its own.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 /// The largest description read, in bytes: a system of 10 000 variables takes about 4 MB.
 const MAX_DESCRIPTION_BYTES: u64 = 64 << 20;
 /// The log categories of every container, those the export layer logs in.
@@ -105,6 +110,44 @@ pub struct Exposed {
     pub unit: Option<String>,
     /// Its display unit, one of its unit's.
     pub display_unit: Option<String>,
+    /// What of an arm's timeline it shows, for an output of [`Description::arms`] (then
+    /// `targets` is empty).
+    pub derived: Option<Derived>,
+}
+
+/// An arm whose timeline a container follows inside, at every inner step, as `lisa-acq run`
+/// does: SC `scanner` scans, SC `waiter` waits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct WatchedArm {
+    /// SC i.
+    pub scanner: u8,
+    /// SC j.
+    pub waiter: u8,
+}
+
+impl WatchedArm {
+    /// `arm<i><j>`, the prefix of its outputs' names.
+    pub fn name(&self) -> String {
+        format!("arm{}{}", self.scanner, self.waiter)
+    }
+}
+
+/// A container output that shows an arm's timeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Derived {
+    /// Its arm, an index into [`Description::arms`].
+    pub arm: u32,
+    /// What of the arm's timeline.
+    pub shows: Shows,
+}
+
+/// What of an arm's timeline an output shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Shows {
+    /// The time of a phase [s], -1 until it happens.
+    Time(Phase),
+    /// [`acquisition_timeline::Timeline::link_state`].
+    LinkState,
 }
 
 /// A component variable a container variable stands for.
@@ -206,6 +249,8 @@ pub struct Description {
     pub variables: Vec<Exposed>,
     /// The units of its variables.
     pub units: Vec<UnitDefinition>,
+    /// The arms whose timelines its outputs show.
+    pub arms: Vec<WatchedArm>,
 }
 
 /// A description made from a system, and what of the system it leaves out.
@@ -348,6 +393,11 @@ impl Description {
                 Err(why) => left_out.push(format!("system connector {}: {why}", b.name)),
             }
         }
+        let arms = if declared(Causality::Output) {
+            Vec::new()
+        } else {
+            arms_of(system, &mut variables, &mut units, &mut left_out)
+        };
         let mut description = Description {
             format: FORMAT,
             model_identifier: model_identifier.to_string(),
@@ -360,6 +410,7 @@ impl Description {
             can_serialize_state: system.components.iter().all(|c| c.fmu.description.can_serialize_state()),
             variables,
             units,
+            arms,
         };
         description.guid = description.digest();
         description.check()?;
@@ -427,8 +478,22 @@ impl Description {
             if !names.insert(name.clone()) {
                 return bad(format!("variable {i}: its name is used twice"));
             }
-            if v.targets.is_empty() || (v.info.causality == Causality::Output && v.targets.len() != 1) {
-                return bad(format!("variable {i}: it stands for no component variable, or an output for several"));
+            match v.derived {
+                Some(d) => {
+                    let shown = matches!(
+                        (d.shows, v.info.base_type),
+                        (Shows::Time(_), BaseType::Real) | (Shows::LinkState, BaseType::Integer)
+                    );
+                    if !(v.targets.is_empty() && v.info.causality == Causality::Output && shown)
+                        || d.arm as usize >= self.arms.len()
+                    {
+                        return bad(format!("variable {i}: it shows an arm's timeline but is not one of its outputs"));
+                    }
+                }
+                None if v.targets.is_empty() || (v.info.causality == Causality::Output && v.targets.len() != 1) => {
+                    return bad(format!("variable {i}: it stands for no component variable, or an output for several"));
+                }
+                None => {}
             }
             if let Some(u) = &v.unit {
                 let Some(defined) = self.units.iter().find(|d| d.name == *u) else {
@@ -626,7 +691,92 @@ fn exposed_as(
         .iter()
         .map(|&(c, v)| Target { component: system.components[c].name.clone(), variable: v.name.clone() })
         .collect();
-    Ok(Ok(Exposed { info, start, targets, description: said.description, unit, display_unit }))
+    Ok(Ok(Exposed { info, start, targets, description: said.description, unit, display_unit, derived: None }))
+}
+
+/// The arms of `system` whose timelines a container can follow, each with its outputs added to
+/// `variables` (and the second to `units`); where the system's names say there is an arm but
+/// it lacks what its timeline is read from, or its outputs' names are taken, why, in
+/// `left_out`.
+fn arms_of(
+    system: &System,
+    variables: &mut Vec<Exposed>,
+    units: &mut Vec<UnitDefinition>,
+    left_out: &mut Vec<String>,
+) -> Vec<WatchedArm> {
+    let scanners = match acquisition_timeline::scanners(system) {
+        Ok(s) => s,
+        Err(e) => {
+            left_out.push(format!("the arms' timelines: {e}"));
+            return Vec::new();
+        }
+    };
+    let mut arms = Vec::new();
+    for (scanner, waiter) in scanners {
+        let arm = WatchedArm { scanner, waiter };
+        let (i, j, name) = (scanner, waiter, arm.name());
+        let readable = acquisition_timeline::Watch::of(system, i, j)
+            .and_then(|_| acquisition_timeline::light_time(system, &acquisition_timeline::naming::link(i, j)));
+        if let Err(e) = readable {
+            left_out.push(format!("the timeline of {name}: {e}"));
+            continue;
+        }
+        let output = |suffix: &str, base_type, (min, max), vr| VariableInfo {
+            name: Cow::Owned(format!("{name}.{suffix}")),
+            value_reference: vr,
+            base_type,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            min,
+            max,
+            fmi3: Fmi3Role::Same,
+        };
+        let derived = |shows| Some(Derived { arm: arms.len() as u32, shows });
+        let mut shown: Vec<Exposed> = Phase::ALL
+            .iter()
+            .map(|&p| Exposed {
+                info: output(p.name(), BaseType::Real, (-1.0, f64::INFINITY), 0),
+                start: None,
+                targets: Vec::new(),
+                description: Some(format!("When SC{i}'s scan of SC{j} reached '{}' [s]; -1 until then", p.said())),
+                unit: Some("s".into()),
+                display_unit: None,
+                derived: derived(Shows::Time(p)),
+            })
+            .collect();
+        let states: Vec<String> =
+            Phase::ALL.iter().enumerate().map(|(k, p)| format!("{} {}", k + 1, p.said())).collect();
+        shown.push(Exposed {
+            info: output("link_state", BaseType::Integer, (0.0, Phase::ALL.len() as f64), 0),
+            start: None,
+            targets: Vec::new(),
+            description: Some(format!(
+                "The furthest phase SC{i}'s scan of SC{j} reached: 0 searching, {}",
+                states.join(", ")
+            )),
+            unit: None,
+            display_unit: None,
+            derived: derived(Shows::LinkState),
+        });
+        if shown.iter().any(|x| variables.iter().any(|v| v.info.name == x.info.name)) {
+            left_out.push(format!("the timeline of {name}: a component variable has the name of one of its outputs"));
+            continue;
+        }
+        for mut x in shown {
+            x.info.value_reference = variables.len() as u32;
+            variables.push(x);
+        }
+        if !units.iter().any(|u| u.name == "s") {
+            units.push(UnitDefinition {
+                name: "s".into(),
+                base: Some(([0, 0, 1, 0, 0, 0, 0, 0], 1.0, 0.0)),
+                display: Vec::new(),
+            });
+        }
+        arms.push(arm);
+    }
+    arms
 }
 
 /// The container's variable of the component variable `d` at `path`, with value reference
@@ -824,6 +974,7 @@ mod tests {
                     description: Some("an angle & more".into()),
                     unit: Some("rad".into()),
                     display_unit: Some("urad".into()),
+                    derived: None,
                 },
                 Exposed {
                     info: info(
@@ -840,6 +991,7 @@ mod tests {
                     description: None,
                     unit: None,
                     display_unit: None,
+                    derived: None,
                 },
             ],
             units: vec![UnitDefinition {
@@ -847,6 +999,7 @@ mod tests {
                 base: Some(([0, 0, 0, 0, 0, 0, 0, 1], 1.0, 0.0)),
                 display: vec![("urad".into(), 1e6, 0.0)],
             }],
+            arms: Vec::new(),
         };
         d.guid = d.digest();
         d
@@ -881,7 +1034,21 @@ mod tests {
         assert!(resealed(&|d| d.variables[1].start = None).contains("start is missing"));
         assert!(resealed(&|d| d.units.clear()).contains("unit is not one of"));
         assert!(resealed(&|d| d.variables[0].info.name = "b.n".into()).contains("used twice"));
-        assert!(resealed(&|d| d.format = 2).contains("format 2"));
+        assert!(resealed(&|d| d.format = FORMAT + 1).contains(&format!("format {}", FORMAT + 1)));
+        let timeline = "shows an arm's timeline but is not one of its outputs";
+        let shown = Derived { arm: 0, shows: Shows::Time(Phase::Established) };
+        // An arm's output naming an arm the description does not follow.
+        assert!(resealed(&|d| d.variables[0].derived = Some(shown)).contains(timeline));
+        let arm = WatchedArm { scanner: 1, waiter: 2 };
+        // Or standing for a component variable too, or of the wrong type for what it shows.
+        assert!(resealed(&|d| (d.arms.push(arm), d.variables[0].derived = Some(shown)).1).contains(timeline));
+        let state = Derived { arm: 0, shows: Shows::LinkState };
+        let real_state = |d: &mut Description| {
+            d.arms.push(arm);
+            d.variables[0].targets.clear();
+            d.variables[0].derived = Some(state);
+        };
+        assert!(resealed(&real_state).contains(timeline));
     }
 
     #[test]

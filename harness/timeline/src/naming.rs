@@ -1,8 +1,8 @@
 //! How the components of an acquisition system are named, for spacecraft i and j (1 to 9):
 //! `a<i>` is SC i's AttitudeControl, `m<i><j>` the IfpMirror of its transceiver facing SC j,
 //! `c<i><j>` that transceiver's AcquisitionCamera and `l<i><j>` the FarFieldLink carrying SC i's
-//! beam to SC j. The systems are written from these names ([`crate::systems`]) and the sequence
-//! code finds its components by them, so the two cannot disagree.
+//! beam to SC j. The studies write their systems from these names, and the timeline, the studies
+//! and the containers find the components by them, so they cannot disagree.
 
 /// SC i's AttitudeControl.
 pub fn attitude(i: u8) -> String {
