@@ -288,3 +288,19 @@ def test_the_systems_own_connectors_are_the_containers_variables_of_their_kind(i
     ssd.write_text(BOUNDED.format(extra='\n      <ssd:Connection startElement="a" startConnector="x" endConnector="x_of_a"/>'))
     run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(tmp_path / "Twice.fmu"))
     assert run.returncode != 0 and "already fed" in run.stderr, run.stderr
+
+
+def test_fmpy_and_libcosim_step_the_containers_to_the_runs_phases_exactly(tmp_path):
+    """tests/peer_steps.py, small: the columns of docs/step-size-peers.md, every phase of every
+    arm at 0.1 s and 10 s host steps equal to lisa_acq.run's at 2.5 ms."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    import peer_steps
+
+    peer_steps.main(["--runs-arm", "2", "--runs-constellation", "1", "--host-steps", "0.1,10", "--out", str(tmp_path),
+                     "--jobs", "2"])
+    study = json.loads((tmp_path / "step-size-peers.json").read_text())
+    assert len(study["points"]) == 2 * 2 * 2
+    for p in study["points"]:
+        assert p["identical"] and p["established"] == p["runs"] > 0, p
+        assert p["mean_time"] >= next(o["mean_time"] for o in study["own"] if o["system"] == p["system"])
+    assert "| arm | libcosim | 2/2, " in (tmp_path / "step-size-peers.md").read_text()

@@ -109,7 +109,10 @@ class Acquisition:
 
     ``light_time`` T_light and ``reorient_time`` T_rd [s]; ``track_widths``: the track width D_t
     [rad] the design chose per mirror; ``established`` [s]: when the last arm was established
-    (None if not all were); ``end`` [s]: the time the run reached; ``step`` [s].
+    (None if not all were); ``end`` [s]: the time the run reached; ``step`` [s]; ``parameters``:
+    every parameter bound in the system as the run configured it (drawn directions and seeds,
+    designed track widths, ``set``), by ``component.variable``: the start values that make another
+    master, or the system's container (:func:`container`), run the same acquisition.
     """
 
     system: str
@@ -122,6 +125,7 @@ class Acquisition:
     arms: list
     established: object
     end: float
+    parameters: dict
 
 
 def container(system, out, *, fmi_version=2, model_identifier=None, step=None, set=None, fmu_dirs=(),
@@ -131,7 +135,8 @@ def container(system, out, *, fmi_version=2, model_identifier=None, step=None, s
     step of its host it runs the system at ``step`` [s] (default the system's) with the master's
     ``algorithm`` and returns with the host's communication point reached. ``set`` binds
     parameters and input starts as in :func:`simulate`. Every component output is an output
-    ``component.variable``, every unconnected input an input, every parameter a parameter.
+    ``component.variable``, every unconnected input an input, every parameter a parameter; each arm
+    of an acquisition system also shows its timeline (``arm<i><j>.<phase>``, ``.link_state``).
 
     Returns the path written; what the container does not expose is said as a warning each."""
     from ._files import fmu_path
@@ -221,4 +226,5 @@ def run(
         arms=arms,
         established=r["established"],
         end=r["end"],
+        parameters=s["parameters"],
     )

@@ -76,6 +76,10 @@ pub struct Summary {
     pub reorient_time: f64,
     /// Per arm.
     pub arms: Vec<ArmSummary>,
+    /// Every parameter bound in the system as the run configured it (the file's, the drawn
+    /// directions and seeds, the designed track widths, `--set`), by `component.variable`: what
+    /// another master, or the system's container, is given to run the same acquisition.
+    pub parameters: std::collections::BTreeMap<String, serde_json::Value>,
 }
 
 /// One arm of a [`Summary`].
@@ -170,6 +174,7 @@ impl Prepared {
         drop(watchers);
         let (spirals, timelines, light) = (rec.spirals, rec.timelines, rec.light.unwrap_or_default());
         let summary = Summary {
+            parameters: bound(system),
             system: system.name.clone(),
             seed: self.seed,
             light_time: self.light_time,
@@ -189,6 +194,28 @@ impl Prepared {
         };
         Ok(Acquisition { summary, arms: self.arms, spirals, light, thresholds, end })
     }
+}
+
+/// Every scalar parameter bound in `system`, by `component.variable`, as JSON.
+fn bound(system: &System) -> std::collections::BTreeMap<String, serde_json::Value> {
+    use master::Value as V;
+    let mut bound = std::collections::BTreeMap::new();
+    for c in &system.components {
+        for (v, value) in &c.parameters {
+            let json = match value {
+                V::Boolean(b) => serde_json::Value::from(*b),
+                V::String(s) => serde_json::Value::from(s.as_str()),
+                V::Real(x) => serde_json::Value::from(*x),
+                V::Float32(x) => serde_json::Value::from(f64::from(*x)),
+                integer => match integer.integer().and_then(|i| i64::try_from(i).ok()) {
+                    Some(i) => serde_json::Value::from(i),
+                    None => continue,
+                },
+            };
+            bound.insert(system.name_of(v), json);
+        }
+    }
+    bound
 }
 
 impl Acquisition {
