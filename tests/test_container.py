@@ -285,6 +285,15 @@ def test_the_systems_own_connectors_are_the_containers_variables_of_their_kind(i
     assert by_causality == {"input": {"u_both"}, "output": {"x_of_a"}}, by_causality
     result = fmpy.simulate_fmu(str(out), output_interval=0.25, stop_time=1.0, start_values={"u_both": 3.0})
     assert result["x_of_a"][-1] == pytest.approx(2.0 * 3.0 * 1.0, rel=1e-12), "u_both sets a.u (and b.u)"
+    # The system the container carries keeps its own connectors: packed again, it is the same.
+    import zipfile
+    with zipfile.ZipFile(out) as z:
+        (tmp_path / "inner.ssp").write_bytes(z.read("resources/system.ssp"))
+    again = tmp_path / "Again.fmu"
+    run = lisa_acq("container", str(tmp_path / "inner.ssp"), "--out", str(again))
+    assert run.returncode == 0, run.stderr
+    md_again = read_model_description(str(again))
+    assert {c: {v.name for v in md_again.modelVariables if v.causality == c} for c in ("input", "output")} == by_causality
     ssd.write_text(BOUNDED.format(extra='\n      <ssd:Connection startElement="a" startConnector="x" endConnector="x_of_a"/>'))
     run = lisa_acq("container", str(ssd), "--step", "0.1", "--out", str(tmp_path / "Twice.fmu"))
     assert run.returncode != 0 and "already fed" in run.stderr, run.stderr

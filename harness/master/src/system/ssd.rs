@@ -4,8 +4,8 @@
 use super::*;
 
 impl System {
-    /// The system as it stands (components, connections, every parameter bound, the time
-    /// settings) as an SSP 1.0 description whose components take their FMUs from `resources/`
+    /// The system as it stands (components, connections, the system's own connectors, every
+    /// parameter bound, the time settings) as an SSP 1.0 description whose components take their FMUs from `resources/`
     /// under their file names; [`System::write_ssp`] packs it with the FMUs.
     pub fn to_ssd(&self, step: f64) -> String {
         use std::fmt::Write as _;
@@ -35,9 +35,28 @@ impl System {
              xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" \
              xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" \
              xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\" name=\"{0}\" version=\"1.0\">\n  \
-             <ssd:System name=\"{0}\">\n    <ssd:Elements>",
+             <ssd:System name=\"{0}\">",
             esc(&self.name)
         );
+        let kind = |c: Causality| match c {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            _ => "parameter",
+        };
+        if !self.boundary.is_empty() {
+            let _ = writeln!(x, "    <ssd:Connectors>");
+            for b in &self.boundary {
+                let typed = b.variables.first().map(&connector_type).unwrap_or_default();
+                let _ = writeln!(
+                    x,
+                    "      <ssd:Connector name=\"{}\" kind=\"{}\">{typed}</ssd:Connector>",
+                    esc(&b.name),
+                    kind(b.causality)
+                );
+            }
+            let _ = writeln!(x, "    </ssd:Connectors>");
+        }
+        let _ = writeln!(x, "    <ssd:Elements>");
         for (ci, c) in self.components.iter().enumerate() {
             let file = c.fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
             let _ = writeln!(
@@ -47,7 +66,8 @@ impl System {
                 esc(&c.name),
                 esc(&file)
             );
-            let ends = self.connections.iter().flat_map(|k| [(k.from, "output"), (k.to, "input")]);
+            let joined = self.boundary.iter().flat_map(|b| b.variables.iter().map(|v| (*v, kind(b.causality))));
+            let ends = self.connections.iter().flat_map(|k| [(k.from, "output"), (k.to, "input")]).chain(joined);
             let mut declared = Vec::new();
             for (v, kind) in ends.filter(|(v, _)| v.component == ci) {
                 if !declared.contains(&v) {
@@ -101,6 +121,23 @@ impl System {
                 esc(&self.components[k.to.component].name),
                 esc(&variable_name(&k.to))
             );
+        }
+        for b in &self.boundary {
+            for v in &b.variables {
+                let (component, connector) = (esc(&self.components[v.component].name), esc(&variable_name(v)));
+                // A system output is fed by its component; an input or parameter sets it.
+                let ends = match b.causality {
+                    Causality::Output => format!(
+                        "startElement=\"{component}\" startConnector=\"{connector}\" endConnector=\"{}\"",
+                        esc(&b.name)
+                    ),
+                    _ => format!(
+                        "startConnector=\"{}\" endElement=\"{component}\" endConnector=\"{connector}\"",
+                        esc(&b.name)
+                    ),
+                };
+                let _ = writeln!(x, "      <ssd:Connection {ends}/>");
+            }
         }
         let stop = self.stop_time.map_or(String::new(), |s| format!(" stopTime=\"{s}\""));
         let _ = write!(
