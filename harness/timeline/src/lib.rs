@@ -95,13 +95,21 @@ impl Timeline {
     /// first time it is seen. The link counts as established at the first point, one light
     /// time [s] or more after the scanner re-pointed, at which the receiver's camera is locked.
     pub fn observe(&mut self, w: &Watch, m: &mut Observed, light_time: f64) -> Result<()> {
-        let when = |x: f64| (x >= 0.0).then_some(x);
+        // Each output is read only while its event is still to come: a container follows its
+        // arms at every inner step, and every read is a call into an FMU.
+        let first = |at: &mut Option<f64>, time: &Variable, m: &mut Observed| -> Result<()> {
+            if at.is_none() {
+                let t = m.real(time)?;
+                *at = (t >= 0.0).then_some(t);
+            }
+            Ok(())
+        };
         if self.receiver_hit.is_none() && m.boolean(&w.receiver_camera_detected)? {
-            self.receiver_hit = when(m.real(&w.receiver_camera_time)?);
+            first(&mut self.receiver_hit, &w.receiver_camera_time, m)?;
         }
-        self.receiver_pointed = self.receiver_pointed.or(when(m.real(&w.receiver_mirror_pointed_time)?));
-        self.scanner_detects = self.scanner_detects.or(when(m.real(&w.scanner_camera_time)?));
-        self.scanner_pointed = self.scanner_pointed.or(when(m.real(&w.scanner_mirror_pointed_time)?));
+        first(&mut self.receiver_pointed, &w.receiver_mirror_pointed_time, m)?;
+        first(&mut self.scanner_detects, &w.scanner_camera_time, m)?;
+        first(&mut self.scanner_pointed, &w.scanner_mirror_pointed_time, m)?;
         let arrived = self.scanner_pointed.is_some_and(|p| m.time() >= p + light_time);
         if self.established.is_none() && arrived && m.boolean(&w.receiver_camera_locked)? {
             self.established = Some(m.time());
