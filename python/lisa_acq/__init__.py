@@ -2,8 +2,8 @@
 
 Everything is in SI units (rad, s, W, m); ``URAD`` is one micro-radian in rad.
 
-- ``fmu_path(name)``, ``system_path(name)``: the FMI 2.0 Co-Simulation FMUs and SSP systems this
-  package carries, files any FMI tool opens (fmpy, libcosim, OMSimulator).
+- ``fmu_path(name)``, ``system_path(name)``: the Co-Simulation FMUs and SSP systems this package
+  carries (FMI 2.0, or FMI 3.0 with ``fmi_version=3``), files any FMI tool opens (fmpy, libcosim, OMSimulator).
 - ``simulate(path, ...)``: the bundled fixed-step master on any FMU or system; the trace.
 - ``container(system, out, ...)``: any system packed as one FMU that runs it at its own step
   inside each step of a slower host (``fmu_path("Arm")`` and its siblings are the packaged ones).

@@ -44,7 +44,7 @@ def simulate(
     strict=False,
     frame=None,
 ):
-    """Step any FMI 2.0 Co-Simulation FMU (``.fmu``) or SSP system (``.ssp``, ``.ssd``) with the
+    """Step any FMI 2.0 or FMI 3.0 Co-Simulation FMU (``.fmu``) or SSP system (``.ssp``, ``.ssd``) with the
     bundled fixed-step master and return the trace: "time" [s] and every output of every
     component (``component.variable``; a lone FMU's component is its model identifier).
 
@@ -56,7 +56,7 @@ def simulate(
     - ``trace_interval`` [s]: one row every so many seconds (default every step).
     - ``algorithm``: "jacobi" (what libcosim, Ecos and fmpy do) or "gauss-seidel";
       ``input_derivatives``: pass output derivatives to the inputs.
-    - ``strict``: refuse an FMU whose model description breaks any rule of FMI 2.0; by default
+    - ``strict``: refuse an FMU whose model description breaks any rule of its standard; by default
       only what would make the run wrong or unsafe is refused, and the rest is said as one
       warning per rule and FMU (``warnings.warn``, and ``attrs["lisa_acq"]["warnings"]``).
 
@@ -183,7 +183,7 @@ def run(
     controller's 0.7 urad), stepped until every arm is established or ``stop`` [s] (default the
     system's, or 300 s). ``as_written``: run the file as it is, nothing drawn or designed.
     ``trace``: a CSV file for every output every ``trace_interval`` s; ``plot``: an SVG of the
-    scans. ``strict``: refuse FMUs that break any rule of FMI 2.0 (see :func:`simulate`).
+    scans. ``strict``: refuse FMUs that break any rule of their standard (see :func:`simulate`).
     Returns an :class:`Acquisition`.
     """
     _check_algorithm(algorithm)

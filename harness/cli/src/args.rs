@@ -19,7 +19,8 @@ pub(crate) struct Cli {
 
 #[derive(Subcommand)]
 pub(crate) enum Command {
-    /// Build the model cdylibs for the manylinux2014 floor and pack them into FMI 2.0 .fmu archives
+    /// Build the model cdylibs for the manylinux2014 floor and pack them into FMI 2.0 and FMI 3.0
+    /// .fmu archives, with the acquisition systems as .ssp and as containers
     Package {
         /// Directory to write the FMI 2.0 .fmu and .ssp files to [default: target/fmu]
         #[arg(long)]
@@ -125,7 +126,8 @@ pub(crate) enum Command {
         #[arg(long)]
         lib_dir: Option<PathBuf>,
     },
-    /// Simulate any FMI 2.0 CS FMU or SSP system with the fixed-step master and trace its outputs
+    /// Simulate any FMI 2.0 or FMI 3.0 Co-Simulation FMU or SSP system with the fixed-step master
+    /// and trace its outputs
     Simulate {
         /// An .fmu, .ssp or .ssd
         path: PathBuf,
@@ -444,7 +446,8 @@ pub(crate) struct MasterArgs {
     /// and each use is reported)
     #[arg(long)]
     pub(crate) fmu_dir: Option<PathBuf>,
-    /// Refuse an FMU whose model description breaks any rule of FMI 2.0 [default: refuse only
+    /// Refuse an FMU whose model description breaks any rule of its standard (FMI 2.0 or 3.0)
+    /// [default: refuse only
     /// what would make the run wrong or unsafe, and warn once per FMU and rule about the rest]
     #[arg(long)]
     pub(crate) strict: bool,
