@@ -9,6 +9,7 @@ pub mod analytic;
 pub mod design;
 pub mod error;
 pub mod figures;
+pub mod hosting;
 pub mod jitter;
 pub mod link;
 pub mod naming;

@@ -5,6 +5,7 @@
 
 use crate::design::design_track_width;
 use crate::error::{Error, Result, fail};
+use crate::hosting::{Hosted, InHost};
 use crate::radius::Sensor;
 use master::Coupling;
 use master::{Algorithm, Flow, Master, Setting, System, Value, Variable};
@@ -352,49 +353,23 @@ pub struct FullSequence {
     pub host: Option<InHost>,
 }
 
-/// A system run as its container (`lisa-acq container`) by a host stepping slower than the
-/// system: each run is configured on the system as ever, and every parameter of the container
-/// takes the configured system's value.
-#[derive(Debug, Clone)]
-pub struct InHost {
-    /// The container of the system (Arm.fmu, Constellation.fmu of `lisa-acq package`), or a
-    /// host system (`.ssp`, `.ssd`) holding it as its component [`CONTAINER`] beside components
-    /// of the system's own (an open arm's AttitudeControls), which are configured as the
-    /// system's of their names.
-    pub container: PathBuf,
-    /// The host's communication step [s].
-    pub step: f64,
-}
-
 /// A loaded system and its arms, reset between runs; with a host, the system is only configured
-/// and its container is run.
+/// and its container is run, with the arms' variables found in it.
 pub struct SequenceWorker {
     system: System,
     arms: Vec<Arm>,
     fresh: bool,
-    hosted: Option<Hosted>,
-}
-
-/// The name of the container in a host system of [`InHost`].
-pub const CONTAINER: &str = "container";
-
-/// A container loaded as a system of one component, or a host system holding it, with the arms'
-/// variables found in it.
-struct Hosted {
-    system: System,
-    arms: Vec<Arm>,
-    /// Its parameters, each with the configured system's variable that gives its value.
-    parameters: Vec<(String, String)>,
+    hosted: Option<(Hosted, Vec<Arm>)>,
 }
 
 impl Arm {
-    /// The same arm with its variables those of the container `outer` of `inner`, whose
-    /// variable `<component>.<variable>` stands for each of the inner system's, and its
-    /// components named as the container's component addresses them.
-    fn within(&self, inner: &System, outer: &System, c: &str) -> Result<Arm> {
-        let mapped = |v: &Variable| outer.variable(&format!("{c}.{}", inner.name_of(v)));
+    /// The same arm with its variables those of the container `h` of `inner`, whose variable
+    /// `<component>.<variable>` stands for each of the inner system's, and its components named
+    /// as the container's component addresses them.
+    fn within(&self, inner: &System, h: &Hosted) -> Result<Arm> {
+        let mapped = |v: &Variable| h.variable(inner, v);
         let v = &self.vars;
-        let named = |n: &str| format!("{c}.{n}");
+        let named = |n: &str| h.named(n);
         Ok(Arm {
             scanner: self.scanner,
             waiter: self.waiter,
@@ -439,9 +414,7 @@ impl campaign::Experiment for FullSequence {
             d["step"] = step.into();
         }
         if let Some(host) = &self.host {
-            d["container"] = host.container.file_name().map(|f| f.to_string_lossy().to_string()).into();
-            d["container_identity"] = master::identity(&host.container, &[])?.into();
-            d["host_step"] = host.step.into();
+            host.describe(&mut d)?;
         }
         crate::single_scan::describe_coupling(self.coupling, &mut d);
         Ok(d)
@@ -470,31 +443,9 @@ impl campaign::Experiment for FullSequence {
         let hosted = match &self.host {
             None => None,
             Some(host) => {
-                let outer = master::simulate::load(&host.container, &[], &[], master::Conformance::default())?;
-                let c = match outer.components.iter().find(|c| c.name == CONTAINER) {
-                    Some(c) => c,
-                    None if outer.components.len() == 1 => &outer.components[0],
-                    None => fail!(Study, "{}: no component '{CONTAINER}'", host.container.display()),
-                };
-                let is_parameter = |d: &&master::Declaration| d.causality == model_description::Causality::Parameter;
-                let mut parameters: Vec<(String, String)> = c
-                    .fmu
-                    .variables
-                    .iter()
-                    .filter(is_parameter)
-                    .map(|d| (format!("{}.{}", c.name, d.name), d.name.clone()))
-                    .collect();
-                // The host's own components of the system's names take their parameters too.
-                for k in outer.components.iter().filter(|k| k.name != c.name) {
-                    for d in k.fmu.variables.iter().filter(is_parameter) {
-                        let path = format!("{}.{}", k.name, d.name);
-                        if system.variable(&path).is_ok() {
-                            parameters.push((path.clone(), path));
-                        }
-                    }
-                }
-                let arms = arms.iter().map(|a| a.within(&system, &outer, &c.name)).collect::<Result<_>>()?;
-                Some(Hosted { system: outer, arms, parameters })
+                let h = Hosted::load(host, &system, self.step, self.coupling)?;
+                let arms = arms.iter().map(|a| a.within(&system, &h)).collect::<Result<_>>()?;
+                Some((h, arms))
             }
         };
         Ok(SequenceWorker { system, arms, fresh: true, hosted })
@@ -516,14 +467,9 @@ impl campaign::Experiment for FullSequence {
             }
         };
         let stop = w.system.stop_time.unwrap_or(300.0);
-        if let (Some(host), Some(h)) = (&self.host, &mut w.hosted) {
-            // The container is configured as the system was; what it couples inside is its own.
-            for (outer, inner) in &h.parameters {
-                if let Some(value) = w.system.parameter(inner)? {
-                    h.system.set(outer, value)?;
-                }
-            }
-            let (rec, _) = acquire(&mut h.system, &h.arms, master::Jacobi::boxed(), host.step, stop, false, &mut [])?;
+        if let Some((h, arms)) = &mut w.hosted {
+            h.configure(&w.system)?;
+            let (rec, _) = acquire(&mut h.system, arms, master::Jacobi::boxed(), h.step, stop, false, &mut [])?;
             h.system.reset()?;
             return Ok(rec.timelines);
         }

@@ -9,7 +9,8 @@
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
 use crate::error::{Error, Result};
-use crate::sequence::{FullSequence, InHost, Timeline};
+use crate::hosting::InHost;
+use crate::sequence::{FullSequence, Timeline};
 use crate::single_scan::{Exact, ScanSetup, Tally};
 use campaign::Proportion;
 use master::Coupling;
@@ -316,7 +317,7 @@ fn open_arm_host(o: &StepStudyOptions, dir: &Path) -> Result<PathBuf> {
         [1, 2].iter().flat_map(|i| ["x", "y"].map(|a| real(&format!("a{i}.att_{a}"), "input"))).collect();
     ssd += &format!(
         "      <ssd:Component name=\"{}\" source=\"ArmOpen.fmu\"><ssd:Connectors>{inputs}</ssd:Connectors></ssd:Component>\n",
-        crate::sequence::CONTAINER
+        crate::hosting::CONTAINER
     );
     for i in [1, 2] {
         ssd += &format!(
@@ -330,7 +331,7 @@ fn open_arm_host(o: &StepStudyOptions, dir: &Path) -> Result<PathBuf> {
         for a in ["x", "y"] {
             ssd += &format!(
                 "      <ssd:Connection startElement=\"a{i}\" startConnector=\"att_{a}\" endElement=\"{}\" endConnector=\"a{i}.att_{a}\"/>\n",
-                crate::sequence::CONTAINER
+                crate::hosting::CONTAINER
             );
         }
     }
