@@ -9,6 +9,7 @@
 use crate::design::Choice as _;
 use crate::design::{JitterMode, JitterScale, PaperController, ScanModel};
 use crate::error::{Error, Result, fail};
+use crate::hosting::{Hosted, InHost};
 use crate::naming::variable;
 use crate::radius::Sensor;
 use crate::systems::SingleScan;
@@ -249,6 +250,12 @@ pub struct Exact {
     /// Values over the system's parameters (a laser power, a read noise, the attitude noise),
     /// applied when the system is loaded.
     pub settings: Vec<Setting>,
+    /// Run the system as its container (SingleScan.fmu) in a host at the host's step, held
+    /// inputs and Jacobi, instead of stepping the system itself: the camera then integrates at
+    /// the container's inner step, the system file's, whatever the camera's own step. The
+    /// container steps and couples its system as it was made, so a `step`, a coupling other
+    /// than the default and long steps are refused with it.
+    pub host: Option<InHost>,
 }
 
 impl Exact {
@@ -263,6 +270,7 @@ impl Exact {
             coupling: Default::default(),
             long_steps,
             settings: Vec::new(),
+            host: None,
         }
     }
 }
@@ -344,6 +352,9 @@ pub struct ExactWorker {
     hints: Option<(Variable, Variable, (f64, f64))>,
     /// The attitude's parameters as the system sets them, which a run's jitter scales.
     attitude: attitude_control::Variables,
+    /// With a host: the container, and its variables that stand for `detected` and
+    /// `detection_time`.
+    hosted: Option<(Hosted, [Variable; 2])>,
 }
 
 impl Experiment for Exact {
@@ -376,6 +387,9 @@ impl Experiment for Exact {
         if !self.settings.is_empty() {
             d["sets"] = self.settings.iter().map(Setting::to_string).collect::<Vec<_>>().into();
         }
+        if let Some(host) = &self.host {
+            host.describe(&mut d)?;
+        }
         Ok(d)
     }
 
@@ -397,7 +411,18 @@ impl Experiment for Exact {
         } else {
             None
         };
-        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time, hints, attitude })
+        let hosted = match &self.host {
+            None => None,
+            Some(host) if self.long_steps => {
+                fail!(Study, "{}: a hosted scan steps at its host's step, not in long steps", host.container.display())
+            }
+            Some(host) => {
+                let h = Hosted::load(host, &system, self.step, self.coupling)?;
+                let watched = [h.variable(&system, &detected)?, h.variable(&system, &detection_time)?];
+                Some((h, watched))
+            }
+        };
+        Ok(ExactWorker { system, fresh: true, detected, detection_time, light_time, hints, attitude, hosted })
     }
 
     fn run(&self, w: &mut ExactWorker, seed: u64) -> Result<ScanRecord> {
@@ -405,6 +430,9 @@ impl Experiment for Exact {
         let receiver = s.receiver(seed)?;
         if !w.fresh {
             w.system.reset()?;
+            if let Some((h, _)) = &mut w.hosted {
+                h.system.reset()?;
+            }
         }
         w.fresh = false;
         let step = self.step.unwrap_or_else(|| s.camera_step());
@@ -448,32 +476,54 @@ impl Experiment for Exact {
         );
         // The scan decides how long a run lasts, not the system file's stop time.
         w.system.stop_time = None;
-        self.coupling.apply(&mut w.system);
-        // Long steps watch the receiver's direction at the mirror; with a light-time delay the
-        // link would see the beam of a long step's time later, so the base step is kept then.
-        let algorithm = match w.hints {
-            Some((reach_time, window_end, parts)) if !delayed => {
-                let reach = long_step_reach(s, parts, step);
-                for (name, value) in [("watch_x", receiver[0]), ("watch_y", receiver[1]), ("watch_reach", reach)] {
-                    w.system.set(&variable(&n.mirror, name), value)?;
+        let (mut m, [detected, detection_time], beyond) = match &mut w.hosted {
+            Some((h, watched)) => {
+                if delayed {
+                    fail!(
+                        Study,
+                        "{}: a hosted scan needs {} false: its container gives the host no light time",
+                        self.system.display(),
+                        variable(&n.link, "propagation_delay")
+                    );
                 }
-                master::LongSteps::boxed(
-                    self.coupling.algorithm(),
-                    vec![reach_time],
-                    Some((window_end, s.camera_window())),
-                )
+                h.configure(&w.system)?;
+                h.system.stop_time = None;
+                // One host step more: the host sees the scan's end at its first point at or
+                // after the system's.
+                (Master::new(&mut h.system, master::Jacobi::boxed(), h.step)?, *watched, h.step)
             }
-            _ => self.coupling.algorithm(),
+            None => {
+                self.coupling.apply(&mut w.system);
+                // Long steps watch the receiver's direction at the mirror; with a light-time delay
+                // the link would see the beam of a long step's time later, so the base step is
+                // kept then.
+                let algorithm = match w.hints {
+                    Some((reach_time, window_end, parts)) if !delayed => {
+                        let reach = long_step_reach(s, parts, step);
+                        for (name, value) in
+                            [("watch_x", receiver[0]), ("watch_y", receiver[1]), ("watch_reach", reach)]
+                        {
+                            w.system.set(&variable(&n.mirror, name), value)?;
+                        }
+                        master::LongSteps::boxed(
+                            self.coupling.algorithm(),
+                            vec![reach_time],
+                            Some((window_end, s.camera_window())),
+                        )
+                    }
+                    _ => self.coupling.algorithm(),
+                };
+                (Master::new(&mut w.system, algorithm, step)?, [w.detected, w.detection_time], 0.0)
+            }
         };
-        let mut m = Master::new(&mut w.system, algorithm, step)?;
         m.initialize()?;
         let delay = if delayed { m.real(&w.light_time)? } else { 0.0 };
         // Past the spiral's end (and the light time) by the last window, which may straddle the
         // end, and the steps its detection takes to be seen (at the camera's own step, five).
         let (duration, window) = (s.spiral().duration(), s.camera_window());
-        let until = duration + delay + window + 3.0 * step;
-        let detected = m.run_until(Some(until), &mut [&mut StopWhen(vec![w.detected])])? == Outcome::Observer(0);
-        let time = if detected { Some(m.real(&w.detection_time)? - delay) } else { None };
+        let until = duration + delay + window + 3.0 * step + beyond;
+        let detected = m.run_until(Some(until), &mut [&mut StopWhen(vec![detected])])? == Outcome::Observer(0);
+        let time = if detected { Some(m.real(&detection_time)? - delay) } else { None };
         // A window that ends later saw only light sent after the scan, from the mirror at rest.
         Ok(s.record(receiver, time.filter(|&t| t <= duration + window)))
     }
@@ -777,6 +827,30 @@ mod tests {
                 summary.p_fail.value
             );
         }
+    }
+
+    #[test]
+    fn an_exact_campaign_names_a_host_only_when_hosted() {
+        let dir = tempfile::tempdir().unwrap();
+        let (system, container) = (dir.path().join("single_scan.ssp"), dir.path().join("SingleScan.fmu"));
+        std::fs::write(&system, "a system").unwrap();
+        std::fs::write(&container, "its container").unwrap();
+        let own = Exact::new(setup(JitterMode::Platform), system.clone(), false);
+        // What campaigns wrote before a scan could be hosted, so that theirs resume.
+        let before = serde_json::json!({
+            "model": "exact",
+            "setup": own.setup,
+            "jitter": attitude::REALISATION,
+            "system": "single_scan.ssp",
+            "system_identity": master::identity(&system, &[]).unwrap(),
+        });
+        assert_eq!(own.describe().unwrap().to_string(), before.to_string());
+        let hosted = Exact { host: Some(InHost { container: container.clone(), step: 0.1 }), ..own };
+        let mut expected = before;
+        expected["container"] = "SingleScan.fmu".into();
+        expected["container_identity"] = master::identity(&container, &[]).unwrap().into();
+        expected["host_step"] = 0.1.into();
+        assert_eq!(hosted.describe().unwrap().to_string(), expected.to_string());
     }
 
     #[test]
