@@ -110,3 +110,13 @@ def test_the_step_study_writes_its_report(tmp_path):
     open_arm = data["open_arm"]
     assert open_arm["host_step"] == 0.1 and open_arm["p_fail"]["trials"] == 1, open_arm
     assert open_arm["p_fail"]["successes"] == 0 and open_arm["p_fail_system"]["successes"] == 0, open_arm
+    # The single scan's container at the same host steps, at the speed where the camera's own step
+    # is the container's inner one: the system's records there, run by run, so its P_fail.
+    scans = data["hosted_scans"]
+    assert [p["host_step"] for p in scans] == [0.01, 0.05, 0.1, 0.2, 1.0, 10.0], scans
+    (own,) = [p for p in data["scans"] if p["camera_step"] and not p["input_derivatives"]
+              and p["speed"] == scans[0]["speed"] and p["step"] == 0.0025]
+    for p in scans:
+        assert p["p_fail"]["trials"] > 0 and p["p_fail"] == p["p_fail_system"] == own["p_fail"], (p, own)
+        assert p["identical"], p
+    assert "| host step [ms] | SingleScan.fmu: P_fail |" in report

@@ -2,16 +2,17 @@
 //! simulator picks (docs/step-size.md). For steps from 1 ms to 200 ms, with Jacobi and
 //! Gauss-Seidel, each with held inputs and with input derivatives: the full acquisition of the
 //! arm and of the constellation (fraction of runs established within 300 s and the mean time of
-//! the last arm), and single-scan P_fail of the exact model at 6 and 200 urad/s (Jacobi, held
-//! and with derivatives). Campaigns are the usual resumable ones (under `--campaigns`); compute,
-//! then a typed result, then the Markdown and the SVG.
+//! the last arm), single-scan P_fail of the exact model at 6 and 200 urad/s (Jacobi, held and
+//! with derivatives), and the containers of the arm, the constellation and the single scan in a
+//! host at a system simulator's steps, against their systems. Campaigns are the usual resumable
+//! ones (under `--campaigns`); compute, then a typed result, then the Markdown and the SVG.
 //!
 //! Angles on the edges (tables, plot) are in urad and steps in ms; inside, SI.
 
 use crate::error::{Error, Result};
 use crate::hosting::InHost;
 use crate::sequence::{FullSequence, Timeline};
-use crate::single_scan::{Exact, ScanSetup, Tally};
+use crate::single_scan::{Exact, ScanRecord, ScanSetup, Tally};
 use campaign::Proportion;
 use master::Coupling;
 use plotters::prelude::*;
@@ -99,6 +100,31 @@ pub struct HostedPoint {
     pub identical: bool,
 }
 
+/// The single scan's container (`SingleScan.fmu`) in a host stepping at one step, beside the
+/// system at its camera's own step, which is the container's inner step, with held inputs and
+/// Jacobi, on the same runs' configurations.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct HostedScanPoint {
+    /// Scan speed gamma [rad/s].
+    pub speed: f64,
+    /// The host's communication step [s].
+    pub host_step: f64,
+    /// The container's P_fail.
+    pub p_fail: Proportion,
+    /// The system's at its own step.
+    pub p_fail_system: Proportion,
+    /// Every run's record (the receiver drawn, whether and when it was found) is the same, to
+    /// the last bit, as the system's.
+    pub identical: bool,
+}
+
+/// What a campaign keeps, folded from every run's record.
+fn fold<R, F: campaign::Fold<R>>(records: &BTreeMap<u64, R>) -> F {
+    let mut folded = F::default();
+    records.iter().for_each(|(&run, r)| folded.add(run, r));
+    folded
+}
+
 /// Per run, per arm, the events the FMUs time themselves, which a host stepping slower than the
 /// system does not move.
 fn stamped(runs: &BTreeMap<u64, Vec<Timeline>>) -> Vec<(u64, Vec<[Option<f64>; 4]>)> {
@@ -142,6 +168,8 @@ pub struct Study {
     pub sequences: Vec<SequencePoint>,
     /// The containers at every host step.
     pub hosted: Vec<HostedPoint>,
+    /// The single scan's container at every host step.
+    pub hosted_scans: Vec<HostedScanPoint>,
     /// Single scans at every speed, step and coupling.
     pub scans: Vec<ScanPoint>,
     /// Held inputs first, then input derivatives.
@@ -246,8 +274,7 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
             };
             let path = o.campaigns.join(format!("{container}-{}ms-n{runs}-s{}.jsonl", host_step * 1e3, o.seed));
             let records: BTreeMap<u64, Vec<Timeline>> = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
-            let mut times = crate::sequence::EstablishedTimes::default();
-            records.iter().for_each(|(&run, arms)| campaign::Fold::add(&mut times, run, arms));
+            let times: crate::sequence::EstablishedTimes = fold(&records);
             hosted.push(HostedPoint {
                 system,
                 host_step,
@@ -257,7 +284,7 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
             });
         }
     }
-    let mut scans = Vec::new();
+    let (mut scans, mut hosted_scans) = (Vec::new(), Vec::new());
     for speed in SPEEDS {
         let setup = ScanSetup::design(crate::design::PaperController::Low, speed)?;
         let own = setup.camera_step();
@@ -284,13 +311,44 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
                 ));
                 let tally: Tally = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
                 let p_fail = tally.summary().p_fail;
+                // Only where the camera's own step is the container's inner one does the
+                // container run what the system runs.
+                if step == own && coupling == Coupling::default() && own == CONTAINER_INNER_STEP {
+                    // The same results file again, every run's record kept: nothing is recomputed.
+                    let runs: BTreeMap<u64, ScanRecord> = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
+                    hosted_scans = hosted_scan(o, &e, &runs)?;
+                }
                 scans.push(ScanPoint { speed, step, camera_step: step == own, input_derivatives, p_fail });
             }
         }
     }
     let open_arm = open_arm(o, arm_system.ok_or_else(|| Error::Study("no arm at 2.5 ms".into()))?)?;
     let advice = [false, true].map(|d| advise(&sequences, &scans, d));
-    Ok(Study { open_arm, sequences, hosted, scans, advice })
+    Ok(Study { open_arm, sequences, hosted, hosted_scans, scans, advice })
+}
+
+/// `SingleScan.fmu` at every host step, its runs configured as those of `system` (the exact
+/// scan at its camera's own step, held inputs, Jacobi, no long steps), whose records are `own`.
+fn hosted_scan(o: &StepStudyOptions, system: &Exact, own: &BTreeMap<u64, ScanRecord>) -> Result<Vec<HostedScanPoint>> {
+    let p_fail_system = fold::<_, Tally>(own).summary().p_fail;
+    HOST_STEPS
+        .into_iter()
+        .map(|host_step| {
+            let e = Exact {
+                host: Some(InHost { container: o.fmu_dir.join("SingleScan.fmu"), step: host_step }),
+                ..system.clone()
+            };
+            let path = o.campaigns.join(format!("SingleScan-{}ms-n{}-s{}.jsonl", host_step * 1e3, o.scan_runs, o.seed));
+            let records: BTreeMap<u64, ScanRecord> = campaign::execute(&e, o.scan_runs, o.seed, &path, o.threads)?;
+            Ok(HostedScanPoint {
+                speed: system.setup.speed,
+                host_step,
+                p_fail: fold::<_, Tally>(&records).summary().p_fail,
+                p_fail_system,
+                identical: records == *own,
+            })
+        })
+        .collect()
 }
 
 /// The host system of the open arm: `ArmOpen.fmu` as its component `container` and an
@@ -470,6 +528,7 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
             .collect();
         let _ = writeln!(m, "| {system} | {} |", cells.join(" | "));
     }
+    hosted_scan_table(&mut m, &study.hosted_scans, &study.scans);
     let a = &study.open_arm;
     let interval = |p: &Proportion| format!("{:.1} % [{:.1}, {:.1}] %", 100.0 * p.value, 100.0 * p.low, 100.0 * p.high);
     let _ = writeln!(
@@ -502,9 +561,6 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
          | speed [urad/s] | step [ms] | held: P_fail | held: 95 % interval | derivatives: P_fail | derivatives: 95 % interval |\n\
          |---|---|---|---|---|---|"
     );
-    let percent = |p: &Proportion| {
-        (format!("{:.2} %", 100.0 * p.value), format!("[{:.2}, {:.2}] %", 100.0 * p.low, 100.0 * p.high))
-    };
     for held in study.scans.iter().filter(|p| !p.input_derivatives) {
         let Some(derived) =
             study.scans.iter().find(|p| p.input_derivatives && p.speed == held.speed && p.step == held.step)
@@ -516,6 +572,43 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
         let _ = writeln!(m, "| {} | {:.3}{own} | {hp} | {hi} | {dp} | {di} |", held.speed / URAD, held.step * 1e3);
     }
     m
+}
+
+/// The single scan's container against its system, in the containers' section; `scans` give
+/// the camera's own step at the speeds not hosted.
+fn hosted_scan_table(m: &mut String, hosted: &[HostedScanPoint], scans: &[ScanPoint]) {
+    let Some(first) = hosted.first() else { return };
+    let inner = CONTAINER_INNER_STEP * 1e3;
+    let others: Vec<String> = scans
+        .iter()
+        .filter(|p| p.camera_step && !p.input_derivatives && p.speed != first.speed)
+        .map(|p| format!("{:.3} ms at {} urad/s", p.step * 1e3, p.speed / URAD))
+        .collect();
+    let _ = writeln!(
+        m,
+        "\n`target/fmu/SingleScan.fmu`, the single scan's system (`single_scan.ssp`) packed as one FMU, \
+         in the same host at {} urad/s, where the camera's own step, half its window, is the container's \
+         inner {inner} ms: P_fail with its 95 % interval at each host step, against the system's at {inner} ms \
+         with Jacobi and held inputs on the same seeds, and whether every run's record (the receiver drawn, \
+         whether and when it was found) is identical to the system's. Elsewhere the camera's own step \
+         ({}) is not the container's inner step, which the camera's integration time does not change: \
+         there the container would integrate at {inner} ms what the system integrates at its own step, not \
+         a like-for-like comparison, so it is not made.\n\n\
+         | host step [ms] | SingleScan.fmu: P_fail | 95 % interval | system at {inner} ms: P_fail | 95 % interval | run by run |\n\
+         |---|---|---|---|---|---|",
+        first.speed / URAD,
+        others.join(", ")
+    );
+    for p in hosted {
+        let same = if p.identical { "identical" } else { "differs" };
+        let ((hp, hi), (sp, si)) = (percent(&p.p_fail), percent(&p.p_fail_system));
+        let _ = writeln!(m, "| {} | {hp} | {hi} | {sp} | {si} | {same} |", p.host_step * 1e3);
+    }
+}
+
+/// A proportion as the single-scan tables show it: its value and its 95 % interval, in %.
+fn percent(p: &Proportion) -> (String, String) {
+    (format!("{:.2} %", 100.0 * p.value), format!("[{:.2}, {:.2}] %", 100.0 * p.low, 100.0 * p.high))
 }
 
 /// docs/step-size.svg: mean establishment time and single-scan P_fail against the step.
@@ -586,4 +679,43 @@ pub fn run(o: &StepStudyOptions, command: &str) -> Result<PathBuf> {
     plot(&study, &o.out.join("step-size.svg"))?;
     output_files::write(&o.out.join("step-size.json"), serde_json::to_string_pretty(&study)?)?;
     Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn proportion(successes: u64, trials: u64) -> Proportion {
+        campaign::clopper_pearson(successes, trials)
+    }
+
+    #[test]
+    fn the_hosted_scan_table_shows_every_host_step_against_the_system_and_names_a_difference() {
+        let (own, other) = (proportion(5, 2000), proportion(6, 2000));
+        let hosted: Vec<HostedScanPoint> = HOST_STEPS
+            .into_iter()
+            .map(|host_step| HostedScanPoint {
+                speed: SPEEDS[1],
+                host_step,
+                p_fail: if host_step == 1.0 { other } else { own },
+                p_fail_system: own,
+                identical: host_step != 1.0,
+            })
+            .collect();
+        let scan =
+            |speed: f64, step: f64| ScanPoint { speed, step, camera_step: true, input_derivatives: false, p_fail: own };
+        let slow = ScanSetup::design(crate::design::PaperController::Low, SPEEDS[0]).unwrap().camera_step();
+        let scans = [scan(SPEEDS[0], slow), scan(SPEEDS[1], CONTAINER_INNER_STEP)];
+        let mut m = String::new();
+        hosted_scan_table(&mut m, &hosted, &scans);
+        let rows: Vec<&str> = m.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| host")).collect();
+        assert_eq!(rows.len(), HOST_STEPS.len(), "{m}");
+        assert_eq!(rows[0], "| 10 | 0.25 % | [0.08, 0.58] % | 0.25 % | [0.08, 0.58] % | identical |");
+        assert!(rows[4].starts_with("| 1000 | 0.30 % |") && rows[4].ends_with("| differs |"), "{}", rows[4]);
+        // The speed hosted and the camera's own step at the other, which is not compared.
+        assert!(m.contains("at 200 urad/s") && m.contains("(83.333 ms at 6 urad/s)"), "{m}");
+        let mut none = String::new();
+        hosted_scan_table(&mut none, &[], &scans);
+        assert!(none.is_empty());
+    }
 }
