@@ -5,8 +5,8 @@
 //! R_d comes from the camera (`crate::radius`) unless given, the correlation widths from the
 //! AttitudeControl FMU's jitter (`crate::jitter`), the delays from the FMUs' defaults.
 
-use crate::design::{DESIGN_PAIRS, PaperController, design_track_width};
-use crate::error::{Error, Result};
+use crate::design::{DESIGN_PAIRS, PaperController};
+use crate::error::Result;
 use crate::radius::Sensor;
 use acquisition::Configuration;
 use acquisition::analytic::{
@@ -116,7 +116,7 @@ pub fn analyse(i: &Inputs) -> Result<Analysis> {
     };
     let track_width = match i.track_width {
         Some(d) => d,
-        None => design_track_width(rd, sigma_n).ok_or_else(|| Error::Study("no track width gives 4.55 %".into()))?,
+        None => crate::design::designed_track_width(rd, sigma_n)?,
     };
     let (p_fail, t_ms) = c.at(track_width);
     let t_1s = single_scan_time(i.sigma_uc, track_width, i.speed);

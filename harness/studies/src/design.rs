@@ -4,6 +4,19 @@
 //! width.
 
 pub use acquisition::analytic::{DESIGN_P_FAIL, DESIGN_PAIRS, design_track_width};
+
+/// The paper's design rule ([`design_track_width`]) as a study applies it: where no track width
+/// gives `DESIGN_P_FAIL` at `rd` and `sigma_n` [rad], an error naming both.
+pub fn designed_track_width(rd: f64, sigma_n: f64) -> crate::Result<f64> {
+    design_track_width(rd, sigma_n).ok_or_else(|| {
+        crate::Error::Study(format!(
+            "no track width gives the design's P_fail of {} % at R_d {} urad and sigma_n {} urad",
+            100.0 * DESIGN_P_FAIL,
+            rd / units::URAD,
+            sigma_n / units::URAD
+        ))
+    })
+}
 use ifp_mirror_variables::Variables;
 use std::fmt;
 

@@ -3,7 +3,6 @@
 //! counterpart `m<j><i>`), their configuration (drawn true directions and seeds, the design track
 //! width), the run with its timeline, and the full-sequence Monte Carlo campaign.
 
-use crate::design::design_track_width;
 use crate::error::{Error, Result, fail};
 use crate::hosting::{Hosted, InHost};
 use crate::radius::Sensor;
@@ -140,8 +139,7 @@ fn design(system: &mut System, arms: &[Arm], sigma_n: f64, settings: &[Setting])
         let m = &arm.names.scanner_mirror;
         let speed = real(system, &format!("{m}.scan_speed"))?;
         let rd = setup.rd(speed, 1.0 * URAD)?;
-        let width =
-            design_track_width(rd, sigma_n).ok_or_else(|| Error::Study("no track width gives 4.55 %".into()))?;
+        let width = crate::design::designed_track_width(rd, sigma_n)?;
         if !given(&format!("{m}.track_width")) {
             system.set(&format!("{m}.track_width"), width)?;
             chosen.push((format!("{m}.track_width"), width));

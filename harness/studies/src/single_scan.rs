@@ -13,7 +13,6 @@ use crate::hosting::{Hosted, InHost};
 use crate::naming::variable;
 use crate::radius::Sensor;
 use crate::systems::SingleScan;
-use acquisition::design_track_width;
 use acquisition::hsm::{Detection, RadialJitter, scan_once};
 use attitude::JitterConfig;
 use attitude_control_variables as attitude_control;
@@ -73,8 +72,7 @@ impl ScanSetup {
     pub fn design(controller: PaperController, speed: f64) -> Result<ScanSetup> {
         let rd = Sensor::defaults()?.rd(speed, 1.0 * URAD)?;
         let sigma_n = controller.paper().rms;
-        let track_width =
-            design_track_width(rd, sigma_n).ok_or_else(|| Error::Study("no track width gives 4.55 %".into()))?;
+        let track_width = crate::design::designed_track_width(rd, sigma_n)?;
         Ok(ScanSetup {
             controller,
             speed,
@@ -800,7 +798,7 @@ mod tests {
         ScanSetup {
             controller: PaperController::Mid,
             speed: 30.0 * URAD,
-            track_width: design_track_width(rd, 1.4 * URAD).unwrap(),
+            track_width: crate::design::design_track_width(rd, 1.4 * URAD).unwrap(),
             sigma_uc: crate::design::sigma_uc(),
             confidence: crate::design::confidence(),
             rd,

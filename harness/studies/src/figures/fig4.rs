@@ -5,7 +5,7 @@
 
 use super::{Comparison, Context, Figure, Point, interval, pct};
 use crate::design::{self, DESIGN_P_FAIL, JitterMode, PaperController, ScanModel, design_track_width};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::paper::FIG4;
 use crate::plot::Pattern;
 use crate::single_scan::{ScanSetup, Summary};
@@ -93,7 +93,7 @@ pub fn compute(c: &mut Context) -> Result<Fig4> {
         let (controller, speed) = (point.controller, point.speed);
         let rd = c.rd(speed)?;
         let sigma = controller.paper().rms;
-        let design = design_track_width(rd, sigma).ok_or_else(|| Error::Study("design width".into()))?;
+        let design = crate::design::designed_track_width(rd, sigma)?;
         let grid: Vec<f64> = if c.options.quick {
             vec![design - 0.8 * URAD, design]
         } else {

@@ -4,8 +4,8 @@
 //! P_fail = P_lim E_r[1 - r_xx(2 pi r / gamma)] from our jitter's auto-correlation.
 
 use super::{Comparison, Context, Figure, interval, pct, speed_text};
-use crate::design::{self, DESIGN_P_FAIL, PaperController, ScanModel, design_track_width};
-use crate::error::{Error, Result};
+use crate::design::{self, DESIGN_P_FAIL, PaperController, ScanModel};
+use crate::error::Result;
 use crate::plot::Pattern;
 use crate::single_scan::Summary;
 use acquisition::analytic::{correlated_p_fail, gamma_minus, gamma_plus};
@@ -108,7 +108,7 @@ pub fn compute(c: &mut Context) -> Result<Fig5> {
         for &g in speeds {
             let speed = g * URAD;
             let rd = c.rd(speed)?;
-            let track_width = design_track_width(rd, sigma).ok_or_else(|| Error::Study("design width".into()))?;
+            let track_width = crate::design::designed_track_width(rd, sigma)?;
             let setup = c.scan(controller, speed, track_width, rd);
             let exact = c.campaign(ScanModel::Exact, setup, runs)?;
             let hsm = c.campaign(ScanModel::Hsm, setup, runs)?;
