@@ -89,7 +89,7 @@ def test_an_fmpy_loop_at_50_ms_closes_the_link_as_our_master_does(timelines, tmp
 def test_the_step_study_writes_its_report(tmp_path):
     """`lisa-acq steps` at the smallest sizes: every step and algorithm in the tables, the plot."""
     subprocess.run([LISA_ACQ, "steps", "--out", str(tmp_path), "--campaigns", str(tmp_path / "c"), "--arm-runs", "1",
-                    "--constellation-runs", "1", "--scan-runs", "3"], capture_output=True, text=True, check=True,
+                    "--open-arm-runs", "1", "--constellation-runs", "1", "--scan-runs", "3"], capture_output=True, text=True, check=True,
                    timeout=900)
     report = (tmp_path / "step-size.md").read_text()
     data = json.loads((tmp_path / "step-size.json").read_text())

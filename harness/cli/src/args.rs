@@ -355,6 +355,10 @@ pub(crate) enum Command {
         /// Full arm acquisitions per step and algorithm
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         arm_runs: u64,
+        /// Acquisitions of the open arm (ArmOpen.fmu in a host stepping its attitudes at 100 ms),
+        /// and of the closed arm at 2.5 ms beside it
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        open_arm_runs: u64,
         /// Full constellation acquisitions per step and algorithm
         #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         constellation_runs: u64,

@@ -444,7 +444,7 @@ fn cli() -> Result<()> {
                 })?;
             }
         }
-        Command::Steps { out, campaigns, arm_runs, constellation_runs, scan_runs, seed, threads } => {
+        Command::Steps { out, campaigns, arm_runs, open_arm_runs, constellation_runs, scan_runs, seed, threads } => {
             output_files::check_dir("--out", &out)?;
             output_files::check_dir("--campaigns", &campaigns)?;
             let command = std::env::args().collect::<Vec<_>>().join(" ");
@@ -454,6 +454,7 @@ fn cli() -> Result<()> {
                     out,
                     campaigns,
                     arm_runs,
+                    open_arm_runs,
                     constellation_runs,
                     scan_runs,
                     seed,

@@ -39,6 +39,8 @@ pub struct StepStudyOptions {
     pub campaigns: PathBuf,
     /// Full arm acquisitions per step and coupling.
     pub arm_runs: u64,
+    /// Acquisitions of the open arm in its host, and of the closed arm beside it.
+    pub open_arm_runs: u64,
     /// Full constellation acquisitions per step and coupling.
     pub constellation_runs: u64,
     /// Single scans per speed, step and coupling.
@@ -144,6 +146,8 @@ fn stamped(runs: &BTreeMap<u64, Vec<Timeline>>) -> Vec<(u64, Vec<[Option<f64>; 4
 /// and passes their attitudes to its inputs, held over each host step.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct OpenArm {
+    /// Its runs, and the closed arm's.
+    pub runs: u64,
     /// The host's communication step [s].
     pub host_step: f64,
     /// The share of runs in which the link was not established within the stop time.
@@ -228,7 +232,6 @@ fn advise(sequences: &[SequencePoint], scans: &[ScanPoint], input_derivatives: b
 /// Runs (or resumes) every campaign of the study.
 pub fn compute(o: &StepStudyOptions) -> Result<Study> {
     let (mut sequences, mut hosted) = (Vec::new(), Vec::new());
-    let mut arm_system = None;
     for ((system, runs), container) in
         [("arm", o.arm_runs), ("constellation", o.constellation_runs)].into_iter().zip(["Arm", "Constellation"])
     {
@@ -246,9 +249,6 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
                 let tag = coupling.tag();
                 let path = o.campaigns.join(format!("{system}-{tag}-{}us-n{runs}-s{}.jsonl", step * 1e6, o.seed));
                 let times: crate::sequence::EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
-                if coupling == Coupling::default() && step == CONTAINER_INNER_STEP && system == "arm" {
-                    arm_system = Some(times);
-                }
                 if coupling == Coupling::default() && step == CONTAINER_INNER_STEP {
                     // The same results file again, every run's record kept: nothing is recomputed.
                     let runs: BTreeMap<u64, Vec<Timeline>> = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
@@ -322,7 +322,7 @@ pub fn compute(o: &StepStudyOptions) -> Result<Study> {
             }
         }
     }
-    let open_arm = open_arm(o, arm_system.ok_or_else(|| Error::Study("no arm at 2.5 ms".into()))?)?;
+    let open_arm = open_arm(o)?;
     let advice = [false, true].map(|d| advise(&sequences, &scans, d));
     Ok(Study { open_arm, sequences, hosted, hosted_scans, scans, advice })
 }
@@ -402,22 +402,33 @@ fn open_arm_host(o: &StepStudyOptions, dir: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
-/// The open arm in its host at [`OPEN_ARM_HOST_STEP`], beside the closed arm at its own step.
-fn open_arm(o: &StepStudyOptions, system: crate::sequence::EstablishedTimes) -> Result<OpenArm> {
+/// The open arm in its host at [`OPEN_ARM_HOST_STEP`], beside the closed arm at its own step
+/// with Jacobi, on the same runs' configurations.
+fn open_arm(o: &StepStudyOptions) -> Result<OpenArm> {
     let host = open_arm_host(o, &o.campaigns.join("arm-open-host"))?;
-    let e = FullSequence {
+    let arm = |step, host| FullSequence {
         system: o.fmu_dir.join("arm.ssp"),
         fmu_dirs: Vec::new(),
         sigma_n: crate::paper::JITTER[0].rms,
-        step: None,
+        step,
         coupling: Coupling::default(),
-        host: Some(InHost { container: host, step: OPEN_ARM_HOST_STEP }),
+        host,
     };
-    let runs = o.arm_runs;
-    let path = o.campaigns.join(format!("ArmOpen-{}ms-n{runs}-s{}.jsonl", OPEN_ARM_HOST_STEP * 1e3, o.seed));
-    let times: crate::sequence::EstablishedTimes = campaign::execute(&e, runs, o.seed, &path, o.threads)?;
+    let (runs, seed) = (o.open_arm_runs, o.seed);
+    let closed = arm(Some(CONTAINER_INNER_STEP), None);
+    // The name of the step table's campaigns, so that with as many runs it is the same file.
+    let path = o.campaigns.join(format!(
+        "arm-{}-{}us-n{runs}-s{seed}.jsonl",
+        Coupling::default().tag(),
+        CONTAINER_INNER_STEP * 1e6
+    ));
+    let system: crate::sequence::EstablishedTimes = campaign::execute(&closed, runs, seed, &path, o.threads)?;
+    let open = arm(None, Some(InHost { container: host, step: OPEN_ARM_HOST_STEP }));
+    let path = o.campaigns.join(format!("ArmOpen-{}ms-n{runs}-s{seed}.jsonl", OPEN_ARM_HOST_STEP * 1e3));
+    let times: crate::sequence::EstablishedTimes = campaign::execute(&open, runs, seed, &path, o.threads)?;
     let failed = |t: &crate::sequence::EstablishedTimes| campaign::clopper_pearson(t.runs - t.established, t.runs);
     Ok(OpenArm {
+        runs,
         host_step: OPEN_ARM_HOST_STEP,
         p_fail: failed(&times),
         p_fail_system: failed(&system),
@@ -509,7 +520,8 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
          is identical, run by run, to the system's at {} ms with Jacobi. The establishment itself \
          happens inside at the system's time; the host sees it at its next communication point, so its \
          mean time rounds up to the host step. A host step that is not a multiple of the inner one \
-         ends each host step with a shorter inner step.\n",
+         ends each host step with a shorter inner step. The same containers stepped by fmpy and by \
+         libcosim: [step-size-peers.md](step-size-peers.md) (`tests/peer_steps.py`).\n",
         CONTAINER_INNER_STEP * 1e3,
         CONTAINER_INNER_STEP * 1e3
     );
@@ -536,8 +548,8 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
         "\n## The open arm in a host that simulates its own platform\n\n\
          `ArmOpen.fmu` has no AttitudeControl: here the host steps one AttitudeControl FMU per \
          spacecraft beside it at {} ms and sets their attitudes on its inputs `a<i>.att_x`, `a<i>.att_y` \
-         before each step, with the runs' configurations (seeds included). P_fail, the share of runs not \
-         established within 300 s, with its 95 % interval: **{}** in the host, against {} for the arm at \
+         before each step, with the runs' configurations (seeds included). P_fail, the share of {} runs \
+         not established within 300 s, with its 95 % interval: **{}** in the host, against {} for the arm at \
          its own {} ms; the host sees the last arm established at {:.3} s on average, the system at {:.3} s.\n\n\
          Holding the attitude over a host step costs the mirrors the attitude's motion within it: the \
          platform turns at a few tenths of a urad/s (the traces' `a<i>.rate_x`), so a held attitude lags \
@@ -547,6 +559,7 @@ pub fn markdown(study: &Study, o: &StepStudyOptions, command: &str) -> String {
          the AttitudeControl's at the host's points, held between them, and by the host seeing the link \
          at its next point.\n",
         a.host_step * 1e3,
+        a.runs,
         interval(&a.p_fail),
         interval(&a.p_fail_system),
         CONTAINER_INNER_STEP * 1e3,
