@@ -12,7 +12,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import tempfile
 import textwrap
 import time
 import zipfile
@@ -631,16 +630,16 @@ def test_a_containers_whole_life_under_valgrind_has_no_leak_or_invalid_access(li
     location = f"file://{resources}" if version == 2 else resources + "/"
     reals = [v for v in md.modelVariables if v.type in ("Real", "Float64") and v.causality == "output"]
     outputs = [str(v.valueReference) for v in reals][:60]
-    def unpacked():
-        return {n for n in os.listdir(tempfile.gettempdir()) if n.startswith("lisa-acq")}
-    before = unpacked()
+    # Its own temporary directory: another test's run beside it unpacks into the shared one.
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
     run = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite", "--error-exitcode=99",
                           str(exe), binary, token, "100", "-", ",".join(outputs), location],
-                         capture_output=True, text=True, timeout=900)
+                         capture_output=True, text=True, timeout=900, env={**os.environ, "TMPDIR": str(tmp)})
     assert run.returncode == 0, run.stderr[-4000:]
     assert "definitely lost: 0 bytes in 0 blocks" in run.stderr, run.stderr[-2000:]
     assert "ERROR SUMMARY: 0 errors" in run.stderr, run.stderr[-2000:]
-    assert unpacked() - before == set(), "every unpacked file is removed"
+    assert list(tmp.iterdir()) == [], "every unpacked file is removed"
 
 
 def test_a_campaign_resumed_with_another_system_of_the_same_name_is_refused_naming_it(tmp_path):

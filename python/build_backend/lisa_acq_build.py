@@ -8,6 +8,7 @@ the extension module and packs ``lisa_acq/data/*``. Packing here, not in a cargo
 keeps ``cargo build`` of the workspace free of nested builds and of writes into the source tree.
 """
 
+import json
 import os
 import subprocess
 import sys
@@ -32,10 +33,18 @@ def _pack_data():
     if not (_WORKSPACE / "Cargo.toml").is_file() or not (_WORKSPACE / "modeldescriptions").is_dir():
         raise RuntimeError(f"{_PACKAGE} is not inside the lisa-acq workspace: the FMUs cannot be built")
     cargo = os.environ.get("CARGO", "cargo")
-    # The FMI 3.0 archives go to data/fmi3, package's default beside an --out.
-    command = [cargo, "run", "--release", "--locked", "--quiet", "-p", "lisa-acq", "--", "package", "--out", str(data)]
-    # cargo's and package's lines go to stderr, where pip shows them with -v.
-    subprocess.run(command, cwd=_WORKSPACE, check=True, stdout=sys.stderr)
+    # Built with the whole workspace's features, the executable is the one `cargo build --release
+    # --workspace` made, so that after it nothing is compiled again (`-p lisa-acq` alone would
+    # build another).
+    build = [cargo, "build", "--release", "--locked", "--workspace", "--bin", "lisa-acq",
+             "--message-format=json-render-diagnostics"]
+    out = subprocess.run(build, cwd=_WORKSPACE, check=True, stdout=subprocess.PIPE, text=True).stdout
+    artifacts = [json.loads(line) for line in out.splitlines() if line.startswith("{")]
+    (exe,) = [a["executable"] for a in artifacts if a.get("reason") == "compiler-artifact" and a.get("executable")
+              and a["target"]["name"] == "lisa-acq"]
+    # The FMI 3.0 archives go to data/fmi3, package's default beside an --out; package's lines go
+    # to stderr, where pip shows them with -v.
+    subprocess.run([exe, "package", "--out", str(data)], cwd=_WORKSPACE, check=True, stdout=sys.stderr)
 
 
 def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
