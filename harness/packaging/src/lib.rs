@@ -69,31 +69,8 @@ pub struct Packed {
     pub needs: Option<Needs>,
 }
 
-/// The standard an archive is packed for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Standard {
-    /// FMI 2.0 Co-Simulation.
-    Fmi2,
-    /// FMI 3.0 Co-Simulation.
-    Fmi3,
-}
-
-impl Standard {
-    /// The folder under `binaries/` its x86-64 Linux binary goes to.
-    pub fn binaries(self) -> &'static str {
-        match self {
-            Standard::Fmi2 => "linux64",
-            Standard::Fmi3 => "x86_64-linux",
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            Standard::Fmi2 => "FMI 2.0",
-            Standard::Fmi3 => "FMI 3.0",
-        }
-    }
-}
+/// The standard an archive is packed for: the master's, which knows its `binaries/` folder.
+pub use master::Standard;
 
 /// The project's license, which FMI 3.0 archives carry in `documentation/licenses/`.
 const LICENSE: &str = include_str!("../../../LICENSE");
@@ -117,10 +94,7 @@ pub fn package_all(lib_dir: &Path, out: &Path, out3: &Path) -> Result<Vec<Packed
                 settings: Vec::new(),
                 coupling: master::Coupling::default(),
                 step: None,
-                standard: match standard {
-                    Standard::Fmi2 => master::Standard::Fmi2,
-                    Standard::Fmi3 => master::Standard::Fmi3,
-                },
+                standard,
                 model_identifier: Some(id.to_string()),
                 conformance: master::Conformance::Strict,
             };
@@ -192,7 +166,7 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path, standard: Standard) -
     // A binary that misses the floor is still packed (a native build where the portable one
     // could not be made), but its description says what it really needs.
     let measured = (!needs.beyond_floor().is_empty()).then_some(&needs);
-    let platform_of = |measured| platform_element(standard.binaries(), measured);
+    let platform_of = |measured| platform_element(standard.platform(), measured);
     let xml = match standard {
         Standard::Fmi2 => m.model_description.replace(&platform_of(None), &platform_of(measured)),
         Standard::Fmi3 => m.model_description_3.replace(
@@ -211,7 +185,7 @@ fn package_one(m: &ModelFiles, lib_dir: &Path, out: &Path, standard: Standard) -
         let executable = deflate.unix_permissions(0o755);
         let mut files = vec![
             ("modelDescription.xml".to_string(), xml.into_bytes(), deflate),
-            (format!("binaries/{}/{id}.so", standard.binaries()), binary, executable),
+            (format!("binaries/{}/{id}.so", standard.platform()), binary, executable),
             (
                 "documentation/index.html".to_string(),
                 documentation(&md, m.documentation, &platform, standard).into_bytes(),
@@ -243,7 +217,7 @@ fn platform_sentence(needs: &Needs, standard: Standard) -> String {
             beyond.join(", ")
         )
     };
-    format!("<code>binaries/{}</code> {}: {floor}.", standard.binaries(), escape(&needs.summary()))
+    format!("<code>binaries/{}</code> {}: {floor}.", standard.platform(), escape(&needs.summary()))
 }
 
 fn escape(s: &str) -> String {
