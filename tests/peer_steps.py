@@ -63,7 +63,7 @@ def in_fmpy(fmu, host_step, ref):
 
 
 def in_libcosim(fmu, host_step, ref):
-    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimEnums import CosimVariableCausality, CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -78,7 +78,7 @@ def in_libcosim(fmu, host_step, ref):
     variables = {v.name.decode(): v for v in execution.slave_variables(slave)}
     for name, value in ref["parameters"].items():
         v = variables.get(name)
-        if v is None or v.causality != 1:  # CosimVariableCausality.PARAMETER
+        if v is None or v.causality != CosimVariableCausality.PARAMETER.value:
             continue
         if v.type == CosimVariableType.REAL.value:
             execution.real_initial_value(slave, v.reference, float(value))
@@ -89,7 +89,7 @@ def in_libcosim(fmu, host_step, ref):
     states = [variables[f"{arm}.link_state"].reference for arm in ref["arms"]]
     outputs = [f"{arm}.{p}" for arm in ref["arms"] for p in PHASES]
     established, steps = None, int(round(ref["stop"] / host_step))
-    for k in range(1, steps + 1):
+    for _ in range(steps):
         if not execution.step(step_count=1):
             sys.exit("libcosim could not step the container")
         if all(s == ESTABLISHED for s in observer.last_integer_values(slave, states)):
@@ -127,8 +127,9 @@ def compute(runs, host_steps, jobs):
             p["identical"] &= identical
     own = []
     for system, n in runs.items():
-        times = [max(t["established"] for t in refs[(system, s)]["arms"].values()) for s in range(1, n + 1)]
-        done = [t for t in times if t is not None]
+        # A run counts once every arm is established, at the last one's time.
+        arms = [[t["established"] for t in refs[(system, s)]["arms"].values()] for s in range(1, n + 1)]
+        done = [max(times) for times in arms if None not in times]
         own.append({"system": system, "runs": n, "established": len(done),
                     "mean_time": sum(done) / len(done) if done else None})
     for p in points.values():

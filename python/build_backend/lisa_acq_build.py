@@ -40,8 +40,11 @@ def _pack_data():
              "--message-format=json-render-diagnostics"]
     out = subprocess.run(build, cwd=_WORKSPACE, check=True, stdout=subprocess.PIPE, text=True).stdout
     artifacts = [json.loads(line) for line in out.splitlines() if line.startswith("{")]
-    (exe,) = [a["executable"] for a in artifacts if a.get("reason") == "compiler-artifact" and a.get("executable")
-              and a["target"]["name"] == "lisa-acq"]
+    exes = {a["executable"] for a in artifacts if a.get("reason") == "compiler-artifact" and a.get("executable")
+            and a["target"]["name"] == "lisa-acq"}
+    if len(exes) != 1:
+        raise RuntimeError(f"cargo build named {len(exes)} lisa-acq executables, not one")
+    (exe,) = exes
     # The FMI 3.0 archives go to data/fmi3, package's default beside an --out; package's lines go
     # to stderr, where pip shows them with -v.
     subprocess.run([exe, "package", "--out", str(data)], cwd=_WORKSPACE, check=True, stdout=sys.stderr)

@@ -157,6 +157,8 @@ struct Followed {
     watch: Watch,
     light_time: f64,
     timeline: Timeline,
+    /// The container's outputs that show it: value reference and what.
+    shown: Vec<(u32, Shows)>,
 }
 
 /// Follows the arms' timelines at every communication point of the system.
@@ -280,7 +282,7 @@ impl Model for Container {
                 }
             }
         }
-        let arms = d
+        let mut arms = d
             .arms
             .iter()
             .map(|a| {
@@ -291,9 +293,15 @@ impl Model for Container {
                         &acquisition_timeline::naming::link(a.scanner, a.waiter),
                     )?,
                     timeline: Timeline::default(),
+                    shown: Vec::new(),
                 })
             })
-            .collect::<master::Result<_>>()?;
+            .collect::<master::Result<Vec<_>>>()?;
+        for x in &d.variables {
+            if let Some(derived) = x.derived {
+                arms[derived.arm as usize].shown.push((x.info.value_reference, derived.shows));
+            }
+        }
         let mut m = Master::new(&mut system, d.coupling.algorithm(), d.step)?;
         m.initialize()?;
         let clock = Some(m.pause());
@@ -313,12 +321,11 @@ impl Model for Container {
                 format!("{} answered a value that is not of its type", self.setup.interface.table[b.vr as usize].name)
             })?;
         }
-        for x in &self.setup.description.variables {
-            if let Some(d) = x.derived {
-                let timeline = &self.arms[d.arm as usize].timeline;
-                v.values[x.info.value_reference as usize] = match d.shows {
-                    Shows::Time(phase) => Start::Real(timeline.at(phase).unwrap_or(-1.0)),
-                    Shows::LinkState => Start::Integer(timeline.link_state()),
+        for arm in &self.arms {
+            for &(vr, shows) in &arm.shown {
+                v.values[vr as usize] = match shows {
+                    Shows::Time(phase) => Start::Real(arm.timeline.at(phase).unwrap_or(-1.0)),
+                    Shows::LinkState => Start::Integer(arm.timeline.link_state()),
                 };
             }
         }
